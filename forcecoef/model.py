@@ -1,0 +1,627 @@
+"""Mechanistic cutting-force model of end milling.
+
+The linear edge-force model of Altintas [1] as the thesis states it (Eq 3.1 to
+3.8): the tool is cut into axial discs; on each disc and flute the tangential,
+radial and axial forces are ``dF = (Kc * h + Ke) * db`` with the chip
+thickness ``h = c * sin(phi_j)`` inside the engagement arc; the disc forces are
+projected on the tool frame and summed over flutes and discs.
+
+Frames and signs (see DESIGN.md): tool frame X = feed, Y = normal to the
+machined wall, Z = tool axis; immersion angle from +Y, clockwise with the
+rotation. Every force returned here is the force **on the tool**; the force on
+the workpiece is its negative.
+
+Everything is vectorised over angle samples x flutes x discs with NumPy
+(chunked along the angle axis to bound memory); there is no Python loop over
+samples, flutes or discs.
+
+References
+----------
+[1] Y. Altintas, *Manufacturing Automation*, 2nd ed., Cambridge University
+    Press, 2012, ch. 2 (mechanics of milling, average-force identification).
+[2] P. L. Fomo Kengne, thesis, ch. 3 §3.2.1 (Eq 3.1-3.8), App. B.1, B.3.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from thinwall.errors import InvalidParameterError
+from thinwall.units import N_MM_PER_S_TO_W, RPM_TO_RAD_PER_S
+
+__all__ = [
+    "Tool",
+    "Cut",
+    "CuttingCoefficients",
+    "ForceHistory",
+    "immersion_angles",
+    "helix_sign",
+    "default_disc_count",
+    "cutting_forces",
+    "simulate_forces",
+    "average_force_matrices",
+    "average_forces",
+]
+
+TWO_PI = 2.0 * math.pi
+#: Elements (angle x flute x disc) evaluated per chunk: small enough to stay in
+#: cache and to bound memory whatever the length of the pass.
+_CHUNK_ELEMENTS = 400_000
+
+
+def _finite(name: str, value, unit: str) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{name} must be a number [{unit}], got {value!r}") from None
+    if not math.isfinite(value):
+        raise InvalidParameterError(f"{name} must be finite [{unit}], got {value!r}")
+    return value
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Tool:
+    """End-mill geometry.
+
+    Parameters
+    ----------
+    flutes : int
+        Number of flutes N. [-]
+    diameter_mm : float
+        Cutter diameter D. [mm]
+    helix_deg : float
+        Helix angle beta. Its value sets the helix lag (Eq 3.3); its sign
+        multiplies the axial cutting term Kac (thesis §3.2.3.2, App. B.1 line
+        104): a negative helix turns the axial force on the tool positive.
+        A zero helix counts as positive. [deg]
+    pitch_deg : tuple of float, optional
+        Uneven pitch: the N angles from each flute to the next, summing to
+        360. Default: even pitch 360/N. [deg]
+    corner_radius_mm : float
+        Corner (bull-nose) radius; 0 for a flat end mill. [mm]
+    runout_mm : float
+        Radial runout: offset of the cutter axis from the spindle axis. [mm]
+    runout_angle_deg : float
+        Angle of that offset measured from flute 1. [deg]
+    """
+
+    flutes: int
+    diameter_mm: float
+    helix_deg: float = 0.0
+    pitch_deg: tuple[float, ...] | None = None
+    corner_radius_mm: float = 0.0
+    runout_mm: float = 0.0
+    runout_angle_deg: float = 0.0
+
+    def __post_init__(self):
+        if isinstance(self.flutes, bool) or not isinstance(self.flutes, (int, np.integer)) or self.flutes < 1:
+            raise InvalidParameterError(f"Tool.flutes must be an integer >= 1, got {self.flutes!r}")
+        diameter = _finite("Tool.diameter_mm", self.diameter_mm, "mm")
+        if diameter <= 0:
+            raise InvalidParameterError(f"Tool.diameter_mm must be > 0 mm, got {self.diameter_mm!r}")
+        helix = _finite("Tool.helix_deg", self.helix_deg, "deg")
+        if not -89.0 < helix < 89.0:
+            raise InvalidParameterError(f"Tool.helix_deg must lie in (-89, 89) deg, got {self.helix_deg!r}")
+        corner = _finite("Tool.corner_radius_mm", self.corner_radius_mm, "mm")
+        if not 0.0 <= corner <= diameter / 2:
+            raise InvalidParameterError(
+                f"Tool.corner_radius_mm must lie in [0, D/2 = {diameter / 2:g}] mm, got {self.corner_radius_mm!r}")
+        runout = _finite("Tool.runout_mm", self.runout_mm, "mm")
+        if runout < 0:
+            raise InvalidParameterError(f"Tool.runout_mm must be >= 0 mm, got {self.runout_mm!r}")
+        _finite("Tool.runout_angle_deg", self.runout_angle_deg, "deg")
+        if self.pitch_deg is not None:
+            pitch = tuple(float(p) for p in self.pitch_deg)
+            if len(pitch) != self.flutes:
+                raise InvalidParameterError(
+                    f"Tool.pitch_deg must have one angle per flute ({self.flutes}), got {len(pitch)}")
+            if any(not math.isfinite(p) or p <= 0 for p in pitch) or abs(sum(pitch) - 360.0) > 1e-6:
+                raise InvalidParameterError(
+                    f"Tool.pitch_deg must be positive angles summing to 360 deg, got {self.pitch_deg!r}")
+            object.__setattr__(self, "pitch_deg", pitch)
+
+    @property
+    def radius_mm(self) -> float:
+        return self.diameter_mm / 2.0
+
+    def flute_angles_rad(self) -> np.ndarray:
+        """Angular position of each flute relative to flute 1 (theta_j in Eq 3.3). [rad]"""
+        if self.pitch_deg is None:
+            return np.arange(self.flutes) * (TWO_PI / self.flutes)
+        return np.deg2rad(np.concatenate(([0.0], np.cumsum(self.pitch_deg)[:-1])))
+
+    def chip_load_factors(self) -> np.ndarray:
+        """Feed of each flute relative to the mean feed per tooth. [-]
+
+        Flute j removes the material left by the flute ahead of it (j+1),
+        which passed the same angle ``pitch_j / omega`` earlier, so its feed
+        is ``c * N * pitch_j / 2pi``; 1 for every flute at even pitch.
+        """
+        theta = self.flute_angles_rad()
+        ahead = np.roll(theta, -1)
+        pitch = np.mod(ahead - theta, TWO_PI)
+        pitch[pitch == 0] = TWO_PI  # single flute: it follows itself one turn later
+        return pitch * self.flutes / TWO_PI
+
+    def runout_offsets_mm(self) -> np.ndarray:
+        """Extra chip thickness of each flute from radial runout, R_j - R_ahead. [mm]"""
+        if self.runout_mm == 0.0:
+            return np.zeros(self.flutes)
+        theta = self.flute_angles_rad()
+        radius = self.runout_mm * np.cos(theta - math.radians(self.runout_angle_deg))
+        return radius - np.roll(radius, -1)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Cut:
+    """Cutting conditions.
+
+    Parameters
+    ----------
+    feed_mm_per_tooth : float
+        Feed per tooth c. [mm]
+    axial_depth_mm : float
+        Axial depth of cut a. [mm]
+    radial_depth_mm : float
+        Radial depth of cut b (equal to the diameter for slotting). [mm]
+    rpm : float
+        Spindle speed n. [rev/min]
+    milling : {"down", "up"}
+        Down milling (climb, Eq 3.6) or up milling (conventional, Eq 3.5).
+    """
+
+    feed_mm_per_tooth: float
+    axial_depth_mm: float
+    radial_depth_mm: float
+    rpm: float
+    milling: str = "down"
+
+    def __post_init__(self):
+        for name, unit in (("feed_mm_per_tooth", "mm"), ("axial_depth_mm", "mm"),
+                           ("radial_depth_mm", "mm"), ("rpm", "rev/min")):
+            value = _finite(f"Cut.{name}", getattr(self, name), unit)
+            if value <= 0:
+                raise InvalidParameterError(f"Cut.{name} must be > 0 {unit}, got {getattr(self, name)!r}")
+        if self.milling not in ("up", "down"):
+            raise InvalidParameterError(f"Cut.milling must be 'up' or 'down', got {self.milling!r}")
+
+    def check_tool(self, tool: Tool) -> None:
+        """Raise if this cut is impossible with ``tool`` (radial depth > diameter)."""
+        if self.radial_depth_mm > tool.diameter_mm * (1 + 1e-12):
+            raise InvalidParameterError(
+                f"Cut.radial_depth_mm ({self.radial_depth_mm:g} mm) exceeds the tool diameter "
+                f"({tool.diameter_mm:g} mm)")
+
+    def feed_speed_mm_per_s(self, tool: Tool) -> float:
+        """Table feed speed c * N * n / 60. [mm/s]"""
+        return self.feed_mm_per_tooth * tool.flutes * self.rpm / 60.0
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class CuttingCoefficients:
+    """Linear edge-force coefficients (Eq 3.1).
+
+    ``ktc, krc, kac`` are the cutting (shearing) coefficients [N/mm^2];
+    ``kte, kre, kae`` the edge (ploughing) coefficients [N/mm].
+    """
+
+    ktc: float
+    krc: float
+    kac: float = 0.0
+    kte: float = 0.0
+    kre: float = 0.0
+    kae: float = 0.0
+
+    def __post_init__(self):
+        for name in ("ktc", "krc", "kac"):
+            _finite(f"CuttingCoefficients.{name}", getattr(self, name), "N/mm^2")
+        for name in ("kte", "kre", "kae"):
+            _finite(f"CuttingCoefficients.{name}", getattr(self, name), "N/mm")
+
+    @property
+    def cutting(self) -> np.ndarray:
+        """[Ktc, Krc, Kac]. [N/mm^2]"""
+        return np.array([self.ktc, self.krc, self.kac])
+
+    @property
+    def edge(self) -> np.ndarray:
+        """[Kte, Kre, Kae]. [N/mm]"""
+        return np.array([self.kte, self.kre, self.kae])
+
+    def as_dict(self) -> dict[str, float]:
+        return {"Ktc": self.ktc, "Krc": self.krc, "Kac": self.kac,
+                "Kte": self.kte, "Kre": self.kre, "Kae": self.kae}
+
+
+@dataclass(frozen=True, slots=True)
+class ForceHistory:
+    """Force, torque and power histories on the tool (tool frame).
+
+    Attributes: ``angle_deg`` (cumulative spindle rotation of flute 1's tip),
+    ``time_s``, ``Fx_N``, ``Fy_N``, ``Fz_N``, ``torque_Nmm``, ``power_W``.
+    """
+
+    angle_deg: np.ndarray
+    time_s: np.ndarray
+    Fx_N: np.ndarray
+    Fy_N: np.ndarray
+    Fz_N: np.ndarray
+    torque_Nmm: np.ndarray
+    power_W: np.ndarray
+    n_discs: int = field(default=0)
+
+    def __post_init__(self):
+        for name in ("angle_deg", "time_s", "Fx_N", "Fy_N", "Fz_N", "torque_Nmm", "power_W"):
+            getattr(self, name).flags.writeable = False
+
+    def summary(self) -> dict[str, dict[str, float]]:
+        """Mean, min and max of each force component. [N]"""
+        return {name: {"mean": float(np.mean(v)), "min": float(np.min(v)), "max": float(np.max(v))}
+                for name, v in (("Fx_N", self.Fx_N), ("Fy_N", self.Fy_N), ("Fz_N", self.Fz_N))}
+
+
+def helix_sign(helix_deg: float) -> float:
+    """Sign multiplying Kac (thesis §3.2.3.2); a zero helix counts as +1.
+
+    MATLAB's ``sign(0) = 0`` in App. B.1 would silently drop Kac for a
+    straight-flute tool, which is not what the model means.
+    """
+    return -1.0 if helix_deg < 0 else 1.0
+
+
+def immersion_angles(radial_depth_mm, diameter_mm: float, milling: str):
+    """Start and exit angles of the engagement arc (Eq 3.5, 3.6). [rad]
+
+    Works on arrays of radial depth (for a time-varying depth of cut); depths
+    are clipped to [0, D], where 0 gives an empty arc and D full slotting.
+    """
+    ratio = np.clip(1.0 - 2.0 * np.asarray(radial_depth_mm, dtype=float) / diameter_mm, -1.0, 1.0)
+    arc = np.arccos(ratio)
+    if milling == "up":
+        return np.zeros_like(arc), arc
+    if milling == "down":
+        return math.pi - arc, np.full_like(arc, math.pi)
+    raise InvalidParameterError(f"milling must be 'up' or 'down', got {milling!r}")
+
+
+def default_disc_count(axial_depth_mm: float) -> int:
+    """Discs for an axial depth: 0.1 mm thick, at least 10 (the thesis used 100 for 10 mm)."""
+    return max(10, int(math.ceil(float(axial_depth_mm) / 0.1 - 1e-9)))
+
+
+def _corner_geometry(z, tool: Tool):
+    """Local radius, sin(kappa) and cos(kappa) at heights ``z`` above the tip.
+
+    Inside the corner radius r_c the flute lies on a torus: kappa (axial
+    immersion angle) = acos((r_c - z) / r_c); above it kappa = 90 deg.
+    """
+    rc = tool.corner_radius_mm
+    if rc == 0.0:
+        one = np.ones_like(z)
+        return tool.radius_mm * one, one, np.zeros_like(z)
+    u = np.clip((rc - z) / rc, -1.0, 1.0)
+    in_corner = z < rc
+    cos_k = np.where(in_corner, u, 0.0)
+    sin_k = np.where(in_corner, np.sqrt(1.0 - u * u), 1.0)
+    radius = np.where(in_corner, tool.radius_mm - rc + rc * sin_k, tool.radius_mm)
+    return radius, sin_k, cos_k
+
+
+def cutting_forces(phi_rad, *, tool: Tool, coefficients: CuttingCoefficients,
+                   feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, milling: str,
+                   n_discs: int | None = None):
+    """Instantaneous forces on the tool at rotation angles ``phi_rad``.
+
+    ``feed_mm_per_tooth``, ``axial_depth_mm`` and ``radial_depth_mm`` may be
+    scalars or arrays broadcastable to ``phi_rad``, which is how the SLE and
+    controller models feed a time-varying depth of cut.
+
+    Returns
+    -------
+    Fx, Fy, Fz : ndarray
+        Force on the tool in the tool frame. [N]
+    torque : ndarray
+        Cutting torque about the tool axis. [N*mm]
+
+    Notes
+    -----
+    Per disc of height dz at height z and flute j (Eq 3.1-3.3, 3.7; with the
+    sin(phi) on the radial term of dFx as in App. B.1 and [1], not as Eq 3.7
+    prints it)::
+
+        phi_j = phi + theta_j - 2 tan(beta) z / D
+        h     = c_j sin(phi_j) sin(kappa) + (R_j - R_ahead)       if phi_st < phi_j <= phi_ex
+        dFt   = (Ktc h + Kte) dz / sin(kappa)
+        dFr   = (Krc h + Kre) dz / sin(kappa)
+        dFa   = (sign(beta) Kac h + Kae) dz / sin(kappa)
+        dFx   = -dFt cos(phi_j) - dFr sin(kappa) sin(phi_j) - dFa cos(kappa) sin(phi_j)
+        dFy   = +dFt sin(phi_j) - dFr sin(kappa) cos(phi_j) - dFa cos(kappa) cos(phi_j)
+        dFz   = +dFr cos(kappa) - dFa sin(kappa)
+
+    kappa = 90 deg on a flat end mill. A flute touches the work only where
+    h > 0 (runout can lift a flute out of the cut). The helix lag uses the
+    constant-lead helix of the cylindrical part along the whole flute.
+
+    The discs sit on one grid of height ``max(a) / n_discs``; where the axial
+    depth varies from sample to sample, a disc above the local depth does not
+    cut and the top one cuts the fraction of its height below it.
+
+    The sum over flutes and discs is evaluated exactly, not approximated:
+    each term is a product of a per-(flute, disc) constant and sin/cos of
+    ``phi + delta_jm`` (delta_jm = theta_j - lag(z_m)); the angle-addition
+    identities turn the masked sums into one matrix product of the
+    (samples x flute-discs) engagement mask with a (flute-discs x 16) table
+    (:func:`_forces_direct` is the plain element-wise reference).
+    """
+    phi, feed, depth, radial, shape, n_discs, dz = _prepare(
+        phi_rad, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, n_discs)
+    columns = _FluteDiscTable(tool, coefficients, n_discs, dz)
+    out = np.zeros((4, phi.size))
+    chunk = max(1, min(phi.size, _CHUNK_ELEMENTS // (tool.flutes * n_discs)))
+    buffers = _Buffers(chunk, tool.flutes * n_discs)
+    for start in range(0, phi.size, chunk):  # chunks bound memory; the physics is vectorised
+        sl = slice(start, start + chunk)
+        out[:, sl] = _forces_chunk(phi[sl], feed[sl], depth[sl], radial[sl], tool, milling, columns,
+                                   buffers)
+    return tuple(component.reshape(shape) for component in out)
+
+
+def _prepare(phi_rad, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, n_discs):
+    phi = np.asarray(phi_rad, dtype=float)
+    feed, depth, radial = np.broadcast_arrays(phi, np.asarray(feed_mm_per_tooth, dtype=float),
+                                              np.asarray(axial_depth_mm, dtype=float),
+                                              np.asarray(radial_depth_mm, dtype=float))[1:]
+    shape = phi.shape
+    phi, feed, depth, radial = (np.ascontiguousarray(a).reshape(-1) for a in (phi, feed, depth, radial))
+    depth = np.clip(depth, 0.0, None)
+    max_depth = float(np.max(depth)) if depth.size else 0.0
+    if n_discs is None:
+        n_discs = default_disc_count(max_depth if max_depth > 0 else 1.0)
+    n_discs = int(n_discs)
+    if n_discs < 1:
+        raise InvalidParameterError(f"n_discs must be >= 1, got {n_discs!r}")
+    dz = max_depth / n_discs if max_depth > 0 else 1.0
+    return phi, feed, depth, radial, shape, n_discs, dz
+
+
+class _FluteDiscTable:
+    """Per (flute, disc) constants of the disc model, flattened to columns."""
+
+    def __init__(self, tool: Tool, c: CuttingCoefficients, n_discs: int, dz: float):
+        z = (np.arange(n_discs) + 0.5) * dz
+        radius, sin_k, cos_k = _corner_geometry(z, tool)
+        lag = 2.0 * math.tan(math.radians(tool.helix_deg)) / tool.diameter_mm * z
+        theta = tool.flute_angles_rad()
+        shape = (tool.flutes, n_discs)
+        self.delta = (theta[:, None] - lag[None, :]).reshape(-1)
+        self.delta_wrapped = np.mod(self.delta, TWO_PI)
+        self.n_discs = n_discs
+        self.full_depth = n_discs * dz * (1 - 1e-12)
+        self.disc = np.broadcast_to(np.arange(n_discs)[None, :], shape).reshape(-1)
+        self.dz = dz
+        self.load = np.broadcast_to(tool.chip_load_factors()[:, None], shape).reshape(-1)
+        self.rho = np.broadcast_to(tool.runout_offsets_mm()[:, None], shape).reshape(-1)
+        self.sin_k = np.broadcast_to(sin_k[None, :], shape).reshape(-1)
+        cos_k = np.broadcast_to(cos_k[None, :], shape).reshape(-1)
+        radius = np.broadcast_to(radius[None, :], shape).reshape(-1)
+        w = dz / self.sin_k
+        s = helix_sign(tool.helix_deg)
+        lsk = self.load * self.sin_k
+        # u_*: multiply the feed (chip-thickness terms), v_*: feed-independent terms
+        u_t = w * c.ktc * lsk
+        v_t = w * (c.ktc * self.rho + c.kte)
+        u_q = w * lsk * (c.krc * self.sin_k + s * c.kac * cos_k)
+        v_q = w * ((c.krc * self.rho + c.kre) * self.sin_k + (s * c.kac * self.rho + c.kae) * cos_k)
+        u_z = w * lsk * (c.krc * cos_k - s * c.kac * self.sin_k)
+        v_z = w * ((c.krc * self.rho + c.kre) * cos_k - (s * c.kac * self.rho + c.kae) * self.sin_k)
+        u_T = u_t * radius
+        v_T = v_t * radius
+        c1, s1 = np.cos(self.delta), np.sin(self.delta)
+        c2, s2 = np.cos(2 * self.delta), np.sin(2 * self.delta)
+        self.table = np.stack([
+            u_t * c2, u_t * s2, u_t,          # 0-2
+            v_t * c1, v_t * s1,               # 3-4
+            u_q * c2, u_q * s2, u_q,          # 5-7
+            v_q * c1, v_q * s1,               # 8-9
+            u_z * c1, u_z * s1, v_z,          # 10-12
+            u_T * c1, u_T * s1, v_T,          # 13-15
+        ], axis=1)
+
+
+class _Buffers:
+    """Work arrays reused across chunks (fresh large arrays cost page faults)."""
+
+    def __init__(self, rows: int, cols: int):
+        self.angle = np.empty((rows, cols))
+        self.mask = np.empty((rows, cols), dtype=bool)
+        self.tmp = np.empty((rows, cols), dtype=bool)
+        self.weight = np.empty((rows, cols))
+
+    def view(self, rows: int):
+        return self.angle[:rows], self.mask[:rows], self.tmp[:rows], self.weight[:rows]
+
+
+def _forces_chunk(phi, feed, depth, radial, tool, milling, cols: _FluteDiscTable, buffers: _Buffers):
+    angle, mask, tmp, weight = buffers.view(phi.size)
+    # both terms in [0, 2pi), so one conditional subtraction replaces np.mod
+    np.add(np.mod(phi, TWO_PI)[:, None], cols.delta_wrapped[None, :], out=angle)
+    np.greater_equal(angle, TWO_PI, out=tmp)
+    np.subtract(angle, TWO_PI, out=angle, where=tmp)
+    start, exit_ = immersion_angles(radial, tool.diameter_mm, milling)
+    np.greater(angle, start[:, None], out=mask)
+    np.less_equal(angle, exit_[:, None], out=tmp)
+    mask &= tmp
+    if tool.runout_mm > 0:  # a flute lifted out of the cut by runout does not touch
+        h = feed[:, None] * cols.load * cols.sin_k * np.sin(angle) + cols.rho
+        mask &= h > 0.0
+    np.copyto(weight, mask)
+    if np.any(depth < cols.full_depth):  # partly covered discs where the depth varies
+        covered = np.clip(depth[:, None] / cols.dz - np.arange(cols.n_discs)[None, :], 0.0, 1.0)
+        weight *= covered[:, cols.disc]
+    P = weight @ cols.table
+    s1, c1 = np.sin(phi), np.cos(phi)
+    s2, c2 = np.sin(2 * phi), np.cos(2 * phi)
+
+    def sum_sin(i):   # sum of g * sin(phi + delta), g cos(delta) in column i, g sin(delta) in i+1
+        return s1 * P[:, i] + c1 * P[:, i + 1]
+
+    def sum_cos(i):
+        return c1 * P[:, i] - s1 * P[:, i + 1]
+
+    def sum_sin2(i):
+        return s2 * P[:, i] + c2 * P[:, i + 1]
+
+    def sum_cos2(i):
+        return c2 * P[:, i] - s2 * P[:, i + 1]
+
+    # sin*cos = sin(2phi)/2 and sin^2 = (1 - cos(2phi))/2
+    t_sc, t_ss = 0.5 * sum_sin2(0), 0.5 * (P[:, 2] - sum_cos2(0))
+    q_sc, q_ss = 0.5 * sum_sin2(5), 0.5 * (P[:, 7] - sum_cos2(5))
+    fx = -feed * t_sc - sum_cos(3) - feed * q_ss - sum_sin(8)
+    fy = feed * t_ss + sum_sin(3) - feed * q_sc - sum_cos(8)
+    fz = feed * sum_sin(10) + P[:, 12]
+    torque = feed * sum_sin(13) + P[:, 15]
+    return np.stack([fx, fy, fz, torque])
+
+
+def _forces_direct(phi_rad, *, tool, coefficients, feed_mm_per_tooth, axial_depth_mm,
+                   radial_depth_mm, milling, n_discs=None):
+    """Element-wise reference of :func:`cutting_forces` (same equations, no identities).
+
+    Kept for the tests that check the fast path; it holds the whole
+    (samples x flutes x discs) array in memory, so use it on short histories.
+    """
+    phi, feed, depth, radial, shape, n_discs, dz = _prepare(
+        phi_rad, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, n_discs)
+    c = coefficients
+    z = (np.arange(n_discs)[None, None, :] + 0.5) * dz
+    radius, sin_k, cos_k = _corner_geometry(z, tool)
+    lag = 2.0 * math.tan(math.radians(tool.helix_deg)) / tool.diameter_mm * z
+    phi_j = np.mod(phi[:, None, None] + tool.flute_angles_rad()[None, :, None] - lag, TWO_PI)
+    start, exit_ = immersion_angles(radial, tool.diameter_mm, milling)
+    engaged = (phi_j > start[:, None, None]) & (phi_j <= exit_[:, None, None])
+    covered = np.clip(depth[:, None, None] / dz - np.arange(n_discs)[None, None, :], 0.0, 1.0)
+    sin_p, cos_p = np.sin(phi_j), np.cos(phi_j)
+    h = feed[:, None, None] * tool.chip_load_factors()[None, :, None] * sin_p * sin_k \
+        + tool.runout_offsets_mm()[None, :, None]
+    if tool.runout_mm > 0:
+        engaged &= h > 0.0
+    width = np.where(engaged, covered * dz / sin_k, 0.0)
+    d_ft = (c.ktc * h + c.kte) * width
+    d_fr = (c.krc * h + c.kre) * width
+    d_fa = (helix_sign(tool.helix_deg) * c.kac * h + c.kae) * width
+    d_fx = -d_ft * cos_p - d_fr * sin_k * sin_p - d_fa * cos_k * sin_p
+    d_fy = d_ft * sin_p - d_fr * sin_k * cos_p - d_fa * cos_k * cos_p
+    d_fz = d_fr * cos_k - d_fa * sin_k
+    out = [d.sum(axis=(1, 2)).reshape(shape) for d in (d_fx, d_fy, d_fz, d_ft * radius)]
+    return tuple(out)
+
+
+def simulate_forces(tool: Tool, cut: Cut, coefficients: CuttingCoefficients, *,
+                    steps_per_rev: int = 360, revolutions: float = 1.0,
+                    n_discs: int | None = None) -> ForceHistory:
+    """Force histories over ``revolutions`` spindle turns at constant conditions.
+
+    Parameters
+    ----------
+    steps_per_rev : int
+        Angular samples per revolution (360 gives 1 deg). [-]
+    revolutions : float
+        Length of the history in spindle revolutions. [-]
+    n_discs : int, optional
+        Axial discs; default :func:`default_disc_count`. [-]
+    """
+    cut.check_tool(tool)
+    if int(steps_per_rev) < 4:
+        raise InvalidParameterError(f"steps_per_rev must be >= 4, got {steps_per_rev!r}")
+    if not (math.isfinite(revolutions) and revolutions > 0):
+        raise InvalidParameterError(f"revolutions must be > 0, got {revolutions!r}")
+    n_samples = max(1, int(round(steps_per_rev * revolutions)))
+    phi = np.arange(n_samples) * (TWO_PI / steps_per_rev)
+    if n_discs is None:
+        n_discs = default_disc_count(cut.axial_depth_mm)
+    fx, fy, fz, torque = cutting_forces(
+        phi, tool=tool, coefficients=coefficients, feed_mm_per_tooth=cut.feed_mm_per_tooth,
+        axial_depth_mm=cut.axial_depth_mm, radial_depth_mm=cut.radial_depth_mm,
+        milling=cut.milling, n_discs=n_discs)
+    omega = cut.rpm * RPM_TO_RAD_PER_S
+    return ForceHistory(angle_deg=np.rad2deg(phi), time_s=phi / omega, Fx_N=fx, Fy_N=fy, Fz_N=fz,
+                        torque_Nmm=torque, power_W=torque * omega * N_MM_PER_S_TO_W,
+                        n_discs=int(n_discs))
+
+
+def average_force_matrices(tool: Tool, cut: Cut) -> tuple[np.ndarray, np.ndarray]:
+    """Matrices A, B of the average force over a tooth period: F = c A Kc + B Ke.
+
+    ``A`` (3x3) maps [Ktc, Krc, Kac] per unit feed and ``B`` (3x3) maps
+    [Kte, Kre, Kae] to the mean [Fx, Fy, Fz] on the tool. They depend only on
+    the flutes, depth and immersion angles, not on the feed, which is why a
+    regression of measured averages on feed identifies the coefficients.
+
+    Notes
+    -----
+    Flat end mill (Altintas [1], eq. 2.29 generalised to any immersion,
+    integrated from phi_st to phi_ex)::
+
+        Fx = N a c/(8 pi) [Ktc cos 2phi - Krc (2phi - sin 2phi)] + N a/(2 pi) [-Kte sin phi + Kre cos phi]
+        Fy = N a c/(8 pi) [Ktc (2phi - sin 2phi) + Krc cos 2phi] - N a/(2 pi) [Kte cos phi + Kre sin phi]
+        Fz = N a/(2 pi) [s Kac c cos phi - Kae phi]
+
+    with s the helix sign. The helix, uneven pitch and runout change the
+    history but not this average (as long as no flute leaves the cut through
+    runout). With a corner radius the averages have no closed form here; A
+    and B are then computed from the discretised model with unit
+    coefficients, which is exact for that model because it is linear in them.
+    """
+    cut.check_tool(tool)
+    if tool.corner_radius_mm > 0:
+        return _numeric_average_matrices(tool, cut)
+    start, exit_ = (float(v) for v in immersion_angles(cut.radial_depth_mm, tool.diameter_mm, cut.milling))
+    n, a, s = tool.flutes, cut.axial_depth_mm, helix_sign(tool.helix_deg)
+
+    def span(f):
+        return f(exit_) - f(start)
+
+    k_c = n * a / (8.0 * math.pi)
+    k_e = n * a / (2.0 * math.pi)
+    A = np.array([
+        [span(lambda p: math.cos(2 * p)), -span(lambda p: 2 * p - math.sin(2 * p)), 0.0],
+        [span(lambda p: 2 * p - math.sin(2 * p)), span(lambda p: math.cos(2 * p)), 0.0],
+        [0.0, 0.0, 4.0 * s * span(math.cos)],
+    ]) * k_c
+    B = np.array([
+        [-span(math.sin), span(math.cos), 0.0],
+        [-span(math.cos), -span(math.sin), 0.0],
+        [0.0, 0.0, -(exit_ - start)],
+    ]) * k_e
+    return A, B
+
+
+def _numeric_average_matrices(tool: Tool, cut: Cut, steps_per_rev: int = 2048):
+    """A and B from the discretised model (unit coefficients, no runout)."""
+    from dataclasses import replace
+
+    plain = replace(tool, runout_mm=0.0)
+    unit_feed = replace(cut, feed_mm_per_tooth=1.0)
+    A = np.zeros((3, 3))
+    B = np.zeros((3, 3))
+    names = ("ktc", "krc", "kac", "kte", "kre", "kae")
+    for column, name in enumerate(names):
+        coeffs = CuttingCoefficients(ktc=0.0, krc=0.0, **{name: 1.0}) if name not in ("ktc", "krc") else \
+            CuttingCoefficients(ktc=float(name == "ktc"), krc=float(name == "krc"))
+        hist = simulate_forces(plain, unit_feed, coeffs, steps_per_rev=steps_per_rev, revolutions=1.0)
+        mean = np.array([hist.Fx_N.mean(), hist.Fy_N.mean(), hist.Fz_N.mean()])
+        if column < 3:
+            A[:, column] = mean  # with c = 1 mm the edge terms are zero here
+        else:
+            B[:, column - 3] = mean
+    return A, B
+
+
+def average_forces(tool: Tool, cut: Cut, coefficients: CuttingCoefficients) -> np.ndarray:
+    """Closed-form mean [Fx, Fy, Fz] on the tool over a tooth period. [N]"""
+    A, B = average_force_matrices(tool, cut)
+    return cut.feed_mm_per_tooth * A @ coefficients.cutting + B @ coefficients.edge

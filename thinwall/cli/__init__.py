@@ -1,0 +1,62 @@
+"""The ``thinwall`` console command.
+
+Every module in this package that defines ``register(subparsers)`` adds one
+subcommand; ``main`` discovers them, so a new subcommand is one new module.
+Errors that are the user's (:class:`thinwall.errors.ThinwallError`) become a
+one-line message on stderr and exit status 2; nothing is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+from thinwall import __version__
+from thinwall.errors import ThinwallError
+
+__all__ = ["main", "build_parser"]
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (the usage is in --help)."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _OneLineParser(
+        prog="thinwall",
+        description="Milling thin walls with a support robot: cutting-force coefficients, "
+        "stiffness maps, form-error (SLE) models and support-robot controllers.",
+    )
+    parser.add_argument("--version", action="version", version=f"thinwall {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        if hasattr(module, "register"):
+            module.register(subparsers)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except ThinwallError as exc:
+        message = " ".join(str(exc).split())  # one line, whatever the message held
+        print(f"thinwall {args.command}: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("thinwall: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

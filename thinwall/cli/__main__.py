@@ -1,0 +1,5 @@
+import sys
+
+from thinwall.cli import main
+
+sys.exit(main())

@@ -1,0 +1,96 @@
+"""Helpers shared by the subcommands: --json, --force, number lists, output."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+import numpy as np
+
+from thinwall.errors import InvalidParameterError
+
+__all__ = ["add_common_options", "emit", "to_jsonable", "parse_points", "parse_float_list",
+           "positive_float", "positive_int"]
+
+
+def add_common_options(parser, *, force: bool = True) -> None:
+    """Add ``--json`` (machine-readable stdout) and, for writers, ``--force``."""
+    parser.add_argument("--json", action="store_true",
+                        help="print machine-readable JSON on stdout and nothing else")
+    if force:
+        parser.add_argument("--force", action="store_true",
+                            help="overwrite existing output files")
+
+
+def to_jsonable(value):
+    """Convert numpy scalars/arrays, NaN and nested containers for json.dumps."""
+    if isinstance(value, dict):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, (np.bool_,)):
+        return bool(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        value = float(value)
+        return None if not math.isfinite(value) else value
+    return value
+
+
+def emit(args, payload, text: str | None = None) -> None:
+    """Print ``payload`` as JSON with --json, else the human ``text``."""
+    if getattr(args, "json", False):
+        json.dump(to_jsonable(payload), sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    elif text is not None:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+
+
+def parse_float_list(text: str, *, option: str, count: int | None = None) -> list[float]:
+    """Parse ``"1,2,3"``; the error names the option."""
+    try:
+        values = [float(part) for part in text.split(",") if part.strip() != ""]
+    except ValueError:
+        raise InvalidParameterError(f"{option}: expected comma-separated numbers, got {text!r}") from None
+    if count is not None and len(values) != count:
+        raise InvalidParameterError(f"{option}: expected {count} numbers, got {text!r}")
+    if not all(math.isfinite(v) for v in values):
+        raise InvalidParameterError(f"{option}: numbers must be finite, got {text!r}")
+    return values
+
+
+def parse_points(text: str, *, option: str = "--points") -> np.ndarray:
+    """Parse ``"x1,y1;x2,y2"`` into an (n, 2) array [mm]."""
+    rows = [part for part in text.split(";") if part.strip()]
+    if not rows:
+        raise InvalidParameterError(f"{option}: no points given")
+    return np.array([parse_float_list(row, option=option, count=2) for row in rows], dtype=float)
+
+
+def positive_float(option: str):
+    """argparse type: a finite float > 0, error naming the option."""
+    def convert(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise InvalidParameterError(f"{option}: expected a number, got {text!r}") from None
+        if not (math.isfinite(value) and value > 0):
+            raise InvalidParameterError(f"{option}: must be > 0, got {text!r}")
+        return value
+    return convert
+
+
+def positive_int(option: str):
+    def convert(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise InvalidParameterError(f"{option}: expected an integer, got {text!r}") from None
+        if value < 1:
+            raise InvalidParameterError(f"{option}: must be >= 1, got {text!r}")
+        return value
+    return convert
