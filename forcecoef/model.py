@@ -50,6 +50,8 @@ TWO_PI = 2.0 * math.pi
 #: Elements (angle x flute x disc) evaluated per chunk: small enough to stay in
 #: cache and to bound memory whatever the length of the pass.
 _CHUNK_ELEMENTS = 400_000
+#: (sample, flute) pairs per chunk of the disc-range path.
+_RANGE_CHUNK = 16384
 
 
 def _finite(name: str, value, unit: str) -> float:
@@ -352,20 +354,34 @@ def cutting_forces(phi_rad, *, tool: Tool, coefficients: CuttingCoefficients,
     The sum over flutes and discs is evaluated exactly, not approximated:
     each term is a product of a per-(flute, disc) constant and sin/cos of
     ``phi + delta_jm`` (delta_jm = theta_j - lag(z_m)); the angle-addition
-    identities turn the masked sums into one matrix product of the
-    (samples x flute-discs) engagement mask with a (flute-discs x 16) table
-    (:func:`_forces_direct` is the plain element-wise reference).
+    identities turn them into sums of a (flute-discs x 16) table over the
+    engaged flute-discs. Because the helix lag is linear in z, the engaged
+    discs of one flute at one instant form contiguous index ranges (one per
+    2 pi wrap of the lag), so each sum is a difference of two prefix sums:
+    O(samples x flutes) work instead of O(samples x flutes x discs), for
+    the very same discretised model. (With both runout and a corner radius
+    the engaged set is not a range; a dense mask times the table is used.
+    :func:`_forces_direct` is the plain element-wise reference.)
     """
     phi, feed, depth, radial, shape, n_discs, dz = _prepare(
         phi_rad, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, n_discs)
     columns = _FluteDiscTable(tool, coefficients, n_discs, dz)
     out = np.zeros((4, phi.size))
-    chunk = max(1, min(phi.size, _CHUNK_ELEMENTS // (tool.flutes * n_discs)))
-    buffers = _Buffers(chunk, tool.flutes * n_discs)
-    for start in range(0, phi.size, chunk):  # chunks bound memory; the physics is vectorised
-        sl = slice(start, start + chunk)
-        out[:, sl] = _forces_chunk(phi[sl], feed[sl], depth[sl], radial[sl], tool, milling, columns,
-                                   buffers)
+    if tool.corner_radius_mm > 0 and tool.runout_mm > 0:
+        # runout on a torus: whether h > 0 depends on the disc, so no index ranges
+        chunk = max(1, min(phi.size, _CHUNK_ELEMENTS // (tool.flutes * n_discs)))
+        buffers = _Buffers(chunk, tool.flutes * n_discs)
+        for start in range(0, phi.size, chunk):  # chunks bound memory; the physics is vectorised
+            sl = slice(start, start + chunk)
+            sums = _engaged_sums_dense(phi[sl], feed[sl], depth[sl], radial[sl], tool, milling, columns,
+                                       buffers)
+            out[:, sl] = _combine(sums, phi[sl], feed[sl])
+    else:
+        chunk = max(1, min(phi.size, _RANGE_CHUNK // tool.flutes))
+        for start in range(0, phi.size, chunk):
+            sl = slice(start, start + chunk)
+            sums = _engaged_sums_ranges(phi[sl], feed[sl], depth[sl], radial[sl], tool, milling, columns)
+            out[:, sl] = _combine(sums, phi[sl], feed[sl])
     return tuple(component.reshape(shape) for component in out)
 
 
@@ -396,6 +412,9 @@ class _FluteDiscTable:
         lag = 2.0 * math.tan(math.radians(tool.helix_deg)) / tool.diameter_mm * z
         theta = tool.flute_angles_rad()
         shape = (tool.flutes, n_discs)
+        self.kappa = 2.0 * math.tan(math.radians(tool.helix_deg)) / tool.diameter_mm  # lag per mm [rad/mm]
+        if abs(self.kappa) * n_discs * dz < 1e-12:  # lag over the whole depth below rounding: straight flute
+            self.kappa = 0.0
         self.delta = (theta[:, None] - lag[None, :]).reshape(-1)
         self.delta_wrapped = np.mod(self.delta, TWO_PI)
         self.n_discs = n_discs
@@ -429,6 +448,12 @@ class _FluteDiscTable:
             u_z * c1, u_z * s1, v_z,          # 10-12
             u_T * c1, u_T * s1, v_T,          # 13-15
         ], axis=1)
+        # prefix sums over the discs of each flute, with a leading zero row:
+        # prefix[j * (M + 1) + i] = sum of the table over discs 0..i-1 of flute j
+        per_flute = self.table.reshape(tool.flutes, n_discs, -1)
+        prefix = np.concatenate([np.zeros((tool.flutes, 1, per_flute.shape[2])),
+                                 np.cumsum(per_flute, axis=1)], axis=1)
+        self.prefix = prefix.reshape(tool.flutes * (n_discs + 1), -1)
 
 
 class _Buffers:
@@ -444,7 +469,9 @@ class _Buffers:
         return self.angle[:rows], self.mask[:rows], self.tmp[:rows], self.weight[:rows]
 
 
-def _forces_chunk(phi, feed, depth, radial, tool, milling, cols: _FluteDiscTable, buffers: _Buffers):
+def _engaged_sums_dense(phi, feed, depth, radial, tool, milling, cols: "_FluteDiscTable",
+                        buffers: _Buffers):
+    """Table sums over engaged flute-discs from a dense (samples x flute-discs) mask."""
     angle, mask, tmp, weight = buffers.view(phi.size)
     # both terms in [0, 2pi), so one conditional subtraction replaces np.mod
     np.add(np.mod(phi, TWO_PI)[:, None], cols.delta_wrapped[None, :], out=angle)
@@ -461,7 +488,84 @@ def _forces_chunk(phi, feed, depth, radial, tool, milling, cols: _FluteDiscTable
     if np.any(depth < cols.full_depth):  # partly covered discs where the depth varies
         covered = np.clip(depth[:, None] / cols.dz - np.arange(cols.n_discs)[None, :], 0.0, 1.0)
         weight *= covered[:, cols.disc]
-    P = weight @ cols.table
+    return weight @ cols.table
+
+
+def _runout_arcs(start, exit_, feed, tool):
+    """Engagement arc of each flute, narrowed where runout lifts it out (h <= 0).
+
+    On a flat end mill h = c_j sin(phi) + rho_j; a flute with rho_j < 0 cuts only
+    where sin(phi) > -rho_j / c_j. Returns (samples x flutes) start and exit. [rad]
+    """
+    st = np.broadcast_to(start[:, None], (start.size, tool.flutes)).copy()
+    ex = np.broadcast_to(exit_[:, None], (start.size, tool.flutes)).copy()
+    rho = tool.runout_offsets_mm()
+    if tool.runout_mm == 0.0 or not np.any(rho < 0):
+        return st, ex
+    load = feed[:, None] * tool.chip_load_factors()[None, :]
+    q = np.where(rho[None, :] < 0, -rho[None, :] / np.where(load > 0, load, np.inf), 0.0)
+    lifted = np.arcsin(np.clip(q, 0.0, 1.0))
+    st = np.maximum(st, lifted)
+    ex = np.minimum(ex, math.pi - lifted)
+    ex = np.where(q >= 1.0, st, ex)  # never thick enough: empty arc
+    return st, ex
+
+
+def _engaged_sums_ranges(phi, feed, depth, radial, tool, milling, cols: "_FluteDiscTable"):
+    """Table sums over engaged flute-discs as differences of prefix sums over disc ranges."""
+    n_samples, n_flutes, m = phi.size, tool.flutes, cols.n_discs
+    start, exit_ = immersion_angles(radial, tool.diameter_mm, milling)
+    st, ex = _runout_arcs(start, exit_, feed, tool)
+    phi0 = np.mod(np.mod(phi, TWO_PI)[:, None] + tool.flute_angles_rad()[None, :], TWO_PI)
+    full = np.clip(np.floor(depth / cols.dz + 1e-9), 0, m).astype(np.int64)  # fully covered discs
+    base = (np.arange(n_flutes) * (m + 1))[None, :]
+    kappa = cols.kappa
+    sums = np.zeros((n_samples, cols.table.shape[1]))
+
+    def add_range(lo, hi):
+        lo = np.clip(lo, 0, full[:, None])
+        hi = np.clip(hi, lo, full[:, None])
+        sample, flute = np.nonzero(hi > lo)  # gather only the (sample, flute) pairs that cut
+        if sample.size:
+            flat = base[0, flute]
+            contrib = cols.prefix[flat + hi[sample, flute]] - cols.prefix[flat + lo[sample, flute]]
+            # nonzero() lists pairs sample by sample: sum each sample's run in one call
+            first = np.flatnonzero(np.r_[True, sample[1:] != sample[:-1]])
+            sums[sample[first]] += np.add.reduceat(contrib, first, axis=0)
+
+    if kappa == 0.0:
+        engaged = (phi0 > st) & (phi0 <= ex)
+        add_range(np.zeros_like(full)[:, None] + 0 * base, np.where(engaged, full[:, None], 0))
+    else:
+        a_max = float(np.max(depth)) if depth.size else 0.0
+        k_min = math.floor((-max(kappa, 0.0) * a_max - math.pi) / TWO_PI)
+        k_max = math.ceil((TWO_PI + max(-kappa, 0.0) * a_max) / TWO_PI)
+        inv = 1.0 / (kappa * cols.dz)
+        for k in range(k_min, k_max + 1):  # one disc range per 2 pi wrap of the helix lag
+            upper_z = (phi0 - st - TWO_PI * k) * inv   # in units of dz
+            lower_z = (phi0 - ex - TWO_PI * k) * inv
+            if kappa > 0:   # st + 2pi k < phi0 - kappa z <= ex + 2pi k
+                lo = np.ceil(lower_z - 0.5)
+                hi = np.ceil(upper_z - 0.5)
+            else:
+                lo = np.floor(upper_z - 0.5) + 1
+                hi = np.floor(lower_z - 0.5) + 1
+            # clip before the cast: a tiny helix puts the bounds far outside the discs
+            add_range(np.clip(lo, -1, m + 1).astype(np.int64), np.clip(hi, -1, m + 1).astype(np.int64))
+    partial = depth / cols.dz - full
+    top = (partial > 1e-9) & (full < m)
+    if np.any(top):  # the disc cut by a time-varying depth counts for its covered fraction
+        idx = np.flatnonzero(top)
+        disc = full[idx]
+        angle = np.mod(phi0[idx] - kappa * (disc[:, None] + 0.5) * cols.dz, TWO_PI)
+        engaged = (angle > st[idx]) & (angle <= ex[idx])
+        rows = np.arange(n_flutes)[None, :] * m + disc[:, None]
+        sums[idx] += (engaged[..., None] * partial[idx][:, None, None] * cols.table[rows]).sum(axis=1)
+    return sums
+
+
+def _combine(P, phi, feed):
+    """Forces and torque from the table sums (angle-addition identities)."""
     s1, c1 = np.sin(phi), np.cos(phi)
     s2, c2 = np.sin(2 * phi), np.cos(2 * phi)
 

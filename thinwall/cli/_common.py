@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -72,25 +73,28 @@ def parse_points(text: str, *, option: str = "--points") -> np.ndarray:
 
 
 def positive_float(option: str):
-    """argparse type: a finite float > 0, error naming the option."""
+    """argparse type: a finite float > 0 (argparse names ``option`` in the error)."""
     def convert(text: str) -> float:
         try:
             value = float(text)
         except ValueError:
-            raise InvalidParameterError(f"{option}: expected a number, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
         if not (math.isfinite(value) and value > 0):
-            raise InvalidParameterError(f"{option}: must be > 0, got {text!r}")
+            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
         return value
+    convert.__name__ = option
     return convert
 
 
 def positive_int(option: str):
+    """argparse type: an integer >= 1."""
     def convert(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
-            raise InvalidParameterError(f"{option}: expected an integer, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
         if value < 1:
-            raise InvalidParameterError(f"{option}: must be >= 1, got {text!r}")
+            raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
         return value
+    convert.__name__ = option
     return convert
