@@ -1,0 +1,65 @@
+"""`thinwall forces` end to end through thinwall.cli.main."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from thinwall.cli import main
+
+PERIPHERAL = ["--flutes", "2", "--diameter", "20", "--helix", "25", "--feed", "0.1", "--rpm", "7000",
+              "--axial-depth", "10", "--radial-depth", "2", "--milling", "down",
+              "--ktc", "1168", "--krc", "632", "--kte", "0.75", "--kre", "0.27"]
+
+
+def run(capsys, *argv):
+    code = main(["forces", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_has_the_documented_shape(capsys):
+    code, out, err = run(capsys, *PERIPHERAL, "--steps-per-rev", "3600", "--json")
+    assert code == 0 and err == ""
+    payload = json.loads(out)  # nothing but JSON on stdout
+    for axis in ("Fx_N", "Fy_N", "Fz_N"):
+        assert set(payload[axis]) == {"mean", "min", "max"}
+    assert payload["Fy_N"]["max"] == pytest.approx(430.0, rel=0.03)  # D.2: 430 N
+
+
+def test_scenario_with_override(capsys):
+    code, out, _ = run(capsys, "--scenario", "scenario_face", "--json")
+    base = json.loads(out)["Fz_N"]["mean"]
+    code, out, _ = run(capsys, "--scenario", "scenario_face", "--helix", "35", "--json")
+    assert code == 0
+    assert base > 0 > json.loads(out)["Fz_N"]["mean"]
+
+
+def test_csv_columns_and_no_overwrite(tmp_path, capsys):
+    target = tmp_path / "f.csv"
+    code, out, _ = run(capsys, *PERIPHERAL, "--revolutions", "2", "--csv", str(target))
+    assert code == 0 and "wrote" in out
+    frame = pd.read_csv(target)
+    assert list(frame.columns[:5]) == ["angle_deg", "time_s", "Fx_N", "Fy_N", "Fz_N"]
+    assert len(frame) == 720 and np.all(np.diff(frame["time_s"]) > 0)
+    before = target.read_bytes()
+    code, _, err = run(capsys, *PERIPHERAL, "--csv", str(target))
+    assert code == 2 and "exists" in err and "--force" in err and target.read_bytes() == before
+    assert run(capsys, *PERIPHERAL, "--csv", str(target), "--force")[0] == 0
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--flutes", "2"], "missing --diameter"),
+    (PERIPHERAL + ["--radial-depth", "30"], "exceeds the tool diameter"),
+    (PERIPHERAL + ["--feed", "-1"], "argument --feed: must be a finite number > 0"),
+    (PERIPHERAL + ["--flutes", "0"], "argument --flutes: must be an integer >= 1"),
+    (["--scenario", "no_such_scenario"], "unknown"),
+    (PERIPHERAL + ["--pitch", "100,100"], "summing to 360"),
+])
+def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, argv, message):
+    target = tmp_path / "never.csv"
+    code, out, err = run(capsys, *argv, "--csv", str(target))
+    assert code == 2 and out == ""
+    assert message in err and err.count("\n") == 1
+    assert not target.exists()
