@@ -1,0 +1,155 @@
+"""Geometry of surface generation and force sampling shared by the peripheral SLE models.
+
+Geometry (stated assumption, thesis Fig 3.6 and D.2 Fig 1, 4): peripheral
+down milling of the wall's face; the tool axis is along Yw and the flute tip
+is at the bottom of the cut, so an axial depth ``a`` covers Yw = 0 .. -a. A
+point at height Yw = y is therefore cut by the disc at
+
+    z_m = a + y        [mm above the tool tip]
+
+(the probing line Yw = -6 mm of a 10 mm cut is 4 mm above the tip).
+
+Surface generation (D.2 §2.1, Eq 3-4): in down milling the engagement arc is
+[pi - arccos(1 - 2b/D), pi] and the finished surface is left where the edge is
+normal to it, at the exit angle phi_j(z) = pi (chip thickness zero). With the
+helix lag of the force model, phi_j(z) = phi + theta_j - 2 tan(beta) z / D,
+flute j generates the point at the rotation angle
+
+    phi_g,j = pi - theta_j + 2 tan(beta) z_m / D.
+
+At that instant the discs above z_m are still in the cut (they lag), the
+discs below have left it; the normal force on the tool is D.2's
+F_y[phi(t_m)] (Eq 5), about 70 N for the D.2 cut at Yw = -6 mm.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from forcecoef.model import Cut, CuttingCoefficients, Tool, cutting_forces, default_disc_count
+from thinwall.errors import InvalidParameterError, OutOfDomainError
+
+__all__ = ["check_down_milling", "generation_height_mm", "generation_angles_rad", "force_period_rad",
+           "period_angles_rad", "wall_normal_force_N", "support_force_profile", "resolve_discs",
+           "GENERATING_FORCES", "check_generating_force", "check_steps"]
+
+TWO_PI = 2.0 * math.pi
+
+#: Choices of the force that generates the surface (static and EPM models).
+GENERATING_FORCES = {
+    "generation": "normal force on the tool when the flute generates the point (D.2 Eq 5: F_y[phi(t_m)])",
+    "peak": "largest normal force on the tool over a tooth period (thesis Fig 4.2/4.3: envelope of the "
+            "per-sample SLE = (Fc - Fs)/k of the Simulink model, App. B.3)",
+}
+
+
+def check_generating_force(value: str) -> str:
+    if value not in GENERATING_FORCES:
+        raise InvalidParameterError(
+            f"generating_force must be one of {', '.join(repr(k) for k in GENERATING_FORCES)}, got {value!r}")
+    return value
+
+
+def check_steps(steps_per_tooth) -> int:
+    if isinstance(steps_per_tooth, bool) or not isinstance(steps_per_tooth, (int, np.integer)) \
+            or steps_per_tooth < 8:
+        raise InvalidParameterError(f"steps_per_tooth must be an integer >= 8, got {steps_per_tooth!r}")
+    return int(steps_per_tooth)
+
+
+def check_down_milling(tool: Tool, cut: Cut) -> None:
+    """The peripheral SLE models cover down milling (the thesis's and D.2's cuts)."""
+    cut.check_tool(tool)
+    if cut.milling != "down":
+        raise InvalidParameterError(
+            f"Cut.milling: the peripheral SLE models are implemented for down milling (the thesis and "
+            f"D.2 cuts), got {cut.milling!r}")
+
+
+def generation_height_mm(cut: Cut, y_mm: float) -> float:
+    """Height above the tool tip of the disc that cuts the point at Yw = y_mm. [mm]
+
+    Raises
+    ------
+    OutOfDomainError
+        The point lies outside the axial engagement Yw in [-a, 0].
+    """
+    z = cut.axial_depth_mm + float(y_mm)
+    if not -1e-9 <= z <= cut.axial_depth_mm + 1e-9:
+        raise OutOfDomainError(
+            f"y_mm = {y_mm:g} mm is outside the cut: an axial depth of {cut.axial_depth_mm:g} mm machines "
+            f"Yw = 0 .. {-cut.axial_depth_mm:g} mm (tool tip at the bottom of the cut)")
+    return min(max(z, 0.0), cut.axial_depth_mm)
+
+
+def generation_angles_rad(tool: Tool, height_mm: float) -> np.ndarray:
+    """Rotation angle at which each flute generates the point at ``height_mm``. [rad]"""
+    lag = 2.0 * math.tan(math.radians(tool.helix_deg)) * height_mm / tool.diameter_mm
+    return np.mod(math.pi - tool.flute_angles_rad() + lag, TWO_PI)
+
+
+def force_period_rad(tool: Tool) -> float:
+    """Rotation over which the force repeats: one tooth pitch if the flutes are alike, else a turn. [rad]"""
+    if tool.pitch_deg is None and tool.runout_mm == 0.0:
+        return TWO_PI / tool.flutes
+    return TWO_PI
+
+
+def period_angles_rad(tool: Tool, start_rad: float, steps_per_tooth: int) -> np.ndarray:
+    """Rotation angles covering one force period, starting at ``start_rad``. [rad]"""
+    period = force_period_rad(tool)
+    n = int(steps_per_tooth) * int(round(period / (TWO_PI / tool.flutes)))
+    return start_rad + np.arange(n) * (period / n)
+
+
+def resolve_discs(cut: Cut, n_discs) -> int:
+    if n_discs is None:
+        return default_disc_count(cut.axial_depth_mm)
+    if isinstance(n_discs, bool) or not isinstance(n_discs, (int, np.integer)) or n_discs < 1:
+        raise InvalidParameterError(f"n_discs must be an integer >= 1, got {n_discs!r}")
+    return int(n_discs)
+
+
+def wall_normal_force_N(phi_rad, *, tool: Tool, cut: Cut, coefficients: CuttingCoefficients,
+                        radial_depth_mm, n_discs: int) -> np.ndarray:
+    """Normal cutting force on the tool, tool Y, at rotation angles ``phi_rad``. [N]
+
+    In down milling the wall lies on the tool's -Y side, so Fy > 0 on the tool
+    is the force pushing the wall away from it (thesis §3.2.3.1). The radial
+    depth may be an array (time-varying depth of EPM); ``phi_rad`` is
+    broadcast against it.
+    """
+    phi = np.asarray(phi_rad, dtype=float)
+    depth = np.asarray(radial_depth_mm, dtype=float)
+    shape = np.broadcast_shapes(phi.shape, depth.shape)
+    return cutting_forces(np.broadcast_to(phi, shape), tool=tool, coefficients=coefficients,
+                          feed_mm_per_tooth=cut.feed_mm_per_tooth, axial_depth_mm=cut.axial_depth_mm,
+                          radial_depth_mm=np.broadcast_to(depth, shape), milling=cut.milling,
+                          n_discs=n_discs)[1]
+
+
+def support_force_profile(support_force_N, n_positions: int) -> np.ndarray:
+    """A constant support force or a profile Fs(x), one value per position. [N]
+
+    Raises
+    ------
+    InvalidParameterError
+        Negative or non-finite values (the robot can only push), or a profile
+        whose length is not the number of positions.
+    """
+    fs = np.array(support_force_N, dtype=float)
+    if fs.ndim == 0:
+        fs = np.full(n_positions, float(fs))
+    fs = fs.reshape(-1)
+    if fs.size != n_positions:
+        raise InvalidParameterError(
+            f"support_force_N: a profile needs one value per position ({n_positions}), got {fs.size}")
+    if not np.all(np.isfinite(fs)):
+        raise InvalidParameterError("support_force_N must be finite [N]")
+    if np.any(fs < 0):
+        raise InvalidParameterError(
+            f"support_force_N must be >= 0 N (the robot pushes on the back face), got {fs[fs < 0][0]:g}")
+    fs.flags.writeable = False
+    return fs

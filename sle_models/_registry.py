@@ -1,0 +1,154 @@
+"""One registry and one dispatcher for the SLE models (STYLE.md §2.3).
+
+Each model is a public function in its own module, decorated with
+:func:`register_sle_model`, which records its name, the optional inputs it
+cannot work without (``requires``) and its model-specific options (the
+keyword parameters beyond the shared inputs). :func:`predict_sle` checks the
+requirements and the options before calling it, so a missing FRF or a
+misspelt option fails with a message naming the model, never deep inside.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass
+from typing import Callable, Mapping
+
+from thinwall.errors import InvalidParameterError, UnknownModelError
+
+__all__ = ["SLEModelSpec", "register_sle_model", "available_sle_models", "sle_model_spec",
+           "predict_sle", "check_required", "SHARED_INPUTS", "OPTIONAL_INPUTS"]
+
+#: Inputs every model takes from the :class:`~sle_models.prediction.SLECase` (plus support_force_N).
+SHARED_INPUTS = ("tool", "cut", "coefficients", "x_mm", "y_mm", "support_force_N", "stiffness",
+                 "frf", "measured_sle", "wall")
+
+#: Inputs a model may require, with what to pass (used in the error messages).
+OPTIONAL_INPUTS = {
+    "stiffness": "a static-stiffness map (stiffness.StiffnessMap, e.g. stiffness.measured_map())",
+    "frf": "the wall's FRF at each position (stiffness.frf.ModalFRF, e.g. from sle_models.wall_frfs)",
+    "measured_sle": "measured SLE to identify the model from (sle_models.MeasuredSLE, e.g. "
+                    "sle_models.measured_sle_table())",
+}
+
+
+@dataclass(frozen=True, slots=True)
+class SLEModelSpec:
+    """A registered model: its name, function, required inputs and options."""
+
+    name: str
+    function: Callable
+    requires: tuple[str, ...]
+    options: tuple[str, ...]
+    summary: str
+
+
+_REGISTRY: dict[str, SLEModelSpec] = {}
+
+
+def register_sle_model(name: str, *, requires: tuple[str, ...] = ()):
+    """Decorator registering an SLE model function under ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Lowercase model name (unique). [-]
+    requires : tuple of str
+        Optional inputs the model needs: any of ``stiffness``, ``frf``, ``measured_sle``. [-]
+
+    Raises
+    ------
+    InvalidParameterError
+        Duplicate name, unknown requirement, or a function that does not take
+        the inputs it requires.
+    """
+    if not isinstance(name, str) or not name or name != name.lower():
+        raise InvalidParameterError(f"SLE model name must be a non-empty lowercase string, got {name!r}")
+    unknown = [r for r in requires if r not in OPTIONAL_INPUTS]
+    if unknown:
+        raise InvalidParameterError(f"register_sle_model({name!r}): unknown requirement(s) {unknown}; "
+                                    f"known: {', '.join(OPTIONAL_INPUTS)}")
+
+    def decorate(func: Callable) -> Callable:
+        if name in _REGISTRY:
+            raise InvalidParameterError(f"SLE model {name!r} is already registered")
+        params = inspect.signature(func).parameters
+        if any(p.kind in (p.VAR_KEYWORD, p.VAR_POSITIONAL) for p in params.values()):
+            raise InvalidParameterError(f"SLE model {name!r}: *args/**kwargs are not allowed")
+        missing = [r for r in requires if r not in params]
+        if missing:
+            raise InvalidParameterError(f"SLE model {name!r} requires {missing} but does not take them")
+        options = tuple(p for p in params if p not in SHARED_INPUTS)
+        doc = inspect.getdoc(func) or ""
+        _REGISTRY[name] = SLEModelSpec(name=name, function=func, requires=tuple(requires),
+                                       options=options, summary=doc.splitlines()[0] if doc else "")
+        return func
+
+    return decorate
+
+
+def check_required(model: str, **inputs) -> None:
+    """Raise the dispatcher's message if a model function is called directly without a required input."""
+    for need, value in inputs.items():
+        if value is None:
+            raise InvalidParameterError(f"model {model!r} requires {need}: {OPTIONAL_INPUTS[need]}")
+
+
+def available_sle_models() -> list[str]:
+    """Names of the registered SLE models, in registration order."""
+    return list(_REGISTRY)
+
+
+def sle_model_spec(model: str) -> SLEModelSpec:
+    """The registry entry of ``model``.
+
+    Raises
+    ------
+    UnknownModelError
+        The name is not registered; the message lists the known names.
+    """
+    try:
+        return _REGISTRY[model]
+    except (KeyError, TypeError):
+        raise UnknownModelError(f"unknown SLE model {model!r}; known models: "
+                                f"{', '.join(available_sle_models())}") from None
+
+
+def predict_sle(model: str, case, support_force_N=0.0, *, options: Mapping[str, object] | None = None):
+    """Predict the SLE along the wall with the model called ``model``.
+
+    Parameters
+    ----------
+    model : str
+        A name from :func:`available_sle_models`. [-]
+    case : SLECase
+        Tool, cut, coefficients, positions and the optional inputs. [-]
+    support_force_N : float or array_like
+        Support force, constant or one value per position. [N]
+    options : mapping, optional
+        Model-specific options (e.g. ``{"generating_force": "peak"}``); an
+        option the model does not take is an error. [-]
+
+    Returns
+    -------
+    SLEPrediction
+
+    Raises
+    ------
+    UnknownModelError
+        Unknown model name (the message lists the known ones).
+    InvalidParameterError
+        A required input is missing from ``case`` or an option is unknown.
+    """
+    spec = sle_model_spec(model)
+    check_required(spec.name, **{need: getattr(case, need) for need in spec.requires})
+    options = dict(options or {})
+    bad = sorted(set(options) - set(spec.options))
+    if bad:
+        raise InvalidParameterError(
+            f"model {spec.name!r} has no option(s) {', '.join(bad)}; its options: "
+            f"{', '.join(spec.options) if spec.options else '(none)'}")
+    params = inspect.signature(spec.function).parameters
+    inputs = {name: getattr(case, name) for name in SHARED_INPUTS
+              if name in params and name != "support_force_N"}
+    return spec.function(support_force_N=support_force_N, **inputs, **options)

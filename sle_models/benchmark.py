@@ -1,0 +1,261 @@
+"""Benchmark of the SLE models against the measured Table 6.3 (thesis §5.2.1.2, D.2 §3.3).
+
+Every registered model predicts the SLE at the probing positions of every
+measured support force, and the discrepancy
+
+    error = predicted - measured        [mm]   (> 0: the model overestimates, as Fig 5.9)
+
+is summarised per model and support force: ``max_abs_mm`` (largest
+|error|), ``max_signed_mm`` (that error with its sign, D.2 Table 2's
+"maximum simulation error"), ``mean_mm`` (mean signed error) and ``rms_mm``.
+
+Two validations:
+
+- ``"in-sample"``: every model sees the whole table (what the thesis does;
+  for NPM and NPM-m this scores them on the data they were identified from);
+- ``"leave-one-out"``: for each support force, the models that require
+  measured SLE (``requires=("measured_sle",)`` in the registry) are
+  identified on the other four columns only (:meth:`MeasuredSLE.without`)
+  and predict the held-out one. Models that use no measurement give the
+  same numbers under both validations; they are listed under both so that
+  the out-of-sample ranking covers every model.
+
+The thesis's bar charts (Fig 5.9, 5.14, 5.16) cover 0, 120 and 280 N; the
+benchmark scores all five forces.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from sle_models._registry import available_sle_models, predict_sle, sle_model_spec
+from sle_models.prediction import SLECase
+from thinwall.errors import InvalidParameterError
+
+__all__ = ["VALIDATIONS", "BenchmarkResult", "run_benchmark", "training_case", "score_errors", "compare_with_d2",
+           "thesis_claims", "THESIS_BAR_FORCES_N"]
+
+VALIDATIONS = ("in-sample", "leave-one-out")
+#: Support forces of the thesis's and D.2's bar charts (Fig 5.9, 5.14, 5.16; D.2 Table 2). [N]
+THESIS_BAR_FORCES_N = (0.0, 120.0, 280.0)
+SCORE_COLUMNS = ["model", "validation", "support_force_N", "max_abs_mm", "max_signed_mm", "mean_mm", "rms_mm"]
+
+
+def score_errors(error_mm) -> dict[str, float]:
+    """Discrepancy statistics of predicted - measured. [mm]"""
+    e = np.asarray(error_mm, dtype=float).reshape(-1)
+    if e.size == 0 or not np.all(np.isfinite(e)):
+        raise InvalidParameterError("score_errors: errors must be a non-empty set of finite numbers [mm]")
+    i = int(np.argmax(np.abs(e)))
+    return {"max_abs_mm": float(abs(e[i])), "max_signed_mm": float(e[i]), "mean_mm": float(np.mean(e)),
+            "rms_mm": float(np.sqrt(np.mean(e**2)))}
+
+
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class BenchmarkResult:
+    """Scores and point-by-point errors of every model.
+
+    Attributes
+    ----------
+    forces_N : tuple of float
+        Measured support forces scored. [N]
+    validations : tuple of str
+        ``VALIDATIONS`` used. [-]
+    scores : DataFrame
+        One row per (model, validation, support force): ``SCORE_COLUMNS``. [mm]
+    points : DataFrame
+        One row per (model, validation, support force, position): x_mm,
+        measured_mm, predicted_mm, error_mm, and the prediction's
+        stiffness_N_per_mm and cutting_force_N. [mm, N/mm, N]
+    identified_models : tuple of str
+        Models identified from the measurements. [-]
+    settings : Mapping
+        Inputs used (scenario, stiffness map, FRF modal parameters, options). [-]
+    """
+
+    forces_N: tuple[float, ...]
+    validations: tuple[str, ...]
+    scores: pd.DataFrame
+    points: pd.DataFrame
+    identified_models: tuple[str, ...]
+    settings: Mapping
+
+    def overall(self) -> pd.DataFrame:
+        """Per (model, validation) over all forces: largest |error|, mean of the per-force maxima, RMS."""
+        rows = []
+        for (model, validation), pts in self.points.groupby(["model", "validation"], sort=False):
+            per_force = self.scores[(self.scores.model == model) & (self.scores.validation == validation)]
+            rows.append({"model": model, "validation": validation,
+                         "max_abs_mm": float(np.max(np.abs(pts.error_mm))),
+                         "mean_max_abs_mm": float(per_force.max_abs_mm.mean()),
+                         "mean_mm": float(pts.error_mm.mean()),
+                         "rms_mm": float(np.sqrt(np.mean(pts.error_mm**2)))})
+        return pd.DataFrame(rows)
+
+    def best(self, validation: str = "leave-one-out", metric: str = "rms_mm") -> str:
+        """Model with the smallest ``metric`` of :meth:`overall` under ``validation``."""
+        table = self.overall()
+        table = table[table.validation == validation]
+        if table.empty:
+            raise InvalidParameterError(f"no results for validation {validation!r}")
+        return str(table.sort_values(metric).iloc[0].model)
+
+    def to_json_payload(self) -> dict:
+        """The ``thinwall sle benchmark --json`` document (issue 4)."""
+        return {"validation": list(self.validations), "forces_N": [float(f) for f in self.forces_N],
+                "results": self.scores[SCORE_COLUMNS].to_dict(orient="records")}
+
+
+def training_case(case: SLECase, force_N: float, validation: str, identified: bool) -> SLECase:
+    """The inputs a model sees when it predicts the column at ``force_N``.
+
+    In-sample, and for models that use no measurement, the case itself; for an
+    identified model under leave-one-out, the case whose measurements lack
+    every row at ``force_N``.
+    """
+    if validation not in VALIDATIONS:
+        raise InvalidParameterError(f"validation must be one of {', '.join(VALIDATIONS)}, got {validation!r}")
+    if validation == "in-sample" or not identified:
+        return case
+    return replace(case, measured_sle=case.measured_sle.without(force_N))
+
+
+def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
+                  validations: Sequence[str] = VALIDATIONS,
+                  options: Mapping[str, Mapping[str, object]] | None = None,
+                  forces_N: Sequence[float] | None = None) -> BenchmarkResult:
+    """Score models against ``case.measured_sle`` (Table 6.3 in the thesis benchmark).
+
+    Parameters
+    ----------
+    case : SLECase
+        Inputs with ``measured_sle`` set and ``x_mm`` equal to the measured
+        positions (every support force must have been probed there). [-]
+    models : sequence of str, optional
+        Model names; default every registered model. [-]
+    validations : sequence of str
+        Subset of ``VALIDATIONS``. [-]
+    options : mapping of model name to option mapping, optional
+        Options passed to each model. [-]
+    forces_N : sequence of float, optional
+        Score only these measured support forces (default all); the
+        leave-one-out training sets still hold every other measured column. [N]
+
+    Raises
+    ------
+    InvalidParameterError
+        No measurements, positions that do not match them, unknown validation.
+    """
+    measured = case.measured_sle
+    if measured is None:
+        raise InvalidParameterError("run_benchmark: the case has no measured_sle to score against")
+    models = list(models) if models is not None else available_sle_models()
+    specs = [sle_model_spec(m) for m in models]  # raises UnknownModelError listing names
+    bad = [v for v in validations if v not in VALIDATIONS]
+    if bad or not validations:
+        raise InvalidParameterError(f"validations must be a non-empty subset of {', '.join(VALIDATIONS)}, got {bad}")
+    options = dict(options or {})
+    forces = measured.forces_N if forces_N is None else np.array(forces_N, dtype=float).reshape(-1)
+    missing = [f for f in forces if f not in measured.forces_N]
+    if missing:
+        raise InvalidParameterError(f"run_benchmark: no measurements at {', '.join(f'{f:g}' for f in missing)} N")
+    x = np.sort(case.x_mm)
+    for force in forces:
+        xf, _ = measured.column(force)
+        if xf.size != x.size or not np.allclose(np.sort(xf), x):
+            raise InvalidParameterError(
+                f"run_benchmark: the case positions must be the measured positions; at {force:g} N "
+                f"the table has {xf.size} positions, the case {x.size}")
+    order = np.argsort(case.x_mm)
+    score_rows, point_frames = [], []
+    for spec in specs:
+        identified = "measured_sle" in spec.requires
+        for validation in validations:
+            for force in forces:
+                pred = predict_sle(spec.name, training_case(case, force, validation, identified), float(force),
+                                   options=options.get(spec.name))
+                xm, sle = measured.column(force)
+                predicted = pred.sle_mm[order]
+                error = predicted - sle
+                score_rows.append({"model": spec.name, "validation": validation,
+                                   "support_force_N": float(force), **score_errors(error)})
+                point_frames.append(pd.DataFrame({
+                    "model": spec.name, "validation": validation, "support_force_N": float(force), "x_mm": xm,
+                    "measured_mm": sle, "predicted_mm": predicted, "error_mm": error,
+                    "stiffness_N_per_mm": pred.stiffness_N_per_mm[order],
+                    "cutting_force_N": pred.cutting_force_N[order]}))
+    settings = {"scenario": {"tool": repr(case.tool), "cut": repr(case.cut),
+                             "coefficients": case.coefficients.as_dict()},
+                "stiffness": None if case.stiffness is None else case.stiffness.describe(),
+                "measured": measured.source, "y_mm": case.y_mm, "options": {k: dict(v) for k, v in options.items()}}
+    return BenchmarkResult(forces_N=tuple(float(f) for f in forces), validations=tuple(validations),
+                           scores=pd.DataFrame(score_rows, columns=SCORE_COLUMNS),
+                           points=pd.concat(point_frames, ignore_index=True),
+                           identified_models=tuple(s.name for s in specs if "measured_sle" in s.requires),
+                           settings=settings)
+
+
+def compare_with_d2(result: BenchmarkResult, d2_table: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Our in-sample ``max_signed_mm`` beside D.2 Table 2 (static, frequency, hybrid at 0/120/280 N).
+
+    Parameters
+    ----------
+    result : BenchmarkResult
+    d2_table : DataFrame, optional
+        Columns model, support_force_N, max_error_mm; default
+        ``calibration_data`` table ``max_error_d2``. [mm]
+
+    Returns
+    -------
+    DataFrame
+        model, support_force_N, d2_max_error_mm, max_signed_mm, difference_mm.
+    """
+    if d2_table is None:
+        import calibration_data
+
+        d2_table, _ = calibration_data.load_table("max_error_d2")
+    ours = result.scores[result.scores.validation == "in-sample"][["model", "support_force_N", "max_signed_mm"]]
+    merged = d2_table.rename(columns={"max_error_mm": "d2_max_error_mm"}).merge(
+        ours, on=["model", "support_force_N"], how="left")
+    merged["difference_mm"] = merged["max_signed_mm"] - merged["d2_max_error_mm"]
+    return merged[["model", "support_force_N", "d2_max_error_mm", "max_signed_mm", "difference_mm"]]
+
+
+def _improvement_pct(result: BenchmarkResult, model: str, reference: str, validation: str) -> float:
+    """Mean over the bar-chart forces of 1 - max|e|(model)/max|e|(reference), in %."""
+    s = result.scores[result.scores.validation == validation].set_index(["model", "support_force_N"]).max_abs_mm
+    ratios = [1.0 - s[(model, f)] / s[(reference, f)] for f in THESIS_BAR_FORCES_N
+              if (model, f) in s.index and (reference, f) in s.index]
+    return 100.0 * float(np.mean(ratios)) if ratios else float("nan")
+
+
+def thesis_claims(result: BenchmarkResult) -> pd.DataFrame:
+    """The thesis's statements about the benchmark beside our numbers (in-sample and leave-one-out).
+
+    Rows: EPM maximum discrepancy range over 0-280 N (thesis 0.028-0.055 mm,
+    overestimate); NPM and NPM-m improvement over EPM on the 0/120/280 N
+    maxima (thesis 62 % and 56 %); the best model (thesis: NPM, NPM-m second).
+    """
+    rows = []
+    for validation in result.validations:
+        sc = result.scores[result.scores.validation == validation]
+        epm = sc[sc.model == "epm"]
+        if not epm.empty:
+            rows.append({"claim": "EPM max discrepancy range over 0-280 N [mm]", "thesis": "0.028 to 0.055 (overestimates)",
+                         "validation": validation,
+                         "ours": f"{epm.max_abs_mm.min():.3f} to {epm.max_abs_mm.max():.3f} "
+                                 f"(signed {epm.max_signed_mm.min():+.3f} to {epm.max_signed_mm.max():+.3f})"})
+        for model, thesis in (("npm", "62"), ("npm-m", "56")):
+            if model in set(sc.model) and "epm" in set(sc.model):
+                rows.append({"claim": f"{model} improvement over EPM, mean of 0/120/280 N maxima [%]",
+                             "thesis": thesis, "validation": validation,
+                             "ours": f"{_improvement_pct(result, model, 'epm', validation):.0f}"})
+        bar = sc[sc.support_force_N.isin(THESIS_BAR_FORCES_N)].groupby("model", sort=False).max_abs_mm.mean()
+        ranking = ", ".join(f"{m} {v:.3f}" for m, v in bar.sort_values().items())
+        rows.append({"claim": "ranking by mean of 0/120/280 N max |error| [mm]", "thesis": "NPM best, NPM-m second",
+                     "validation": validation, "ours": ranking})
+    return pd.DataFrame(rows, columns=["claim", "thesis", "validation", "ours"])

@@ -1,0 +1,170 @@
+"""Frequency-domain model of paper D.2 §2.2 (thesis Eq 5.4-5.6).
+
+The force on the wall, Fw(phi) = Fc(phi) - Fs (D.2 Eq 6, written here with
+Fc > 0 pushing the wall away), is periodic with the tooth period. Its Fourier
+series times the wall's FRF gives the steady vibration (Eq 7-8), read at the
+instant t_m the flute generates the point (Eq 9)::
+
+    SLE(x) = sum_k H_x(k w) F_k exp(i k w t_m)  -  Fs H_x(0)
+
+H_x is the direct receptance of the wall at (x, y), normal to it, in mm/N;
+F_k are the complex Fourier coefficients of the nominal-depth force
+(no coupling with the deflection, as in D.2). The series is evaluated
+exactly at t_m as a trigonometric polynomial; the sample grid starts at the
+generation instant, so with a frequency-independent H = 1/k the model
+returns the static model's (Fc(t_m) - Fs)/k to rounding.
+
+Generating force: the whole periodic force history acts (that is the point
+of the model); the surface is the displacement at t_m. ``cutting_force_N``
+reports Fc(t_m), the force the static model would use.
+
+The support force enters only the zero-frequency term, through the FRF's
+static limit H_x(0). D.2 identified that limit from tap tests, which is why
+its frequency and hybrid models differ; with an FRF scaled so that H_x(0) =
+1/k(x) (what :func:`sle_models.frfs.wall_frfs` builds from the FE models) the
+frequency-domain and hybrid models coincide exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sle_models._common import (check_down_milling, check_steps, force_period_rad, generation_angles_rad,
+                                generation_height_mm, period_angles_rad, resolve_discs,
+                                support_force_profile, wall_normal_force_N)
+from sle_models._registry import check_required, register_sle_model
+from sle_models.frfs import frf_modes, frfs_per_position, receptance_matrix
+from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
+from thinwall.errors import InvalidParameterError
+from thinwall.units import RPM_TO_RAD_PER_S
+
+__all__ = ["frequency", "dynamic_cutting_deflection", "periodic_response_mm"]
+
+_GENERATING = ("periodic cutting force through the wall's FRF, displacement read when the flute "
+               "generates the point (D.2 Eq 7-9); cutting_force_N is Fc at that instant")
+
+
+def periodic_response_mm(force_N: np.ndarray, receptance_mm_per_N: np.ndarray, times_s: np.ndarray,
+                         period_s: float) -> np.ndarray:
+    """Steady response to a periodic force sampled uniformly over one period.
+
+    Parameters
+    ----------
+    force_N : ndarray, shape (S,)
+        Force samples at t = n period / S, n = 0..S-1. [N]
+    receptance_mm_per_N : ndarray, shape (P, S // 2 + 1)
+        H at the harmonics f_k = k / period, k = 0..S//2, for P positions. [mm/N]
+    times_s : ndarray, shape (T,)
+        Instants at which to read the response. [s]
+    period_s : float
+        The period. [s]
+
+    Returns
+    -------
+    ndarray, shape (P, T)
+        Displacement in the direction of the force. [mm]
+    """
+    s = force_N.size
+    spectrum = np.fft.rfft(force_N) / s
+    weights = np.full(spectrum.size, 2.0)
+    weights[0] = 1.0
+    if s % 2 == 0:
+        weights[-1] = 1.0  # the Nyquist term appears once
+    k = np.arange(spectrum.size)
+    phase = np.exp(2j * math.pi * k[None, :] * np.asarray(times_s, dtype=float)[:, None] / period_s)
+    # sum over harmonics of w_k Re(H_k F_k e^{i k w t})
+    terms = receptance_mm_per_N * (weights * spectrum)[None, :]
+    return np.real(terms @ phase.T)
+
+
+def dynamic_cutting_deflection(case: SLECase, frfs, *, n_discs: int, steps_per_tooth: int):
+    """Displacement from the cutting force alone at the generation instant, per position.
+
+    Returns
+    -------
+    deflection_mm : ndarray, shape (P,)
+        Deepest (smallest) displacement over the flutes' generation instants. [mm]
+    force_at_generation_N : float
+        Nominal-depth normal force at that instant. [N]
+    peak_N : float
+        Largest nominal-depth normal force over the period. [N]
+    receptance : ndarray, shape (P, harmonics)
+        H at the harmonics used. [mm/N]
+    frequencies_Hz : ndarray
+        The harmonics. [Hz]
+    """
+    height = generation_height_mm(case.cut, case.y_mm)
+    angles = generation_angles_rad(case.tool, height)
+    grid = period_angles_rad(case.tool, angles[0], steps_per_tooth)
+    force = wall_normal_force_N(grid, tool=case.tool, cut=case.cut, coefficients=case.coefficients,
+                                radial_depth_mm=case.cut.radial_depth_mm, n_discs=n_discs)
+    at_generation = wall_normal_force_N(angles, tool=case.tool, cut=case.cut, coefficients=case.coefficients,
+                                        radial_depth_mm=case.cut.radial_depth_mm, n_discs=n_discs)
+    omega = case.cut.rpm * RPM_TO_RAD_PER_S
+    period_rad = force_period_rad(case.tool)
+    period_s = period_rad / omega
+    times = np.mod(angles - angles[0], period_rad) / omega
+    freqs = np.arange(grid.size // 2 + 1) / period_s
+    H = receptance_matrix(frfs, freqs)
+    response = periodic_response_mm(force, H, times, period_s)
+    pick = np.argmin(response, axis=1)
+    rows = np.arange(response.shape[0])
+    return response[rows, pick], at_generation[pick], float(np.max(force)), H, freqs
+
+
+@register_sle_model("frequency", requires=("frf",))
+def frequency(*, tool, cut, coefficients, x_mm, frf, support_force_N=0.0, y_mm=MEASUREMENT_HEIGHT_MM,
+              wall=None, n_discs: int | None = None, steps_per_tooth: int = 360) -> SLEPrediction:
+    """Frequency-domain model: the periodic force Fc - Fs through the FRF, read at t_m (D.2 Eq 6-9).
+
+    Parameters
+    ----------
+    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
+        Cutter, peripheral down-milling conditions, edge-force coefficients.
+    x_mm : array_like
+        Positions along the wall, workpiece frame. [mm]
+    frf : ModalFRF or sequence of ModalFRF
+        Direct receptance normal to the wall at each position (one for all, or
+        one per position). Its static limit carries the support force. [mm/N]
+    support_force_N : float or array_like
+        Support force, constant or one value per position (>= 0). [N]
+    y_mm : float
+        Height of the evaluated line, inside the cut. [mm]
+    wall : Wall, optional
+        The wall (default ``Wall()``). [-]
+    n_discs : int, optional
+        Axial discs (default 0.1 mm thick). [-]
+    steps_per_tooth : int
+        Samples per tooth period of the force history (harmonics up to half that). [-]
+
+    Returns
+    -------
+    SLEPrediction
+        ``stiffness_N_per_mm`` = 1/H(0), ``support_deflection_mm`` = Fs H(0),
+        ``info["frf_modes"]`` the modal parameters used at each position.
+    """
+    check_required("frequency", frf=frf)
+    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm, frf=frf, wall=wall)
+    check_down_milling(tool, cut)
+    fs = support_force_profile(support_force_N, case.x_mm.size)
+    frfs = frfs_per_position(case.frf, case.x_mm.size)
+    cutting, force, peak, H, freqs = dynamic_cutting_deflection(
+        case, frfs, n_discs=resolve_discs(cut, n_discs), steps_per_tooth=check_steps(steps_per_tooth))
+    static_compliance = np.real(H[:, 0])
+    if np.any(static_compliance <= 0):
+        raise InvalidParameterError("frf: the static limit H(0) must be > 0 mm/N at every position")
+    support = fs * static_compliance
+    return SLEPrediction(
+        model="frequency", x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=fs, sle_mm=cutting - support,
+        cutting_force_N=force, peak_cutting_force_N=np.full(case.x_mm.size, peak),
+        stiffness_N_per_mm=1.0 / static_compliance, cutting_deflection_mm=cutting,
+        support_deflection_mm=support, effective_depth_mm=np.full(case.x_mm.size, cut.radial_depth_mm),
+        generating_force=_GENERATING,
+        info={"frf_modes": frf_modes(frfs), "harmonics_Hz_max": float(freqs[-1]),
+              "tooth_frequency_Hz": float(cut.rpm * RPM_TO_RAD_PER_S * tool.flutes / (2.0 * math.pi)),
+              # displacement at t_m over the static one of the same force (nan where that force is 0)
+              "dynamic_amplification": np.divide(cutting, force * static_compliance,
+                                                 out=np.full(cutting.shape, np.nan),
+                                                 where=force * static_compliance != 0).tolist()})

@@ -1,0 +1,83 @@
+"""Hybrid model of paper D.2 §2.3 (thesis Eq 5.7-5.8).
+
+The support force is static and acts through the measured static stiffness;
+the cutting force is periodic and acts through the wall's FRF::
+
+    SLE(x) = delta_C(x, t_m) - Fs / k(x)        (D.2 Eq 10-11, thesis Eq 5.7-5.8)
+
+with delta_C the steady response to the nominal-depth cutting force read at
+the generation instant (D.2 Eq 7-9 with F_w replaced by F_y,
+:func:`sle_models.frequency.dynamic_cutting_deflection`).
+
+D.2 writes Eq 11 as delta_S + delta_C and the thesis Eq 5.7 as delta_S -
+delta_C; both mean "support deflection toward the tool against cutting
+deflection away from it". With SLE > 0 an undercut, the support term is
+subtracted, as here.
+
+If the FRF's static limit equals 1/k(x) this model equals the frequency-domain
+model exactly (the support force enters only the zero-frequency term).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sle_models._common import check_down_milling, check_steps, resolve_discs, support_force_profile
+from sle_models._registry import check_required, register_sle_model
+from sle_models.frequency import dynamic_cutting_deflection
+from sle_models.frfs import frf_modes, frfs_per_position
+from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
+
+__all__ = ["hybrid"]
+
+
+@register_sle_model("hybrid", requires=("stiffness", "frf"))
+def hybrid(*, tool, cut, coefficients, x_mm, stiffness, frf, support_force_N=0.0,
+           y_mm=MEASUREMENT_HEIGHT_MM, wall=None, n_discs: int | None = None,
+           steps_per_tooth: int = 360) -> SLEPrediction:
+    """Hybrid model: dynamic cutting deflection at t_m minus the static push Fs/k (D.2 Eq 10-11).
+
+    Parameters
+    ----------
+    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
+        Cutter, peripheral down-milling conditions, edge-force coefficients.
+    x_mm : array_like
+        Positions along the wall, workpiece frame. [mm]
+    stiffness : StiffnessMap
+        Measured static stiffness, for the support force. [N/mm]
+    frf : ModalFRF or sequence of ModalFRF
+        Direct receptance at each position, for the cutting force. [mm/N]
+    support_force_N : float or array_like
+        Support force, constant or one value per position (>= 0). [N]
+    y_mm : float
+        Height of the evaluated line, inside the cut. [mm]
+    wall : Wall, optional
+        The wall (default: the stiffness map's). [-]
+    n_discs : int, optional
+        Axial discs (default 0.1 mm thick). [-]
+    steps_per_tooth : int
+        Samples per tooth period of the force history. [-]
+
+    Returns
+    -------
+    SLEPrediction
+    """
+    check_required("hybrid", stiffness=stiffness, frf=frf)
+    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
+                   stiffness=stiffness, frf=frf, wall=wall)
+    check_down_milling(tool, cut)
+    fs = support_force_profile(support_force_N, case.x_mm.size)
+    frfs = frfs_per_position(case.frf, case.x_mm.size)
+    cutting, force, peak, H, freqs = dynamic_cutting_deflection(
+        case, frfs, n_discs=resolve_discs(cut, n_discs), steps_per_tooth=check_steps(steps_per_tooth))
+    k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
+    support = fs / k
+    return SLEPrediction(
+        model="hybrid", x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=fs, sle_mm=cutting - support,
+        cutting_force_N=force, peak_cutting_force_N=np.full(case.x_mm.size, peak), stiffness_N_per_mm=k,
+        cutting_deflection_mm=cutting, support_deflection_mm=support,
+        effective_depth_mm=np.full(case.x_mm.size, cut.radial_depth_mm),
+        generating_force=("cutting force: periodic history through the FRF read at the generation instant "
+                          "(D.2 Eq 7-9); support force: static, through k(x) (D.2 Eq 10)"),
+        info={"frf_modes": frf_modes(frfs), "frf_static_stiffness_N_per_mm": (1.0 / np.real(H[:, 0])).tolist(),
+              "harmonics_Hz_max": float(freqs[-1]), "stiffness_map": stiffness.describe()})

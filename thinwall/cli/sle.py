@@ -1,0 +1,335 @@
+"""``thinwall sle``: surface-location-error models, the support-force study and the benchmark.
+
+Subcommands:
+
+- ``models``: the registered models and the inputs each requires;
+- ``predict``: one model, one support force, SLE along the wall (CSV with units);
+- ``sweep``: the thesis's support-force study (Fig 4.4-4.5), the force nulling the
+  mean SLE, the best constant force and a support-force profile within a limit;
+- ``benchmark``: every model against the measured Table 6.3, in-sample and
+  leave-one-support-force-out;
+- ``reproduce``: the thesis's §4.2 simulation numbers beside ours.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float, positive_int
+from thinwall.errors import InvalidParameterError
+
+__all__ = ["register"]
+
+_PREDICT_COLUMNS = ("x_mm", "y_mm", "support_force_N", "sle_mm", "cutting_force_N", "peak_cutting_force_N",
+                    "stiffness_N_per_mm", "cutting_deflection_mm", "support_deflection_mm", "effective_depth_mm")
+
+
+def _nonnegative_float(option: str):
+    def convert(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not (value == value and abs(value) != float("inf") and value >= 0):
+            raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
+        return value
+    convert.__name__ = option
+    return convert
+
+
+def _add_inputs(parser, *, positions: bool = True) -> None:
+    group = parser.add_argument_group("inputs")
+    group.add_argument("--scenario", default="scenario_peripheral", metavar="NAME|FILE.toml",
+                       help="tool, cut and coefficients (default: thesis Table 3.4)")
+    group.add_argument("--stiffness", default="measured", metavar="MAP",
+                       help="static-stiffness map by name (stiffness.available_maps(); default: the "
+                            "least-squares parabola through D.2 Table 1)")
+    group.add_argument("--frf-source", default="plate", choices=("plate", "beam"),
+                       help="FE model of the FRFs for the frequency-domain and hybrid models")
+    group.add_argument("--frf-scaling", default="measured", choices=("measured", "fe"),
+                       help="scale each FRF's static limit to the stiffness map, or keep the FE one")
+    group.add_argument("--y", type=float, default=-6.0, dest="y_mm",
+                       help="height of the evaluated line, inside the cut [mm]")
+    group.add_argument("--discs", type=positive_int("--discs"),
+                       help="axial discs of the force model (default 0.1 mm thick)")
+    if positions:
+        where = group.add_mutually_exclusive_group()
+        where.add_argument("--x", metavar="X1,X2,...", help="positions along the wall, written --x=-10,-125 [mm] "
+                           "(default: the 12 probing positions of Table 6.3)")
+        where.add_argument("--step", type=positive_float("--step"),
+                           help="every STEP mm from X = -250 to 0 instead of --x [mm]")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "sle", help="predict and benchmark the surface location error (SLE) of a supported wall",
+        description="Surface-location-error (form error) models of a thin wall supported by a robot in "
+        "peripheral down milling: static, frequency, hybrid (paper D.2), epm, npm, npm-m (thesis). "
+        "SLE > 0 is an undercut (material left).")
+    sub = parser.add_subparsers(dest="sle_command", metavar="SUBCOMMAND")
+    sub.required = True
+
+    models = sub.add_parser("models", help="list the SLE models and what each requires")
+    add_common_options(models, force=False)
+    models.set_defaults(func=run_models)
+
+    predict = sub.add_parser("predict", help="SLE along the wall for one model and support force",
+                             formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    predict.add_argument("--model", required=True, help="model name (see 'thinwall sle models')")
+    predict.add_argument("--support-force", type=_nonnegative_float("--support-force"), default=0.0,
+                         help="constant support force [N]")
+    predict.add_argument("--generating-force", choices=("generation", "peak"),
+                         help="static/epm only: force generating the surface (default: the model's)")
+    predict.add_argument("--cutting-force", choices=("identification", "epm"),
+                         help="npm/npm-m only: identification force or the EPM's simulated force")
+    _add_inputs(predict)
+    predict.add_argument("--csv", metavar="FILE", help="write one row per position, units in the header")
+    add_common_options(predict)
+    predict.set_defaults(func=run_predict)
+
+    sweep = sub.add_parser("sweep", help="support-force study (thesis Fig 4.4-4.5) and optimal support",
+                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    sweep.add_argument("--model", default="epm", help="model name")
+    sweep.add_argument("--forces", default="0,60,120,200,280,450,600", metavar="F1,F2,...",
+                       help="constant support forces [N]")
+    sweep.add_argument("--force-limit", type=positive_float("--force-limit"),
+                       help="largest support force for the optimum and the profile [N] "
+                            "(default: the 350 N safe-mode limit of controller_gains)")
+    _add_inputs(sweep)
+    sweep.set_defaults(step=5.0)
+    sweep.add_argument("--csv", metavar="FILE", help="write the sweep, one row per (force, position)")
+    add_common_options(sweep)
+    sweep.set_defaults(func=run_sweep)
+
+    bench = sub.add_parser("benchmark", help="score every model against the measured Table 6.3",
+                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    bench.add_argument("--models", metavar="M1,M2,...", help="models to score (default: all)")
+    _add_inputs(bench, positions=False)
+    bench.add_argument("--csv", metavar="FILE", help="write the point-by-point errors")
+    add_common_options(bench)
+    bench.set_defaults(func=run_benchmark)
+
+    repro = sub.add_parser("reproduce", help="the thesis's §4.2 simulation numbers beside ours",
+                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    repro.add_argument("--step", type=positive_float("--step"), default=5.0, help="position spacing [mm]")
+    add_common_options(repro, force=False)
+    repro.set_defaults(func=run_reproduce)
+
+
+def _model_names(text: str | None) -> list[str] | None:
+    from sle_models import sle_model_spec
+
+    if text is None:
+        return None
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:
+        raise InvalidParameterError("--models: no model names given")
+    for name in names:
+        sle_model_spec(name)  # UnknownModelError lists the known names
+    return names
+
+
+def _positions(args):
+    import numpy as np
+
+    from sle_models.thesis import probe_positions_mm, wall_positions_mm
+
+    if getattr(args, "x", None):
+        return np.array(parse_float_list(args.x, option="--x"))
+    if getattr(args, "step", None):
+        return wall_positions_mm(args.step)
+    return probe_positions_mm()
+
+
+def _case(args, x_mm, *, need_frf: bool):
+    from forcecoef.scenario import load_scenario
+    from stiffness import build_map
+
+    from sle_models.thesis import thesis_case
+
+    scenario = load_scenario(args.scenario)
+    stiffness = build_map(args.stiffness)
+    return thesis_case(x_mm, stiffness=stiffness, frf_source=args.frf_source if need_frf else None,
+                       frf_scaling=args.frf_scaling, y_mm=args.y_mm, scenario=scenario)
+
+
+def _needs_frf(models) -> bool:
+    from sle_models import sle_model_spec
+
+    return any("frf" in sle_model_spec(m).requires for m in models)
+
+
+def _model_options(args, model: str) -> dict:
+    from sle_models import sle_model_spec
+
+    spec = sle_model_spec(model)
+    options = {}
+    if args.discs is not None and "n_discs" in spec.options:
+        options["n_discs"] = args.discs
+    for option in ("generating_force", "cutting_force"):
+        value = getattr(args, option, None)
+        if value is not None:
+            if option not in spec.options:
+                raise InvalidParameterError(f"--{option.replace('_', '-')} does not apply to model {model!r}")
+            options[option] = value
+    return options
+
+
+def _frame_csv(frame) -> str:
+    return frame.to_csv(index=False, float_format="%.10g")
+
+
+def run_models(args) -> int:
+    from sle_models import available_sle_models, sle_model_spec
+
+    rows = [{"model": n, "requires": list(sle_model_spec(n).requires), "options": list(sle_model_spec(n).options),
+             "summary": sle_model_spec(n).summary} for n in available_sle_models()]
+    text = "\n".join(f"{r['model']:10} requires: {', '.join(r['requires']) or '-':22} {r['summary']}" for r in rows)
+    emit(args, {"models": rows}, text)
+    return 0
+
+
+def run_predict(args) -> int:
+    from sle_models import predict_sle, sle_model_spec
+    from thinwall.outputs import atomic_write_text, check_writable
+
+    spec = sle_model_spec(args.model)
+    options = _model_options(args, spec.name)
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    case = _case(args, _positions(args), need_frf="frf" in spec.requires)
+    pred = predict_sle(spec.name, case, args.support_force, options=options)
+    frame = pred.to_frame()[list(_PREDICT_COLUMNS)]
+    payload = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
+               "generating_force": pred.generating_force, "converged": pred.converged,
+               "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm,
+               "summary": pred.summary(), "points": frame.to_dict(orient="records")}
+    if args.csv:
+        atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
+        payload["csv"] = str(args.csv)
+    lines = [f"{pred.model}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N",
+             f"generating force: {pred.generating_force}",
+             f"{'x_mm':>8}{'sle_mm':>10}{'Fc_N':>9}{'Fpeak_N':>9}{'k_N/mm':>10}{'push_mm':>9}"]
+    for _, r in frame.iterrows():
+        lines.append(f"{r.x_mm:8.1f}{r.sle_mm:10.4f}{r.cutting_force_N:9.1f}{r.peak_cutting_force_N:9.1f}"
+                     f"{r.stiffness_N_per_mm:10.0f}{r.support_deflection_mm:9.4f}")
+    if not pred.converged:
+        lines.append("WARNING: the self-consistent depth did not converge everywhere")
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, payload, "\n".join(lines))
+    return 0
+
+
+def _default_force_limit() -> float:
+    import calibration_data
+
+    params, _ = calibration_data.load_parameters("controller_gains")
+    return float(params["safe_mode"]["force_limit_N"])
+
+
+def run_sweep(args) -> int:
+    from sle_models import sle_model_spec
+    from sle_models.simulations import (optimal_constant_support_force, support_force_profile,
+                                        support_sweep)
+    from thinwall.outputs import atomic_write_text, check_writable
+
+    spec = sle_model_spec(args.model)
+    forces = parse_float_list(args.forces, option="--forces")
+    if not forces or any(f < 0 for f in forces):
+        raise InvalidParameterError(f"--forces: expected support forces >= 0 N, got {args.forces!r}")
+    limit = args.force_limit if args.force_limit is not None else _default_force_limit()
+    options = _model_options(args, spec.name)
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    case = _case(args, _positions(args), need_frf="frf" in spec.requires)
+    sweep = support_sweep(spec.name, case, forces, options=options)
+    summary = sweep.summary()
+    optima = {c: optimal_constant_support_force(spec.name, case, criterion=c, force_limit_N=limit, options=options)
+              for c in ("mean", "rms", "max_abs")}
+    unlimited = support_force_profile(spec.name, case, options=options)
+    limited = support_force_profile(spec.name, case, force_limit_N=limit, options=options)
+    payload = {"model": spec.name, "force_limit_N": limit, "summary": summary.to_dict(orient="records"),
+               "optimal_constant": {c: {"support_force_N": o.support_force_N, "limited": o.limited,
+                                        "max_abs_sle_mm": float(abs(o.prediction.sle_mm).max()),
+                                        "mean_sle_mm": float(o.prediction.sle_mm.mean())}
+                                    for c, o in optima.items()},
+               "profile": {"x_mm": unlimited.x_mm, "support_force_N": unlimited.support_force_N,
+                           "sle_mm": unlimited.prediction.sle_mm},
+               "profile_limited": {"x_mm": limited.x_mm, "support_force_N": limited.support_force_N,
+                                   "sle_mm": limited.prediction.sle_mm, "limited": limited.limited}}
+    if args.csv:
+        atomic_write_text(args.csv, _frame_csv(sweep.frame()), force=args.force)
+        payload["csv"] = str(args.csv)
+    lines = [f"{spec.name}: support-force sweep over {case.x_mm.size} positions",
+             f"{'Fs_N':>7}{'push_min':>10}{'push_max':>10}{'Fc_max_N':>10}{'SLE_mean':>10}{'SLE_min':>10}"
+             f"{'SLE_max':>10}{'decr_%':>8}"]
+    for _, r in summary.iterrows():
+        lines.append(f"{r.support_force_N:7.0f}{r.push_min_mm:10.4f}{r.push_max_mm:10.4f}"
+                     f"{r.max_cutting_force_N:10.1f}{r.mean_sle_mm:10.4f}{r.min_sle_mm:10.4f}{r.max_sle_mm:10.4f}"
+                     f"{r.mean_sle_decrease_pct:8.1f}")
+    for c, o in optima.items():
+        lines.append(f"best constant force ({c}): {o.support_force_N:.1f} N"
+                     f"{' (at the limit)' if o.limited else ''}, max |SLE| {abs(o.prediction.sle_mm).max():.4f} mm")
+    lines.append(f"zero-SLE profile: {unlimited.support_force_N.min():.1f} .. {unlimited.support_force_N.max():.1f} N; "
+                 f"within {limit:g} N: {int(limited.limited.sum())} of {limited.x_mm.size} positions at the limit, "
+                 f"max |SLE| {abs(limited.prediction.sle_mm).max():.4f} mm")
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, payload, "\n".join(lines))
+    return 0
+
+
+def run_benchmark(args) -> int:
+    from sle_models import available_sle_models
+    from sle_models.benchmark import compare_with_d2, run_benchmark as bench, thesis_claims
+    from thinwall.outputs import atomic_write_text, check_writable
+
+    models = _model_names(args.models) or available_sle_models()
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    case = _case(args, None, need_frf=_needs_frf(models))
+    options = {m: _model_options(args, m) for m in models}
+    result = bench(case, models=models, options={m: o for m, o in options.items() if o})
+    payload = result.to_json_payload()
+    if args.csv:
+        atomic_write_text(args.csv, _frame_csv(result.points), force=args.force)
+    overall = result.overall()
+    lines = ["SLE models against Table 6.3 (error = predicted - measured; > 0 overestimates)",
+             f"{'model':10}{'validation':>15}{'Fs_N':>7}{'max_abs':>9}{'max_signed':>11}{'mean':>9}{'rms':>9}"]
+    for _, r in result.scores.iterrows():
+        lines.append(f"{r.model:10}{r.validation:>15}{r.support_force_N:7.0f}{r.max_abs_mm:9.4f}"
+                     f"{r.max_signed_mm:11.4f}{r.mean_mm:9.4f}{r.rms_mm:9.4f}")
+    lines.append("overall (all forces):")
+    for _, r in overall.iterrows():
+        lines.append(f"{r.model:10}{r.validation:>15}  max_abs {r.max_abs_mm:.4f}  rms {r.rms_mm:.4f} mm")
+    if "leave-one-out" in result.validations:
+        lines.append(f"best out-of-sample (RMS): {result.best('leave-one-out')}")
+    d2 = compare_with_d2(result).dropna()
+    if not d2.empty:
+        lines.append("D.2 Table 2 max error vs ours (in-sample):")
+        for _, r in d2.iterrows():
+            lines.append(f"  {r.model:10}{r.support_force_N:5.0f} N  D.2 {r.d2_max_error_mm:+.3f}  "
+                         f"ours {r.max_signed_mm:+.4f} mm")
+    for _, r in thesis_claims(result).iterrows():
+        lines.append(f"  [{r.validation}] {r.claim}: thesis {r.thesis}; ours {r.ours}")
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, payload, "\n".join(lines))
+    return 0
+
+
+def run_reproduce(args) -> int:
+    from sle_models.reproduction import reproduce_peripheral_simulations
+
+    numbers, details = reproduce_peripheral_simulations(step_mm=args.step)
+    configs = [c for c in numbers.columns if c not in ("quantity", "unit", "thesis")]
+    payload = {"configurations": {c: details[c]["description"] for c in configs},
+               "numbers": numbers.to_dict(orient="records")}
+    lines = [f"{'quantity':44}{'unit':>5}{'thesis':>9}" + "".join(f"{c:>15}" for c in configs)]
+    for _, r in numbers.iterrows():
+        lines.append(f"{r.quantity:44}{r.unit:>5}{r.thesis:9.3f}" + "".join(f"{r[c]:15.4f}" for c in configs))
+    for c in configs:
+        lines.append(f"{c}: {details[c]['description']}")
+    emit(args, payload, "\n".join(lines))
+    return 0
