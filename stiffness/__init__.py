@@ -1,8 +1,33 @@
-"""Static-stiffness maps and FRFs of the thin wall (beam, plate, measured, separable, calibrated)."""
+"""Static-stiffness maps and FRFs of the thin wall (beam, plate, measured, separable, calibrated).
 
+Build any model by name with :func:`build_map` (``available_maps()`` lists the
+names); every model is a :class:`StiffnessMap` answering k(x, y) [N/mm] in
+the workpiece frame [mm]. ``point_frf`` gives the receptance FRF of the beam
+and plate models. Geometry (trimesh: T-profile mesh, thickness fields from
+meshes, coloured map meshes) lives in :mod:`stiffness.geometry`, imported on
+use because trimesh is slow to import.
+"""
+
+from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_height_profile, beam_map,
+                            beam_static_compliance)
+from stiffness.calibrated import (CalibratedStiffnessMap, CalibrationResult, calibrate_plate,
+                                  calibrated_map)
 from stiffness.frf import ModalFRF
 from stiffness.maps import ScaledStiffnessMap, StiffnessMap, Wall
+from stiffness.measured import MeasuredStiffnessMap, measured_map, measured_points
+from stiffness.modal import ModalBasis, modal_analysis, point_frf
 from stiffness.paths import ToolPath, available_paths, path_by_name
+from stiffness.plate import PlateModel, PlateStiffnessMap, plate_map, top_edge_line_stiffness
+from stiffness.registry import available_maps, build_map
+from stiffness.separable import (SeparableStiffnessMap, path_mean_stiffness, path_means,
+                                 separable_map)
+from stiffness.thickness import ThicknessField, uniform_thickness
 
 __all__ = ["Wall", "StiffnessMap", "ScaledStiffnessMap", "ModalFRF", "ToolPath", "path_by_name",
-           "available_paths"]
+           "available_paths", "build_map", "available_maps",
+           "MeasuredStiffnessMap", "measured_map", "measured_points",
+           "BeamModel", "BeamStiffnessMap", "beam_map", "beam_static_compliance", "beam_height_profile",
+           "SeparableStiffnessMap", "separable_map", "path_mean_stiffness", "path_means",
+           "PlateModel", "PlateStiffnessMap", "plate_map", "top_edge_line_stiffness",
+           "CalibratedStiffnessMap", "CalibrationResult", "calibrate_plate", "calibrated_map",
+           "ModalBasis", "modal_analysis", "point_frf", "ThicknessField", "uniform_thickness"]

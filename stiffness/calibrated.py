@@ -1,0 +1,375 @@
+"""Plate FE parameters fitted to the measured stiffness points (D.2 Table 1).
+
+What the measurements say. At Yw = -6 mm the measured stiffness is 2500,
+3333, 5000, 3333, 2500 N/mm (Xw = -10 ... -240 mm). The nominal plate
+(E = 70 GPa, 9.5 mm, rigid clamp) gives about 1792, 3012, 3445, 3012, 1792
+N/mm there: its centre/edge ratio is already 1.92 — a cantilever plate with
+free side edges is much softer near its free corners than at mid-length,
+so the measured 2:1 is *not* evidence of a compliant clamp by itself — but
+it is 28-31 % softer than the measurements at the centre and the ends and
+only 10 % softer at Xw = -67.5 / -182.5 mm. No clamp compliance can make a
+plate stiffer than the rigid clamp, so the nominal model cannot reach any
+measured value; something stiffens the real wall (an effective modulus or
+thickness above nominal, a shorter free height — the 101.6 mm may be the
+overall depth of a 4 x 4 x 3/8 in tee, leaving 92.1 mm above the flange,
+which alone stiffens the wall by about (101.6/92.1)^3 = 1.34 —, or a
+contact that spreads the load).
+
+The model fitted here. Up to three parameters:
+
+* ``modulus_scale`` = E_eff / E: the effective bending rigidity (it stands for
+  any of the stiffening causes above, which single-height data cannot tell apart);
+* ``clamp_compliance_center`` and ``clamp_compliance_edge``: the rotational
+  compliance of the clamp per unit length, c(x) = c_c + (c_e - c_c) (2u/L)^2
+  with u = x + L/2 (a T-flange held more firmly at mid-length than at its
+  ends), in units of the nominal plate's own rotational compliance H/D (1
+  means a clamp as compliant as the wall); k_theta(x) = D / (H c(x)).
+
+Residuals are in compliance, the measured quantity, weighted by the
+measurement's resolution: 2500, 3333 and 5000 N/mm are exactly 1/0.4, 1/0.3
+and 1/0.2 um/N, i.e. the table's compliances are rounded to 0.1 um/N, so we
+take sigma = 0.1/sqrt(12) um/N (uniform rounding). That resolution is 12 %,
+17 % and 25 % of the three values: the data cannot discriminate finely.
+
+Findings (10 mm fit mesh; the report lists the numbers):
+
+* ``free=("modulus_scale",)`` (the default): scale 1.317 +/- 0.052,
+  chi^2 = 7.3 for 4 degrees of freedom — residuals within the rounding;
+  the centre/edge ratio stays the nominal plate's 1.92 (a uniform scale
+  cannot change it). 1.32 is close to (101.6/92.1)^3 = 1.34, the free-height
+  hypothesis above.
+* all three free: chi^2 = 2.5 for 2 degrees of freedom, but the optimum is
+  unphysical and not identified — scale 5.2 +/- 1.0 with the edge compliance
+  20 +/- 11 (correlation 0.96) and the centre compliance at its bound 0; its
+  centre/edge ratio is 1.74, further from 2 than the nominal plate: the
+  compliance-weighted fit trades the ratio for the intermediate points.
+
+So the measured 2:1 is reproduced within the data's resolution by the
+nominal plate's own free-edge effect (1.92), and a clamp compliance varying
+along the flange is neither needed nor identifiable from five points at one
+height. What no variant can represent: the height dependence (all points are
+at Yw = -6 mm), asymmetry along the length, and stiffening that is not a
+uniform scale of the bending rigidity.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from stiffness.maps import Wall
+from stiffness.measured import measured_points
+from stiffness.plate import (DEFAULT_PLATE_MESH_MM, PlateModel, PlateStiffnessMap, assemble_plate,
+                             bottom_edge_spring_matrix)
+from stiffness.thickness import ThicknessField
+from thinwall.errors import FitError, InvalidParameterError
+
+__all__ = ["CalibrationResult", "CalibratedStiffnessMap", "calibrate_plate", "calibrated_map",
+           "calibrated_plate_model", "PARAMETER_NAMES", "DEFAULT_FREE", "COMPLIANCE_RESOLUTION_MM_PER_N"]
+
+PARAMETER_NAMES = ("modulus_scale", "clamp_compliance_center", "clamp_compliance_edge")
+#: Parameters fitted by default (see the module docstring for the choice).
+DEFAULT_FREE = ("modulus_scale",)
+#: Compliance floor that stands for "rigid" in the clamp spring (relative to H/D). [-]
+_RIGID_FLOOR = 1e-6
+#: Height at which the centre/edge ratio is reported (the measurement line). [mm]
+RATIO_Y_MM = -6.0
+
+
+def calibrated_plate_model(wall: Wall, parameters, *, mesh_size_mm: float = DEFAULT_PLATE_MESH_MM,
+                           thickness: ThicknessField | None = None) -> PlateModel:
+    """Plate model for ``parameters`` = (modulus_scale, clamp_compliance_center, clamp_compliance_edge).
+
+    Parameters
+    ----------
+    wall : Wall
+        Nominal wall (its E is scaled). [-]
+    parameters : sequence of 3 floats
+        See the module docstring; compliances in units of H/D_nominal. [-]
+    mesh_size_mm : float
+        Plate element size. [mm]
+    thickness : ThicknessField or None
+        Thickness field (the nominal D for the clamp units uses ``wall.thickness_mm``). [mm]
+    """
+    scale, c_c, c_e = (float(p) for p in parameters)
+    if not (math.isfinite(scale) and scale > 0):
+        raise InvalidParameterError(f"modulus_scale must be > 0, got {scale!r}")
+    if not (math.isfinite(c_c) and math.isfinite(c_e) and c_c >= 0 and c_e >= 0):
+        raise InvalidParameterError(f"clamp compliances must be >= 0, got {c_c!r}, {c_e!r}")
+    D0 = wall.youngs_modulus_MPa * wall.thickness_mm**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
+    H, L = wall.height_mm, wall.length_mm
+    model_wall = Wall(length_mm=wall.length_mm, height_mm=wall.height_mm, thickness_mm=wall.thickness_mm,
+                      youngs_modulus_MPa=wall.youngs_modulus_MPa * scale, poisson_ratio=wall.poisson_ratio,
+                      density_t_per_mm3=wall.density_t_per_mm3)
+
+    def k_theta(x_mm):
+        u2 = (2.0 * (np.asarray(x_mm) + L / 2.0) / L) ** 2
+        return D0 / (H * (c_c + (c_e - c_c) * u2 + _RIGID_FLOOR))
+
+    return PlateModel(wall=model_wall, mesh_size_mm=mesh_size_mm, thickness=thickness,
+                      base_rotation_stiffness_N_per_rad=k_theta)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class CalibrationResult:
+    """Fitted parameters, their uncertainty and the residuals at the measured points.
+
+    ``standard_deviation`` and ``correlation`` come from the Jacobian at the optimum,
+    cov = (J^T J)^-1 with residuals weighted by the measurement resolution (known sigma);
+    fixed parameters have standard deviation 0.
+    """
+
+    parameters: dict
+    free: tuple
+    at_bound: tuple
+    standard_deviation: dict
+    correlation: np.ndarray
+    x_mm: np.ndarray
+    y_mm: np.ndarray
+    measured_N_per_mm: np.ndarray
+    predicted_N_per_mm: np.ndarray
+    nominal_N_per_mm: np.ndarray
+    chi_square: float
+    degrees_of_freedom: int
+    compliance_sigma_mm_per_N: float
+    center_edge_ratio: dict
+    message: str
+    n_evaluations: int
+    fit_mesh_size_mm: float
+
+    @property
+    def residuals_N_per_mm(self) -> np.ndarray:
+        """Model minus measurement. [N/mm]"""
+        return self.predicted_N_per_mm - self.measured_N_per_mm
+
+    @property
+    def relative_residuals(self) -> np.ndarray:
+        """Model / measurement - 1. [-]"""
+        return self.predicted_N_per_mm / self.measured_N_per_mm - 1.0
+
+    def as_dict(self) -> dict:
+        return {"parameters": dict(self.parameters), "free": list(self.free), "at_bound": list(self.at_bound),
+                "standard_deviation": dict(self.standard_deviation),
+                "correlation": self.correlation.tolist(), "chi_square": self.chi_square,
+                "degrees_of_freedom": self.degrees_of_freedom,
+                "compliance_sigma_mm_per_N": self.compliance_sigma_mm_per_N,
+                "points": [{"x_mm": float(x), "y_mm": float(y), "measured_N_per_mm": float(m),
+                            "calibrated_N_per_mm": float(p), "nominal_plate_N_per_mm": float(n),
+                            "residual_N_per_mm": float(p - m)}
+                           for x, y, m, p, n in zip(self.x_mm, self.y_mm, self.measured_N_per_mm,
+                                                    self.predicted_N_per_mm, self.nominal_N_per_mm)],
+                "center_edge_ratio": dict(self.center_edge_ratio), "message": self.message,
+                "n_evaluations": self.n_evaluations, "fit_mesh_size_mm": self.fit_mesh_size_mm}
+
+
+class _FastPlate:
+    """K(scale, c) = scale * K_bending + K_clamp(c) on one assembly (E enters K linearly)."""
+
+    def __init__(self, wall: Wall, mesh_size_mm: float, thickness: ThicknessField | None):
+        self.wall = wall
+        self.base = PlateModel(wall=wall, mesh_size_mm=mesh_size_mm, thickness=thickness,
+                               base_rotation_stiffness_N_per_rad=1.0)
+        self.system = assemble_plate(self.base)
+        self.bending = (self.system.stiffness
+                        - bottom_edge_spring_matrix(self.base, self.system, 1.0)).tocsr()
+
+    def map(self, params) -> PlateStiffnessMap:
+        model = calibrated_plate_model(self.wall, params, mesh_size_mm=self.base.mesh_size_mm,
+                                       thickness=self.base.thickness)
+        K = params[0] * self.bending + bottom_edge_spring_matrix(
+            self.base, self.system, model.base_rotation_stiffness_N_per_rad)
+        return PlateStiffnessMap(model, system=dataclasses.replace(self.system, stiffness=K.tocsr()))
+
+
+#: Default resolution of the measured compliance: D.2 Table 1's 2500, 3333, 5000 N/mm are
+#: exactly 1/(0.4, 0.3, 0.2 um/N), i.e. compliances rounded to 0.1 um/N. [mm/N]
+COMPLIANCE_RESOLUTION_MM_PER_N = 1e-4
+#: Mesh of the fit: point stiffness within 0.03 % of a 2.5 mm mesh. [mm]
+FIT_MESH_MM = 10.0
+_BOUNDS = {"modulus_scale": (0.05, 20.0), "clamp_compliance_center": (0.0, 50.0),
+           "clamp_compliance_edge": (0.0, 50.0)}
+_NOMINAL = {"modulus_scale": 1.0, "clamp_compliance_center": 0.0, "clamp_compliance_edge": 0.0}
+
+
+def calibrate_plate(wall: Wall = Wall(), *, free=PARAMETER_NAMES, x_mm=None, y_mm=None, stiffness_N_per_mm=None,
+                    compliance_resolution_mm_per_N: float = COMPLIANCE_RESOLUTION_MM_PER_N,
+                    fit_mesh_size_mm: float = FIT_MESH_MM,
+                    thickness: ThicknessField | None = None) -> CalibrationResult:
+    """Fit modulus scale and clamp compliance profile to measured stiffness points.
+
+    Residuals are in compliance (the measured quantity: deflection per force), weighted by
+    the measurement's rounding, sigma = resolution / sqrt(12) (uniform rounding error).
+
+    Parameters
+    ----------
+    wall : Wall
+        Nominal wall. [-]
+    free : sequence of str
+        Parameters to fit (subset of :data:`PARAMETER_NAMES`); the others stay nominal
+        (scale 1, rigid clamp). [-]
+    x_mm, y_mm, stiffness_N_per_mm : array_like or None
+        Measured points; None = D.2 Table 1 from ``calibration_data``. [mm], [N/mm]
+    compliance_resolution_mm_per_N : float
+        Rounding step of the measured compliance. [mm/N]
+    fit_mesh_size_mm : float
+        Plate element size used in the fit. [mm]
+    thickness : ThicknessField or None
+        Thickness field of the wall. [mm]
+
+    Returns
+    -------
+    CalibrationResult
+
+    Raises
+    ------
+    FitError
+        Fewer points than free parameters, or the optimiser failed.
+    """
+    free = tuple(free)
+    unknown = [p for p in free if p not in PARAMETER_NAMES]
+    if unknown or not free or len(set(free)) != len(free):
+        raise InvalidParameterError(
+            f"free parameters must be distinct names from {', '.join(PARAMETER_NAMES)}, got {free!r}")
+    if not (math.isfinite(compliance_resolution_mm_per_N) and compliance_resolution_mm_per_N > 0):
+        raise InvalidParameterError(
+            f"compliance_resolution_mm_per_N must be > 0 mm/N, got {compliance_resolution_mm_per_N!r}")
+    if x_mm is None and y_mm is None and stiffness_N_per_mm is None:
+        x, y, k = measured_points()
+    elif x_mm is None or y_mm is None or stiffness_N_per_mm is None:
+        raise InvalidParameterError("calibrate_plate: give x_mm, y_mm and stiffness_N_per_mm together, or none")
+    else:
+        x, y, k = (np.array(v, dtype=float) for v in np.broadcast_arrays(
+            *(np.asarray(v, dtype=float).reshape(-1) for v in (x_mm, y_mm, stiffness_N_per_mm))))
+    if np.any(~np.isfinite(k)) or np.any(k <= 0):
+        raise InvalidParameterError("measured stiffness must be finite and > 0 N/mm")
+    wall.check_points(x, y)
+    if x.size < len(free):
+        raise FitError(f"calibration of {len(free)} parameters needs at least {len(free)} measured points, "
+                       f"got {x.size}")
+    sigma = compliance_resolution_mm_per_N / math.sqrt(12.0)
+    fast = _FastPlate(wall, fit_mesh_size_mm, thickness)
+    index = [PARAMETER_NAMES.index(p) for p in free]
+
+    def full(p):
+        values = np.array([_NOMINAL[n] for n in PARAMETER_NAMES])
+        values[index] = p
+        return values
+
+    def residual(p):
+        return (1.0 / fast.map(full(p)).stiffness_N_per_mm(x, y) - 1.0 / k) / sigma
+
+    nominal = fast.map(full([_NOMINAL[n] for n in free])).stiffness_N_per_mm(x, y)
+    start = {"modulus_scale": float(np.mean(k / nominal)), "clamp_compliance_center": 0.05,
+             "clamp_compliance_edge": 0.2}
+    lower = [_BOUNDS[n][0] for n in free]
+    upper = [_BOUNDS[n][1] for n in free]
+    sol = scipy.optimize.least_squares(residual, [start[n] for n in free], bounds=(lower, upper),
+                                       x_scale=0.1, diff_step=1e-4, xtol=1e-10, ftol=1e-12)
+    if not sol.success:
+        raise FitError(f"calibration did not converge: {sol.message}")
+    params = full(sol.x)
+    dof = int(x.size - len(free))
+    # uncertainty of the parameters off their bounds (a parameter at a bound has no
+    # two-sided standard deviation: reported as NaN and listed in ``at_bound``)
+    interior = np.flatnonzero(sol.active_mask == 0)
+    std_free = np.full(len(free), np.nan)
+    corr = np.full((len(free), len(free)), np.nan)
+    if interior.size:
+        J = sol.jac[:, interior]
+        try:
+            cov = np.linalg.inv(J.T @ J)
+            s_int = np.sqrt(np.abs(np.diag(cov)))
+            std_free[interior] = s_int
+            corr[np.ix_(interior, interior)] = cov / np.outer(s_int, s_int)
+        except np.linalg.LinAlgError:
+            pass
+    at_bound = tuple(free[i] for i in np.flatnonzero(sol.active_mask != 0))
+    std = dict.fromkeys(PARAMETER_NAMES, 0.0)
+    std.update(zip(free, std_free.tolist()))
+    fitted = fast.map(params)
+    predicted = fitted.stiffness_N_per_mm(x, y)
+    nominal_map = fast.map(np.array([_NOMINAL[n] for n in PARAMETER_NAMES]))
+    ratio = {"calibrated": _center_edge(fitted), "nominal_plate": _center_edge(nominal_map),
+             "x_center_mm": -wall.length_mm / 2, "x_edge_mm": EDGE_X_MM, "y_mm": RATIO_Y_MM}
+    centre = np.argmin(np.abs(x + wall.length_mm / 2))
+    edge = np.argmin(np.abs(x - EDGE_X_MM))
+    ratio["measured"] = float(k[centre] / k[edge])
+    corr.flags.writeable = False
+    return CalibrationResult(parameters=dict(zip(PARAMETER_NAMES, params.tolist())), free=free, at_bound=at_bound,
+                             standard_deviation=std, correlation=corr, x_mm=x, y_mm=y, measured_N_per_mm=k,
+                             predicted_N_per_mm=predicted, nominal_N_per_mm=nominal_map.stiffness_N_per_mm(x, y),
+                             chi_square=float(np.sum(sol.fun**2)), degrees_of_freedom=dof,
+                             compliance_sigma_mm_per_N=sigma, center_edge_ratio=ratio, message=str(sol.message),
+                             n_evaluations=int(sol.nfev), fit_mesh_size_mm=float(fit_mesh_size_mm))
+
+
+#: Edge point of the centre/edge ratio (the measured P1). [mm]
+EDGE_X_MM = -10.0
+
+
+def _center_edge(plate: PlateStiffnessMap) -> float:
+    """k(mid-length) / k(Xw = -10 mm) at the measurement height. [-]"""
+    k = plate.stiffness_N_per_mm(np.array([-plate.wall.length_mm / 2, EDGE_X_MM]), RATIO_Y_MM)
+    return float(k[0] / k[1])
+
+
+class CalibratedStiffnessMap(PlateStiffnessMap):
+    """The plate with fitted modulus scale and clamp compliance profile. [N/mm]
+
+    Parameters
+    ----------
+    result : CalibrationResult
+        A fit from :func:`calibrate_plate`. [-]
+    wall : Wall
+        The nominal wall the fit was made for. [-]
+    thickness : ThicknessField or None
+        Thickness field. [mm]
+    """
+
+    name = "calibrated"
+
+    def __init__(self, result: CalibrationResult, wall: Wall = Wall(), *, mesh_size_mm: float = DEFAULT_PLATE_MESH_MM,
+                 thickness: ThicknessField | None = None):
+        params = [result.parameters[n] for n in PARAMETER_NAMES]
+        super().__init__(calibrated_plate_model(wall, params, mesh_size_mm=mesh_size_mm, thickness=thickness))
+        # queries are validated against the nominal wall (same dimensions)
+        self.wall = wall
+        self.calibration = result
+
+    def describe(self) -> dict:
+        return {**super().describe(), "model": self.name, "calibration": self.calibration.as_dict()}
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_fit(wall: Wall, free: tuple) -> CalibrationResult:
+    return calibrate_plate(wall, free=free)
+
+
+def calibrated_map(wall: Wall = Wall(), *, free=DEFAULT_FREE, mesh_size_mm: float = DEFAULT_PLATE_MESH_MM,
+                   thickness: ThicknessField | None = None) -> CalibratedStiffnessMap:
+    """Calibrate the plate to D.2 Table 1 and return its map (fits of a uniform wall are cached).
+
+    Parameters
+    ----------
+    wall : Wall
+        Nominal wall. [-]
+    free : sequence of str
+        Fitted parameters (default :data:`DEFAULT_FREE`). [-]
+    mesh_size_mm : float
+        Element size of the returned map. [mm]
+    thickness : ThicknessField or None
+        Thickness field. [mm]
+    """
+    result = (_cached_fit(wall, tuple(free)) if thickness is None
+              else calibrate_plate(wall, free=free, thickness=thickness))
+    return CalibratedStiffnessMap(result, wall, mesh_size_mm=mesh_size_mm, thickness=thickness)
+
+
+def _build_calibrated(wall, *, mesh_size_mm=None, thickness=None):
+    """Registry factory (stiffness.registry)."""
+    return calibrated_map(wall, mesh_size_mm=mesh_size_mm or DEFAULT_PLATE_MESH_MM, thickness=thickness)

@@ -1,0 +1,184 @@
+"""Stiffness map fitted through measured points along the length (thesis Fig 3.5 / 4.1).
+
+The thesis measured the static stiffness of the T-profile at five points of
+the line Yw = -6 mm (paper D.2, Table 1: 2500, 3333, 5000, 3333, 2500 N/mm at
+Xw = -10, -67.5, -125, -182.5, -240 mm), fitted a parabola through them
+(§3.2.2.3, Fig 3.5) and used that parabola, extrapolated over the whole
+length (Fig 4.1) and taken constant over the height, in every simulation.
+
+A least-squares parabola through those five points does not pass through
+them: it peaks at about 4286 N/mm at Xw = -125 mm (not 5000) and falls to
+about 2036 N/mm at the ends Xw = 0 and -250 mm. That is what "a parabolic fit"
+of the printed table gives; the measured 5000 N/mm at the centre is 14 %
+above it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stiffness.maps import StiffnessMap, Wall
+from thinwall.errors import FitError, InputFileError, InvalidParameterError
+
+__all__ = ["MeasuredStiffnessMap", "measured_map", "measured_points", "fit_polynomial_stiffness"]
+
+#: Name of the calibration_data table with the D.2 Table 1 measurements.
+MEASURED_TABLE = "stiffness_measured"
+
+#: Points at which a fitted polynomial is checked for positivity over the length. [-]
+_POSITIVITY_SAMPLES = 2001
+
+
+def fit_polynomial_stiffness(x_mm, stiffness_N_per_mm, degree: int = 2) -> np.ndarray:
+    """Least-squares polynomial k(x) through measured points.
+
+    Parameters
+    ----------
+    x_mm : array_like
+        Positions along the length, workpiece frame. [mm]
+    stiffness_N_per_mm : array_like
+        Measured stiffness at those positions. [N/mm]
+    degree : int
+        Polynomial degree (2 = the thesis's parabola). [-]
+
+    Returns
+    -------
+    ndarray
+        Coefficients, highest power first (``numpy.polyval`` order), for x in mm. [N/mm per mm^i]
+
+    Raises
+    ------
+    FitError
+        Fewer distinct positions than ``degree + 1``.
+    """
+    x = np.asarray(x_mm, dtype=float).reshape(-1)
+    k = np.asarray(stiffness_N_per_mm, dtype=float).reshape(-1)
+    if x.shape != k.shape:
+        raise InvalidParameterError(
+            f"measured stiffness: {x.size} positions but {k.size} stiffness values")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(k))):
+        raise InvalidParameterError("measured stiffness: positions [mm] and stiffness [N/mm] must be finite")
+    if np.any(k <= 0):
+        raise InvalidParameterError(
+            f"measured stiffness must be > 0 N/mm, got {k[k <= 0][0]!r}")
+    if not (isinstance(degree, (int, np.integer)) and degree >= 0):
+        raise InvalidParameterError(f"polynomial degree must be an integer >= 0, got {degree!r}")
+    if np.unique(x).size < degree + 1:
+        raise FitError(f"a degree-{degree} fit needs at least {degree + 1} distinct positions, "
+                       f"got {np.unique(x).size}")
+    # Centre and scale x before the Vandermonde solve (x ~ 1e2 mm, x^2 ~ 1e4), then
+    # convert back to coefficients in plain x [mm].
+    centre, scale = x.mean(), max(float(np.ptp(x)), 1.0)
+    u = np.polynomial.Polynomial.fit((x - centre) / scale, k, degree, domain=[-1, 1], window=[-1, 1])
+    poly_x = u(np.polynomial.Polynomial([-centre / scale, 1.0 / scale]))
+    return poly_x.coef[::-1].copy()
+
+
+class MeasuredStiffnessMap(StiffnessMap):
+    """Least-squares polynomial k(x) through measured points, constant over the height.
+
+    Parameters
+    ----------
+    x_mm : array_like
+        Measured positions along the length, workpiece frame. [mm]
+    stiffness_N_per_mm : array_like
+        Measured stiffness. [N/mm]
+    wall : Wall
+        The wall the map covers (its length bounds the valid Xw). [-]
+    degree : int
+        Polynomial degree, default 2 (the thesis's parabola). [-]
+    y_mm : array_like or None
+        Heights of the measurements (recorded for reports; the map is constant
+        over the height). [mm]
+
+    Raises
+    ------
+    FitError
+        Too few distinct points, or the polynomial is not positive over the whole length.
+    """
+
+    name = "measured"
+
+    def __init__(self, x_mm, stiffness_N_per_mm, *, wall: Wall = Wall(), degree: int = 2, y_mm=None):
+        super().__init__(wall)
+        self.degree = int(degree)
+        self.coefficients = fit_polynomial_stiffness(x_mm, stiffness_N_per_mm, degree)
+        self.coefficients.flags.writeable = False
+        self.x_points_mm = np.array(x_mm, dtype=float).reshape(-1)
+        self.k_points_N_per_mm = np.array(stiffness_N_per_mm, dtype=float).reshape(-1)
+        self.y_points_mm = (np.full_like(self.x_points_mm, np.nan) if y_mm is None
+                            else np.broadcast_to(np.asarray(y_mm, dtype=float), self.x_points_mm.shape).copy())
+        for arr in (self.x_points_mm, self.k_points_N_per_mm, self.y_points_mm):
+            arr.flags.writeable = False
+        # The fit is extrapolated over the whole length (Fig 4.1); it must stay positive there.
+        xs = np.linspace(-wall.length_mm, 0.0, _POSITIVITY_SAMPLES)
+        k_min = float(np.min(np.polyval(self.coefficients, xs)))
+        if not (math.isfinite(k_min) and k_min > 0):
+            raise FitError(f"the degree-{degree} fit through the measured stiffness is not positive over "
+                           f"the wall length (minimum {k_min:g} N/mm); use a lower degree")
+
+    def _evaluate(self, x_mm, y_mm):
+        return np.polyval(self.coefficients, x_mm) + 0.0 * y_mm
+
+    def residuals_N_per_mm(self) -> np.ndarray:
+        """Fit minus measurement at the measured points. [N/mm]"""
+        return np.polyval(self.coefficients, self.x_points_mm) - self.k_points_N_per_mm
+
+    def describe(self) -> dict:
+        return {"model": self.name, "degree": self.degree,
+                "coefficients_highest_power_first": self.coefficients.tolist(),
+                "points": [{"x_mm": float(x), "y_mm": float(y), "stiffness_N_per_mm": float(k)}
+                           for x, y, k in zip(self.x_points_mm, self.y_points_mm, self.k_points_N_per_mm)],
+                "residuals_N_per_mm": self.residuals_N_per_mm().tolist()}
+
+
+def measured_points():
+    """The measured stiffness points of paper D.2, Table 1, from ``calibration_data``.
+
+    Returns
+    -------
+    x_mm, y_mm, stiffness_N_per_mm : ndarray
+        Positions [mm] (workpiece frame) and measured stiffness [N/mm].
+
+    Raises
+    ------
+    InputFileError
+        The table is missing or lacks a column.
+    """
+    import calibration_data
+
+    try:
+        frame, _meta = calibration_data.load_table(MEASURED_TABLE)
+    except AttributeError as exc:  # calibration_data without its loader
+        raise InputFileError(f"calibration_data has no load_table(); cannot read {MEASURED_TABLE!r}") from exc
+    missing = [c for c in ("x_mm", "y_mm", "stiffness_N_per_mm") if c not in frame.columns]
+    if missing:
+        raise InputFileError(f"calibration table {MEASURED_TABLE!r} lacks column(s) {', '.join(missing)}")
+    return (frame["x_mm"].to_numpy(dtype=float), frame["y_mm"].to_numpy(dtype=float),
+            frame["stiffness_N_per_mm"].to_numpy(dtype=float))
+
+
+def measured_map(wall: Wall = Wall(), degree: int = 2, *, x_mm=None, stiffness_N_per_mm=None) -> MeasuredStiffnessMap:
+    """The thesis's measured-stiffness map: a polynomial through D.2 Table 1.
+
+    Parameters
+    ----------
+    wall : Wall
+        The wall. [-]
+    degree : int
+        Polynomial degree (2 = the thesis's parabola, Fig 3.5/4.1). [-]
+    x_mm, stiffness_N_per_mm : array_like, optional
+        Explicit measured points; default: the ``stiffness_measured`` table. [mm], [N/mm]
+
+    Returns
+    -------
+    MeasuredStiffnessMap
+    """
+    if (x_mm is None) != (stiffness_N_per_mm is None):
+        raise InvalidParameterError("measured_map: give both x_mm and stiffness_N_per_mm, or neither")
+    y = None
+    if x_mm is None:
+        x_mm, y, stiffness_N_per_mm = measured_points()
+    return MeasuredStiffnessMap(x_mm, stiffness_N_per_mm, wall=wall, degree=degree, y_mm=y)

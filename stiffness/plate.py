@@ -1,0 +1,486 @@
+"""Kirchhoff plate finite-element model of the wall (250 x 101.6 x 9.5 mm, clamped at the bottom).
+
+Element: the Bogner–Fox–Schmit (BFS) rectangle — bicubic Hermite, DOFs
+(w, w_x, w_y, w_xy) at each node, C1-conforming on a rectangular grid, so
+the bending energy is exact for the element space and a point value of w is
+well defined. We chose a Kirchhoff element because
+
+* a Kirchhoff plate has a finite deflection under a point load (its Green
+  function behaves as r^2 log r), so the stiffness at a point is simply
+  force / deflection at the point under a unit point force there — no
+  contact patch is needed (a Mindlin plate's deflection under a point load
+  is logarithmically infinite);
+* it matches the Euler–Bernoulli beam of the thesis (no shear strain), which
+  the "wide plate under a line load approaches the beam" check relies on;
+* on the wall's rectangle BFS is conforming and converges fast (the point
+  stiffness changes well below 1 % between 5 mm and 2.5 mm elements).
+
+What it leaves out: transverse shear. For t/H = 9.5/101.6 the shear
+compliance of a cantilever strip is about 0.7 % of the bending compliance
+at the top edge and grows towards the clamp (~15 % at 20 mm above it), so
+near the clamp this model (like the beam) is too stiff.
+
+scikit-fem ships this element (``ElementQuadBFS``), but as a "global"
+element whose basis is recomputed per element (about 6 s per 1000
+elements), far too slow for 30 000 DOFs. On the tensor grid of the wall all
+elements share one reference element, so we assemble it directly and
+vectorized (the tests check our matrices against scikit-fem's on a coarse
+mesh). Thickness enters at the quadrature points, D = E t^3 / (12 (1 - nu^2)).
+
+Boundary conditions: along the bottom edge Yw = -height either fully clamped
+(w = w_x = w_y = w_xy = 0) or elastic — a rotational spring per unit length
+k_theta(x) [N·mm/rad per mm] and/or a translational spring per unit length
+k_w(x) [N/mm per mm]; the three other edges are free (natural conditions).
+
+Solver: the free-DOF stiffness is banded (nodes numbered along the short
+side, bandwidth ~ 4·(ny+2)); one banded Cholesky factorization K = U^T U
+serves any number of points, since the compliance at a point with load
+vector b is b^T K^-1 b = |U^-T b|^2: one forward substitution per point,
+done in blocks with dense level-3 kernels.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+
+from stiffness._blas import blas_threads
+from stiffness.maps import StiffnessMap, Wall
+from stiffness.thickness import ThicknessField
+from thinwall.errors import InvalidParameterError
+
+__all__ = ["PlateModel", "PlateSystem", "PlateStiffnessMap", "assemble_plate", "plate_map",
+           "hermite_1d", "top_edge_line_stiffness", "bottom_edge_spring_matrix", "DEFAULT_PLATE_MESH_MM", "MAX_PLATE_DOFS"]
+
+#: Default plate element size: 50 x 21 elements, ~4500 DOFs, point stiffness converged to ~0.1 %. [mm]
+DEFAULT_PLATE_MESH_MM = 5.0
+#: Refuse meshes beyond this many DOFs (memory of the banded factor). [-]
+MAX_PLATE_DOFS = 400_000
+#: Gauss–Legendre points per direction (exact for the constant-thickness bicubic energy). [-]
+_GAUSS_POINTS = 4
+#: BLAS threads for the dense kernels (see stiffness._blas; None = the library default). [-]
+BLAS_THREADS = 1
+#: Columns per block of the forward substitution. [-]
+_RHS_CHUNK = 256
+
+_G_XI, _G_W = np.polynomial.legendre.leggauss(_GAUSS_POINTS)
+_G_XI = 0.5 * (_G_XI + 1.0)
+_G_W = 0.5 * _G_W
+
+
+def hermite_1d(xi, h):
+    """Cubic Hermite functions on an interval of length h, and their x-derivatives.
+
+    Parameters
+    ----------
+    xi : array_like
+        Local coordinate in [0, 1]. [-]
+    h : float or array_like
+        Interval length. [mm]
+
+    Returns
+    -------
+    H, dH, ddH : ndarray, shape (..., 4)
+        Values, first and second derivatives w.r.t. x of the functions for
+        (value at 0, slope at 0, value at 1, slope at 1). [-, mm; 1/mm, -; 1/mm^2, 1/mm]
+    """
+    xi = np.asarray(xi, dtype=float)
+    h = np.broadcast_to(np.asarray(h, dtype=float), xi.shape)
+    H = np.stack([1 - 3 * xi**2 + 2 * xi**3, h * (xi - 2 * xi**2 + xi**3),
+                  3 * xi**2 - 2 * xi**3, h * (-xi**2 + xi**3)], axis=-1)
+    dH = np.stack([(-6 * xi + 6 * xi**2) / h, 1 - 4 * xi + 3 * xi**2,
+                   (6 * xi - 6 * xi**2) / h, -2 * xi + 3 * xi**2], axis=-1)
+    ddH = np.stack([(-6 + 12 * xi) / h**2, (-4 + 6 * xi) / h,
+                    (6 - 12 * xi) / h**2, (-2 + 6 * xi) / h], axis=-1)
+    return H, dH, ddH
+
+
+EdgeSpring = float | Callable[[np.ndarray], np.ndarray] | None
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class PlateModel:
+    """Kirchhoff plate model of the wall.
+
+    Parameters
+    ----------
+    wall : Wall
+        Dimensions and material. [-]
+    mesh_size_mm : float
+        Target element size; the grid has ceil(length/size) x ceil(height/size) elements. [mm]
+    thickness : ThicknessField or None
+        Thickness over the wall; None = ``wall.thickness_mm`` everywhere. [mm]
+    base_rotation_stiffness_N_per_rad : float, callable or None
+        Rotational spring per unit length along the bottom edge, k_theta(x) (a callable
+        takes x [mm] and returns N·mm/rad per mm); None = clamped rotation. [N/rad]
+    base_translation_stiffness_N_per_mm2 : float, callable or None
+        Translational spring per unit length along the bottom edge, k_w(x); None = no
+        translation. [N/mm per mm]
+    """
+
+    wall: Wall = field(default_factory=Wall)
+    mesh_size_mm: float = DEFAULT_PLATE_MESH_MM
+    thickness: ThicknessField | None = None
+    base_rotation_stiffness_N_per_rad: EdgeSpring = None
+    base_translation_stiffness_N_per_mm2: EdgeSpring = None
+
+    def __post_init__(self):
+        if not isinstance(self.wall, Wall):
+            raise InvalidParameterError(f"PlateModel.wall must be a Wall, got {type(self.wall).__name__}")
+        h = self.mesh_size_mm
+        if not (isinstance(h, (int, float)) and math.isfinite(h) and h > 0):
+            raise InvalidParameterError(f"PlateModel.mesh_size_mm must be > 0 mm, got {h!r}")
+        if h > max(self.wall.length_mm, self.wall.height_mm):
+            raise InvalidParameterError(
+                f"PlateModel.mesh_size_mm must not exceed the wall size, got {h!r} mm")
+        if self.thickness is not None and not isinstance(self.thickness, ThicknessField):
+            raise InvalidParameterError(
+                f"PlateModel.thickness must be a ThicknessField or None, got {type(self.thickness).__name__}")
+        for name in ("base_rotation_stiffness_N_per_rad", "base_translation_stiffness_N_per_mm2"):
+            value = getattr(self, name)
+            if value is None or callable(value):
+                continue
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise InvalidParameterError(
+                    f"PlateModel.{name} must be > 0, a callable of x [mm], or None, got {value!r}")
+        if self.n_dofs > MAX_PLATE_DOFS:
+            raise InvalidParameterError(
+                f"PlateModel.mesh_size_mm={h!r} mm gives {self.n_dofs} DOFs, more than {MAX_PLATE_DOFS}")
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Elements along the length and along the height. [-]"""
+        return (max(1, math.ceil(self.wall.length_mm / self.mesh_size_mm - 1e-9)),
+                max(1, math.ceil(self.wall.height_mm / self.mesh_size_mm - 1e-9)))
+
+    @property
+    def n_dofs(self) -> int:
+        nx, ny = self.shape
+        return 4 * (nx + 1) * (ny + 1)
+
+    @property
+    def clamped(self) -> bool:
+        return self.base_rotation_stiffness_N_per_rad is None and self.base_translation_stiffness_N_per_mm2 is None
+
+    def thickness_at(self, x_mm, y_mm) -> np.ndarray:
+        if self.thickness is None:
+            return np.full(np.broadcast(x_mm, y_mm).shape, self.wall.thickness_mm)
+        return self.thickness.at(x_mm, y_mm)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class PlateSystem:
+    """Assembled plate on its free DOFs: K [N/mm-consistent], M [t-consistent], grid and DOF maps."""
+
+    stiffness: scipy.sparse.csr_matrix
+    mass: scipy.sparse.csr_matrix
+    free: np.ndarray            # global DOFs kept
+    global_to_free: np.ndarray  # -1 for fixed DOFs
+    x_nodes_mm: np.ndarray
+    y_nodes_mm: np.ndarray
+
+
+def _grid(model: PlateModel):
+    nx, ny = model.shape
+    return (np.linspace(-model.wall.length_mm, 0.0, nx + 1), np.linspace(-model.wall.height_mm, 0.0, ny + 1))
+
+
+def _element_dofs(nx: int, ny: int) -> np.ndarray:
+    """Global DOFs of each element (e = i*ny + j), local order 4*a + b. Shape (ne, 16)."""
+    i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    i, j = i.reshape(-1), j.reshape(-1)
+    a = np.arange(4)
+    ni = i[:, None, None] + (a // 2)[None, :, None]          # x node of local (a, b)
+    nj = j[:, None, None] + (a // 2)[None, None, :]          # y node
+    kind = (a % 2)[None, :, None] + 2 * (a % 2)[None, None, :]
+    return (4 * (ni * (ny + 1) + nj) + kind).reshape(len(i), 16)
+
+
+def _reference_operators(hx: float, hy: float, nu: float):
+    """Per-quadrature-point element energy and mass operators (nq, 16, 16), weights included."""
+    Hx, dHx, ddHx = hermite_1d(_G_XI, hx)
+    Hy, dHy, ddHy = hermite_1d(_G_XI, hy)
+    # qp index p*4+q <-> (xi_p, eta_q); basis index a*4+b
+    prod = lambda fx, fy: np.einsum("pa,qb->pqab", fx, fy).reshape(_GAUSS_POINTS**2, 16)
+    N, Bxx, Byy, Bxy = prod(Hx, Hy), prod(ddHx, Hy), prod(Hx, ddHy), prod(dHx, dHy)
+    w = np.outer(_G_W, _G_W).reshape(-1) * hx * hy
+    outer = lambda A, B: np.einsum("qi,qj->qij", A, B)
+    energy = (outer(Bxx, Bxx) + outer(Byy, Byy) + nu * (outer(Bxx, Byy) + outer(Byy, Bxx))
+              + 2.0 * (1.0 - nu) * outer(Bxy, Bxy))
+    return energy * w[:, None, None], outer(N, N) * w[:, None, None]
+
+
+def _edge_spring_matrix(spring: EdgeSpring, x_nodes: np.ndarray) -> np.ndarray:
+    """Element matrices int k(x) Hx_a Hx_c dx along the bottom edge, shape (nx, 4, 4)."""
+    hx = x_nodes[1] - x_nodes[0]
+    H, _, _ = hermite_1d(_G_XI, hx)
+    xq = x_nodes[:-1, None] + _G_XI[None, :] * hx                      # (nx, nq)
+    k = np.broadcast_to(np.asarray(spring(xq) if callable(spring) else spring, dtype=float), xq.shape)
+    if not (np.all(np.isfinite(k)) and np.all(k > 0)):
+        raise InvalidParameterError("PlateModel base spring must be finite and > 0 along the bottom edge")
+    return np.einsum("eq,q,qa,qc->eac", k, _G_W * hx, H, H)
+
+
+def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: EdgeSpring,
+                              kind: str = "rotation") -> scipy.sparse.csr_matrix:
+    """Stiffness of a spring per unit length along the bottom edge, on ``system``'s free DOFs.
+
+    Parameters
+    ----------
+    model : PlateModel
+        The model ``system`` was assembled from. [-]
+    system : PlateSystem
+        Assembled system; the spring's DOFs (w_y, w_xy for rotation; w, w_x for translation)
+        must be free in it. [-]
+    spring : float or callable
+        k(x) [N/rad for rotation, N/mm per mm for translation]. [-]
+    kind : {"rotation", "translation"}
+        Which edge DOFs the spring acts on. [-]
+    """
+    kinds = {"rotation": (2, 3), "translation": (0, 1)}[kind]
+    x_nodes = system.x_nodes_mm
+    nx, ny = model.shape
+    bottom = 4 * np.arange(nx + 1) * (ny + 1)
+    ks = _edge_spring_matrix(spring, x_nodes)
+    edge = system.global_to_free[np.stack([bottom[:-1] + kinds[0], bottom[:-1] + kinds[1],
+                                           bottom[1:] + kinds[0], bottom[1:] + kinds[1]], axis=1)]
+    if np.any(edge < 0):
+        raise InvalidParameterError(f"bottom-edge {kind} DOFs are clamped in this plate system")
+    n = system.free.size
+    return scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
+                                                     np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+
+
+def assemble_plate(model: PlateModel) -> PlateSystem:
+    """Assemble the plate's stiffness and consistent mass on the free DOFs (vectorized)."""
+    x_nodes, y_nodes = _grid(model)
+    nx, ny = model.shape
+    hx, hy = x_nodes[1] - x_nodes[0], y_nodes[1] - y_nodes[0]
+    wall = model.wall
+    energy, mass = _reference_operators(hx, hy, wall.poisson_ratio)
+    # thickness at every quadrature point of every element (e = i*ny + j)
+    ie, je = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    xq = x_nodes[ie.reshape(-1)][:, None] + np.repeat(_G_XI, _GAUSS_POINTS)[None, :] * hx
+    yq = y_nodes[je.reshape(-1)][:, None] + np.tile(_G_XI, _GAUSS_POINTS)[None, :] * hy
+    t = model.thickness_at(xq, yq)
+    D = wall.youngs_modulus_MPa * t**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
+    ke = (D @ energy.reshape(energy.shape[0], -1)).reshape(-1, 16, 16)
+    me = ((wall.density_t_per_mm3 * t) @ mass.reshape(mass.shape[0], -1)).reshape(-1, 16, 16)
+    dofs = _element_dofs(nx, ny)
+    rows = np.repeat(dofs, 16, axis=1).reshape(-1)
+    cols = np.tile(dofs, (1, 16)).reshape(-1)
+    n = model.n_dofs
+    K = scipy.sparse.csr_matrix((ke.reshape(-1), (rows, cols)), shape=(n, n))
+    M = scipy.sparse.csr_matrix((me.reshape(-1), (rows, cols)), shape=(n, n))
+    bottom = 4 * np.arange(nx + 1) * (ny + 1)                           # w DOF of bottom nodes
+    fixed = []
+    for spring, kinds in ((model.base_translation_stiffness_N_per_mm2, (0, 1)),
+                          (model.base_rotation_stiffness_N_per_rad, (2, 3))):
+        if spring is None:
+            fixed.extend((bottom[:, None] + np.array(kinds)[None, :]).reshape(-1))
+            continue
+        # w (kinds 0,1) or w_y (kinds 2,3) along the edge is a 1D Hermite field in x
+        ks = _edge_spring_matrix(spring, x_nodes)
+        edge = np.stack([bottom[:-1] + kinds[0], bottom[:-1] + kinds[1],
+                         bottom[1:] + kinds[0], bottom[1:] + kinds[1]], axis=1)
+        K = K + scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
+                                                           np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+    free = np.setdiff1d(np.arange(n), np.asarray(fixed, dtype=int))
+    g2f = np.full(n, -1)
+    g2f[free] = np.arange(free.size)
+    K = K[free][:, free].tocsr()
+    M = M[free][:, free].tocsr()
+    for arr in (free, g2f, x_nodes, y_nodes):
+        arr.flags.writeable = False
+    return PlateSystem(stiffness=K, mass=M, free=free, global_to_free=g2f, x_nodes_mm=x_nodes, y_nodes_mm=y_nodes)
+
+
+class _BandedCholesky:
+    """K = U^T U in LAPACK upper band storage; blocked forward/backward substitution."""
+
+    def __init__(self, K: scipy.sparse.csr_matrix):
+        coo = K.tocoo()
+        upper = coo.col >= coo.row
+        r, c, v = coo.row[upper], coo.col[upper], coo.data[upper]
+        self.n = K.shape[0]
+        self.bandwidth = b = int(np.max(c - r)) if r.size else 0
+        ab = np.zeros((b + 1, self.n))
+        np.add.at(ab, (b + r - c, c), v)
+        try:
+            with blas_threads(BLAS_THREADS):
+                self.ab = scipy.linalg.cholesky_banded(ab, lower=False, overwrite_ab=True, check_finite=False)
+        except np.linalg.LinAlgError as exc:
+            raise InvalidParameterError(f"plate stiffness matrix is not positive definite ({exc}); "
+                                        f"check the boundary conditions and thickness") from None
+        self.block = max(b, 64)
+
+    def _dense(self, rows: slice, cols: slice) -> np.ndarray:
+        """Dense block U[rows, cols] from the band storage."""
+        i = np.arange(rows.start, rows.stop)[:, None]
+        j = np.arange(cols.start, cols.stop)[None, :]
+        d = self.bandwidth + i - j
+        ok = (d >= 0) & (d <= self.bandwidth)
+        out = np.zeros(ok.shape)
+        out[ok] = self.ab[d[ok], np.broadcast_to(j, ok.shape)[ok]]
+        return out
+
+    def forward(self, B: np.ndarray, start: int = 0) -> np.ndarray:
+        """Solve U^T Y = B, given that B is zero above row ``start``."""
+        with blas_threads(BLAS_THREADS):
+            return self._forward(B, start)
+
+    def _forward(self, B: np.ndarray, start: int) -> np.ndarray:
+        Y = np.zeros_like(B)
+        s, b = self.block, self.bandwidth
+        r0 = (start // s) * s
+        while r0 < self.n:
+            r1 = min(self.n, r0 + s)
+            rhs = B[r0:r1].copy()
+            p0 = max(0, r0 - b)
+            if p0 < r0:
+                rhs -= self._dense(slice(p0, r0), slice(r0, r1)).T @ Y[p0:r0]
+            Y[r0:r1] = scipy.linalg.solve_triangular(self._dense(slice(r0, r1), slice(r0, r1)), rhs,
+                                                     trans="T", lower=False, check_finite=False)
+            r0 = r1
+        return Y
+
+    def solve(self, B: np.ndarray) -> np.ndarray:
+        """Solve K X = B (any number of columns)."""
+        with blas_threads(BLAS_THREADS):
+            return scipy.linalg.cho_solve_banded((self.ab, False), B, check_finite=False)
+
+
+class PlateStiffnessMap(StiffnessMap):
+    """Point stiffness of the Kirchhoff plate: unit point force, deflection at the same point. [N/mm]
+
+    The stiffness is 1 / (b^T K^-1 b) with b the point-evaluation vector of w at the
+    point (force and deflection normal to the wall, Zw). One factorization at
+    construction serves every query. On a rigidly clamped bottom edge it is +inf.
+
+    Parameters
+    ----------
+    model : PlateModel
+        The plate. [-]
+    """
+
+    name = "plate"
+
+    def __init__(self, model: PlateModel = PlateModel(), *, system: PlateSystem | None = None):
+        if not isinstance(model, PlateModel):
+            raise InvalidParameterError(f"PlateStiffnessMap needs a PlateModel, got {type(model).__name__}")
+        super().__init__(model.wall)
+        self.model = model
+        # ``system``: an already assembled system of this model (calibration re-uses its assembly)
+        self.system = assemble_plate(model) if system is None else system
+        self._chol = _BandedCholesky(self.system.stiffness)
+
+    # --- load vectors --------------------------------------------------------------------
+    def _point_rows(self, x_mm: np.ndarray, y_mm: np.ndarray):
+        """Free-DOF indices (m, 16) and values (m, 16) of point-evaluation vectors."""
+        sysm = self.system
+        xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
+        nx, ny = xn.size - 1, yn.size - 1
+        hx, hy = xn[1] - xn[0], yn[1] - yn[0]
+        x, y = x_mm.reshape(-1), y_mm.reshape(-1)
+        i = np.clip(((x - xn[0]) / hx).astype(int), 0, nx - 1)
+        j = np.clip(((y - yn[0]) / hy).astype(int), 0, ny - 1)
+        Hx, _, _ = hermite_1d(np.clip((x - xn[i]) / hx, 0, 1), hx)
+        Hy, _, _ = hermite_1d(np.clip((y - yn[j]) / hy, 0, 1), hy)
+        values = np.einsum("ma,mb->mab", Hx, Hy).reshape(-1, 16)
+        dofs = sysm.global_to_free[_element_dofs(nx, ny)[i * ny + j]]
+        values = np.where(dofs >= 0, values, 0.0)
+        return np.where(dofs >= 0, dofs, 0), values
+
+    def load_vector(self, x_mm: float, y_mm: float) -> np.ndarray:
+        """Free-DOF load vector of a unit normal point force at (x, y). [1 per DOF]"""
+        x, y = self.wall.check_points(x_mm, y_mm)
+        dofs, values = self._point_rows(np.atleast_1d(x), np.atleast_1d(y))
+        b = np.zeros(self.system.free.size)
+        np.add.at(b, dofs[0], values[0])
+        return b
+
+    def compliance_mm_per_N(self, x_mm, y_mm) -> np.ndarray:
+        """Point compliance b^T K^-1 b at validated or unvalidated points. [mm/N]"""
+        x, y = self.wall.check_points(x_mm, y_mm)
+        return self._compliance(x, y)
+
+    def _compliance(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        shape = x.shape
+        dofs, values = self._point_rows(x, y)
+        m = dofs.shape[0]
+        out = np.empty(m)
+        # sort by first DOF so each block's forward sweep starts as late as possible
+        start = np.where(values != 0, dofs, self.system.free.size).min(axis=1)
+        order = np.argsort(start, kind="stable")
+        n = self.system.free.size
+        for c0 in range(0, m, _RHS_CHUNK):
+            idx = order[c0:c0 + _RHS_CHUNK]
+            B = np.zeros((n, idx.size))
+            cols = np.broadcast_to(np.arange(idx.size)[:, None], dofs[idx].shape)
+            np.add.at(B, (dofs[idx], cols), values[idx])
+            first = int(min(start[idx].min(), n - 1))
+            Y = self._chol.forward(B, start=first)
+            out[idx] = np.einsum("ij,ij->j", Y, Y)
+        return out.reshape(shape)
+
+    def _evaluate(self, x_mm, y_mm):
+        with np.errstate(divide="ignore"):
+            return 1.0 / self._compliance(x_mm, y_mm)
+
+    # --- FE access for modal analysis --------------------------------------------------
+    def fe_matrices(self):
+        """(K, M) on the free DOFs. [N/mm, t]"""
+        return self.system.stiffness, self.system.mass
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """K^-1 rhs with the stored factorization. [mm]"""
+        return self._chol.solve(rhs)
+
+    def describe(self) -> dict:
+        m = self.model
+        nx, ny = m.shape
+        return {"model": self.name, "element": "Bogner-Fox-Schmit Kirchhoff plate", "mesh_size_mm": m.mesh_size_mm,
+                "elements": [nx, ny], "dofs": int(self.system.free.size),
+                "bandwidth": self._chol.bandwidth, "clamp": "rigid" if m.clamped else "elastic",
+                "youngs_modulus_MPa": m.wall.youngs_modulus_MPa, "poisson_ratio": m.wall.poisson_ratio,
+                "thickness": (m.thickness.describe() if m.thickness is not None
+                              else {"uniform_mm": m.wall.thickness_mm}),
+                "stiffness_definition": "unit point force normal to the wall, deflection at the same point"}
+
+
+def plate_map(wall: Wall = Wall(), mesh_size_mm: float = DEFAULT_PLATE_MESH_MM, *,
+              thickness: ThicknessField | None = None) -> PlateStiffnessMap:
+    """Convenience: the clamped plate of ``wall`` with this mesh size and thickness field."""
+    return PlateStiffnessMap(PlateModel(wall=wall, mesh_size_mm=mesh_size_mm, thickness=thickness))
+
+
+def top_edge_line_stiffness(plate: PlateStiffnessMap) -> float:
+    """Total force over mean deflection for a uniform line load along the free top edge. [N/mm]
+
+    For a wide plate this approaches the beam's 3EI/H^3 (times 1/(1 - nu^2) in pure
+    cylindrical bending); the tests use it to tie the plate to the beam.
+    """
+    sysm = plate.system
+    xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
+    nx, ny = xn.size - 1, yn.size - 1
+    hx = xn[1] - xn[0]
+    L = xn[-1] - xn[0]
+    # phi_ab = int Hx_a dx along the top (eta = 1: only b = 2, the w DOF of the top nodes)
+    phi_x = hx * np.array([0.5, hx / 12.0, 0.5, -hx / 12.0])
+    dofs = _element_dofs(nx, ny)[np.arange(nx) * ny + (ny - 1)][:, [2, 6, 10, 14]]   # (a, b=2)
+    phi = np.zeros(sysm.free.size)
+    fd = sysm.global_to_free[dofs]
+    np.add.at(phi, fd[fd >= 0], np.broadcast_to(phi_x, fd.shape)[fd >= 0])
+    mean_deflection_per_N = phi @ plate.solve(phi) / L**2
+    return float(1.0 / mean_deflection_per_N)
+
+
+def _build_plate(wall, *, mesh_size_mm=None, thickness=None):
+    """Registry factory (stiffness.registry)."""
+    return PlateStiffnessMap(PlateModel(wall=wall, mesh_size_mm=mesh_size_mm or DEFAULT_PLATE_MESH_MM,
+                                        thickness=thickness))

@@ -1,0 +1,94 @@
+"""Calibration of the plate to D.2 Table 1: closed-form check, residuals, ratio, round trip, errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+from stiffness.calibrated import (PARAMETER_NAMES, CalibratedStiffnessMap, calibrate_plate, calibrated_map,
+                                  calibrated_plate_model)
+from stiffness.plate import PlateStiffnessMap
+from stiffness.maps import Wall
+from thinwall.errors import FitError, InvalidParameterError
+
+D2_X = np.array([-10.0, -67.5, -125.0, -182.5, -240.0])
+D2_K = np.array([2500.0, 3333.0, 5000.0, 3333.0, 2500.0])
+
+
+@pytest.fixture(scope="module")
+def scale_fit():
+    return calibrate_plate(free=("modulus_scale",))
+
+
+def test_scale_only_fit_matches_closed_form(scale_fit):
+    # compliance is nominal/scale, so the weighted least-squares 1/scale is sum(c_nom c_meas)/sum(c_nom^2)
+    c_nom = 1 / scale_fit.nominal_N_per_mm
+    inv_scale = np.sum(c_nom / D2_K) / np.sum(c_nom**2)
+    assert scale_fit.parameters["modulus_scale"] == pytest.approx(1 / inv_scale, rel=1e-6)
+    # not exact: the fit stands for "rigid" with a clamp compliance floor of 1e-6 H/D, which is not scaled
+    assert np.allclose(scale_fit.predicted_N_per_mm, scale_fit.nominal_N_per_mm / inv_scale, rtol=1e-4)
+
+
+def test_scale_only_residuals_within_rounding(scale_fit):
+    # D.2's compliances are rounded to 0.1 um/N (sigma = 0.029 um/N); the fitted residuals lie within
+    # 2 sigma of that rounding, chi^2 = 7.3 for 4 degrees of freedom
+    r = (1 / scale_fit.predicted_N_per_mm - 1 / D2_K) / scale_fit.compliance_sigma_mm_per_N
+    assert np.all(np.abs(r) < 2.0)
+    assert scale_fit.chi_square == pytest.approx(np.sum(r**2), rel=1e-9)
+    assert scale_fit.degrees_of_freedom == 4
+    assert 0 < scale_fit.standard_deviation["modulus_scale"] < 0.1
+    assert scale_fit.residuals_N_per_mm == pytest.approx(scale_fit.predicted_N_per_mm - D2_K)
+
+
+def test_center_edge_ratio_reported(scale_fit):
+    # measured 2:1; the nominal clamped plate already gives 1.92 (free side edges), a uniform E scale
+    # cannot change it
+    ratio = scale_fit.center_edge_ratio
+    assert ratio["measured"] == pytest.approx(2.0)
+    assert ratio["nominal_plate"] == pytest.approx(1.922, abs=0.005)
+    assert ratio["calibrated"] == pytest.approx(ratio["nominal_plate"], rel=1e-6)
+
+
+def test_full_model_is_nested_and_reports_bounds(scale_fit):
+    full = calibrate_plate()
+    assert full.free == PARAMETER_NAMES
+    assert full.chi_square <= scale_fit.chi_square + 1e-9        # nested model cannot fit worse
+    assert full.degrees_of_freedom == 2
+    for name in full.at_bound:                                   # no two-sided sigma at a bound
+        assert math.isnan(full.standard_deviation[name])
+    d = full.as_dict()
+    assert set(d) >= {"parameters", "standard_deviation", "correlation", "points", "center_edge_ratio"}
+
+
+def test_round_trip_recovers_known_parameters():
+    # synthetic measurements from known parameters at two heights are recovered by the fit
+    wall = Wall()
+    truth = (1.2, 0.1, 0.6)
+    x = np.tile(D2_X, 2)
+    y = np.repeat([-6.0, -40.0], 5)
+    k = PlateStiffnessMap(calibrated_plate_model(wall, truth, mesh_size_mm=20.0)).stiffness_N_per_mm(x, y)
+    fit = calibrate_plate(wall, x_mm=x, y_mm=y, stiffness_N_per_mm=k, fit_mesh_size_mm=20.0)
+    got = [fit.parameters[n] for n in PARAMETER_NAMES]
+    assert np.allclose(got, truth, rtol=1e-3, atol=1e-4)
+    assert np.max(np.abs(fit.relative_residuals)) < 1e-6
+
+
+def test_calibrated_map_and_registry():
+    m = calibrated_map()
+    assert isinstance(m, CalibratedStiffnessMap) and m.name == "calibrated"
+    k = m.stiffness_N_per_mm(D2_X, -6.0)
+    assert np.allclose(k, m.calibration.predicted_N_per_mm, rtol=2e-3)   # 5 mm map vs 10 mm fit mesh
+    assert m.describe()["calibration"]["free"] == ["modulus_scale"]
+
+
+def test_bad_inputs():
+    with pytest.raises(FitError, match="at least 3 measured points"):
+        calibrate_plate(x_mm=[-10, -125], y_mm=[-6, -6], stiffness_N_per_mm=[1, 2])
+    with pytest.raises(InvalidParameterError, match="free parameters"):
+        calibrate_plate(free=("youngs",))
+    with pytest.raises(InvalidParameterError, match="together"):
+        calibrate_plate(x_mm=[-10.0])
+    with pytest.raises(InvalidParameterError, match="> 0 N/mm"):
+        calibrate_plate(x_mm=[-10.0], y_mm=[-6.0], stiffness_N_per_mm=[-1.0], free=("modulus_scale",))
+    with pytest.raises(InvalidParameterError, match="clamp compliances"):
+        calibrated_plate_model(Wall(), (1.0, -1.0, 0.0))

@@ -1,0 +1,122 @@
+"""``thinwall geometry``: part meshes (the thesis's T-profile, pocketed walls) and their thickness fields."""
+
+from __future__ import annotations
+
+import argparse
+
+from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float
+from thinwall.errors import InvalidParameterError
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "geometry", help="write the T-profile mesh or a pocketed wall; measure a mesh's wall thickness",
+        description="Watertight part meshes in the workpiece frame [mm] (Xw 0..-length, Yw 0 top .. -height "
+        "top of the flange, wall between Zw = 0 and Zw = thickness).")
+    sub = parser.add_subparsers(dest="geometry_command", metavar="WHAT")
+    sub.required = True
+    t = sub.add_parser("tprofile", help="the thesis's T-profile (wall plus flange) as a watertight mesh",
+                       description="T-profile of Fig 3.4: 250 x 101.6 x 9.5 mm wall on a flange (default "
+                       "101.6 mm wide, 9.5 mm thick, below the wall, centred on it: a standard 4 x 4 x 3/8 in tee).",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _wall_options(t)
+    t.add_argument("--flange-width", type=positive_float("--flange-width"), default=101.6, help="[mm]")
+    t.add_argument("--flange-thickness", type=positive_float("--flange-thickness"), default=9.5, help="[mm]")
+    t.add_argument("--out", required=True, metavar="FILE.stl", help="mesh file (.stl, .ply, .obj, .off, .glb)")
+    add_common_options(t)
+    t.set_defaults(func=run_tprofile)
+    p = sub.add_parser("pocket", help="a wall with one rectangular pocket on its face (for --geometry tests)",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _wall_options(p)
+    p.add_argument("--pocket", required=True, metavar="X0,X1,Y0,Y1,DEPTH",
+                   help="pocket x range, y range and depth [mm]; write --pocket=-150,-100,-40,-10,4")
+    p.add_argument("--out", required=True, metavar="FILE.stl", help="mesh file")
+    add_common_options(p)
+    p.set_defaults(func=run_pocket)
+    th = sub.add_parser("thickness", help="thickness field of a watertight mesh over the wall (ray casting)",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _wall_options(th)
+    th.add_argument("mesh", metavar="FILE", help="watertight mesh in the workpiece frame [mm]")
+    th.add_argument("--spacing", type=positive_float("--spacing"), default=2.0, help="grid spacing [mm]")
+    th.add_argument("--csv", metavar="FILE", help="write x_mm,y_mm,thickness_mm")
+    add_common_options(th)
+    th.set_defaults(func=run_thickness)
+
+
+def _wall_options(parser) -> None:
+    parser.add_argument("--length", type=positive_float("--length"), default=250.0, help="wall length [mm]")
+    parser.add_argument("--height", type=positive_float("--height"), default=101.6, help="wall height [mm]")
+    parser.add_argument("--thickness", type=positive_float("--thickness"), default=9.5, help="wall thickness [mm]")
+
+
+def _wall(args):
+    from stiffness.maps import Wall
+    return Wall(length_mm=args.length, height_mm=args.height, thickness_mm=args.thickness)
+
+
+def _write_mesh(args, mesh, extra: dict) -> int:
+    from pathlib import Path
+
+    from stiffness.geometry import MESH_FORMATS, mesh_bytes
+    from thinwall.outputs import atomic_write_bytes
+
+    fmt = Path(args.out).suffix.lower().lstrip(".")
+    if fmt not in MESH_FORMATS:
+        raise InvalidParameterError(f"--out: {args.out}: format must be one of {', '.join(MESH_FORMATS)}")
+    data = mesh_bytes(mesh, fmt)
+    atomic_write_bytes(args.out, data, force=args.force)
+    payload = {"file": args.out, "watertight": bool(mesh.is_watertight), "volume_mm3": float(mesh.volume),
+               "faces": int(len(mesh.faces)), "bounds_mm": mesh.bounds.tolist(), **extra}
+    emit(args, payload, f"wrote {args.out}: {len(mesh.faces)} triangles, watertight {mesh.is_watertight}, "
+                        f"volume {mesh.volume:.6g} mm^3")
+    return 0
+
+
+def run_tprofile(args) -> int:
+    from stiffness.geometry import tprofile_mesh
+    from thinwall.outputs import check_writable
+
+    check_writable(args.out, force=args.force)
+    mesh = tprofile_mesh(_wall(args), flange_width_mm=args.flange_width, flange_thickness_mm=args.flange_thickness)
+    return _write_mesh(args, mesh, {"flange_width_mm": args.flange_width,
+                                    "flange_thickness_mm": args.flange_thickness})
+
+
+def run_pocket(args) -> int:
+    import numpy as np
+
+    from stiffness.geometry import stepped_wall_mesh
+    from thinwall.outputs import check_writable
+
+    check_writable(args.out, force=args.force)
+    wall = _wall(args)
+    x0, x1, y0, y1, depth = parse_float_list(args.pocket, option="--pocket", count=5)
+    (x0, x1), (y0, y1) = sorted((x0, x1)), sorted((y0, y1))
+    if not (-wall.length_mm < x0 < x1 < 0 and -wall.height_mm < y0 < y1 < 0):
+        raise InvalidParameterError(f"--pocket: the pocket must lie strictly inside the wall "
+                                    f"(x in (-{wall.length_mm:g}, 0), y in (-{wall.height_mm:g}, 0) mm)")
+    if not 0 < depth < wall.thickness_mm:
+        raise InvalidParameterError(f"--pocket: depth must lie in (0, {wall.thickness_mm:g}) mm, got {depth:g}")
+    t = np.full((3, 3), wall.thickness_mm)
+    t[1, 1] = wall.thickness_mm - depth
+    mesh = stepped_wall_mesh([-wall.length_mm, x0, x1, 0.0], [-wall.height_mm, y0, y1, 0.0], t)
+    return _write_mesh(args, mesh, {"pocket_mm": [x0, x1, y0, y1, depth]})
+
+
+def run_thickness(args) -> int:
+    import numpy as np
+
+    from stiffness.geometry import load_mesh, thickness_field_from_mesh
+    from thinwall.outputs import atomic_write_text, check_writable
+
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    field = thickness_field_from_mesh(load_mesh(args.mesh), _wall(args), spacing_mm=args.spacing, name=args.mesh)
+    if args.csv:
+        X, Y = np.meshgrid(field.x_mm, field.y_mm)
+        rows = ["x_mm,y_mm,thickness_mm"] + [f"{a:.6g},{b:.6g},{c:.6g}" for a, b, c in
+                                              zip(X.reshape(-1), Y.reshape(-1), field.thickness_mm.reshape(-1))]
+        atomic_write_text(args.csv, "\n".join(rows) + "\n", force=args.force)
+    emit(args, field.describe(), f"{args.mesh}: thickness {field.min_mm:.4g} .. {field.max_mm:.4g} mm on a "
+                                 f"{field.x_mm.size} x {field.y_mm.size} grid" + (f"; wrote {args.csv}" if args.csv else ""))
+    return 0
