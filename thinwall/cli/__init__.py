@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
+import re
 import sys
 
 from thinwall import __version__
@@ -20,7 +22,13 @@ __all__ = ["main", "build_parser"]
 
 
 class _OneLineParser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (the usage is in --help)."""
+    """argparse, but a usage error is one line (the usage is in --help), and a value
+    that starts with a minus and a digit is a value: workpiece coordinates are
+    negative (``--points -10,-6;-125,-6``, ``--x -10,-125``)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message):  # noqa: D401 - argparse API
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
@@ -59,6 +67,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("thinwall: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `thinwall ... --json | head`: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover
