@@ -1,0 +1,205 @@
+"""Contact between the support and the wall, and the geometry that breaks it (thesis §4.3.4.3).
+
+The support (a ball caster) can only push. Two things end the contact the
+controllers rely on, and a run reports both instead of failing:
+
+* ``support_force_zero``: the controller withdrew the push to zero (a
+  caster cannot pull), so the support force Fs = k dz is 0;
+* ``cutting_force_zero``: the cutting force that presses the wall onto the
+  support (Fz > 0 with the negative helix, §3.2.3.2, §4.3.1) drops to zero
+  between teeth. This is the FMM failure of §4.3.4.3 (Fig 4.23: "the cutting
+  forces quickly oscillate between 53.5 N and 0 N"): with nothing pressing
+  the wall onto the caster, a force-minimising controller withdraws the
+  robot. The thesis counts it as a loss of contact only for the controllers
+  that balance the cutting force (FMM; "not a problem with TCM"), so
+  :attr:`ContactReport.contact_lost` does the same; the event is listed for
+  every controller. (In peripheral milling the force comes in pulses and is
+  zero between them for any cut narrower than the tooth pitch.)
+
+Geometric criterion. A flute touches the work over its engaged arc
+acos(1 - 2b/D) (up or down milling alike), and the helix spreads that contact
+over a further lag 2 tan|beta| a/D along the depth (Eq 3.3). The cutting
+force never vanishes while the next flute enters before the previous one has
+left, i.e. while
+
+    acos(1 - 2 b/D) + 2 tan|beta| a / D  >=  2 pi / N,
+
+so the critical radial immersion is b/D = (1 - cos(2 pi/N - 2 tan|beta| a/D))/2.
+For Table 4.2 (N = 3, beta = -35 deg, a = 2 mm, D = 12 mm) that is 64.31 %:
+between the 64 % that failed and the 65 % that worked in Table 4.5. The
+discretised force model cuts the depth into discs whose centres span
+a - a/n_discs, so its own threshold is slightly higher and tends to 64.31 %
+as the discs get thinner; :func:`min_force_over_period` evaluates it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from thinwall.errors import InvalidParameterError
+
+__all__ = ["ContactEvent", "ContactReport", "EngagementGeometry", "engagement_geometry",
+           "critical_radial_immersion_pct", "min_force_over_period", "CONTACT_EVENT_KINDS"]
+
+CONTACT_EVENT_KINDS = {
+    "support_force_zero": "the support withdrew: push <= 0, support force 0 (a caster cannot pull)",
+    "cutting_force_zero": "the cutting force pressing the wall onto the support reached 0",
+    "tool_out_of_cut": "the wall was pushed out of the tool's reach (effective depth 0)",
+}
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ContactEvent:
+    """One kind of contact loss during a run.
+
+    Parameters
+    ----------
+    kind : str
+        A key of :data:`CONTACT_EVENT_KINDS`. [-]
+    first_time_s : float
+        First time it happened, from the start of the pass. [s]
+    first_s_mm, first_x_mm, first_y_mm : float
+        Where: distance along the path and workpiece coordinates. [mm]
+    samples : int
+        Samples at which it held (0 if only the fine angle check found it). [-]
+    fraction : float
+        Fraction of the pass's samples. [-]
+    detected_by : str
+        "samples" or "fine angle check" (zero-force gaps narrower than the sampling). [-]
+    """
+
+    kind: str
+    first_time_s: float
+    first_s_mm: float
+    first_x_mm: float
+    first_y_mm: float
+    samples: int
+    fraction: float
+    detected_by: str = "samples"
+
+    @property
+    def description(self) -> str:
+        return CONTACT_EVENT_KINDS[self.kind]
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind, "description": self.description, "first_time_s": self.first_time_s,
+                "first_s_mm": self.first_s_mm, "first_x_mm": self.first_x_mm, "first_y_mm": self.first_y_mm,
+                "samples": self.samples, "fraction": self.fraction, "detected_by": self.detected_by}
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ContactReport:
+    """Contact monitoring of one run.
+
+    Parameters
+    ----------
+    events : tuple of ContactEvent
+        What happened (empty if contact held). [-]
+    supported : bool
+        False for the unsupported run, where there is no contact to lose. [-]
+    relies_on_cutting_force : bool
+        The controller balances the cutting force (FMM), so a zero cutting force
+        loses the contact (module docstring). [-]
+    """
+
+    events: tuple = ()
+    supported: bool = True
+    relies_on_cutting_force: bool = False
+
+    @property
+    def contact_lost(self) -> bool:
+        kinds = {"support_force_zero"} | ({"cutting_force_zero"} if self.relies_on_cutting_force else set())
+        return self.supported and any(e.kind in kinds for e in self.events)
+
+    def event(self, kind: str) -> ContactEvent | None:
+        return next((e for e in self.events if e.kind == kind), None)
+
+    def as_dict(self) -> dict:
+        return {"contact_lost": self.contact_lost, "supported": self.supported,
+                "relies_on_cutting_force": self.relies_on_cutting_force,
+                "events": [e.as_dict() for e in self.events]}
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class EngagementGeometry:
+    """Angular extent of one flute's contact against the tooth pitch. [deg]"""
+
+    engaged_arc_deg: float
+    helix_lag_deg: float
+    pitch_deg: float
+
+    @property
+    def contact_span_deg(self) -> float:
+        return self.engaged_arc_deg + self.helix_lag_deg
+
+    @property
+    def gap_deg(self) -> float:
+        """Rotation per pitch with no flute in the cut (0 if the force never vanishes). [deg]"""
+        return max(0.0, self.pitch_deg - self.contact_span_deg)
+
+    @property
+    def continuous(self) -> bool:
+        return self.contact_span_deg >= self.pitch_deg
+
+
+def engagement_geometry(tool, radial_depth_mm: float, axial_depth_mm: float) -> EngagementGeometry:
+    """Engaged arc acos(1 - 2b/D), helix lag 2 tan|beta| a/D and the largest tooth pitch. [deg]"""
+    if not (radial_depth_mm > 0 and axial_depth_mm > 0):
+        raise InvalidParameterError("engagement geometry needs radial and axial depths > 0 mm")
+    ratio = min(1.0, radial_depth_mm / tool.diameter_mm)
+    arc = math.acos(1.0 - 2.0 * ratio)
+    lag = 2.0 * math.tan(math.radians(abs(tool.helix_deg))) * axial_depth_mm / tool.diameter_mm
+    pitch = max(tool.pitch_deg) if tool.pitch_deg is not None else 360.0 / tool.flutes
+    return EngagementGeometry(engaged_arc_deg=math.degrees(arc), helix_lag_deg=math.degrees(lag), pitch_deg=pitch)
+
+
+def critical_radial_immersion_pct(tool, axial_depth_mm: float) -> float:
+    """Radial immersion b/D below which the cutting force drops to zero between teeth. [%]
+
+    0 if the helix lag alone covers the pitch; 100 if even slotting leaves a gap.
+    """
+    pitch = math.radians(max(tool.pitch_deg) if tool.pitch_deg is not None else 360.0 / tool.flutes)
+    lag = 2.0 * math.tan(math.radians(abs(tool.helix_deg))) * axial_depth_mm / tool.diameter_mm
+    needed = pitch - lag   # engaged arc the flute must cover itself
+    if needed <= 0:
+        return 0.0
+    if needed >= math.pi:
+        return 100.0
+    return 100.0 * (1.0 - math.cos(needed)) / 2.0
+
+
+def min_force_over_period(process, depth_mm: float, *, angle_step_deg: float = 0.02,
+                          disc_height_mm: float = 0.01) -> float:
+    """Smallest deflecting force over one force period at a constant depth, finely sampled. [N]
+
+    Calls :func:`forcecoef.model.cutting_forces` directly (not the table), with
+    angle steps far below the zero-force gaps of §4.3.4.3 (a fraction of a degree).
+
+    Parameters
+    ----------
+    process : controllers.process.Process
+        The cut (its depth of the deflecting kind is replaced by ``depth_mm``). [-]
+    depth_mm : float
+        Effective axial (face) or radial (peripheral) depth. [mm]
+    angle_step_deg : float
+        Angle spacing. [deg]
+    disc_height_mm : float
+        Axial disc height of the force model. [mm]
+    """
+    from controllers.forcetable import force_period_rad
+    from forcecoef.model import cutting_forces
+
+    if depth_mm <= 0:
+        return 0.0
+    period = force_period_rad(process.tool)
+    phi = np.arange(int(math.ceil(math.degrees(period) / angle_step_deg))) * math.radians(angle_step_deg)
+    axial = depth_mm if process.depth_kind == "axial" else process.cut.axial_depth_mm
+    radial = depth_mm if process.depth_kind == "radial" else process.cut.radial_depth_mm
+    n_discs = max(10, int(math.ceil(axial / disc_height_mm)))
+    forces = cutting_forces(phi, tool=process.tool, coefficients=process.coefficients,
+                            feed_mm_per_tooth=process.cut.feed_mm_per_tooth, axial_depth_mm=axial,
+                            radial_depth_mm=radial, milling=process.cut.milling, n_discs=n_discs)
+    return float(np.min(forces[{"Fx": 0, "Fy": 1, "Fz": 2}[process.component]]))

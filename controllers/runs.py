@@ -1,0 +1,205 @@
+"""One controller run as the command line and the studies ask for it.
+
+:func:`run_controller` builds the process, stiffness map, path and
+position-error profile from names, runs the controller and the unsupported
+baseline on the same pass, and returns a :class:`ControlRun` whose
+``payload()`` holds the keys of ``thinwall control --json``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+from controllers.loop import ControllerConfig, PassResult, SimulationSettings, simulate_pass
+from controllers.pid import PIDGains
+from controllers.position_error import position_error_case
+from controllers.process import Process, face_process, peripheral_process
+from controllers.registry import controller_spec
+from thinwall.errors import InvalidParameterError, UnknownModelError
+
+__all__ = ["RunSpec", "ControlRun", "run_controller", "stiffness_for", "default_stiffness_model",
+           "improvement_pct", "JSON_KEYS"]
+
+#: Keys ``thinwall control --json`` always prints (issue 5), in order.
+JSON_KEYS = ("controller", "case", "mean_sle_mm", "improvement_pct", "mean_support_force_N",
+             "max_support_force_N", "mean_push_mm", "contact_lost", "rise_time_s", "settling_time_s")
+
+
+def default_stiffness_model(path: str) -> str:
+    """The thesis's map for a path: the measured parabola for straight passes, the separable map otherwise."""
+    return "measured" if path == "straight" else "separable"
+
+
+@lru_cache(maxsize=8)
+def _base_map(name: str):
+    from stiffness import build_map
+
+    return build_map(name)
+
+
+def stiffness_for(model: str, multiple: float = 1.0):
+    """A stiffness map by model name, times a stiffness multiple (thesis Eq 4.4). [N/mm]"""
+    base = _base_map(model)
+    return base if multiple == 1.0 else base.scaled(multiple)
+
+
+def improvement_pct(sle_mm: float, unsupported_sle_mm: float) -> float:
+    """Improvement over the unsupported mean SLE, as the thesis's tables count it (signed). [%]"""
+    if unsupported_sle_mm == 0:
+        return math.nan
+    return 100.0 * (1.0 - sle_mm / unsupported_sle_mm)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RunSpec:
+    """What to run.
+
+    Parameters
+    ----------
+    controller : str
+        Registry name. [-]
+    case : int
+        Position-error case 0, 1 or 2 (§4.3.3; Case 2 RECONSTRUCTED). [-]
+    path : str
+        "straight", "rectangle" or "circle". [-]
+    stiffness_model : str or None
+        A :func:`stiffness.build_map` name; None = the thesis's map for the path. [-]
+    stiffness_multiple : float
+        Multiple of the map (Eq 4.4). [-]
+    force_limit_N : float or None
+        Safe-mode support-force limit; None = normal mode. [N]
+    radial_immersion_pct : float
+        b/D for face milling, in (0, 100]. [%]
+    target_force_N : float or None
+        FCM set-point. [N]
+    gains : PIDGains or None
+        None = the thesis's gains. [-]
+    position_error_estimate : str
+        What the planner knows: "exact", "mean" or "none". [-]
+    operation : str
+        "face" (Table 4.2) or "peripheral" (Table 4.1). [-]
+    """
+
+    controller: str = "none"
+    case: int = 0
+    path: str = "straight"
+    stiffness_model: str | None = None
+    stiffness_multiple: float = 1.0
+    force_limit_N: float | None = None
+    radial_immersion_pct: float = 100.0
+    target_force_N: float | None = None
+    gains: PIDGains | None = None
+    position_error_estimate: str = "mean"
+    operation: str = "face"
+
+    def __post_init__(self):
+        controller_spec(self.controller)
+        from stiffness.paths import available_paths
+
+        if self.path not in available_paths():
+            raise UnknownModelError(f"unknown path {self.path!r}; known paths: {', '.join(available_paths())}")
+        if isinstance(self.case, bool) or self.case not in (0, 1, 2):
+            raise UnknownModelError(f"unknown position-error case {self.case!r}; known cases: 0, 1, 2")
+        if not (math.isfinite(self.stiffness_multiple) and self.stiffness_multiple > 0):
+            raise InvalidParameterError(f"stiffness multiple must be > 0, got {self.stiffness_multiple!r}")
+        if self.force_limit_N is not None and not (math.isfinite(self.force_limit_N) and self.force_limit_N > 0):
+            raise InvalidParameterError(f"force limit must be > 0 N, got {self.force_limit_N!r}")
+        if not (math.isfinite(self.radial_immersion_pct) and 0 < self.radial_immersion_pct <= 100):
+            raise InvalidParameterError(
+                f"radial immersion must lie in (0, 100] %, got {self.radial_immersion_pct!r}")
+        if self.operation not in ("face", "peripheral"):
+            raise UnknownModelError(f"unknown operation {self.operation!r}; known: face, peripheral")
+
+    @property
+    def stiffness(self) -> str:
+        return self.stiffness_model or default_stiffness_model(self.path)
+
+    def config(self, controller: str | None = None) -> ControllerConfig:
+        name = controller or self.controller
+        spec = controller_spec(name)
+        return ControllerConfig(controller=name, gains=self.gains if spec.has_feedback else None,
+                                target_force_N=self.target_force_N, force_limit_N=self.force_limit_N,
+                                position_error_estimate=self.position_error_estimate)
+
+
+@lru_cache(maxsize=32)
+def _process(operation: str, immersion: float) -> Process:
+    if operation == "peripheral":
+        return peripheral_process()
+    return face_process(immersion)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ControlRun:
+    """A run and its unsupported baseline on the same pass."""
+
+    spec: RunSpec
+    result: PassResult
+    unsupported: PassResult
+
+    @property
+    def improvement_pct(self) -> float:
+        return improvement_pct(float(self.result.surface_sle_mm.mean()), float(self.unsupported.surface_sle_mm.mean()))
+
+    def payload(self) -> dict:
+        """The ``--json`` record: :data:`JSON_KEYS` first, then details."""
+        summary = self.result.summary()
+        base = {"controller": self.spec.controller, "case": self.spec.case,
+                "mean_sle_mm": summary["mean_sle_mm"], "improvement_pct": self.improvement_pct,
+                "mean_support_force_N": summary["mean_support_force_N"],
+                "max_support_force_N": summary["max_support_force_N"], "mean_push_mm": summary["mean_push_mm"],
+                "contact_lost": summary["contact_lost"], "rise_time_s": summary["rise_time_s"],
+                "settling_time_s": summary["settling_time_s"]}
+        extra = {
+            "operation": self.spec.operation, "path": self.spec.path, "stiffness_model": self.spec.stiffness,
+            "stiffness_multiple": self.spec.stiffness_multiple, "force_limit_N": self.spec.force_limit_N,
+            "radial_immersion_pct": self.spec.radial_immersion_pct,
+            "position_error": self.result.position_error,
+            "position_error_reconstructed": "RECONSTRUCTED" in self.result.position_error,
+            "position_error_estimate": self.spec.position_error_estimate,
+            "unsupported_mean_sle_mm": float(self.unsupported.surface_sle_mm.mean()),
+            "rms_sle_mm": summary["rms_sle_mm"], "max_abs_sle_mm": summary["max_abs_sle_mm"],
+            "mean_cutting_force_N": summary["mean_cutting_force_N"],
+            "mean_stiffness_N_per_mm": summary["mean_stiffness_N_per_mm"],
+            "gains": self.result.gains.as_dict() if self.result.gains else None,
+            "contact": self.result.contact.as_dict(),
+            "step": self.result.step.as_dict() if self.result.step else None,
+            "duration_s": summary["duration_s"], "periods": summary["periods"],
+            "converged": summary["converged"], "notes": list(self.result.notes),
+        }
+        return {**base, **extra}
+
+
+def _inputs(spec: RunSpec):
+    from stiffness.paths import path_by_name
+
+    process = _process(spec.operation, float(spec.radial_immersion_pct))
+    stiffness = stiffness_for(spec.stiffness, spec.stiffness_multiple)
+    return process, stiffness, path_by_name(spec.path), position_error_case(spec.case)
+
+
+def run_controller(spec: RunSpec, settings: SimulationSettings = SimulationSettings(), *,
+                   path=None) -> ControlRun:
+    """Run ``spec`` and the unsupported baseline on the same pass.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        What to run. [-]
+    settings : SimulationSettings
+        Numerics (period, integrator, ...). [-]
+    path : stiffness.paths.ToolPath or None
+        Overrides ``spec.path`` with an explicit path (e.g. the first 5 mm of the pass). [-]
+    """
+    process, stiffness, named_path, error = _inputs(spec)
+    path = named_path if path is None else path
+    result = simulate_pass(process, stiffness, path, position_error=error, controller=spec.config(),
+                           settings=settings)
+    if spec.controller == "none":
+        baseline = result
+    else:
+        baseline = simulate_pass(process, stiffness, path, position_error=error,
+                                 controller=ControllerConfig(controller="none"), settings=settings)
+    return ControlRun(spec=spec, result=result, unsupported=baseline)
