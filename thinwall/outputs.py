@@ -22,6 +22,8 @@ __all__ = ["check_writable", "atomic_write_text", "atomic_write_bytes", "new_out
 def check_writable(path, *, force: bool = False) -> Path:
     """Raise before any work is written if ``path`` exists and ``force`` is False."""
     path = Path(path)
+    if path.is_dir():  # --force replaces files, never a folder (os.replace would fail after the work)
+        raise OutputExistsError(f"{path}: is a folder, not a file name")
     if path.exists() and not force:
         raise OutputExistsError(f"{path}: exists; pass --force to overwrite it")
     if not path.parent.exists():

@@ -1,0 +1,50 @@
+"""The Markdown version of a report (``report.md``): figures linked from ``figures/``."""
+
+from __future__ import annotations
+
+from reports.tables import frame_to_markdown
+
+__all__ = ["render_markdown"]
+
+
+def _section_md(section) -> str:
+    parts = [f"## {section.title}", ""]
+    if not section.available:
+        parts += [f"> **not available:** {section.unavailable}", ""]
+        return "\n".join(parts)
+    if section.intro:
+        parts += [section.intro, ""]
+    if section.notes:
+        parts += ["### Findings and notes", ""]
+        parts += [f"- {note}" for note in section.notes]
+        parts.append("")
+    if section.figures:
+        parts += ["### Figures", ""]
+        for fig in section.figures:
+            parts += [f"![{fig.name}](figures/{fig.name}.png)", "",
+                      f"*{fig.name}.* {fig.full_caption}", ""]
+    if section.tables:
+        parts += ["### Tables", ""]
+        for table in section.tables:
+            parts += [f"**{table.name}:** {table.full_caption} ([CSV](tables/{table.name}.csv))", "",
+                      frame_to_markdown(table.frame, table.digits), ""]
+    return "\n".join(parts)
+
+
+def render_markdown(report) -> str:
+    """The whole Markdown document for a :class:`reports.build.BuiltReport`. [-]"""
+    meta = report.meta
+    head = [
+        "# thinwall report: robotic-assisted milling of a thin wall", "",
+        f"thinwall {meta['thinwall_version']}, generated {meta['generated_utc']}, built in "
+        f"{meta['build_time_s']:.1f} s from the shipped calibration data alone. Units: mm, N, s, N/mm, "
+        "N/mm^2; SLE > 0 is an undercut (material left).", "",
+        "## Contents", "",
+    ]
+    head += [f"- [{s.title}](#{s.key}){'' if s.available else ' (not available)'}"
+             for s in report.sections]
+    head.append("")
+    body = []
+    for s in report.sections:
+        body += [f'<a id="{s.key}"></a>', "", _section_md(s)]
+    return "\n".join(head + body) + "\n"

@@ -1,0 +1,108 @@
+"""Closed-loop passes behind the controller figures (section 6), memoised in the report context.
+
+The controller studies (:mod:`controllers.studies`) return tables; the
+figures need the per-sample histories, so the few passes they show are run
+here through :func:`controllers.loop.simulate_pass` with the same inputs the
+studies use (Table 4.2 cut, measured map on the straight pass, separable
+map on the rectangle and circle, Case 1/2 position errors).
+"""
+
+from __future__ import annotations
+
+from reports.context import require
+
+__all__ = ["study", "study_key", "run_one_study", "case_runs", "multiple_runs", "path_runs", "immersion_runs", "CASE_CONTROLLERS",
+           "MULTIPLES", "IMMERSIONS_PCT", "FIRST_MM"]
+
+#: Controllers drawn in the Case 1/2 figures: the thesis's three and two beyond it.
+CASE_CONTROLLERS = ("none", "fmm", "tcm", "tcm-ff", "planner")
+#: Stiffness multiples of Fig 4.21 (1/5, 1, 5). [-]
+MULTIPLES = (0.2, 1.0, 5.0)
+#: Radial immersions of the Fig 4.23 close-up: the last that works and the first that fails. [%]
+IMMERSIONS_PCT = (65.0, 64.0)
+#: Length of the Fig 4.21 stretch (the thesis shows the first 5 mm). [mm]
+FIRST_MM = 5.0
+
+
+def _api():
+    loop = require("controllers.loop")
+    position_error_case = require("controllers.position_error", "position_error_case")
+    face_process = require("controllers.process", "face_process")
+    stiffness_for = require("controllers.runs", "stiffness_for")
+    paths = require("stiffness.paths")
+    return loop, position_error_case, face_process, stiffness_for, paths
+
+
+def study_key(name: str) -> str:
+    """Context key of a study (``reports.build`` may compute it in a worker process)."""
+    return f"controllers:study:{name}"
+
+
+def run_one_study(name: str):
+    """One study with default settings: the job a worker process runs (picklable result)."""
+    run_study = require("controllers.studies", "run_study")
+    return run_study(name)
+
+
+def study(context, name: str):
+    """A controller study table by name (``thinwall control sweep NAME``), default settings."""
+    return context.memo(study_key(name), lambda: run_one_study(name))
+
+
+def case_runs(context, case: int):
+    """{controller: PassResult} on the straight pass with a position-error case."""
+    loop, position_error_case, face_process, stiffness_for, paths = _api()
+
+    def run():
+        process, k, path = face_process(), stiffness_for("measured"), paths.path_by_name("straight")
+        error = position_error_case(case)
+        return {c: loop.simulate_pass(process, k, path, position_error=error,
+                                      controller=loop.ControllerConfig(controller=c)) for c in CASE_CONTROLLERS}
+
+    return context.memo(f"controllers:case:{case}", run)
+
+
+def multiple_runs(context):
+    """{(multiple, controller): PassResult} over the first mm of the pass, Case 1 error (Fig 4.21)."""
+    loop, position_error_case, face_process, stiffness_for, paths = _api()
+
+    def run():
+        process, error = face_process(), position_error_case(1)
+        path = paths.straight_path(x_end_mm=-250.0 + FIRST_MM)
+        return {(m, c): loop.simulate_pass(process, stiffness_for("measured", m), path, position_error=error,
+                                           controller=loop.ControllerConfig(controller=c))
+                for m in MULTIPLES for c in ("fmm", "tcm")}
+
+    return context.memo("controllers:multiples", run)
+
+
+def path_runs(context, force_limit_N: float):
+    """{(path, label): PassResult} on the rectangle and circle, separable map, Case 2 (Fig 6.4, 6.5)."""
+    loop, position_error_case, face_process, stiffness_for, paths = _api()
+
+    def run():
+        process, k, error = face_process(), stiffness_for("separable"), position_error_case(2)
+        out = {}
+        for name in ("rectangle", "circle"):
+            path = paths.path_by_name(name)
+            for controller in ("fmm", "tcm"):
+                for limit in (None, force_limit_N):
+                    config = loop.ControllerConfig(controller=controller, force_limit_N=limit)
+                    out[(name, config.label)] = loop.simulate_pass(process, k, path, position_error=error,
+                                                                   controller=config)
+        return out
+
+    return context.memo("controllers:paths", run)
+
+
+def immersion_runs(context):
+    """{immersion %: PassResult} of FMM over a short stretch (Fig 4.23 close-up)."""
+    loop, position_error_case, face_process, stiffness_for, paths = _api()
+
+    def run():
+        path = paths.straight_path(x_end_mm=-245.0)
+        return {p: loop.simulate_pass(face_process(p), stiffness_for("measured"), path,
+                                      controller=loop.ControllerConfig(controller="fmm"))
+                for p in IMMERSIONS_PCT}
+
+    return context.memo("controllers:immersion", run)

@@ -1,0 +1,74 @@
+"""``thinwall report``: the whole comparison report from the shipped data, into a new folder."""
+
+from __future__ import annotations
+
+from thinwall.cli._common import add_common_options, emit
+from thinwall.errors import InvalidParameterError
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "report", help="build the full HTML/Markdown report from the shipped calibration data",
+        description="Fit the cutting-force coefficients from the shipped dynamometer recordings, build "
+        "the stiffness maps, run the peripheral simulations, the SLE-model benchmark and the "
+        "controller studies, and write index.html (self-contained), report.md, figures/*.png, "
+        "tables/*.csv and summary.json into the new folder --out. Everything is computed before "
+        "anything is written; an existing folder is replaced only with --force.")
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="folder to create (its parent must exist)")
+    parser.add_argument("--sections", metavar="KEY,KEY,...",
+                        help="build only these comma-separated sections (default: all; an unknown key "
+                             "lists the known ones)")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress bar on stderr")
+    parser.add_argument("--serial", action="store_true",
+                        help="compute everything in this process (default: the controller studies run in "
+                             "a second process while the other sections build; same results)")
+    add_common_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _sections(text):
+    from reports.sections import section_keys
+
+    if text is None:
+        return None
+    keys = [k.strip() for k in text.split(",") if k.strip()]
+    unknown = [k for k in keys if k not in section_keys()]
+    if unknown or not keys:
+        raise InvalidParameterError(f"--sections: unknown section(s) {', '.join(unknown) or '(none given)'}; "
+                                    f"known: {', '.join(section_keys())}")
+    return keys
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from reports import build_report, summary_of, write_report
+    from thinwall.errors import OutputExistsError
+
+    out = Path(args.out)
+    keys = _sections(args.sections)
+    # Refuse an existing folder before minutes of work, not after.
+    if out.exists() and not args.force:
+        raise OutputExistsError(f"{out}: exists; pass --force to replace it")
+    if not (out.parent if str(out.parent) else Path(".")).exists():
+        raise OutputExistsError(f"{out}: folder {out.parent} does not exist")
+    # tqdm on stderr, stdout stays clean
+    report = build_report(keys, progress=not args.no_progress, parallel=not args.serial)
+    path = write_report(report, out, force=args.force)
+    summary = summary_of(report)
+    missing = [s.key for s in report.sections if not s.available]
+    lines = [f"wrote {path}/index.html ({len(report.images)} figures, "
+             f"{sum(len(s.tables) for s in report.sections)} tables) in "
+             f"{report.meta['build_time_s']:.1f} s"]
+    for s in report.sections:
+        state = "ok" if s.available else f"not available: {s.unavailable}"
+        lines.append(f"  {s.title}: {state} ({report.meta['section_time_s'][s.key]:.1f} s)")
+    if missing:
+        lines.append(f"sections not available: {', '.join(missing)}")
+    emit(args, summary, "\n".join(lines))
+    return 0
+
+
+__all__ = ["register", "run"]
