@@ -25,15 +25,19 @@ F_y[phi(t_m)] (Eq 5), about 70 N for the D.2 cut at Yw = -6 mm.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from forcecoef.model import Cut, CuttingCoefficients, Tool, cutting_forces, default_disc_count
+from sle_models._registry import check_required, sle_model_spec
+from sle_models.prediction import SLECase
 from thinwall.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["check_down_milling", "generation_height_mm", "generation_angles_rad", "force_period_rad",
-           "period_angles_rad", "wall_normal_force_N", "support_force_profile", "resolve_discs",
-           "GENERATING_FORCES", "check_generating_force", "check_steps"]
+           "period_angles_rad", "sample_angles", "NominalForces", "nominal_force_samples", "wall_normal_force_N",
+           "support_force_per_position", "resolve_discs", "prepare_inputs", "GENERATING_FORCES",
+           "check_generating_force", "check_steps"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -104,6 +108,67 @@ def period_angles_rad(tool: Tool, start_rad: float, steps_per_tooth: int) -> np.
     return start_rad + np.arange(n) * (period / n)
 
 
+def sample_angles(case: SLECase, steps_per_tooth: int):
+    """The rotation samples every peripheral model evaluates.
+
+    Returns
+    -------
+    height_mm : float
+        Height above the tool tip of the disc that cuts the line ``case.y_mm``. [mm]
+    generation_rad : ndarray, shape (flutes,)
+        Rotation angle at which each flute generates that line. [rad]
+    period_rad : ndarray
+        One force period sampled from the first generation angle on. [rad]
+    """
+    height = generation_height_mm(case.cut, case.y_mm)
+    angles = generation_angles_rad(case.tool, height)
+    return height, angles, period_angles_rad(case.tool, angles[0], steps_per_tooth)
+
+
+@dataclass(frozen=True, slots=True)
+class NominalForces:
+    """Normal force on the tool at the nominal radial depth (no wall deflection)."""
+
+    height_mm: float             #: generating disc above the tool tip [mm]
+    generation_rad: np.ndarray   #: generation angle of each flute [rad]
+    period_rad: np.ndarray       #: one force period from generation_rad[0] on [rad]
+    at_generation_N: np.ndarray  #: force when each flute generates the point [N]
+    over_period_N: np.ndarray    #: force at period_rad [N]
+
+
+def nominal_force_samples(case: SLECase, *, n_discs: int, steps_per_tooth: int) -> NominalForces:
+    """Normal force at the nominal depth at the generation instants and over one period (one force-model call)."""
+    height, angles, period = sample_angles(case, steps_per_tooth)
+    forces = wall_normal_force_N(np.concatenate([angles, period]), tool=case.tool, cut=case.cut,
+                                 coefficients=case.coefficients, radial_depth_mm=case.cut.radial_depth_mm,
+                                 n_discs=n_discs)
+    return NominalForces(height_mm=height, generation_rad=angles, period_rad=period,
+                         at_generation_N=forces[:angles.size], over_period_N=forces[angles.size:])
+
+
+def prepare_inputs(model: str, *, tool, cut, coefficients, x_mm, y_mm, wall, support_force_N, stiffness=None,
+                   frf=None, measured_sle=None):
+    """Checks every peripheral model starts with, in one place.
+
+    The inputs the registry says ``model`` requires must be given, they must
+    form a valid :class:`SLECase` (positions on the wall, line inside the cut),
+    the cut must be down milling, and the support force becomes one value per
+    position.
+
+    Returns
+    -------
+    case : SLECase
+    support_force_N : ndarray
+        One value per position. [N]
+    """
+    given = {"stiffness": stiffness, "frf": frf, "measured_sle": measured_sle}
+    check_required(model, **{need: given[need] for need in sle_model_spec(model).requires})
+    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm, stiffness=stiffness,
+                   frf=frf, measured_sle=measured_sle, wall=wall)
+    check_down_milling(tool, cut)
+    return case, support_force_per_position(support_force_N, case.x_mm.size)
+
+
 def resolve_discs(cut: Cut, n_discs) -> int:
     if n_discs is None:
         return default_disc_count(cut.axial_depth_mm)
@@ -130,7 +195,7 @@ def wall_normal_force_N(phi_rad, *, tool: Tool, cut: Cut, coefficients: CuttingC
                           n_discs=n_discs)[1]
 
 
-def support_force_profile(support_force_N, n_positions: int) -> np.ndarray:
+def support_force_per_position(support_force_N, n_positions: int) -> np.ndarray:
     """A constant support force or a profile Fs(x), one value per position. [N]
 
     Raises

@@ -39,11 +39,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from sle_models._common import (GENERATING_FORCES, check_down_milling, check_generating_force,
-                                check_steps, generation_angles_rad, generation_height_mm,
-                                period_angles_rad, resolve_discs, support_force_profile,
-                                wall_normal_force_N)
-from sle_models._registry import check_required, register_sle_model
+from sle_models._common import (GENERATING_FORCES, check_generating_force, check_steps, prepare_inputs,
+                                resolve_discs, sample_angles, wall_normal_force_N)
+from sle_models._registry import register_sle_model
 from sle_models.coupling import solve_deflected_depth
 from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
 
@@ -77,10 +75,9 @@ def coupled_sle(case: SLECase, stiffness_N_per_mm: np.ndarray, support_force_N: 
     check_generating_force(generating_force)
     k = np.asarray(stiffness_N_per_mm, dtype=float).reshape(-1, 1)
     fs = np.asarray(support_force_N, dtype=float).reshape(-1, 1)
-    height = generation_height_mm(case.cut, case.y_mm)
-    angles = generation_angles_rad(case.tool, height)
+    height, angles, period = sample_angles(case, steps_per_tooth)
     # the exact generation instants first, then one force period
-    phi = np.concatenate([angles, period_angles_rad(case.tool, angles[0], steps_per_tooth)])[None, :]
+    phi = np.concatenate([angles, period])[None, :]
     b0 = case.cut.radial_depth_mm
 
     def evaluate(angles, depth):
@@ -189,11 +186,8 @@ def epm(*, tool, cut, coefficients, x_mm, stiffness, support_force_N=0.0, y_mm=M
         ``effective_depth_mm`` is b' at the generating sample, ``converged``,
         ``iterations`` and ``max_residual_mm`` report the depth solve.
     """
-    check_required("epm", stiffness=stiffness)
-    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                   stiffness=stiffness, wall=wall)
-    check_down_milling(tool, cut)
-    fs = support_force_profile(support_force_N, case.x_mm.size)
+    case, fs = prepare_inputs("epm", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
+                              wall=wall, support_force_N=support_force_N, stiffness=stiffness)
     k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
     return coupled_sle(case, k, fs, generating_force=generating_force, n_discs=resolve_discs(cut, n_discs),
                        steps_per_tooth=check_steps(steps_per_tooth), tol_mm=tol_mm,

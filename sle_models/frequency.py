@@ -31,10 +31,9 @@ import math
 
 import numpy as np
 
-from sle_models._common import (check_down_milling, check_steps, force_period_rad, generation_angles_rad,
-                                generation_height_mm, period_angles_rad, resolve_discs,
-                                support_force_profile, wall_normal_force_N)
-from sle_models._registry import check_required, register_sle_model
+from sle_models._common import (check_steps, force_period_rad, nominal_force_samples, prepare_inputs,
+                                resolve_discs)
+from sle_models._registry import register_sle_model
 from sle_models.frfs import frf_modes, frfs_per_position, receptance_matrix
 from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
 from thinwall.errors import InvalidParameterError
@@ -79,14 +78,23 @@ def periodic_response_mm(force_N: np.ndarray, receptance_mm_per_N: np.ndarray, t
     return np.real(terms @ phase.T)
 
 
-def dynamic_cutting_deflection(case: SLECase, frfs, *, n_discs: int, steps_per_tooth: int):
+def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
     """Displacement from the cutting force alone at the generation instant, per position.
+
+    Parameters
+    ----------
+    case : SLECase
+        Inputs, with ``frf`` set (one FRF for all positions or one per position). [-]
+    n_discs, steps_per_tooth : int or None
+        Force-model discretisation (validated here; None discs = 0.1 mm thick). [-]
 
     Returns
     -------
+    frfs : tuple of ModalFRF
+        The FRF used at each position. [-]
     deflection_mm : ndarray, shape (P,)
         Deepest (smallest) displacement over the flutes' generation instants. [mm]
-    force_at_generation_N : float
+    force_at_generation_N : ndarray, shape (P,)
         Nominal-depth normal force at that instant. [N]
     peak_N : float
         Largest nominal-depth normal force over the period. [N]
@@ -95,23 +103,20 @@ def dynamic_cutting_deflection(case: SLECase, frfs, *, n_discs: int, steps_per_t
     frequencies_Hz : ndarray
         The harmonics. [Hz]
     """
-    height = generation_height_mm(case.cut, case.y_mm)
-    angles = generation_angles_rad(case.tool, height)
-    grid = period_angles_rad(case.tool, angles[0], steps_per_tooth)
-    force = wall_normal_force_N(grid, tool=case.tool, cut=case.cut, coefficients=case.coefficients,
-                                radial_depth_mm=case.cut.radial_depth_mm, n_discs=n_discs)
-    at_generation = wall_normal_force_N(angles, tool=case.tool, cut=case.cut, coefficients=case.coefficients,
-                                        radial_depth_mm=case.cut.radial_depth_mm, n_discs=n_discs)
+    frfs = frfs_per_position(case.frf, case.x_mm.size)
+    forces = nominal_force_samples(case, n_discs=resolve_discs(case.cut, n_discs),
+                                   steps_per_tooth=check_steps(steps_per_tooth))
+    angles = forces.generation_rad
     omega = case.cut.rpm * RPM_TO_RAD_PER_S
     period_rad = force_period_rad(case.tool)
     period_s = period_rad / omega
     times = np.mod(angles - angles[0], period_rad) / omega
-    freqs = np.arange(grid.size // 2 + 1) / period_s
+    freqs = np.arange(forces.period_rad.size // 2 + 1) / period_s
     H = receptance_matrix(frfs, freqs)
-    response = periodic_response_mm(force, H, times, period_s)
+    response = periodic_response_mm(forces.over_period_N, H, times, period_s)
     pick = np.argmin(response, axis=1)
     rows = np.arange(response.shape[0])
-    return response[rows, pick], at_generation[pick], float(np.max(force)), H, freqs
+    return frfs, response[rows, pick], forces.at_generation_N[pick], float(np.max(forces.over_period_N)), H, freqs
 
 
 @register_sle_model("frequency", requires=("frf",))
@@ -145,13 +150,10 @@ def frequency(*, tool, cut, coefficients, x_mm, frf, support_force_N=0.0, y_mm=M
         ``stiffness_N_per_mm`` = 1/H(0), ``support_deflection_mm`` = Fs H(0),
         ``info["frf_modes"]`` the modal parameters used at each position.
     """
-    check_required("frequency", frf=frf)
-    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm, frf=frf, wall=wall)
-    check_down_milling(tool, cut)
-    fs = support_force_profile(support_force_N, case.x_mm.size)
-    frfs = frfs_per_position(case.frf, case.x_mm.size)
-    cutting, force, peak, H, freqs = dynamic_cutting_deflection(
-        case, frfs, n_discs=resolve_discs(cut, n_discs), steps_per_tooth=check_steps(steps_per_tooth))
+    case, fs = prepare_inputs("frequency", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
+                              wall=wall, support_force_N=support_force_N, frf=frf)
+    frfs, cutting, force, peak, H, freqs = dynamic_cutting_deflection(case, n_discs=n_discs,
+                                                                      steps_per_tooth=steps_per_tooth)
     static_compliance = np.real(H[:, 0])
     if np.any(static_compliance <= 0):
         raise InvalidParameterError("frf: the static limit H(0) must be > 0 mm/N at every position")

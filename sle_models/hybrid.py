@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from sle_models._common import check_down_milling, check_steps, resolve_discs, support_force_profile
-from sle_models._registry import check_required, register_sle_model
+from sle_models._common import prepare_inputs
+from sle_models._registry import register_sle_model
 from sle_models.frequency import dynamic_cutting_deflection
-from sle_models.frfs import frf_modes, frfs_per_position
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
+from sle_models.frfs import frf_modes
+from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLEPrediction
 
 __all__ = ["hybrid"]
 
@@ -62,14 +62,10 @@ def hybrid(*, tool, cut, coefficients, x_mm, stiffness, frf, support_force_N=0.0
     -------
     SLEPrediction
     """
-    check_required("hybrid", stiffness=stiffness, frf=frf)
-    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                   stiffness=stiffness, frf=frf, wall=wall)
-    check_down_milling(tool, cut)
-    fs = support_force_profile(support_force_N, case.x_mm.size)
-    frfs = frfs_per_position(case.frf, case.x_mm.size)
-    cutting, force, peak, H, freqs = dynamic_cutting_deflection(
-        case, frfs, n_discs=resolve_discs(cut, n_discs), steps_per_tooth=check_steps(steps_per_tooth))
+    case, fs = prepare_inputs("hybrid", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
+                              wall=wall, support_force_N=support_force_N, stiffness=stiffness, frf=frf)
+    frfs, cutting, force, peak, H, freqs = dynamic_cutting_deflection(case, n_discs=n_discs,
+                                                                      steps_per_tooth=steps_per_tooth)
     k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
     support = fs / k
     return SLEPrediction(

@@ -60,10 +60,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from sle_models._common import check_down_milling, check_steps, resolve_discs, support_force_profile
-from sle_models._registry import check_required, register_sle_model
+from sle_models._common import check_steps, prepare_inputs, resolve_discs
+from sle_models._registry import register_sle_model
 from sle_models.epm import coupled_sle
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLECase, SLEPrediction
+from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLEPrediction
 from thinwall.errors import FitError, InvalidParameterError
 
 __all__ = ["NPMIdentification", "identify_npm", "npm_identified_stiffness", "npm_stiffness_table",
@@ -283,14 +283,12 @@ def npm_prediction(*, model: str, mean_supported: bool, tool, cut, coefficients,
                    support_force_N, y_mm, stiffness, wall, identification_force_N, cutting_force,
                    degree, n_discs, steps_per_tooth) -> SLEPrediction:
     """Shared body of ``npm`` and ``npm-m`` (they differ only in ``mean_supported``)."""
-    check_required(model, measured_sle=measured_sle)
-    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                   stiffness=stiffness, measured_sle=measured_sle, wall=wall)
-    check_down_milling(tool, cut)
+    case, fs = prepare_inputs(model, tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
+                              wall=wall, support_force_N=support_force_N, stiffness=stiffness,
+                              measured_sle=measured_sle)
     if cutting_force not in NPM_CUTTING_FORCES:
         raise InvalidParameterError(f"cutting_force must be one of {', '.join(map(repr, NPM_CUTTING_FORCES))}, "
                                     f"got {cutting_force!r}")
-    fs = support_force_profile(support_force_N, case.x_mm.size)
     ident = identify_npm(case.measured_sle, identification_force_N=identification_force_N,
                          degree=degree)
     k0 = None if stiffness is None else stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)

@@ -29,11 +29,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from sle_models._common import (GENERATING_FORCES, check_down_milling, check_generating_force,
-                                check_steps, generation_angles_rad, generation_height_mm,
-                                period_angles_rad, resolve_discs, support_force_profile,
-                                wall_normal_force_N)
-from sle_models._registry import check_required, register_sle_model
+from sle_models._common import (GENERATING_FORCES, check_generating_force, check_steps, generation_height_mm,
+                                nominal_force_samples, prepare_inputs, resolve_discs)
+from sle_models._registry import register_sle_model
 from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
 
 __all__ = ["static", "nominal_forces"]
@@ -47,15 +45,10 @@ def nominal_forces(case: SLECase, *, n_discs: int, steps_per_tooth: int):
     generation_N : ndarray, shape (flutes,)
         Normal force on the tool when each flute generates the point. [N]
     peak_N : float
-        Largest normal force over one force period. [N]
+        Largest normal force over one force period (generation instants included). [N]
     """
-    height = generation_height_mm(case.cut, case.y_mm)
-    angles = generation_angles_rad(case.tool, height)
-    grid = period_angles_rad(case.tool, angles[0], steps_per_tooth)
-    forces = wall_normal_force_N(np.concatenate([angles, grid]), tool=case.tool, cut=case.cut,
-                                 coefficients=case.coefficients, radial_depth_mm=case.cut.radial_depth_mm,
-                                 n_discs=n_discs)
-    return forces[:angles.size], float(np.max(forces))
+    forces = nominal_force_samples(case, n_discs=n_discs, steps_per_tooth=steps_per_tooth)
+    return forces.at_generation_N, float(max(forces.at_generation_N.max(), forces.over_period_N.max()))
 
 
 @register_sle_model("static", requires=("stiffness",))
@@ -98,13 +91,10 @@ def static(*, tool, cut, coefficients, x_mm, stiffness, support_force_N=0.0,
     InvalidParameterError
         Up milling, a negative support force, an unknown ``generating_force``.
     """
-    check_required("static", stiffness=stiffness)
-    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                   stiffness=stiffness, wall=wall)
-    check_down_milling(tool, cut)
+    case, fs = prepare_inputs("static", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
+                              wall=wall, support_force_N=support_force_N, stiffness=stiffness)
     check_generating_force(generating_force)
     n_discs = resolve_discs(cut, n_discs)
-    fs = support_force_profile(support_force_N, case.x_mm.size)
     k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
     at_generation, peak = nominal_forces(case, n_discs=n_discs, steps_per_tooth=check_steps(steps_per_tooth))
     # Several flutes generate the same point in turn; the deepest cut (least

@@ -265,8 +265,24 @@ def _banded_upper(K: scipy.sparse.csr_matrix, bandwidth: int) -> np.ndarray:
     return ab
 
 
-def _element_flexibility(model: BeamModel, system: BeamSystem) -> np.ndarray:
+#: Upper bandwidth of the free-DOF stiffness: 2 DOFs per node, an element couples 4 consecutive DOFs. [-]
+_BANDWIDTH = 3
+
+
+def _banded_cholesky(K: scipy.sparse.csr_matrix) -> np.ndarray:
+    """Upper banded Cholesky factor of the beam stiffness (scipy.linalg band storage)."""
+    return scipy.linalg.cholesky_banded(_banded_upper(K, _BANDWIDTH), lower=False)
+
+
+def _element_flexibility(model: BeamModel, system: BeamSystem, chol: np.ndarray | None = None) -> np.ndarray:
     """4x4 blocks of K^-1 for every element, from ONE banded Cholesky factorization.
+
+    Parameters
+    ----------
+    model, system : BeamModel, BeamSystem
+        The beam and its assembly. [-]
+    chol : ndarray or None
+        Its factor from :func:`_banded_cholesky`; None factorizes here. [-]
 
     Returns
     -------
@@ -275,8 +291,7 @@ def _element_flexibility(model: BeamModel, system: BeamSystem) -> np.ndarray:
     """
     K = system.stiffness
     nfree = K.shape[0]
-    bandwidth = 3  # 2 DOFs per node, an element couples 4 consecutive DOFs
-    chol = scipy.linalg.cholesky_banded(_banded_upper(K, bandwidth), lower=False)
+    chol = _banded_cholesky(K) if chol is None else chol
     global_to_free = np.full(system.n_dofs, -1)
     global_to_free[system.free] = np.arange(nfree)
     n = model.n_elements
@@ -378,8 +393,12 @@ class BeamStiffnessMap(StiffnessMap):
             raise InvalidParameterError(f"BeamStiffnessMap needs a BeamModel, got {type(model).__name__}")
         super().__init__(model.wall)
         self.model = model
-        self._blocks = _element_flexibility(model, assemble_beam(model))
-        self._blocks.flags.writeable = False
+        # one assembly and one factorization serve the map, the modal analysis and the FRF solves
+        self._system = assemble_beam(model)
+        self._chol = _banded_cholesky(self._system.stiffness)
+        self._blocks = _element_flexibility(model, self._system, self._chol)
+        for arr in (self._chol, self._blocks):
+            arr.flags.writeable = False
 
     def compliance_mm_per_N(self, y_mm) -> np.ndarray:
         """Compliance at heights y (validated against the wall). [mm/N]"""
@@ -393,8 +412,7 @@ class BeamStiffnessMap(StiffnessMap):
     # --- FE access for modal analysis (stiffness.modal) ------------------------------------
     def fe_matrices(self):
         """(K, M) on the free DOFs. [N/mm, t]"""
-        system = assemble_beam(self.model)
-        return system.stiffness, system.mass
+        return self._system.stiffness, self._system.mass
 
     def load_vector(self, x_mm: float, y_mm: float) -> np.ndarray:
         """Free-DOF load vector of a unit force at height y (consistent, Hermite). [1 per DOF]"""
@@ -404,7 +422,7 @@ class BeamStiffnessMap(StiffnessMap):
         L = m.element_length_mm
         e = min(int(s / L), m.n_elements - 1)
         N = hermite_shape_functions(np.clip(s / L - e, 0.0, 1.0), L)
-        system = assemble_beam(m)
+        system = self._system
         g2f = np.full(system.n_dofs, -1)
         g2f[system.free] = np.arange(system.free.size)
         b = np.zeros(system.free.size)
@@ -413,10 +431,8 @@ class BeamStiffnessMap(StiffnessMap):
         return b
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """K^-1 rhs on the free DOFs. [mm]"""
-        K = assemble_beam(self.model).stiffness
-        chol = scipy.linalg.cholesky_banded(_banded_upper(K, 3), lower=False)
-        return scipy.linalg.cho_solve_banded((chol, False), rhs)
+        """K^-1 rhs on the free DOFs, with the stored factorization. [mm]"""
+        return scipy.linalg.cho_solve_banded((self._chol, False), rhs)
 
     def describe(self) -> dict:
         m = self.model

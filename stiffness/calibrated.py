@@ -372,4 +372,5 @@ def calibrated_map(wall: Wall = Wall(), *, free=DEFAULT_FREE, mesh_size_mm: floa
 
 def _build_calibrated(wall, *, mesh_size_mm=None, thickness=None):
     """Registry factory (stiffness.registry)."""
-    return calibrated_map(wall, mesh_size_mm=mesh_size_mm or DEFAULT_PLATE_MESH_MM, thickness=thickness)
+    return calibrated_map(wall, thickness=thickness,
+                          mesh_size_mm=DEFAULT_PLATE_MESH_MM if mesh_size_mm is None else mesh_size_mm)

@@ -45,6 +45,10 @@ FLANGE_THICKNESS_MM = 9.5
 MESH_FORMATS = ("stl", "ply", "glb", "obj", "off")
 #: Default spacing of the ray-casting grid. [mm]
 THICKNESS_GRID_MM = 2.0
+#: Most cells of a ray-casting grid (0.11 mm spacing over the default wall). [-]
+MAX_THICKNESS_CELLS = 2_000_000
+#: Ray-triangle candidates tested per vectorised block (bounds the memory, ~1 kB each). [-]
+_RAY_BLOCK = 250_000
 
 
 def _trimesh():
@@ -265,6 +269,9 @@ def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = 
         raise InvalidParameterError(f"thickness grid spacing must be > 0 mm, got {spacing_mm!r}")
     nx = max(1, math.ceil(wall.length_mm / spacing_mm))
     ny = max(1, math.ceil(wall.height_mm / spacing_mm))
+    if nx * ny > MAX_THICKNESS_CELLS:
+        raise InvalidParameterError(f"thickness grid spacing {spacing_mm:g} mm gives {nx * ny} cells over the wall, "
+                                    f"more than {MAX_THICKNESS_CELLS}; use a coarser spacing")
     dx, dy = wall.length_mm / nx, wall.height_mm / ny
     # sample at cell centres, nudged off any mesh edge that lies on grid lines
     xs = -wall.length_mm + (np.arange(nx) + 0.5) * dx + math.sqrt(2) * 1e-7 * dx
@@ -282,9 +289,12 @@ def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = 
     j1 = np.clip(np.floor((hi[:, 1] - ys[0]) / dy), -1, ny - 1).astype(int)
     ni, nj = np.maximum(i1 - i0 + 1, 0), np.maximum(j1 - j0 + 1, 0)
     count = ni * nj
-    if count.sum():
-        f = np.repeat(np.arange(len(tri)), count)
-        k = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    end = np.cumsum(count)
+    # every (triangle, grid cell under its bounding box) pair, in blocks of _RAY_BLOCK pairs
+    for s0 in range(0, int(end[-1]) if end.size else 0, _RAY_BLOCK):
+        pair = np.arange(s0, min(s0 + _RAY_BLOCK, int(end[-1])))
+        f = np.searchsorted(end, pair, side="right")
+        k = pair - (end[f] - count[f])
         ii = i0[f] + k % ni[f]
         jj = j0[f] + k // ni[f]
         a, b, c = tri[f, 0], tri[f, 1], tri[f, 2]

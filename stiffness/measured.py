@@ -9,8 +9,8 @@ length (Fig 4.1) and taken constant over the height, in every simulation.
 A least-squares parabola through those five points does not pass through
 them: it peaks at about 4286 N/mm at Xw = -125 mm (not 5000) and falls to
 about 2036 N/mm at the ends Xw = 0 and -250 mm. That is what "a parabolic fit"
-of the printed table gives; the measured 5000 N/mm at the centre is 14 %
-above it.
+of the printed table gives; at the centre it is 14 % below the measured
+5000 N/mm (the measurement is 17 % above the fit).
 """
 
 from __future__ import annotations

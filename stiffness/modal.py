@@ -77,7 +77,10 @@ def modal_analysis(stiffness_map, n_modes: int = 10) -> ModalBasis:
         w2, phi = scipy.linalg.eigh(K.toarray(), M.toarray(), subset_by_index=(0, k - 1))
     else:
         op = scipy.sparse.linalg.LinearOperator(K.shape, matvec=stiffness_map.solve, dtype=float)
-        w2, phi = scipy.sparse.linalg.eigsh(K, k=k, M=M, sigma=0.0, which="LM", OPinv=op)
+        # a fixed start vector: ARPACK's default is random, which makes the modes (and every FRF
+        # and SLE built on them) differ between runs in the last digits
+        v0 = np.random.default_rng(0).uniform(0.5, 1.5, n)
+        w2, phi = scipy.sparse.linalg.eigsh(K, k=k, M=M, sigma=0.0, which="LM", OPinv=op, v0=v0)
         order = np.argsort(w2)
         w2, phi = w2[order], phi[:, order]
     if np.any(w2 <= 0):

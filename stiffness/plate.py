@@ -226,6 +226,26 @@ def _edge_spring_matrix(spring: EdgeSpring, x_nodes: np.ndarray) -> np.ndarray:
     return np.einsum("eq,q,qa,qc->eac", k, _G_W * hx, H, H)
 
 
+#: Bottom-edge DOFs a spring per unit length acts on: translation (w, w_x) or rotation about the edge
+#: (w_y, w_xy); along the edge each pair is a 1D Hermite field in x.
+_EDGE_KINDS = {"translation": (0, 1), "rotation": (2, 3)}
+
+
+def _edge_spring(spring: EdgeSpring, x_nodes: np.ndarray, ny: int, kind: str, n: int,
+                 dof_map: np.ndarray | None = None) -> scipy.sparse.csr_matrix:
+    """Sparse (n x n) stiffness of a bottom-edge spring; ``dof_map`` maps global DOFs to the n (None: global)."""
+    first, second = _EDGE_KINDS[kind]
+    bottom = 4 * np.arange(x_nodes.size) * (ny + 1)                     # w DOF of the bottom nodes
+    edge = np.stack([bottom[:-1] + first, bottom[:-1] + second, bottom[1:] + first, bottom[1:] + second], axis=1)
+    if dof_map is not None:
+        edge = dof_map[edge]
+        if np.any(edge < 0):
+            raise InvalidParameterError(f"bottom-edge {kind} DOFs are clamped in this plate system")
+    ks = _edge_spring_matrix(spring, x_nodes)
+    return scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
+                                                     np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+
+
 def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: EdgeSpring,
                               kind: str = "rotation") -> scipy.sparse.csr_matrix:
     """Stiffness of a spring per unit length along the bottom edge, on ``system``'s free DOFs.
@@ -242,18 +262,7 @@ def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: Ed
     kind : {"rotation", "translation"}
         Which edge DOFs the spring acts on. [-]
     """
-    kinds = {"rotation": (2, 3), "translation": (0, 1)}[kind]
-    x_nodes = system.x_nodes_mm
-    nx, ny = model.shape
-    bottom = 4 * np.arange(nx + 1) * (ny + 1)
-    ks = _edge_spring_matrix(spring, x_nodes)
-    edge = system.global_to_free[np.stack([bottom[:-1] + kinds[0], bottom[:-1] + kinds[1],
-                                           bottom[1:] + kinds[0], bottom[1:] + kinds[1]], axis=1)]
-    if np.any(edge < 0):
-        raise InvalidParameterError(f"bottom-edge {kind} DOFs are clamped in this plate system")
-    n = system.free.size
-    return scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
-                                                     np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+    return _edge_spring(spring, system.x_nodes_mm, model.shape[1], kind, system.free.size, system.global_to_free)
 
 
 def assemble_plate(model: PlateModel) -> PlateSystem:
@@ -279,17 +288,12 @@ def assemble_plate(model: PlateModel) -> PlateSystem:
     M = scipy.sparse.csr_matrix((me.reshape(-1), (rows, cols)), shape=(n, n))
     bottom = 4 * np.arange(nx + 1) * (ny + 1)                           # w DOF of bottom nodes
     fixed = []
-    for spring, kinds in ((model.base_translation_stiffness_N_per_mm2, (0, 1)),
-                          (model.base_rotation_stiffness_N_per_rad, (2, 3))):
-        if spring is None:
-            fixed.extend((bottom[:, None] + np.array(kinds)[None, :]).reshape(-1))
-            continue
-        # w (kinds 0,1) or w_y (kinds 2,3) along the edge is a 1D Hermite field in x
-        ks = _edge_spring_matrix(spring, x_nodes)
-        edge = np.stack([bottom[:-1] + kinds[0], bottom[:-1] + kinds[1],
-                         bottom[1:] + kinds[0], bottom[1:] + kinds[1]], axis=1)
-        K = K + scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
-                                                           np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+    for kind, spring in (("translation", model.base_translation_stiffness_N_per_mm2),
+                         ("rotation", model.base_rotation_stiffness_N_per_rad)):
+        if spring is None:   # no spring: those edge DOFs are clamped
+            fixed.extend((bottom[:, None] + np.array(_EDGE_KINDS[kind])[None, :]).reshape(-1))
+        else:
+            K = K + _edge_spring(spring, x_nodes, ny, kind, n)
     free = np.setdiff1d(np.arange(n), np.asarray(fixed, dtype=int))
     g2f = np.full(n, -1)
     g2f[free] = np.arange(free.size)
@@ -482,5 +486,5 @@ def top_edge_line_stiffness(plate: PlateStiffnessMap) -> float:
 
 def _build_plate(wall, *, mesh_size_mm=None, thickness=None):
     """Registry factory (stiffness.registry)."""
-    return PlateStiffnessMap(PlateModel(wall=wall, mesh_size_mm=mesh_size_mm or DEFAULT_PLATE_MESH_MM,
-                                        thickness=thickness))
+    return PlateStiffnessMap(PlateModel(wall=wall, thickness=thickness,
+                                        mesh_size_mm=DEFAULT_PLATE_MESH_MM if mesh_size_mm is None else mesh_size_mm))

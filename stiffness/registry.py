@@ -124,7 +124,7 @@ def _beam_thickness(thickness, wall, n_elements):
     """Per-element beam thickness from an array or a ThicknessField (mean over Xw per element)."""
     if hasattr(thickness, "beam_thickness_mm"):
         from stiffness.beam import THESIS_BEAM_ELEMENTS
-        return thickness.beam_thickness_mm(n_elements or THESIS_BEAM_ELEMENTS)
+        return thickness.beam_thickness_mm(THESIS_BEAM_ELEMENTS if n_elements is None else n_elements, wall)
     return thickness
 
 

@@ -67,3 +67,16 @@ def test_sweep_text(capsys):
     code, out, _ = run(capsys, "sweep", "--model", "static", "--forces", "0,280", "--step", "50")
     assert code == 0
     assert "best constant force (mean)" in out and "zero-SLE profile" in out
+
+
+def test_empty_positions_and_benchmark_height_are_refused(capsys):
+    code, out, err = run(capsys, "predict", "--model", "static", "--x", "")
+    assert code == 2 and out == "" and "--x: no positions given" in err
+    # Table 6.3 was probed at Yw = -6 mm only: the benchmark has no --y
+    code, out, err = run(capsys, "benchmark", "--models", "static", "--y", "-9")
+    assert code == 2 and out == "" and "unrecognized arguments: --y" in err
+
+
+def test_negative_positions_need_no_equals_sign(capsys):
+    code, out, _ = run(capsys, "predict", "--model", "static", "--x", "-10,-125", "--y", "-6", "--json")
+    assert code == 0 and [p["x_mm"] for p in json.loads(out)["points"]] == [-10.0, -125.0]

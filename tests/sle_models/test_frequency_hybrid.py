@@ -40,7 +40,11 @@ def test_static_limit_equals_the_static_model(few, model, support, share):
     case = replace(few, frf=rigid_frfs(few, share))
     dyn = predict_sle(model, case, support)
     stat = predict_sle("static", case, support)
-    np.testing.assert_allclose(dyn.sle_mm, stat.sle_mm, rtol=1e-6, atol=1e-12)
+    # The 1e9 Hz mode is not perfectly rigid: at the highest harmonic (180 x 233 Hz) it lags by
+    # 2 zeta f/f_n = 4e-6 rad, an error of that order relative to the CUTTING deflection Fc/k. The SLE
+    # (Fc - Fs)/k can be near zero (Fs ~ Fc), so the tolerance is 1e-5 of the cutting deflection
+    # (a relative tolerance on the SLE failed at Fs = 70 N, where SLE = 3 % of Fc/k).
+    np.testing.assert_allclose(dyn.sle_mm, stat.sle_mm, rtol=0, atol=1e-5 * np.max(stat.cutting_deflection_mm))
     np.testing.assert_allclose(dyn.cutting_force_N, stat.cutting_force_N, rtol=1e-12)
 
 

@@ -104,3 +104,36 @@ def test_frf_errors(capsys, tmp_path):
     assert code == 2 and "--fmin" in err
     code, _, err = run(capsys, "frf", "--model", "measured", "--point=-1,-1", "--fmax", "100")
     assert code == 2 and "invalid choice" in err
+
+
+def test_negative_values_need_no_equals_sign(capsys):
+    # argparse takes "-10,-6;..." as a value (thinwall.cli treats "-<digit>" as a number)
+    code, out, _ = run(capsys, "stiffness", "--model", "beam", "--points", "-10,-6;-125,-50", "--json")
+    assert code == 0 and [p["x_mm"] for p in json.loads(out)["points"]] == [-10.0, -125.0]
+    code, out, _ = run(capsys, "frf", "--model", "beam", "--point", "-125,-6", "--fmax", "100", "--n-freq", "3",
+                       "--json")
+    assert code == 0 and json.loads(out)["point"] == {"x_mm": -125.0, "y_mm": -6.0}
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--grid", "100000,100000"], "--grid: 1e+10 query points, more than"),
+    (["--path", "circle", "--path-spacing", "1e-6"], "--path-spacing: 1.571e+08 query points"),
+    (["--points=-1,-1", "--png", "{tmp}/same.png", "--mesh-out", "{tmp}/same.png"], "must name different files"),
+    (["--points=-1,-1", "--csv", "{tmp}", "--force"], "is a folder, not a file name"),
+])
+def test_stiffness_output_and_size_errors_write_nothing(capsys, tmp_path, argv, message):
+    # a typo in --grid or --path-spacing must fail before it allocates; one file named twice, or a folder
+    # given as a file, must fail before the first file is written
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    code, out, err = run(capsys, "stiffness", "--model", "beam", *argv)
+    assert code == 2 and out == "" and message in err and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_frf_rejects_a_point_on_the_rigid_clamp_and_too_many_frequencies(capsys):
+    code, out, err = run(capsys, "frf", "--model", "plate", "--mesh-size", "25", "--point", "-125,-101.6",
+                         "--fmax", "2000")
+    assert code == 2 and out == "" and "lies on the rigidly clamped edge" in err
+    code, out, err = run(capsys, "frf", "--model", "beam", "--point", "-125,-6", "--fmax", "2000", "--n-freq",
+                         "100000000")
+    assert code == 2 and out == "" and "--n-freq must be at most" in err

@@ -140,3 +140,18 @@ def test_map_mesh_rejects_other_formats():
         map_mesh_bytes(BeamStiffnessMap(), "map.stl")
     with pytest.raises(InvalidParameterError, match="2 x 2"):
         map_surface_mesh(BeamStiffnessMap(), 1, 5)
+
+
+def test_too_fine_thickness_grid_rejected(tee):
+    # 0.01 mm over the wall would be 2.5e8 rays; refused before any allocation
+    with pytest.raises(InvalidParameterError, match="more than 2000000"):
+        thickness_field_from_mesh(tee, spacing_mm=0.01)
+
+
+def test_ray_casting_in_blocks_matches_one_block(pocket, monkeypatch):
+    # the (triangle, cell) pairs are tested in blocks to bound the memory; the block size must not matter
+    import stiffness.geometry as geometry
+
+    whole = thickness_field_from_mesh(pocket, spacing_mm=1.0)
+    monkeypatch.setattr(geometry, "_RAY_BLOCK", 997)
+    assert np.array_equal(thickness_field_from_mesh(pocket, spacing_mm=1.0).thickness_mm, whole.thickness_mm)

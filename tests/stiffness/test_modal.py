@@ -85,3 +85,16 @@ def test_bad_inputs():
         point_frf(BeamStiffnessMap(), -1.0, -1.0, damping="hysteretic")
     with pytest.raises(InvalidParameterError, match="n_modes"):
         modal_analysis(BeamStiffnessMap(), 0)
+
+
+def test_sparse_modes_are_reproducible(plate10):
+    # ARPACK starts from a fixed vector: the same model gives the same modes, bit for bit
+    a, b = modal_analysis(plate10, 6), modal_analysis(plate10, 6)
+    assert np.array_equal(a.natural_frequency_Hz, b.natural_frequency_Hz) and np.array_equal(a.shapes, b.shapes)
+
+
+def test_beam_solve_uses_its_factorization():
+    beam = BeamStiffnessMap()
+    K, _ = beam.fe_matrices()
+    rhs = np.arange(K.shape[0], dtype=float)
+    assert np.allclose(K @ beam.solve(rhs), rhs, rtol=1e-10, atol=1e-9 * np.abs(rhs).max())

@@ -67,3 +67,23 @@ def test_beam_defaults_match_app_b4_parameters():
     assert m.wall.height_mm == params["height_mm"] and m.width == params["width_mm"]
     assert m.wall.youngs_modulus_MPa == params["youngs_modulus_MPa"]
     assert m.wall.density_t_per_mm3 == params["density_t_per_mm3"]
+
+
+@pytest.mark.parametrize("name", ["plate", "calibrated"])
+def test_zero_mesh_size_is_an_error_not_the_default(name):
+    with pytest.raises(InvalidParameterError, match="mesh_size_mm must be > 0"):
+        build_map(name, mesh_size_mm=0.0)
+
+
+def test_beam_thickness_field_is_averaged_over_the_given_wall():
+    # a field that is thin only where x < -250 mm: on a 500 mm wall the beam sees it, on the default 250 mm not
+    from stiffness.maps import Wall
+    from stiffness.thickness import ThicknessField
+
+    long_wall = Wall(length_mm=500.0)
+    field = ThicknessField(x_mm=[-500.0, -251.0, -250.0, 0.0], y_mm=[-101.6, 0.0],
+                           thickness_mm=[[5.0, 5.0, 9.5, 9.5]] * 2)
+    thinned = build_map("beam", wall=long_wall, thickness=field).model.thickness_mm
+    assert np.all(thinned < 9.0)
+    untouched = build_map("beam", thickness=field).model.thickness_mm
+    assert np.allclose(untouched, 9.5)

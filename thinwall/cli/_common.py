@@ -12,7 +12,7 @@ import numpy as np
 from thinwall.errors import InvalidParameterError
 
 __all__ = ["add_common_options", "emit", "to_jsonable", "parse_points", "parse_float_list",
-           "positive_float", "positive_int"]
+           "positive_float", "nonnegative_float", "positive_int"]
 
 
 def add_common_options(parser, *, force: bool = True) -> None:
@@ -72,18 +72,28 @@ def parse_points(text: str, *, option: str = "--points") -> np.ndarray:
     return np.array([parse_float_list(row, option=option, count=2) for row in rows], dtype=float)
 
 
-def positive_float(option: str):
-    """argparse type: a finite float > 0 (argparse names ``option`` in the error)."""
+def _finite_float(option: str, accept, rule: str):
+    """argparse type: a finite float for which ``accept(value)`` holds (``rule`` says which)."""
     def convert(text: str) -> float:
         try:
             value = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not (math.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+        if not (math.isfinite(value) and accept(value)):
+            raise argparse.ArgumentTypeError(f"must be a finite number {rule}, got {text!r}")
         return value
     convert.__name__ = option
     return convert
+
+
+def positive_float(option: str):
+    """argparse type: a finite float > 0 (argparse names ``option`` in the error)."""
+    return _finite_float(option, lambda value: value > 0, "> 0")
+
+
+def nonnegative_float(option: str):
+    """argparse type: a finite float >= 0 (a support force, a lower bound)."""
+    return _finite_float(option, lambda value: value >= 0, ">= 0")
 
 
 def positive_int(option: str):

@@ -12,6 +12,8 @@ MODELS = ("beam", "calibrated", "plate")
 #: Modes are added until the highest exceeds this multiple of --fmax (the rest is static correction).
 MODE_MARGIN = 2.0
 MAX_MODES = 400
+#: Most frequencies one call evaluates (the JSON lists every one). [-]
+MAX_FREQUENCIES = 200_000
 
 
 def register(subparsers) -> None:
@@ -24,10 +26,11 @@ def register(subparsers) -> None:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--model", required=True, choices=MODELS, help="FE model")
     parser.add_argument("--point", required=True, metavar="X,Y",
-                        help="the point, workpiece frame [mm]; write --point=-125,-6 (values start with '-')")
+                        help="the point, workpiece frame [mm], e.g. --point -125,-6")
     parser.add_argument("--fmax", required=True, type=positive_float("--fmax"), help="highest frequency [Hz]")
     parser.add_argument("--fmin", type=float, default=0.0, help="lowest frequency [Hz]")
-    parser.add_argument("--n-freq", type=positive_int("--n-freq"), default=2001, help="frequencies, evenly spaced")
+    parser.add_argument("--n-freq", type=positive_int("--n-freq"), default=2001,
+                        help=f"frequencies, evenly spaced (at most {MAX_FREQUENCIES})")
     parser.add_argument("--modes", type=positive_int("--modes"),
                         help=f"modes kept (default: all below {MODE_MARGIN:g} x fmax)")
     parser.add_argument("--damping", choices=("rayleigh", "modal"), default="rayleigh", help="damping model")
@@ -76,10 +79,14 @@ def run(args) -> int:
     for option, value in (("--zeta", args.zeta), ("--alpha", args.alpha), ("--beta", args.beta)):
         if not (math.isfinite(value) and value >= 0):
             raise InvalidParameterError(f"{option} must be >= 0, got {value!r}")
+    if args.n_freq > MAX_FREQUENCIES:
+        raise InvalidParameterError(f"--n-freq must be at most {MAX_FREQUENCIES}, got {args.n_freq}")
     wall = Wall()
     wall.check_points(x, y)
-    args.degree = None
     smap = build_map_from_args(args, wall)
+    if math.isinf(float(smap.stiffness_N_per_mm(x, y))):
+        raise InvalidParameterError(f"--point {x:g},{y:g} lies on the rigidly clamped edge: the wall does not move "
+                                    f"there (receptance 0)")
     basis = _modes_for(smap, args.fmax, args.modes)
     frf = point_frf(smap, x, y, damping=args.damping, damping_ratio=args.zeta, rayleigh_mass_per_s=args.alpha,
                     rayleigh_stiffness_s=args.beta, modes=basis)

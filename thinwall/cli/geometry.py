@@ -29,7 +29,7 @@ def register(subparsers) -> None:
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     _wall_options(p)
     p.add_argument("--pocket", required=True, metavar="X0,X1,Y0,Y1,DEPTH",
-                   help="pocket x range, y range and depth [mm]; write --pocket=-150,-100,-40,-10,4")
+                   help="pocket x range, y range and depth [mm], e.g. --pocket -150,-100,-40,-10,4")
     p.add_argument("--out", required=True, metavar="FILE.stl", help="mesh file")
     add_common_options(p)
     p.set_defaults(func=run_pocket)

@@ -15,29 +15,20 @@ from __future__ import annotations
 
 import argparse
 
-from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float, positive_int
+from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
+                                  positive_int)
 from thinwall.errors import InvalidParameterError
 
 __all__ = ["register"]
+
+#: Probing height of Table 6.3 (sle_models.MEASUREMENT_HEIGHT_MM; not imported here to keep --help fast). [mm]
+MEASUREMENT_HEIGHT_MM = -6.0
 
 _PREDICT_COLUMNS = ("x_mm", "y_mm", "support_force_N", "sle_mm", "cutting_force_N", "peak_cutting_force_N",
                     "stiffness_N_per_mm", "cutting_deflection_mm", "support_deflection_mm", "effective_depth_mm")
 
 
-def _nonnegative_float(option: str):
-    def convert(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not (value == value and abs(value) != float("inf") and value >= 0):
-            raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
-        return value
-    convert.__name__ = option
-    return convert
-
-
-def _add_inputs(parser, *, positions: bool = True) -> None:
+def _add_inputs(parser, *, positions: bool = True, height: bool = True) -> None:
     group = parser.add_argument_group("inputs")
     group.add_argument("--scenario", default="scenario_peripheral", metavar="NAME|FILE.toml",
                        help="tool, cut and coefficients (default: thesis Table 3.4)")
@@ -48,13 +39,16 @@ def _add_inputs(parser, *, positions: bool = True) -> None:
                        help="FE model of the FRFs for the frequency-domain and hybrid models")
     group.add_argument("--frf-scaling", default="measured", choices=("measured", "fe"),
                        help="scale each FRF's static limit to the stiffness map, or keep the FE one")
-    group.add_argument("--y", type=float, default=-6.0, dest="y_mm",
-                       help="height of the evaluated line, inside the cut [mm]")
+    if height:
+        group.add_argument("--y", type=float, default=MEASUREMENT_HEIGHT_MM, dest="y_mm",
+                           help="height of the evaluated line, inside the cut [mm]")
+    else:  # the benchmark compares with Table 6.3, probed at Yw = -6 mm only
+        parser.set_defaults(y_mm=MEASUREMENT_HEIGHT_MM)
     group.add_argument("--discs", type=positive_int("--discs"),
                        help="axial discs of the force model (default 0.1 mm thick)")
     if positions:
         where = group.add_mutually_exclusive_group()
-        where.add_argument("--x", metavar="X1,X2,...", help="positions along the wall, written --x=-10,-125 [mm] "
+        where.add_argument("--x", metavar="X1,X2,...", help="positions along the wall, e.g. --x -10,-125 [mm] "
                            "(default: the 12 probing positions of Table 6.3)")
         where.add_argument("--step", type=positive_float("--step"),
                            help="every STEP mm from X = -250 to 0 instead of --x [mm]")
@@ -76,7 +70,7 @@ def register(subparsers) -> None:
     predict = sub.add_parser("predict", help="SLE along the wall for one model and support force",
                              formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     predict.add_argument("--model", required=True, help="model name (see 'thinwall sle models')")
-    predict.add_argument("--support-force", type=_nonnegative_float("--support-force"), default=0.0,
+    predict.add_argument("--support-force", type=nonnegative_float("--support-force"), default=0.0,
                          help="constant support force [N]")
     predict.add_argument("--generating-force", choices=("generation", "peak"),
                          help="static/epm only: force generating the surface (default: the model's)")
@@ -104,7 +98,7 @@ def register(subparsers) -> None:
     bench = sub.add_parser("benchmark", help="score every model against the measured Table 6.3",
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     bench.add_argument("--models", metavar="M1,M2,...", help="models to score (default: all)")
-    _add_inputs(bench, positions=False)
+    _add_inputs(bench, positions=False, height=False)
     bench.add_argument("--csv", metavar="FILE", help="write the point-by-point errors")
     add_common_options(bench)
     bench.set_defaults(func=run_benchmark)
@@ -134,8 +128,11 @@ def _positions(args):
 
     from sle_models.thesis import probe_positions_mm, wall_positions_mm
 
-    if getattr(args, "x", None):
-        return np.array(parse_float_list(args.x, option="--x"))
+    if getattr(args, "x", None) is not None:
+        x = parse_float_list(args.x, option="--x")
+        if not x:
+            raise InvalidParameterError("--x: no positions given")
+        return np.array(x)
     if getattr(args, "step", None):
         return wall_positions_mm(args.step)
     return probe_positions_mm()

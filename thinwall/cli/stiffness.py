@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import re
 
 from thinwall.cli._common import (add_common_options, emit, parse_float_list, parse_points, positive_float,
                                   positive_int)
@@ -11,6 +13,8 @@ from thinwall.errors import InvalidParameterError
 
 MODELS = ("beam", "calibrated", "measured", "plate", "separable")  # checked against the registry in run()
 PATHS = ("straight", "rectangle", "circle")
+#: Most query points one call evaluates (a guard against --grid or --path-spacing typos exhausting memory). [-]
+MAX_QUERY_POINTS = 1_000_000
 
 
 def register(subparsers) -> None:
@@ -29,8 +33,8 @@ def register(subparsers) -> None:
     parser.add_argument("--model", required=True, choices=MODELS, help="stiffness model")
     where = parser.add_argument_group("where (exactly one)")
     where.add_argument("--points", metavar="X1,Y1;X2,Y2;...",
-                       help="query points, workpiece frame [mm]; write --points=-10,-6;-125,-6 (with '=') "
-                       "because the values start with '-'")
+                       help="query points, workpiece frame [mm], e.g. --points '-10,-6;-125,-6' (quote the ';' "
+                       "for the shell)")
     where.add_argument("--grid", metavar="NX,NY", help="NX x NY grid over the whole wall, edges included")
     where.add_argument("--path", choices=PATHS, help="a §4.3.4.2 tool path (straight = Yw -6 mm, X-250 to X0)")
     where.add_argument("--path-spacing", type=positive_float("--path-spacing"), default=0.5,
@@ -69,16 +73,26 @@ def _query_points(args, wall):
                                     + (f" (got {', '.join('--' + g for g in given)})" if given else ""))
     if args.points is not None:
         pts = parse_points(args.points)
+        _check_count(len(pts), "--points")
         return pts[:, 0], pts[:, 1], None
     if args.grid is not None:
         nx, ny = parse_float_list(args.grid, option="--grid", count=2)
         if nx != int(nx) or ny != int(ny) or nx < 1 or ny < 1:
             raise InvalidParameterError(f"--grid: expected two positive integers NX,NY, got {args.grid!r}")
+        _check_count(nx * ny, "--grid")
         X, Y = np.meshgrid(np.linspace(-wall.length_mm, 0.0, int(nx)) if nx > 1 else np.array([-wall.length_mm / 2]),
                            np.linspace(-wall.height_mm, 0.0, int(ny)) if ny > 1 else np.array([-wall.height_mm / 2]))
         return X.reshape(-1), Y.reshape(-1), None
+    # the path's length from a coarse sampling, so a tiny --path-spacing fails before it allocates
+    _check_count(path_by_name(args.path, 1.0).length_mm / args.path_spacing, "--path-spacing")
     path = path_by_name(args.path, args.path_spacing)
     return np.asarray(path.x_mm), np.asarray(path.y_mm), path
+
+
+def _check_count(n_points: float, option: str) -> None:
+    if n_points > MAX_QUERY_POINTS:
+        raise InvalidParameterError(f"{option}: {n_points:.4g} query points, more than the {MAX_QUERY_POINTS} "
+                                    f"one call evaluates")
 
 
 def build_map_from_args(args, wall):
@@ -103,11 +117,13 @@ def build_map_from_args(args, wall):
     try:
         return build_map(args.model, wall=wall, **options)
     except InvalidParameterError as exc:
-        # name the command-line options rather than the Python ones
+        # name the command-line options rather than the Python ones ("PlateModel.mesh_size_mm=0.1 mm"
+        # becomes "--mesh-size=0.1 mm")
         message = str(exc)
         for py, cli in (("n_elements", "--elements"), ("base_stiffness_N_per_mm", "--base-stiffness/--rigid-base"),
-                        ("mesh_size_mm", "--mesh-size"), ("thickness", "--geometry"), ("degree", "--degree")):
-            message = message.replace(py, cli)
+                        ("mesh_size_mm", "--mesh-size"), ("thickness", "--geometry"), ("degree", "--degree"),
+                        ("reference_y_mm", "reference height")):
+            message = re.sub(rf"\b(?:BeamModel\.|PlateModel\.)?{py}\b", cli, message)
         raise InvalidParameterError(message) from None
 
 
@@ -117,6 +133,8 @@ def run(args) -> int:
 
     wall = Wall()
     outputs = [p for p in (args.csv, args.png, args.mesh_out) if p]
+    if len({os.path.realpath(p) for p in outputs}) < len(outputs):
+        raise InvalidParameterError(f"--csv, --png and --mesh-out must name different files, got {', '.join(outputs)}")
     for path in outputs:
         check_writable(path, force=args.force)
     if args.png and not args.png.lower().endswith(".png"):
