@@ -24,11 +24,12 @@ __all__ = ["main", "build_parser"]
 class _OneLineParser(argparse.ArgumentParser):
     """argparse, but a usage error is one line (the usage is in --help), and a value
     that starts with a minus and a digit is a value: workpiece coordinates are
-    negative (``--points -10,-6;-125,-6``, ``--x -10,-125``)."""
+    negative (``--points -10,-6;-125,-6``, ``--x -10,-125``), and so is a signed axis
+    list (``--dyno-axes -x,-y,-z``)."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = re.compile(r"^-\.?\d")
+        self._negative_number_matcher = re.compile(r"^-(\.?\d|[xyzXYZ],)")  # also -x,-y,-z (--dyno-axes)
 
     def error(self, message):  # noqa: D401 - argparse API
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
