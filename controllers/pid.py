@@ -53,9 +53,9 @@ limit and the controller leaves the limit as soon as the error asks it to.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 
+from forcecoef.model import _finite  # one finiteness check for every input dataclass
 from thinwall.errors import InvalidParameterError
 
 __all__ = ["PIDGains", "DiscretePID", "PIDState", "pid_output", "check_gain_signs",
@@ -64,16 +64,6 @@ __all__ = ["PIDGains", "DiscretePID", "PIDState", "pid_output", "check_gain_sign
 #: Discrete integrators: "forward" (Simulink's default, reproduces Fig 4.7/4.10) and
 #: "backward" (App. C.4 Eq 6.7 as printed).
 INTEGRATORS = ("forward", "backward")
-
-
-def _finite(owner: str, name: str, value, unit: str) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{owner}.{name} must be a number [{unit}], got {value!r}") from None
-    if not math.isfinite(value):
-        raise InvalidParameterError(f"{owner}.{name} must be finite [{unit}], got {value!r}")
-    return value
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -100,7 +90,7 @@ class PIDGains:
 
     def __post_init__(self):
         for name in ("kp", "ki", "kd"):
-            object.__setattr__(self, name, _finite("PIDGains", name, getattr(self, name),
+            object.__setattr__(self, name, _finite(f"PIDGains.{name}", getattr(self, name),
                                                    f"{self.output_unit}/{self.input_unit}"))
         if self.kp == 0.0 and self.ki == 0.0 and self.kd == 0.0:
             raise InvalidParameterError("PIDGains: Kp, Ki and Kd are all 0; the controller would do nothing")
@@ -137,7 +127,7 @@ class DiscretePID:
     anti_windup: bool = True
 
     def __post_init__(self):
-        period = _finite("DiscretePID", "period_s", self.period_s, "s")
+        period = _finite("DiscretePID.period_s", self.period_s, "s")
         if period <= 0:
             raise InvalidParameterError(f"DiscretePID.period_s must be > 0 s, got {self.period_s!r}")
         if self.integrator not in INTEGRATORS:

@@ -23,7 +23,7 @@ radial_immersion; parameter sets controller_gains, reported_values).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
@@ -64,12 +64,17 @@ class StudyTable:
         One row per run; units in the column names; ``thesis_*`` columns beside ours.
     notes : tuple of str
         What a reader must know (reconstructions, contradictions, gaps).
+    passes : dict
+        The :class:`controllers.loop.PassResult` of the runs the caller asked to keep
+        (``keep_passes`` of :func:`case_study` and :func:`path_study`), by row key;
+        empty by default (a pass holds every sample: megabytes). [-]
     """
 
     name: str
     title: str
     frame: object
     notes: tuple = ()
+    passes: dict = field(default_factory=dict)
 
     def table(self):
         """A copy of the frame."""
@@ -114,8 +119,12 @@ def _config(controller: str, estimate: str, force_limit_N=None) -> ControllerCon
 # --- Table 4.3 ------------------------------------------------------------------------------
 
 def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=(0, 1, 2), rows=_FACE_ROWS,
-               progress: Progress = None) -> StudyTable:
-    """Table 4.3: mean SLE of every controller for the three position-error cases (straight pass)."""
+               progress: Progress = None, keep_passes=()) -> StudyTable:
+    """Table 4.3: mean SLE of every controller for the three position-error cases (straight pass).
+
+    ``keep_passes``: (case, row label) keys whose passes the table keeps in ``passes``
+    (the report draws them instead of running them again).
+    """
     import calibration_data
     from stiffness.paths import path_by_name
 
@@ -127,7 +136,7 @@ def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=(0,
     thesis_force = {(1, "fmm"): _reported("case1_support_force_fmm"), (1, "tcm"): _reported("case1_support_force_tcm")}
     thesis_max_force = {(2, "tcm"): _reported("case2_support_force_tcm_max")}
     thesis_push = {(0, "fmm"): _reported("fmm_mean_push"), (0, "tcm"): _reported("tcm_mean_push")}
-    out = []
+    out, kept = [], {}
     for case in cases:
         error = position_error_case(case)
         results = {}
@@ -135,6 +144,8 @@ def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=(0,
             _tick(progress, f"case {case} {label}")
             results[label] = simulate_pass(process, stiffness, path, position_error=error,
                                            controller=_config(controller, estimate), settings=settings)
+            if (case, label) in keep_passes:
+                kept[(case, label)] = results[label]
         base = float(np.mean(results["none"].surface_sle_mm)) if "none" in results else math.nan
         for label, controller, estimate in rows:
             s = results[label].summary()
@@ -161,7 +172,7 @@ def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=(0,
         "planner and tcm-ff know only the mean position error; planner-exact knows the whole profile",
         "thesis support forces: Case 1 about 48 N (FMM) and 472 N (TCM) mean; Case 2 TCM 'just under 900 N' max",
     )
-    return StudyTable("cases", "Position-error cases (thesis Table 4.3)", _frame(out), notes)
+    return StudyTable("cases", "Position-error cases (thesis Table 4.3)", _frame(out), notes, kept)
 
 
 # --- Fig 4.20 / 4.21 -------------------------------------------------------------------------
@@ -225,8 +236,11 @@ def _reported_step(kind: str) -> float:
 
 def path_study(settings: SimulationSettings = SimulationSettings(), *, paths=("rectangle", "circle"),
                force_limit_N: float | None = None, controllers=("fmm", "tcm") + BEYOND_THESIS,
-               progress: Progress = None) -> StudyTable:
-    """Table 4.4: rectangle and circle on the separable map, normal and safe, Case 2 position error."""
+               progress: Progress = None, keep_passes=()) -> StudyTable:
+    """Table 4.4: rectangle and circle on the separable map, normal and safe, Case 2 position error.
+
+    ``keep_passes``: (path, row label) keys whose passes the table keeps in ``passes``.
+    """
     import calibration_data
     from stiffness.paths import path_by_name
 
@@ -238,7 +252,7 @@ def path_study(settings: SimulationSettings = SimulationSettings(), *, paths=("r
     process = _process("face", 100.0)
     stiffness = stiffness_for("separable")
     error = position_error_case(2)
-    out = []
+    out, kept = [], {}
     for name in paths:
         path = path_by_name(name)
         _tick(progress, f"{name} unsupported")
@@ -252,6 +266,8 @@ def path_study(settings: SimulationSettings = SimulationSettings(), *, paths=("r
                 runs.append((label, simulate_pass(process, stiffness, path, position_error=error,
                                                   controller=_config(controller, "mean", limit), settings=settings)))
         for label, r in runs:
+            if (name, label) in keep_passes:
+                kept[(name, label)] = r
             s = r.summary()
             key = {"unsupported": "unsupported", "fmm": "fmm", "tcm": "tcm", "fmm_safe": "fmm_safe",
                    "tcm_safe": "tcm_safe"}.get(label)
@@ -279,7 +295,8 @@ def path_study(settings: SimulationSettings = SimulationSettings(), *, paths=("r
         "under the force limit every support-side controller saturates at the same push F/k wherever the "
         "needed force exceeds the limit: no planner or feedforward can beat that (circle: everywhere)",
     )
-    return StudyTable("paths", "Force limits and complex paths (thesis Table 4.4, App. B.5/B.6)", _frame(out), notes)
+    return StudyTable("paths", "Force limits and complex paths (thesis Table 4.4, App. B.5/B.6)", _frame(out), notes,
+                      kept)
 
 
 # --- Table 4.5 ------------------------------------------------------------------------------

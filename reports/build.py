@@ -63,7 +63,8 @@ def _close(section: SectionResult) -> None:
 
 
 def start_prefetch(keys, context):
-    """Run the controller studies (the longest, independent computations) in one worker process.
+    """Run the controller studies (the longest, independent computations) in one worker process
+    (all but :data:`reports.sections.controller_runs.LOCAL_STUDIES`, whose passes the figures draw).
 
     Parameters
     ----------
@@ -84,7 +85,8 @@ def start_prefetch(keys, context):
     from reports.sections import controller_runs
     from reports.sections.controllers import STUDY_NAMES
 
-    todo = [name for name in STUDY_NAMES if not context.has(controller_runs.study_key(name))]
+    todo = [name for name in STUDY_NAMES if name not in controller_runs.LOCAL_STUDIES
+            and not context.has(controller_runs.study_key(name))]
     if not todo:
         return None
     import multiprocessing

@@ -1,21 +1,31 @@
 """Closed-loop passes behind the controller figures (section 6), memoised in the report context.
 
 The controller studies (:mod:`controllers.studies`) return tables; the
-figures need the per-sample histories, so the few passes they show are run
-here through :func:`controllers.loop.simulate_pass` with the same inputs the
-studies use (Table 4.2 cut, measured map on the straight pass, separable
-map on the rectangle and circle, Case 1/2 position errors).
+figures need the per-sample histories. The cases and paths studies run in
+this process and keep the passes their figures draw (``keep_passes``); the
+few short passes of the other figures (first 5 mm at three stiffness
+multiples, the immersion close-up) are run here through
+:func:`controllers.loop.simulate_pass` with the same inputs the studies use.
 """
 
 from __future__ import annotations
 
 from reports.context import require
 
-__all__ = ["study", "study_key", "run_one_study", "case_runs", "multiple_runs", "path_runs", "immersion_runs", "CASE_CONTROLLERS",
-           "MULTIPLES", "IMMERSIONS_PCT", "FIRST_MM"]
+__all__ = ["study", "study_key", "run_one_study", "case_runs", "multiple_runs", "path_runs", "immersion_runs",
+           "CASE_CONTROLLERS", "FIGURE_CASES", "PATHS", "PATH_LABELS", "LOCAL_STUDIES", "MULTIPLES", "IMMERSIONS_PCT",
+           "FIRST_MM"]
 
 #: Controllers drawn in the Case 1/2 figures: the thesis's three and two beyond it.
 CASE_CONTROLLERS = ("none", "fmm", "tcm", "tcm-ff", "planner")
+#: Position-error cases drawn (Fig 4.15-4.18).
+FIGURE_CASES = (1, 2)
+#: Paths and rows drawn in Fig 6.4/6.5.
+PATHS = ("rectangle", "circle")
+PATH_LABELS = ("fmm", "fmm_safe", "tcm", "tcm_safe")
+#: Studies computed in the report's own process rather than the worker: the figures draw
+#: their passes, which are too large (megabytes each) to send back from a worker.
+LOCAL_STUDIES = ("cases", "paths")
 #: Stiffness multiples of Fig 4.21 (1/5, 1, 5). [-]
 MULTIPLES = (0.2, 1.0, 5.0)
 #: Radial immersions of the Fig 4.23 close-up: the last that works and the first that fails. [%]
@@ -44,22 +54,25 @@ def run_one_study(name: str):
     return run_study(name)
 
 
+def _local_study(name: str):
+    """A study of :data:`LOCAL_STUDIES`, keeping the passes its figures draw (default settings)."""
+    studies = require("controllers.studies")
+    if name == "cases":
+        return studies.case_study(keep_passes=[(case, c) for case in FIGURE_CASES for c in CASE_CONTROLLERS])
+    return studies.path_study(keep_passes=[(p, label) for p in PATHS for label in PATH_LABELS])
+
+
 def study(context, name: str):
     """A controller study table by name (``thinwall control sweep NAME``), default settings."""
+    if name in LOCAL_STUDIES:
+        return context.memo(study_key(name), lambda: _local_study(name))
     return context.memo(study_key(name), lambda: run_one_study(name))
 
 
 def case_runs(context, case: int):
-    """{controller: PassResult} on the straight pass with a position-error case."""
-    loop, position_error_case, face_process, stiffness_for, paths = _api()
-
-    def run():
-        process, k, path = face_process(), stiffness_for("measured"), paths.path_by_name("straight")
-        error = position_error_case(case)
-        return {c: loop.simulate_pass(process, k, path, position_error=error,
-                                      controller=loop.ControllerConfig(controller=c)) for c in CASE_CONTROLLERS}
-
-    return context.memo(f"controllers:case:{case}", run)
+    """{controller: PassResult} on the straight pass with a position-error case (the cases study's passes)."""
+    passes = study(context, "cases").passes
+    return {c: passes[(case, c)] for c in CASE_CONTROLLERS}
 
 
 def multiple_runs(context):
@@ -77,22 +90,16 @@ def multiple_runs(context):
 
 
 def path_runs(context, force_limit_N: float):
-    """{(path, label): PassResult} on the rectangle and circle, separable map, Case 2 (Fig 6.4, 6.5)."""
-    loop, position_error_case, face_process, stiffness_for, paths = _api()
+    """{(path, label): PassResult} on the rectangle and circle, separable map, Case 2 (Fig 6.4, 6.5).
 
-    def run():
-        process, k, error = face_process(), stiffness_for("separable"), position_error_case(2)
-        out = {}
-        for name in ("rectangle", "circle"):
-            path = paths.path_by_name(name)
-            for controller in ("fmm", "tcm"):
-                for limit in (None, force_limit_N):
-                    config = loop.ControllerConfig(controller=controller, force_limit_N=limit)
-                    out[(name, config.label)] = loop.simulate_pass(process, k, path, position_error=error,
-                                                                   controller=config)
-        return out
-
-    return context.memo("controllers:paths", run)
+    The paths study's passes; its safe mode uses the ``controller_gains`` limit, which
+    ``force_limit_N`` must be (the figure draws that limit). [N]
+    """
+    passes = study(context, "paths").passes
+    for (_path, label), r in passes.items():
+        if label.endswith("_safe") and r.force_limit_N != force_limit_N:
+            raise ValueError(f"path_runs: the paths study ran at {r.force_limit_N} N, not {force_limit_N} N")
+    return dict(passes)
 
 
 def immersion_runs(context):

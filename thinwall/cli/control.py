@@ -11,13 +11,14 @@ import argparse
 import math
 import sys
 
-from thinwall.cli._common import add_common_options, emit, positive_float
+from thinwall.cli._common import _finite_float, add_common_options, emit, nonnegative_float, positive_float
 
 _STUDY_HELP = ("cases (Table 4.3), stiffness (Fig 4.20/4.21), paths (Table 4.4), immersion (Table 4.5), "
                "peripheral (§4.2.2), tuning (Eq 4.1/4.2)")
 
 
 def _immersion(text: str) -> float:
+    """argparse type: a radial immersion b/D in (0, 100] [%]."""
     try:
         value = float(text)
     except ValueError:
@@ -27,24 +28,9 @@ def _immersion(text: str) -> float:
     return value
 
 
-def _non_negative(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
-    return value
-
-
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return value
+def _gain(option: str):
+    """argparse type: a finite gain of either sign (the sign the plant needs is checked with the controller)."""
+    return _finite_float(option, lambda value: True, "(either sign)")
 
 
 def _add_numerics(parser) -> None:
@@ -87,15 +73,15 @@ def register(subparsers) -> None:
     parser.add_argument("--safe", action="store_true", help="safe mode at the thesis's 350 N limit")
     parser.add_argument("--radial-immersion", type=_immersion, default=100.0,
                         help="radial immersion b/D of the face cut, in (0, 100] [%%]")
-    parser.add_argument("--target-force", type=_non_negative, help="FCM set-point (default 120 N) [N]")
+    parser.add_argument("--target-force", type=nonnegative_float("--target-force"), help="FCM set-point (default 120 N) [N]")
     parser.add_argument("--operation", choices=("face", "peripheral"), default="face",
                         help="face milling (Table 4.2) or peripheral milling (Table 4.1)")
     parser.add_argument("--estimate", choices=("exact", "mean", "none"), default="mean",
                         help="position error known to planner/tcm-ff")
     gains = parser.add_argument_group("gains (default Eq 4.1 for fcm/fmm, Eq 4.2 for tcm; all three if any)")
-    gains.add_argument("--kp", type=_finite, help="proportional gain [mm/N for force loops, mm/mm for TCM]")
-    gains.add_argument("--ki", type=_finite, help="integral gain, per second [mm/(N s) or 1/s]")
-    gains.add_argument("--kd", type=_finite, default=None, help="derivative gain [mm s/N or s]")
+    gains.add_argument("--kp", type=_gain("--kp"), help="proportional gain [mm/N for force loops, mm/mm for TCM]")
+    gains.add_argument("--ki", type=_gain("--ki"), help="integral gain, per second [mm/(N s) or 1/s]")
+    gains.add_argument("--kd", type=_gain("--kd"), default=None, help="derivative gain [mm s/N or s]")
     _add_numerics(parser)
     parser.add_argument("--csv", metavar="FILE", help="write the per-sample series of the run")
     add_common_options(parser)
@@ -121,7 +107,7 @@ def _settings(args):
 
 
 def _gains(args, controller: str):
-    from controllers.pid import PIDGains
+    from controllers.pid import PIDGains, check_gain_signs
     from controllers.registry import SIGNALS, controller_spec, default_gains
     from thinwall.errors import InvalidParameterError
 
@@ -131,8 +117,27 @@ def _gains(args, controller: str):
     if not spec.has_feedback:
         raise InvalidParameterError(f"--kp/--ki/--kd: controller {controller!r} has no feedback loop")
     base = default_gains(controller)
-    return PIDGains(kp=base.kp if args.kp is None else args.kp, ki=base.ki if args.ki is None else args.ki,
-                    kd=base.kd if args.kd is None else args.kd, input_unit=SIGNALS[spec.signal][0])
+    unit, plant_sign, plant = SIGNALS[spec.signal]
+    try:
+        gains = PIDGains(kp=base.kp if args.kp is None else args.kp, ki=base.ki if args.ki is None else args.ki,
+                         kd=base.kd if args.kd is None else args.kd, input_unit=unit)
+        check_gain_signs(gains, plant_sign, controller=controller, plant=plant)
+    except InvalidParameterError as exc:  # name the options, as every other bad value does
+        raise InvalidParameterError(f"--kp/--ki/--kd: {exc}") from None
+    return gains
+
+
+def _check_names(args) -> None:
+    """--path and --stiffness name known things (checked before any work; the error names the option)."""
+    from stiffness.paths import available_paths
+    from stiffness.registry import available_maps
+    from thinwall.errors import UnknownModelError
+
+    if args.path not in available_paths():
+        raise UnknownModelError(f"--path: unknown path {args.path!r}; known paths: {', '.join(available_paths())}")
+    if args.stiffness is not None and args.stiffness not in available_maps():
+        raise UnknownModelError(f"--stiffness: unknown stiffness model {args.stiffness!r}; known models: "
+                                f"{', '.join(available_maps())}")
 
 
 def _text(payload: dict) -> str:
@@ -158,6 +163,7 @@ def run(args) -> int:
     from controllers.runs import RunSpec, run_controller
     from thinwall.outputs import atomic_write_text, check_writable
 
+    _check_names(args)
     if args.csv:
         check_writable(args.csv, force=args.force)
     force_limit = args.force_limit
