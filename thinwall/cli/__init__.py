@@ -21,6 +21,16 @@ from thinwall.errors import ThinwallError
 __all__ = ["main", "build_parser"]
 
 
+class _DefaultsHelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Show a default only where there is one and the help does not already say it."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default in (None, False, argparse.SUPPRESS) or "default" in text:
+            return text
+        return super()._get_help_string(action)
+
+
 class _OneLineParser(argparse.ArgumentParser):
     """argparse, but a usage error is one line (the usage is in --help), and a value
     that starts with a minus and a digit is a value: workpiece coordinates are
@@ -28,6 +38,8 @@ class _OneLineParser(argparse.ArgumentParser):
     list (``--dyno-axes -x,-y,-z``)."""
 
     def __init__(self, *args, **kwargs):
+        if kwargs.get("formatter_class") is argparse.ArgumentDefaultsHelpFormatter:
+            kwargs["formatter_class"] = _DefaultsHelpFormatter
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = re.compile(r"^-(\.?\d|[xyzXYZ],)")  # also -x,-y,-z (--dyno-axes)
 
