@@ -31,6 +31,12 @@ def check_writable(path, *, force: bool = False) -> Path:
     return path
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write_bytes(path, data: bytes, *, force: bool = False) -> Path:
     """Write ``data`` to ``path`` through a temporary file and a rename."""
     path = check_writable(path, force=force)
@@ -38,6 +44,7 @@ def atomic_write_bytes(path, data: bytes, *, force: bool = False) -> Path:
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -75,6 +82,7 @@ def new_output_dir(path, *, force: bool = False):
     if not parent.exists():
         raise OutputExistsError(f"{path}: folder {parent} does not exist")
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=parent))
+    os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp makes 0700
 
     def publish() -> Path:
         if path.exists():

@@ -1,0 +1,334 @@
+"""Cutting-force coefficients from whole-revolution average forces (Altintas' method).
+
+For a trial at feed per tooth c the mean force on the tool over whole
+revolutions is linear in c (thesis §3.2.2.2; :func:`forcecoef.model.
+average_force_matrices`, any immersion)::
+
+    F(c) = c * A @ [Ktc, Krc, Kac] + B @ [Kte, Kre, Kae]
+
+with A and B fixed by the flutes, axial depth and immersion angles (A
+carries the helix sign that multiplies Kac). Within a group of trials that
+share A and B, each tool-frame axis is regressed on feed by least squares,
+``F = intercept + slope * c``; then ``Kc = A^-1 slope`` and ``Ke = B^-1
+intercept``.
+
+Uncertainty: the three axes share one design, so the slope and intercept
+vectors have covariance ``V[1,1] S``, ``V[0,0] S`` (cross ``V[0,1] S``), with
+``V = (X'X)^-1`` and ``S`` the 3x3 residual covariance (``n - 2`` degrees of
+freedom). It is carried through ``A^-1`` and ``B^-1``; 95 % intervals use
+Student's t with ``n - 2`` degrees of freedom.
+
+Linearity check (the premise of the method), per axis; each failure is a
+warning in :attr:`FitDiagnostics.warnings` (and so in the CLI text, JSON and
+plot), never silenced:
+
+* ``R^2 < 0.95`` (:data:`R2_WARNING`);
+* with at least 4 trials and 3 distinct feeds: the quadratic term of
+  ``F = b0 + b1 c + b2 c^2`` is significant (t-test, p < 0.01) *and* bends the
+  parabola away from its chord between the end feeds by more than 1 % of the
+  largest mean force of that axis (so a curvature that noise-free synthetic data
+  resolve but no user would see is not flagged);
+* only two distinct feeds: linearity cannot be checked (also a warning).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Iterator, Mapping, Sequence
+
+import numpy as np
+
+from forcecoef.averaging import TrialAverage
+from forcecoef.model import CuttingCoefficients, average_force_matrices
+from thinwall.errors import FitError
+
+__all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "AXES", "COEFFICIENT_NAMES",
+           "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]
+
+AXES = ("Fx", "Fy", "Fz")
+COEFFICIENT_NAMES = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
+#: R^2 below this flags an axis as not linear in feed.
+R2_WARNING = 0.95
+#: Significance of the quadratic term that flags curvature.
+CURVATURE_P_VALUE = 0.01
+#: ...if the curvature also moves the force by more than this fraction of its largest value.
+CURVATURE_FRACTION = 0.01
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FitDiagnostics:
+    """Everything behind one group's coefficients.
+
+    Parameters
+    ----------
+    group : str
+    rpm : float or None
+        Spindle speed of the group (None if its trials differ). [rev/min]
+    files : tuple of str
+        Recordings, sorted by feed then file.
+    feeds_mm_per_tooth : ndarray, shape (n,)
+        Feed of each trial. [mm]
+    mean_forces_N : ndarray, shape (n, 3)
+        Whole-revolution mean Fx, Fy, Fz on the tool (tool frame). [N]
+    fitted_N, residuals_N : ndarray, shape (n, 3)
+        Straight-line values and measured minus fitted. [N]
+    slope_N_per_mm : ndarray, shape (3,)
+        dF/dc per axis. [N/mm]
+    intercept_N : ndarray, shape (3,)
+        F at c = 0 per axis. [N]
+    r2 : ndarray, shape (3,)
+        Coefficient of determination per axis (NaN when undefined). [-]
+    curvature_p : ndarray, shape (3,)
+        p-value of the quadratic term per axis (NaN when not tested). [-]
+    curvature_fraction : ndarray, shape (3,)
+        Largest departure of the quadratic from the line over the feeds,
+        relative to the largest |mean force| of the axis (NaN when not tested). [-]
+    ci95 : Mapping
+        Coefficient name -> (low, high) 95 % interval (read-only); NaN with two
+        trials. [N/mm^2, N/mm]
+    covariance : ndarray, shape (6, 6)
+        Covariance of [Ktc, Krc, Kac, Kte, Kre, Kae]. [(N/mm^2)^2 ...]
+    dof : int
+        Residual degrees of freedom, n - 2. [-]
+    A, B : ndarray, shape (3, 3)
+        Average-force matrices of the group. [N/mm per N/mm^2, N per N/mm]
+    windows_s : tuple of (float, float)
+        Averaging window of each trial. [s]
+    revolutions : tuple of int
+        Revolutions averaged in each trial. [-]
+    warnings : tuple of str
+        Linearity and data-quality warnings (empty when none).
+    trials : tuple of TrialAverage
+        The averages fitted, in the order above.
+    """
+
+    group: str
+    rpm: float | None
+    files: tuple[str, ...]
+    feeds_mm_per_tooth: np.ndarray
+    mean_forces_N: np.ndarray
+    fitted_N: np.ndarray
+    residuals_N: np.ndarray
+    slope_N_per_mm: np.ndarray
+    intercept_N: np.ndarray
+    r2: np.ndarray
+    curvature_p: np.ndarray
+    curvature_fraction: np.ndarray
+    ci95: Mapping[str, tuple[float, float]]
+    covariance: np.ndarray
+    dof: int
+    A: np.ndarray
+    B: np.ndarray
+    windows_s: tuple[tuple[float, float], ...]
+    revolutions: tuple[int, ...]
+    warnings: tuple[str, ...]
+    trials: tuple[TrialAverage, ...] = ()
+
+    def __post_init__(self):
+        for name in ("feeds_mm_per_tooth", "mean_forces_N", "fitted_N", "residuals_N",
+                     "slope_N_per_mm", "intercept_N", "r2", "curvature_p", "curvature_fraction",
+                     "covariance", "A", "B"):
+            value = np.array(getattr(self, name), dtype=float)
+            value.flags.writeable = False
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "ci95", MappingProxyType(dict(self.ci95)))
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class CoefficientFit:
+    """Coefficients of one group with their diagnostics; unpacks as ``(coefficients, diagnostics)``."""
+
+    group: str
+    coefficients: CuttingCoefficients
+    diagnostics: FitDiagnostics
+
+    def __iter__(self) -> Iterator:
+        yield self.coefficients
+        yield self.diagnostics
+
+    @property
+    def rpm(self) -> float | None:
+        return self.diagnostics.rpm
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        return self.diagnostics.warnings
+
+
+def fit(averages: Sequence[TrialAverage]) -> tuple[CoefficientFit, ...]:
+    """Fit every group of trials; groups sorted by spindle speed, then name.
+
+    Parameters
+    ----------
+    averages : sequence of TrialAverage
+        Whole-revolution means (:func:`forcecoef.averaging.average_trial`).
+
+    Returns
+    -------
+    tuple of CoefficientFit
+        One per group; each unpacks as ``(coefficients, diagnostics)``.
+
+    Raises
+    ------
+    FitError
+        No trials, a group with fewer than two distinct feeds, or a group
+        whose trials do not share tool and immersion (different A, B).
+    """
+    if len(averages) == 0:
+        raise FitError("no trials to fit")
+    groups: dict[str, list[TrialAverage]] = {}
+    for item in averages:
+        groups.setdefault(item.group, []).append(item)
+
+    def order(name):
+        rpms = sorted({a.cut.rpm for a in groups[name]})
+        return (rpms[0], name)
+
+    results = []
+    for name in sorted(groups, key=order):
+        coefficients, diagnostics = fit_group(groups[name])
+        results.append(CoefficientFit(group=name, coefficients=coefficients,
+                                      diagnostics=diagnostics))
+    return tuple(results)
+
+
+def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, FitDiagnostics]:
+    """Coefficients of one group of trials that differ only in feed (module docstring).
+
+    Returns
+    -------
+    (CuttingCoefficients, FitDiagnostics)
+    """
+    items = sorted(averages, key=lambda a: (a.cut.feed_mm_per_tooth, a.file))
+    if not items:
+        raise FitError("no trials to fit")
+    group = items[0].group
+    A, B = _common_matrices(items, group)
+    feeds = np.array([a.cut.feed_mm_per_tooth for a in items])
+    distinct = np.unique(feeds)
+    if distinct.size < 2:
+        raise FitError(f"group {group!r}: fewer than two distinct feeds "
+                       f"({', '.join(f'{c:g}' for c in distinct)} mm/tooth in {len(items)} "
+                       f"trial(s)); a slope needs at least two")
+    forces = np.vstack([a.mean_force_N for a in items])
+    n = feeds.size
+    X = np.column_stack([np.ones(n), feeds])
+    beta, *_ = np.linalg.lstsq(X, forces, rcond=None)
+    intercept, slope = beta[0], beta[1]
+    fitted = X @ beta
+    residuals = forces - fitted
+    dof = n - 2
+    A_inv, B_inv = np.linalg.inv(A), np.linalg.inv(B)
+    kc = A_inv @ slope
+    ke = B_inv @ intercept
+    coefficients = CuttingCoefficients(ktc=kc[0], krc=kc[1], kac=kc[2], kte=ke[0], kre=ke[1],
+                                       kae=ke[2])
+    covariance, ci95 = _uncertainty(X, residuals, dof, A_inv, B_inv, np.concatenate([kc, ke]))
+    r2 = _r2(forces, residuals)
+    curvature_p, curvature_fraction = _curvature(feeds, forces, distinct.size)
+    warnings = _warnings(group, r2, curvature_p, curvature_fraction, distinct.size, items)
+    rpms = {a.cut.rpm for a in items}
+    diagnostics = FitDiagnostics(
+        group=group, rpm=rpms.pop() if len(rpms) == 1 else None,
+        files=tuple(a.file for a in items), feeds_mm_per_tooth=feeds, mean_forces_N=forces,
+        fitted_N=fitted, residuals_N=residuals, slope_N_per_mm=slope, intercept_N=intercept,
+        r2=r2, curvature_p=curvature_p, curvature_fraction=curvature_fraction, ci95=ci95,
+        covariance=covariance, dof=dof, A=A, B=B,
+        windows_s=tuple((a.window.start_s, a.window.end_s) for a in items),
+        revolutions=tuple(a.window.revolutions for a in items), warnings=warnings,
+        trials=tuple(items))
+    return coefficients, diagnostics
+
+
+def _common_matrices(items, group):
+    A, B = average_force_matrices(items[0].tool, items[0].cut)
+    scale = max(np.abs(A).max(), np.abs(B).max())
+    for other in items[1:]:
+        A2, B2 = average_force_matrices(other.tool, other.cut)
+        if not (np.allclose(A, A2, rtol=1e-9, atol=1e-12 * scale)
+                and np.allclose(B, B2, rtol=1e-9, atol=1e-12 * scale)):
+            raise FitError(
+                f"group {group!r}: {other.file} and {items[0].file} differ in tool or immersion "
+                f"(flutes, axial/radial depth, milling, helix sign or corner radius), so their "
+                f"averages are not one line in feed; give them different groups")
+    return A, B
+
+
+def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
+    from scipy import stats   # lazily: keeps `import forcecoef` light
+
+    nan6 = np.full((6, 6), np.nan)
+    if dof < 1:
+        ci = {name: (np.nan, np.nan) for name in COEFFICIENT_NAMES}
+        return nan6, ci
+    S = residuals.T @ residuals / dof                    # 3x3 residual covariance
+    V = np.linalg.inv(X.T @ X)                           # [intercept, slope]
+    T = np.zeros((6, 6))
+    blocks = {(0, 0): V[1, 1], (1, 1): V[0, 0], (0, 1): V[1, 0], (1, 0): V[0, 1]}
+    maps = (A_inv, B_inv)
+    for (i, j), v in blocks.items():
+        T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ (v * S) @ maps[j].T
+    t = stats.t.ppf(0.975, dof)
+    half = t * np.sqrt(np.clip(np.diag(T), 0.0, None))
+    ci = {name: (float(v - h), float(v + h)) for name, v, h in zip(COEFFICIENT_NAMES, values, half)}
+    return T, ci
+
+
+def _r2(forces, residuals):
+    """R^2 per axis; NaN where the axis does not change with feed (to rounding, 1e-9 of it)."""
+    ss_res = np.sum(residuals**2, axis=0)
+    ss_tot = np.sum((forces - forces.mean(axis=0)) ** 2, axis=0)
+    floor = forces.shape[0] * (1e-9 * np.max(np.abs(forces), axis=0)) ** 2
+    defined = ss_tot > floor
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r2 = np.where(defined, 1.0 - ss_res / np.where(defined, ss_tot, 1.0), np.nan)
+    return r2
+
+
+def _curvature(feeds, forces, n_distinct):
+    from scipy import stats
+
+    n = feeds.size
+    p = np.full(3, np.nan)
+    fraction = np.full(3, np.nan)
+    if n < 4 or n_distinct < 3:
+        return p, fraction
+    centre, span = feeds.mean(), np.ptp(feeds)
+    u = (feeds - centre) / span                          # conditioning
+    X = np.column_stack([np.ones(n), u, u * u])
+    beta, *_ = np.linalg.lstsq(X, forces, rcond=None)
+    residuals = forces - X @ beta
+    dof = n - 3
+    s2 = np.sum(residuals**2, axis=0) / dof
+    v22 = np.linalg.inv(X.T @ X)[2, 2]
+    # the quadratic departs from its chord over [u_min, u_max] by b2 * (width/2)^2 at mid-range
+    width = u.max() - u.min()
+    departure = np.abs(beta[2]) * (width / 2) ** 2
+    scale = np.max(np.abs(forces), axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tstat = np.where(s2 > 0, beta[2] / np.sqrt(s2 * v22), np.inf * np.sign(beta[2]))
+        fraction = np.where(scale > 0, departure / scale, np.nan)
+    p = 2.0 * stats.t.sf(np.abs(tstat), dof)
+    p = np.where(departure == 0, 1.0, p)
+    return p, fraction
+
+
+def _warnings(group, r2, curvature_p, curvature_fraction, n_distinct, items):
+    out = []
+    if n_distinct < 3:
+        out.append(f"group {group}: only {n_distinct} distinct feeds: linearity in feed cannot be "
+                   f"checked" + ("" if len(items) > 2 else " and no confidence interval exists"))
+    for axis, value in zip(AXES, r2):
+        if np.isfinite(value) and value < R2_WARNING and n_distinct >= 3:
+            out.append(f"group {group}: {axis}: R^2 = {value:.3f} < {R2_WARNING}: the mean force "
+                       f"is not linear in feed; coefficients from this axis are unreliable")
+    for axis, p, frac in zip(AXES, curvature_p, curvature_fraction):
+        if np.isfinite(p) and p < CURVATURE_P_VALUE and np.isfinite(frac) and frac > CURVATURE_FRACTION:
+            out.append(f"group {group}: {axis}: curved in feed (quadratic term p = {p:.2g}; "
+                       f"it bends {100 * frac:.1f} % of the force away from the chord between "
+                       f"the end feeds)")
+    short = [a.file for a in items if a.window.revolutions < 3]
+    if short:
+        out.append(f"group {group}: fewer than 3 revolutions averaged in {', '.join(short)}")
+    return tuple(out)

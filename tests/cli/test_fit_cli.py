@@ -1,0 +1,258 @@
+"""`thinwall fit` end to end through thinwall.cli.main."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+
+import calibration_data
+from thinwall.cli import main
+
+matplotlib.use("Agg")
+
+REAL = Path("/work/shared/data/dynoware-slot-6000rpm")
+COEFFICIENTS = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
+HEADER = ("file,rpm,feed_mm_per_tooth,axial_depth_mm,radial_depth_mm,milling,flutes,diameter_mm,"
+          "helix_deg")
+
+
+def run(capsys, *argv):
+    code = main(["fit", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def example_json():
+    """One --example --json run shared by the tests that only read its output."""
+    import contextlib
+    import io
+
+    buffer = io.StringIO()
+    with contextlib.redirect_stdout(buffer):
+        code = main(["fit", "--example", "--json"])
+    assert code == 0
+    return json.loads(buffer.getvalue())
+
+
+def test_example_json_has_the_documented_shape(example_json):
+    assert set(example_json) == {"groups"}
+    groups = example_json["groups"]
+    assert [g["group"] for g in groups] == ["1300", "2300", "3300", "4300"]
+    frame, _ = calibration_data.load_table("coefficients_face")
+    for group, row in zip(groups, frame.itertuples(index=False)):
+        assert group["rpm"] == row.rpm
+        assert set(COEFFICIENTS) <= set(group) and set(group["r2"]) == {"Fx", "Fy", "Fz"}
+        assert set(group["ci95"]) == set(COEFFICIENTS)
+        assert group["Ktc"] == pytest.approx(row.Ktc_N_per_mm2, rel=0.01)   # the 1 % target
+        assert group["Krc"] == pytest.approx(row.Krc_N_per_mm2, rel=0.01)
+        assert group["Kac"] == pytest.approx(row.Kac_N_per_mm2, rel=0.01)
+        assert group["warnings"] == []
+        assert len(group["trials"]) == 4
+        trial = group["trials"][0]
+        assert trial["file"].startswith("slot_n") and trial["window"] == "auto"
+        assert trial["baseline"] == "air before and after" and trial["dyno_axes"] == "+y,-x,-z"
+        assert trial["revolutions"] >= 16
+
+
+def test_example_text_is_a_coefficient_table(capsys):
+    code, out, err = run(capsys, "--example")
+    assert code == 0
+    lines = out.splitlines()
+    table = next(i for i, line in enumerate(lines) if line.startswith("group "))
+    assert lines[table].split()[1:] == ["1300", "rpm", "2300", "rpm", "3300", "rpm", "4300", "rpm"]
+    assert lines[table + 1].startswith("Ktc [N/mm^2]") and "+-" in lines[table + 1]
+    assert lines[table + 4].startswith("Kte [N/mm]")
+    assert any(line.startswith("R^2 Fz") for line in lines)
+    assert lines[-1] == "warnings: none"
+
+
+def test_no_table_or_both_are_errors(capsys):
+    code, out, err = run(capsys)
+    assert code == 2 and out == ""
+    assert err == ("thinwall fit: error: no trial table: give TRIALS.csv, or --example for the "
+                   "shipped example recordings\n")
+    code, _, err = run(capsys, "x.csv", "--example")
+    assert code == 2 and "give TRIALS.csv or --example, not both" in err
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--dyno-axes", "x,x,z"], "--dyno-axes: each of x, y, z must appear exactly once"),
+    (["--rate", "fast"], "--rate: expected a number [Hz], got 'fast'"),
+    (["--rate", "-5"], "--rate: must be > 0 Hz, got '-5'"),
+    (["--channels", "A,B"], "--channels: expected three channel names"),
+    (["--plot", "fit.jpg"], "--plot: fit.jpg: use a .png, .pdf or .svg file name"),
+    (["--out", "missing/dir/out"], "folder missing/dir does not exist"),
+])
+def test_bad_options(capsys, options, message):
+    code, out, err = run(capsys, "--example", *options)
+    assert code == 2 and out == ""
+    assert err.startswith("thinwall fit: error: ") and message in err and err.count("\n") == 1
+
+
+def test_out_folder_and_plot_are_written_and_never_overwritten(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "--example", "--out", "res", "--plot", "fit.png", "--json")
+    assert code == 0 and json.loads(out)["groups"]
+    assert sorted(p.name for p in (tmp_path / "res").iterdir()) == [
+        "coefficients.csv", "coefficients.json", "fit.png"]
+    assert (tmp_path / "fit.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    saved = json.loads((tmp_path / "res" / "coefficients.json").read_text())
+    assert saved == json.loads(out)
+    csv_lines = (tmp_path / "res" / "coefficients.csv").read_text().splitlines()
+    assert csv_lines[0].startswith("group,rpm,Ktc_N_per_mm2,Ktc_ci95_low_N_per_mm2")
+    assert len(csv_lines) == 5
+    stamp = (tmp_path / "fit.png").stat().st_mtime_ns
+    code, out, err = run(capsys, "--example", "--out", "res2", "--plot", "fit.png")
+    assert code == 2 and "fit.png: exists; pass --force" in err
+    assert not (tmp_path / "res2").exists()                    # checked before any work
+    code, _, err = run(capsys, "--example", "--out", "res")
+    assert code == 2 and "res: exists; pass --force to replace it" in err
+    code, _, _ = run(capsys, "--example", "--out", "res", "--plot", "fit.png", "--force")
+    assert code == 0 and (tmp_path / "fit.png").stat().st_mtime_ns >= stamp
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # no temporary left
+
+
+def copy_example(tmp_path, rows=None, header=None):
+    folder = calibration_data.recordings_path()
+    for path in folder.glob("slot_n1300_*.csv"):
+        shutil.copy(path, tmp_path / path.name)
+    lines = (folder / "trials.csv").read_text().splitlines()
+    body = [line for line in lines[1:] if line.startswith("slot_n1300_")]
+    table = tmp_path / "trials.csv"
+    table.write_text("\n".join([header or lines[0]] + (rows if rows is not None else body)) + "\n")
+    return table
+
+
+def test_bad_input_fails_with_one_line_and_writes_nothing(tmp_path, capsys):
+    table = copy_example(tmp_path, rows=[
+        "slot_n1300_fz0.05.csv,1300,0.05,2.0,12.0,down,3,12.0,35.0,\"+y,-x,-z\",1300",
+        "slot_n1300_fz0.10.csv,1300,0.05,2.0,12.0,down,3,12.0,35.0,\"+y,-x,-z\",1300"])
+    out_dir = tmp_path / "out"
+    code, out, err = run(capsys, str(table), "--out", str(out_dir), "--plot", str(tmp_path / "p.png"))
+    assert code == 2 and out == ""
+    assert err == ("thinwall fit: error: group '1300': fewer than two distinct feeds (0.05 mm/tooth "
+                   "in 2 trial(s)); a slope needs at least two\n")
+    assert not out_dir.exists() and not (tmp_path / "p.png").exists()
+
+
+def test_bad_recording_names_the_file(tmp_path, capsys):
+    table = copy_example(tmp_path)
+    victim = tmp_path / "slot_n1300_fz0.10.csv"
+    lines = victim.read_text().splitlines()
+    lines[100] = lines[100].replace(",", ",oops", 1)
+    victim.write_text("\n".join(lines) + "\n")
+    code, out, err = run(capsys, str(table), "--json")
+    assert code == 2 and out == ""
+    assert "slot_n1300_fz0.10.csv: line 101, column 'Fx': 'oops" in err and "is not a number" in err
+
+
+def test_group_and_window_columns(tmp_path, capsys):
+    header = ("file,rpm,feed_mm_per_tooth,axial_depth_mm,radial_depth_mm,milling,flutes,diameter_mm,"
+              "helix_deg,dyno_axes,group,start_s,end_s")
+    folder = calibration_data.recordings_path()
+    readme = json.loads((folder / "README.json").read_text())
+    rows = []
+    for record in readme["recordings"]:
+        if record["rpm"] != 1300:
+            continue
+        # a window of 12 revolutions in the middle of the steady cut (air 0.2 s + entry)
+        entry = 0.2 + 6.0 / (record["feed_mm_per_tooth"] * 3 * 1300 / 60)
+        start = record["start_s"] + entry + 0.1
+        rows.append(f"{record['file']},1300,{record['feed_mm_per_tooth']},2.0,12.0,down,3,12.0,35.0,"
+                    f"+y -x -z,slow,{start:.4f},{start + 12 * 60 / 1300 + 0.01:.4f}")
+    table = copy_example(tmp_path, rows=rows, header=header)
+    code, out, _ = run(capsys, str(table), "--json")
+    assert code == 0
+    (group,) = json.loads(out)["groups"]
+    assert group["group"] == "slow" and group["rpm"] == 1300
+    assert all(t["window"] == "given" and t["revolutions"] == 12 for t in group["trials"])
+    assert group["Ktc"] == pytest.approx(834.0, rel=0.01)   # Table 3.3, 1300 rpm
+
+
+def test_dyno_axes_option_is_the_default_for_rows_without_one(tmp_path, capsys):
+    folder = calibration_data.recordings_path()
+    lines = (folder / "trials.csv").read_text().splitlines()
+    rows = [line.replace(',"+y,-x,-z"', ",") for line in lines[1:] if line.startswith("slot_n1300_")]
+    table = copy_example(tmp_path, rows=rows)
+    code, out, _ = run(capsys, str(table), "--json")
+    assert code == 0
+    wrong = json.loads(out)["groups"][0]
+    # the default -x,-y,-z swaps feed and normal force on this turned dynamometer: the
+    # "Ktc" is the true Krc and the "Krc" a negative (unphysical) -Ktc
+    assert wrong["Ktc"] == pytest.approx(103.67, rel=0.02) and wrong["Krc"] < -800
+    code, out, _ = run(capsys, str(table), "--json", "--dyno-axes", "-x,-y,-z")
+    assert json.loads(out)["groups"][0] == wrong          # the default, spelled out
+    code, out, _ = run(capsys, str(table), "--json", "--dyno-axes", "+y,-x,-z")
+    assert json.loads(out)["groups"][0]["Ktc"] == pytest.approx(834.0, rel=0.01)
+
+
+@pytest.mark.skipif(not REAL.is_dir(), reason="shared real DynoWare exports absent")
+def test_real_data_warnings_reach_text_json_and_plot(tmp_path, capsys):
+    rows = [f"{REAL / f'6-n6000f{v}ap3ae25.csv'},6000,{v / 12000},3,25,down,2,25,30"
+            for v in (300, 600, 900, 1200, 1500)]
+    table = tmp_path / "real.csv"
+    table.write_text(HEADER + "\n" + "\n".join(rows) + "\n")
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z")
+    assert code == 0 and "warnings:\n  - group 6000: Fx: R^2 = 0.8" in out
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z", "--json")
+    (group,) = json.loads(out)["groups"]
+    assert group["r2"]["Fx"] < 0.95 and group["r2"]["Fz"] < 0.95 and group["r2"]["Fy"] > 0.99
+    assert len(group["warnings"]) >= 2
+    assert [t["revolutions"] for t in group["trials"]] == [96] * 5
+    assert [t["window_s"][0] for t in group["trials"]] == pytest.approx([8.02, 5.02, 3.02, 2.02, 2.02])
+
+    from forcecoef.averaging import average_trial
+    from forcecoef.fit import fit
+    from forcecoef.io import read_recording
+    from forcecoef.trials import read_trial_table
+    from thinwall.cli.fit import plot_figure
+
+    trials = read_trial_table(table, dyno_axes="+y,+x,-z")
+    results = fit([average_trial(t, read_recording(t.file)[0]) for t in trials])
+    fig = plot_figure(results)
+    try:
+        title = fig._suptitle.get_text()
+        assert "WARNING: group 6000: Fx: R^2" in title and "WARNING: group 6000: Fz: R^2" in title
+        assert [ax.get_xlabel() for ax in fig.axes] == ["feed per tooth c [mm]"] * 3
+        assert [ax.get_ylabel() for ax in fig.axes] == ["mean Fx [N]", "mean Fy [N]", "mean Fz [N]"]
+        legend = fig.axes[2].get_legend().get_texts()[0].get_text()
+        assert legend.startswith("6000: R$^2$ = 0.7")
+        xs, ys = fig.axes[1].lines[0].get_data()
+        np.testing.assert_allclose(xs, [0.025, 0.05, 0.075, 0.1, 0.125])
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+
+
+def test_rate_option_for_csv_without_time(tmp_path, capsys):
+    from forcecoef.model import Cut, CuttingCoefficients, Tool
+    from forcecoef.synthetic import simulate_recording
+
+    k = CuttingCoefficients(ktc=834.0, krc=103.67, kac=136.24, kte=21.78, kre=29.8, kae=1.06)
+    tool = Tool(flutes=3, diameter_mm=12.0, helix_deg=35.0)
+    rows = []
+    for feed in (0.05, 0.1, 0.15):
+        cut = Cut(feed_mm_per_tooth=feed, axial_depth_mm=2.0, radial_depth_mm=12.0, rpm=3000.0)
+        rec = simulate_recording(tool, cut, k, sample_rate_Hz=5000.0, steady_revolutions=30,
+                                 transients=False, start_angle_deg=17.0)
+        name = f"AF_{feed}.csv"
+        data = "\n".join(",".join(f"{v:.4f}" for v in row) for row in rec.forces_N)
+        (tmp_path / name).write_text("AFx [N],AFy [N],AFz [N]\n" + data + "\n")
+        rows.append(f"{name},3000,{feed},2,12,down,3,12,35")
+    table = tmp_path / "t.csv"
+    table.write_text(HEADER + "\n" + "\n".join(rows) + "\n")
+    code, _, err = run(capsys, str(table), "--json")
+    assert code == 2 and "no channel 'Fx'" in err and "--channels" in err
+    code, _, err = run(capsys, str(table), "--json", "--channels", "AFx,AFy,AFz")
+    assert code == 2 and "no time column" in err and "--rate" in err
+    code, out, _ = run(capsys, str(table), "--json", "--channels", "AFx,AFy,AFz", "--rate", "5000")
+    assert code == 0
+    group = json.loads(out)["groups"][0]
+    assert group["Ktc"] == pytest.approx(834.0, rel=1e-3) and group["Kte"] == pytest.approx(21.78, rel=1e-2)

@@ -1,0 +1,334 @@
+"""``thinwall fit``: cutting-force coefficients from dynamometer recordings.
+
+Reads a trial table (one row per recording: file, cut and tool; see
+:mod:`forcecoef.trials`), averages every recording over whole spindle
+revolutions of steady cutting, maps the dynamometer channels to the force on
+the tool in the tool frame, and regresses the averages on feed per group
+(thesis §3.2.2.2, Fig 3.3): Kc from the slopes, Ke from the intercepts, with
+95 % intervals, R^2, residuals and a linearity check whose warnings appear in
+the text, the JSON and the plot.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+from thinwall.cli._common import add_common_options, emit, to_jsonable
+from thinwall.errors import InvalidParameterError, OutputExistsError
+
+__all__ = ["register", "run", "build_payload", "format_table", "coefficients_csv", "plot_figure",
+           "render_plot"]
+
+_UNITS = {"Ktc": "N/mm^2", "Krc": "N/mm^2", "Kac": "N/mm^2", "Kte": "N/mm", "Kre": "N/mm",
+          "Kae": "N/mm"}
+_PLOT_FORMATS = (".png", ".pdf", ".svg")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "fit", help="fit cutting-force coefficients to dynamometer recordings",
+        description="Fit the cutting (Ktc, Krc, Kac [N/mm^2]) and edge (Kte, Kre, Kae [N/mm]) "
+        "coefficients of the linear edge-force model to dynamometer recordings listed in a "
+        "trial table (CSV: file, rpm, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, "
+        "milling, flutes, diameter_mm, helix_deg; optional start_s, end_s, group, dyno_axes, "
+        "corner_radius_mm). Recordings: CSV, Kistler DynoWare ASCII export or NI TDMS, "
+        "detected from their content. Each is averaged over whole revolutions of steady "
+        "cutting (detected, or start_s/end_s) and the averages are regressed on feed per group "
+        "(default: per rpm).")
+    parser.add_argument("trials", nargs="?", metavar="TRIALS.csv", help="trial table")
+    parser.add_argument("--example", action="store_true",
+                        help="fit the shipped SYNTHETIC example recordings (Table 3.3 cut)")
+    parser.add_argument("--rate", metavar="HZ",
+                        help="sampling rate for recordings without a time column [Hz]")
+    parser.add_argument("--dyno-axes", metavar="X,Y,Z", default=None,
+                        help="signed dynamometer channel measuring the tool-frame X, Y, Z of the "
+                        "force on the tool (default -x,-y,-z: dynamometer aligned with the tool "
+                        "frame, measuring the force on the workpiece); a trial-table dyno_axes "
+                        "value overrides it")
+    parser.add_argument("--channels", metavar="CX,CY,CZ",
+                        help="names of the force channels (dynamometer X, Y, Z) in the "
+                        "recordings, e.g. AFx,AFy,AFz (default Fx, Fy, Fz in any usual spelling)")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="plot mean force vs feed with the fitted lines (.png, .pdf, .svg)")
+    parser.add_argument("--out", metavar="DIR",
+                        help="write coefficients.csv, coefficients.json and fit.png into this "
+                        "new folder")
+    add_common_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _trials_path(args) -> Path:
+    if args.example and args.trials:
+        raise InvalidParameterError("give TRIALS.csv or --example, not both")
+    if args.example:
+        import calibration_data
+
+        return calibration_data.recordings_path() / "trials.csv"
+    if not args.trials:
+        raise InvalidParameterError("no trial table: give TRIALS.csv, or --example for the "
+                                    "shipped example recordings")
+    return Path(args.trials)
+
+
+def _rate(text):
+    if text is None:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise InvalidParameterError(f"--rate: expected a number [Hz], got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise InvalidParameterError(f"--rate: must be > 0 Hz, got {text!r}")
+    return value
+
+
+def _check_outputs(args):
+    from thinwall.outputs import check_writable
+
+    plot = None
+    if args.plot:
+        plot = Path(args.plot)
+        if plot.suffix.lower() not in _PLOT_FORMATS:
+            raise InvalidParameterError(f"--plot: {plot}: use a .png, .pdf or .svg file name")
+        check_writable(plot, force=args.force)
+    out = None
+    if args.out:
+        out = Path(args.out)
+        if out.exists() and not args.force:
+            raise OutputExistsError(f"{out}: exists; pass --force to replace it")
+        parent = out.parent if str(out.parent) else Path(".")
+        if not parent.is_dir():
+            raise OutputExistsError(f"{out}: folder {parent} does not exist")
+    if plot is not None and out is not None and plot.resolve().parent == out.resolve():
+        raise InvalidParameterError("--plot: put the plot outside the --out folder (it holds "
+                                    "fit.png already)")
+    return plot, out
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from forcecoef.averaging import average_trial
+    from forcecoef.axes import parse_dyno_axes
+    from forcecoef.fit import fit
+    from forcecoef.io import parse_channels, read_recording
+    from forcecoef.trials import read_trial_table
+
+    table = _trials_path(args)
+    axes = parse_dyno_axes(args.dyno_axes) if args.dyno_axes is not None else None
+    channels = parse_channels(args.channels)
+    rate = _rate(args.rate)
+    plot, out = _check_outputs(args)
+    trials = read_trial_table(table, dyno_axes=axes)
+    averages = []
+    for trial in tqdm(trials, desc="thinwall fit: reading", unit="file", file=sys.stderr,
+                      disable=None, leave=False):
+        recording, _ = read_recording(trial.file, channels=channels, rate_Hz=rate)
+        averages.append(average_trial(trial, recording))
+    results = fit(averages)
+    payload = build_payload(results, table)
+    text = format_table(results, len(trials), table)
+    figure = {}
+    if plot is not None:
+        figure[plot] = render_plot(results, fmt=plot.suffix.lower().lstrip("."))
+    png = render_plot(results, fmt="png") if out is not None else None
+    _write(args, plot, out, figure, png, payload, results)
+    emit(args, payload, text)
+    return 0
+
+
+def _write(args, plot, out, figure, png, payload, results):
+    from thinwall.outputs import atomic_write_bytes, atomic_write_text, new_output_dir
+
+    if out is not None:
+        tmp, publish, discard = new_output_dir(out, force=args.force)
+        try:
+            atomic_write_text(tmp / "coefficients.json",
+                              json.dumps(to_jsonable(payload), indent=2) + "\n")
+            atomic_write_text(tmp / "coefficients.csv", coefficients_csv(results))
+            atomic_write_bytes(tmp / "fit.png", png)
+            publish()
+        except BaseException:
+            discard()
+            raise
+    for path, data in figure.items():
+        atomic_write_bytes(path, data, force=args.force)
+
+
+# ----------------------------------------------------------------------------- payload and text
+
+def _relative(file, table: Path) -> str:
+    try:
+        return os.path.relpath(file, table.parent)
+    except ValueError:   # another drive on Windows
+        return str(file)
+
+
+def build_payload(results, table: Path) -> dict:
+    """The ``--json`` document: ``{"groups": [...]}``, coefficients in N/mm^2 and N/mm."""
+    from forcecoef.fit import AXES
+
+    groups = []
+    for result in results:
+        c, d = result
+        entry = {"group": result.group, "rpm": d.rpm}
+        entry.update(c.as_dict())
+        entry["r2"] = dict(zip(AXES, d.r2))
+        entry["ci95"] = {name: list(bounds) for name, bounds in d.ci95.items()}
+        entry["warnings"] = list(d.warnings)
+        entry["units"] = dict(_UNITS)
+        entry["slope_N_per_mm"] = dict(zip(AXES, d.slope_N_per_mm))
+        entry["intercept_N"] = dict(zip(AXES, d.intercept_N))
+        entry["curvature_p"] = dict(zip(AXES, d.curvature_p))
+        trials = []
+        for k, (file, average) in enumerate(zip(d.files, d.trials)):
+            trials.append({
+                "file": _relative(file, table),
+                "feed_mm_per_tooth": d.feeds_mm_per_tooth[k],
+                "mean_force_N": dict(zip(AXES, d.mean_forces_N[k])),
+                "residual_N": dict(zip(AXES, d.residuals_N[k])),
+                "window_s": list(d.windows_s[k]),
+                "revolutions": d.revolutions[k],
+                "window": average.window.method,
+                "baseline": average.baseline.kind,
+                "dyno_axes": average.dyno_axes,
+            })
+        entry["trials"] = trials
+        groups.append(entry)
+    return {"groups": groups}
+
+
+def _cell(value, low, high) -> str:
+    """``value +- half-width``, with two significant digits of the half-width (2-4 decimals)."""
+    half = 0.5 * (high - low)
+    if not math.isfinite(half):
+        return f"{value:.2f}"
+    decimals = 2 if half <= 0 else min(4, max(2, 1 - math.floor(math.log10(half))))
+    return f"{value:.{decimals}f} +- {half:.{decimals}f}"
+
+
+def format_table(results, n_trials: int, table: Path) -> str:
+    """Human output: coefficients (rows) by group (columns) with 95 % half-widths, R^2, warnings."""
+    from forcecoef.fit import AXES, COEFFICIENT_NAMES
+
+    head = [f"thinwall fit: {n_trials} trials in {len(results)} group(s) from {table}",
+            "Mean force on the tool (tool frame) over whole revolutions, regressed on feed per "
+            "group: Kc from the slopes, Ke from the intercepts; +- is the 95 % interval "
+            "half-width.", ""]
+    labels = [f"{name} [{_UNITS[name]}]" for name in COEFFICIENT_NAMES]
+    labels += [f"R^2 {axis}" for axis in AXES] + ["trials", "feeds [mm/tooth]",
+                                                  "revolutions averaged"]
+    columns = []
+    for result in results:
+        c, d = result
+        values = c.as_dict()
+        cells = [_cell(values[n], *d.ci95[n]) for n in COEFFICIENT_NAMES]
+        cells += [f"{v:.5f}" if math.isfinite(v) else "n/a" for v in d.r2]
+        methods = sorted({t.window.method for t in d.trials})
+        cells += [str(len(d.files)),
+                  f"{d.feeds_mm_per_tooth.min():g}-{d.feeds_mm_per_tooth.max():g}",
+                  f"{min(d.revolutions)}-{max(d.revolutions)} ({'/'.join(methods)})"]
+        title = f"{d.rpm:g} rpm" if d.rpm is not None else "mixed rpm"
+        title = title if result.group == f"{d.rpm:g}" else f"{result.group} ({title})"
+        columns.append([title] + cells)
+    width0 = max(len(s) for s in labels + ["group"])
+    widths = [max(len(s) for s in col) for col in columns]
+    lines = ["  ".join(["group".ljust(width0)] + [col[0].rjust(w) for col, w in zip(columns, widths)])]
+    for i, label in enumerate(labels, start=1):
+        lines.append("  ".join([label.ljust(width0)] + [col[i].rjust(w) for col, w in zip(columns, widths)]))
+    warnings = [w for r in results for w in r.warnings]
+    tail = ["", "warnings:" if warnings else "warnings: none"] + [f"  - {w}" for w in warnings]
+    return "\n".join(head + lines + tail)
+
+
+def coefficients_csv(results) -> str:
+    """One row per group: coefficients, 95 % bounds, R^2, warnings."""
+    from forcecoef.fit import AXES, COEFFICIENT_NAMES
+
+    suffix = {"N/mm^2": "N_per_mm2", "N/mm": "N_per_mm"}
+    header = ["group", "rpm"]
+    for name in COEFFICIENT_NAMES:
+        unit = suffix[_UNITS[name]]
+        header += [f"{name}_{unit}", f"{name}_ci95_low_{unit}", f"{name}_ci95_high_{unit}"]
+    header += [f"r2_{axis}" for axis in AXES] + ["n_trials", "warnings"]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    for result in results:
+        c, d = result
+        values = c.as_dict()
+        row = [result.group, "" if d.rpm is None else f"{d.rpm:g}"]
+        for name in COEFFICIENT_NAMES:
+            row += [repr(float(values[name])), repr(d.ci95[name][0]), repr(d.ci95[name][1])]
+        row += [repr(float(v)) for v in d.r2] + [len(d.files), "; ".join(d.warnings)]
+        writer.writerow(row)
+    return buffer.getvalue()
+
+
+# ----------------------------------------------------------------------------- plot
+
+def render_plot(results, *, fmt: str = "png") -> bytes:
+    """The figure of :func:`plot_figure`, encoded (png, pdf or svg)."""
+    import matplotlib.pyplot as plt
+
+    fig = plot_figure(results)
+    try:
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=fmt, dpi=110)
+        return buffer.getvalue()
+    finally:
+        plt.close(fig)
+
+
+def plot_figure(results):
+    """Mean force vs feed per tool-frame axis with the fitted lines (thesis Fig 3.3).
+
+    One panel per axis, one colour per group, R^2 in the legends; the
+    warnings are printed under the title. Returns the matplotlib figure.
+    """
+    import textwrap
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from forcecoef.fit import AXES
+
+    warnings = [w for r in results for w in r.warnings]
+    fig, panels = plt.subplots(1, 3, figsize=(13.0, 4.6 + 0.22 * len(warnings)), sharex=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, result in enumerate(results):
+        _, d = result
+        colour = colours[k % len(colours)]
+        feeds = d.feeds_mm_per_tooth
+        line = np.linspace(0.0, feeds.max() * 1.05, 50)
+        for axis, panel in enumerate(panels):
+            panel.plot(feeds, d.mean_forces_N[:, axis], "o", color=colour)
+            label = f"{result.group}: R$^2$ = {d.r2[axis]:.4f}" if np.isfinite(d.r2[axis]) \
+                else f"{result.group}"
+            panel.plot(line, d.intercept_N[axis] + d.slope_N_per_mm[axis] * line, "-",
+                       color=colour, label=label)
+    for axis, panel in enumerate(panels):
+        panel.set_title(f"{AXES[axis]} on the tool (tool frame)")
+        panel.set_xlabel("feed per tooth c [mm]")
+        panel.set_ylabel(f"mean {AXES[axis]} [N]")
+        panel.axhline(0.0, color="0.6", linewidth=0.6)
+        panel.grid(True, alpha=0.3)
+        panel.legend(fontsize=7)
+    title = "Whole-revolution mean force vs feed with least-squares lines (cf. thesis Fig 3.3)"
+    if warnings:
+        wrapped = [textwrap.shorten(w, 150) for w in warnings]
+        fig.suptitle(title + "\nWARNING: " + "\nWARNING: ".join(wrapped), fontsize=9,
+                     color="darkred", ha="left", x=0.01)
+    else:
+        fig.suptitle(title + "\nlinearity check passed: no warnings", fontsize=9)
+    fig.tight_layout()
+    return fig
