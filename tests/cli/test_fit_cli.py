@@ -15,7 +15,8 @@ from thinwall.cli import main
 
 matplotlib.use("Agg")
 
-REAL = Path("/work/shared/data/dynoware-slot-6000rpm")
+# the shared data sit beside the checkout (../shared), as in CI
+REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
 COEFFICIENTS = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
 HEADER = ("file,rpm,feed_mm_per_tooth,axial_depth_mm,radial_depth_mm,milling,flutes,diameter_mm,"
           "helix_deg")

@@ -19,7 +19,8 @@ from forcecoef.synthetic import pass_duration_s, simulate_recording
 from forcecoef.trials import Trial
 from thinwall.errors import InputFileError
 
-REAL = Path("/work/shared/data/dynoware-slot-6000rpm")
+# the shared data sit beside the checkout (../shared), as in CI
+REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
 
 # Thesis Table 3.3, 1300 rpm row, and the cut of its trials (3-flute D12, helix 35, 2 mm slot);
 # hard-coded so these tests do not depend on calibration_data.

@@ -23,7 +23,8 @@ from forcecoef.trials import Trial, read_trial_table
 from thinwall.errors import FitError
 
 ROOT = Path(__file__).resolve().parents[2]
-REAL = Path("/work/shared/data/dynoware-slot-6000rpm")
+# the shared data sit beside the checkout (../shared), as in CI
+REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
 FEEDS = (0.05, 0.10, 0.15, 0.20)
 
 
