@@ -33,6 +33,7 @@ import csv
 import logging
 import math
 import re
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -408,7 +409,10 @@ def _check_clipping(x, name, source, line_numbers):
 def _time_resolution(cells) -> float:
     """Resolution of a printed time column: one unit of its last printed decimal. [s]"""
     decimals = 0
-    for cell in cells[: min(len(cells), 200)]:
+    # every cell, not a prefix: a later stretch printed with more decimals
+    # (a half-sample jump, 0.4999 -> 0.50005) must not hide behind the
+    # one-unit tolerance that a coarse resolution allows
+    for cell in cells:
         text = cell.strip().lower().replace(",", ".")
         if "e" in text:
             return 0.0
@@ -418,6 +422,19 @@ def _time_resolution(cells) -> float:
 
 
 # ----------------------------------------------------------------------------- plain CSV
+
+def _checked_recording(time, forces, *, names, time_col, force_cols, time_name, source,
+                       line_numbers, resolution_s, rate_Hz):
+    """Validate the parsed columns of a text recording and wrap them in a :class:`Recording`."""
+    label_names = [names[time_col] if time_col is not None else time_name] + \
+        [names[c] for c in force_cols]
+    _validate(time, forces, names=label_names, source=source, line_numbers=line_numbers,
+              time_resolution_s=resolution_s)
+    recording = Recording(time_s=time, forces_N=forces, channels=tuple(names[c] for c in force_cols),
+                          source=source)
+    _check_rate_agrees(recording, rate_Hz, source, time_col is not None)
+    return recording
+
 
 def _read_text(path) -> list[str]:
     path = Path(path)
@@ -511,13 +528,10 @@ def read_csv_recording(path, *, channels=None, rate_Hz: float | None = None):
         time = data[:, 0] * t_factor
         resolution = _time_resolution([r[time_col] for r in rows]) * t_factor
         forces = data[:, 1:]
-    forces = forces * np.array(factors)
-    label_names = [names[time_col] if time_col is not None else "time"] + [names[c] for c in force_cols]
-    _validate(time, forces, names=label_names, source=source, line_numbers=line_numbers,
-              time_resolution_s=resolution)
-    recording = Recording(time_s=time, forces_N=forces, channels=tuple(names[c] for c in force_cols),
-                          source=source)
-    _check_rate_agrees(recording, rate_Hz, source, time_col is not None)
+    recording = _checked_recording(time, forces * np.array(factors), names=names, time_col=time_col,
+                                   force_cols=force_cols, time_name="time", source=source,
+                                   line_numbers=line_numbers, resolution_s=resolution,
+                                   rate_Hz=rate_Hz)
     meta = _metadata("csv", recording, names, force_cols, time_col, units, conversions,
                      {"comments": comments, "delimiter": delimiter,
                       "decimal": "," if decimal_comma else "."}, notes)
@@ -670,13 +684,10 @@ def read_dynoware(path, *, channels=None, rate_Hz: float | None = None):
         time = data[:, 0] * t_factor
         resolution = _time_resolution([r[time_col] for r in rows]) * t_factor
         forces = data[:, 1:]
-    forces = forces * np.array(factors)
-    label_names = [names[time_col] if time_col is not None else "Time"] + [names[c] for c in force_cols]
-    _validate(time, forces, names=label_names, source=source, line_numbers=line_numbers,
-              time_resolution_s=resolution)
-    recording = Recording(time_s=time, forces_N=forces, channels=tuple(names[c] for c in force_cols),
-                          source=source)
-    _check_rate_agrees(recording, rate_Hz, source, time_col is not None)
+    recording = _checked_recording(time, forces * np.array(factors), names=names, time_col=time_col,
+                                   force_cols=force_cols, time_name="Time", source=source,
+                                   line_numbers=line_numbers, resolution_s=resolution,
+                                   rate_Hz=rate_Hz)
     if header_rate is not None and abs(recording.sample_rate_Hz - header_rate) > 0.01 * header_rate:
         notes.append(f"header sampling rate {header_rate:g} Hz differs from the time column's "
                      f"{recording.sample_rate_Hz:.6g} Hz; the time column is used")
@@ -779,6 +790,13 @@ def read_tdms(path, *, channels=None, rate_Hz: float | None = None):
     capture = _Capture()
     logger = logging.getLogger("nptdms")
     logger.addHandler(capture)
+    # npTDMS also prints its warnings to stderr through its own console
+    # handler; they are turned into the one-line error below, so mute it
+    console = getattr(getattr(sys.modules.get("nptdms.log"), "log_manager", None),
+                      "console_handler", None)
+    console_level = console.level if console is not None else None
+    if console is not None:
+        console.setLevel(logging.CRITICAL + 1)
     try:
         tdms = TdmsFile.read(str(path))
         objects = [(g.name, c) for g in tdms.groups() for c in g.channels()]
@@ -791,6 +809,8 @@ def read_tdms(path, *, channels=None, rate_Hz: float | None = None):
                              f"or corrupt") from None
     finally:
         logger.removeHandler(capture)
+        if console is not None:
+            console.setLevel(console_level)
     if capture.messages:
         raise InputFileError(f"{source}: TDMS file looks truncated or corrupt (npTDMS: "
                              f"{' '.join(capture.messages[0].split())})")

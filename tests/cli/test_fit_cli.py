@@ -137,8 +137,8 @@ def test_bad_input_fails_with_one_line_and_writes_nothing(tmp_path, capsys):
     out_dir = tmp_path / "out"
     code, out, err = run(capsys, str(table), "--out", str(out_dir), "--plot", str(tmp_path / "p.png"))
     assert code == 2 and out == ""
-    assert err == ("thinwall fit: error: group '1300': fewer than two distinct feeds (0.05 mm/tooth "
-                   "in 2 trial(s)); a slope needs at least two\n")
+    assert err == (f"thinwall fit: error: {table}: group '1300': fewer than two distinct feeds "
+                   "(0.05 mm/tooth in 2 trial(s)); a slope needs at least two\n")
     assert not out_dir.exists() and not (tmp_path / "p.png").exists()
 
 

@@ -560,3 +560,16 @@ def test_trial_table_missing_or_empty(tmp_path):
     path.write_text(TRIAL_HEADER + "\n")
     with pytest.raises(InputFileError, match=r"trials\.csv: the trial table has no trials"):
         read_trial_table(path)
+
+
+def test_half_sample_jump_printed_with_an_extra_decimal_is_non_uniform(tmp_path):
+    # 10 kHz printed to 4 decimals, then a 0.5-sample jump printed with 5: the
+    # resolution must come from every cell, or the jump hides in the one-unit slack
+    t = np.arange(400) / 10000.0
+    t[200:] += 0.00005
+    path = tmp_path / "jump.csv"
+    path.write_text("time_s,Fx,Fy,Fz\n" + "".join(
+        f"{v:.6g},{np.sin(k):.4f},{np.cos(k):.4f},{0.1 * np.sin(2 * k):.4f}\n"
+        for k, v in enumerate(t)))
+    with pytest.raises(InputFileError, match=r"jump\.csv: line 202: non-uniform sampling"):
+        read_recording(path)

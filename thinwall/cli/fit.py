@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from thinwall.cli._common import add_common_options, emit, to_jsonable
-from thinwall.errors import InvalidParameterError, OutputExistsError
+from thinwall.errors import FitError, InvalidParameterError, OutputExistsError
 
 __all__ = ["register", "run", "build_payload", "format_table", "coefficients_csv", "plot_figure",
            "render_plot"]
@@ -131,7 +131,10 @@ def run(args) -> int:
                       disable=None, leave=False):
         recording, _ = read_recording(trial.file, channels=channels, rate_Hz=rate)
         averages.append(average_trial(trial, recording))
-    results = fit(averages)
+    try:
+        results = fit(averages)
+    except FitError as exc:   # name the trial table: the group errors cannot
+        raise FitError(f"{table}: {exc}") from None
     payload = build_payload(results, table)
     text = format_table(results, len(trials), table)
     figure = {}
