@@ -48,7 +48,8 @@ def _run_list(args) -> int:
     names = list_tables()
     records = [table_metadata(name) for name in names]
     rows = [[name, table_spec(name).kind + (" (synthetic)" if table_spec(name).synthetic else ""),
-             _clip(table_spec(name).short_source(), _SOURCE_WIDTH), table_spec(name).description]
+             _clip(table_spec(name).short_source(), _SOURCE_WIDTH),
+             _clip(table_spec(name).description, _DESCRIPTION_WIDTH)]
             for name in names]
     emit(args, records, _format_rows(["name", "kind", "source", "description"], rows))
     return 0
@@ -100,7 +101,8 @@ def _run_show(args) -> int:
 
 
 #: Width of the source column in ``data list`` (the full source is in ``show`` and ``--json``).
-_SOURCE_WIDTH = 60
+_SOURCE_WIDTH = 48
+_DESCRIPTION_WIDTH = 64  # the full texts are in --json and `data show`
 
 
 def _clip(text: str, width: int) -> str:
