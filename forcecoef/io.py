@@ -406,6 +406,33 @@ def _check_clipping(x, name, source, line_numbers):
                 f"held for {int(runs.max())} consecutive samples from {_row_label(line_numbers, i)}")
 
 
+def _time_and_forces(rows, line_numbers, names, time_col, force_cols, unit_of, rate_Hz, source,
+                     decimal_comma, units, notes, conversions, *, what, rate_origin=""):
+    """Parse the time and force columns of a text recording into s and N.
+
+    Shared by the CSV and DynoWare readers: ``unit_of(c)`` gives column c's unit
+    (from a unit row or the header name); units and conversions are recorded in
+    ``units``/``conversions``. Without a time column, time is ``i / rate_Hz``.
+    Returns (time_s, forces_N (n x 3), time resolution [s]; 0 when synthesised).
+    """
+    factors = []
+    for c in force_cols:
+        units[names[c]] = unit_of(c) or None
+        factors.append(_unit_factor(unit_of(c), FORCE_UNITS, "force", names[c], source, notes,
+                                    conversions))
+    cols = force_cols if time_col is None else [time_col] + force_cols
+    data = _to_float_columns(rows, line_numbers, cols, names, source, decimal_comma)
+    if time_col is None:
+        time = np.arange(data.shape[0]) / _check_rate(rate_Hz)
+        notes.append(f"no {what}: time from {rate_origin}{rate_Hz:g} Hz, first sample at 0 s")
+        return time, data * np.array(factors), 0.0
+    units[names[time_col]] = unit_of(time_col) or None
+    t_factor = _unit_factor(unit_of(time_col), TIME_UNITS, "time", names[time_col], source, notes,
+                            conversions)
+    resolution = _time_resolution([r[time_col] for r in rows]) * t_factor
+    return data[:, 0] * t_factor, data[:, 1:] * np.array(factors), resolution
+
+
 def _time_resolution(cells) -> float:
     """Resolution of a printed time column: one unit of its last printed decimal. [s]"""
     decimals = 0
@@ -503,32 +530,15 @@ def read_csv_recording(path, *, channels=None, rate_Hz: float | None = None):
     time_col = _find_time(names, source)
     notes, conversions = [], []
     units = {}
-    factors = []
-    for c in force_cols:
-        unit = _split_unit(names[c])[1]
-        units[names[c]] = unit or None
-        factors.append(_unit_factor(unit, FORCE_UNITS, "force", names[c], source, notes,
-                                    conversions))
-    cols = force_cols if time_col is None else [time_col] + force_cols
-    data = _to_float_columns(rows, line_numbers, cols, names, source, decimal_comma)
-    if time_col is None:
-        if rate_Hz is None:
-            raise InputFileError(f"{source}: no time column (time_s, Time, t [s]) among "
-                                 f"{', '.join(repr(n) for n in names)}; give the sampling rate "
-                                 f"with --rate")
-        time = np.arange(data.shape[0]) / _check_rate(rate_Hz)
-        resolution = 0.0
-        notes.append(f"no time column: time from --rate {rate_Hz:g} Hz, first sample at 0 s")
-        forces = data
-    else:
-        t_unit = _split_unit(names[time_col])[1]
-        units[names[time_col]] = t_unit or None
-        t_factor = _unit_factor(t_unit, TIME_UNITS, "time", names[time_col], source, notes,
-                                conversions)
-        time = data[:, 0] * t_factor
-        resolution = _time_resolution([r[time_col] for r in rows]) * t_factor
-        forces = data[:, 1:]
-    recording = _checked_recording(time, forces * np.array(factors), names=names, time_col=time_col,
+    if time_col is None and rate_Hz is None:
+        raise InputFileError(f"{source}: no time column (time_s, Time, t [s]) among "
+                             f"{', '.join(repr(n) for n in names)}; give the sampling rate "
+                             f"with --rate")
+    time, forces, resolution = _time_and_forces(
+        rows, line_numbers, names, time_col, force_cols, lambda c: _split_unit(names[c])[1],
+        rate_Hz, source, decimal_comma, units, notes, conversions, what="time column",
+        rate_origin="--rate ")
+    recording = _checked_recording(time, forces, names=names, time_col=time_col,
                                    force_cols=force_cols, time_name="time", source=source,
                                    line_numbers=line_numbers, resolution_s=resolution,
                                    rate_Hz=rate_Hz)
@@ -658,33 +668,19 @@ def read_dynoware(path, *, channels=None, rate_Hz: float | None = None):
         decimal_comma = _has_decimal_comma(rows)
     force_cols = _find_channels(names, source, channels)
     time_col = _find_time(names, source)
-    notes, conversions, units, factors = [], [], {}, []
+    notes, conversions, units = [], [], {}
     unit_of = (lambda c: unit_row[c]) if unit_row is not None else (lambda c: _split_unit(names[c])[1])
     if unit_row is None:
         notes.append("no unit row: units taken from the channel names")
-    for c in force_cols:
-        units[names[c]] = unit_of(c) or None
-        factors.append(_unit_factor(unit_of(c), FORCE_UNITS, "force", names[c], source, notes,
-                                    conversions))
-    cols = force_cols if time_col is None else [time_col] + force_cols
-    data = _to_float_columns(rows, line_numbers, cols, names, source, decimal_comma)
     header_rate = _header_number(header, "Sampling rate [Hz]")
-    if time_col is None:
-        rate = rate_Hz if rate_Hz is not None else header_rate
-        if rate is None:
-            raise InputFileError(f"{source}: no Time channel and no 'Sampling rate [Hz]' in the "
-                                 f"header; give --rate")
-        time = np.arange(data.shape[0]) / _check_rate(rate)
-        notes.append(f"no Time channel: time from {rate:g} Hz, first sample at 0 s")
-        forces, resolution = data, 0.0
-    else:
-        units[names[time_col]] = unit_of(time_col) or None
-        t_factor = _unit_factor(unit_of(time_col), TIME_UNITS, "time", names[time_col], source,
-                                notes, conversions)
-        time = data[:, 0] * t_factor
-        resolution = _time_resolution([r[time_col] for r in rows]) * t_factor
-        forces = data[:, 1:]
-    recording = _checked_recording(time, forces * np.array(factors), names=names, time_col=time_col,
+    rate = rate_Hz if rate_Hz is not None else header_rate
+    if time_col is None and rate is None:
+        raise InputFileError(f"{source}: no Time channel and no 'Sampling rate [Hz]' in the "
+                             f"header; give --rate")
+    time, forces, resolution = _time_and_forces(
+        rows, line_numbers, names, time_col, force_cols, unit_of, rate, source, decimal_comma,
+        units, notes, conversions, what="Time channel")
+    recording = _checked_recording(time, forces, names=names, time_col=time_col,
                                    force_cols=force_cols, time_name="Time", source=source,
                                    line_numbers=line_numbers, resolution_s=resolution,
                                    rate_Hz=rate_Hz)
