@@ -18,7 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from calibration_data._catalog import BOOL, CATALOG, TEXT, TableSpec
-from thinwall.errors import InputFileError, UnknownModelError
+from thinwall_base.errors import InputFileError, UnknownModelError
 
 __all__ = ["list_tables", "table_metadata", "load_table", "load_parameters", "recordings_path",
            "table_spec"]

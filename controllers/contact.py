@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["ContactEvent", "ContactReport", "EngagementGeometry", "engagement_geometry",
            "critical_radial_immersion_pct", "min_force_over_period", "CONTACT_EVENT_KINDS"]

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forcecoef.model import CuttingCoefficients, Cut, Tool, cutting_forces
-from thinwall.errors import InvalidParameterError, OutOfDomainError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["ForceTable", "build_force_table", "force_period_rad", "DEPTH_KINDS", "COMPONENTS"]
 

@@ -62,7 +62,7 @@ from controllers.position_error import PositionErrorProfile
 from controllers.process import Process
 from controllers.registry import SIGNALS, controller_spec, default_gains
 from sle_models.coupling import solve_deflected_depth
-from thinwall.errors import InvalidParameterError, OutOfDomainError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["ControllerConfig", "SimulationSettings", "PassResult", "simulate_pass", "thesis_tuning_stiffness",
            "force_operating_point",

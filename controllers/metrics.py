@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controllers.pid import DiscretePID, PIDState, pid_output
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["StepMetrics", "step_response", "step_metrics", "plant_gain", "closed_loop_poles", "max_stable_plant_gain"]
 

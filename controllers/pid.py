@@ -56,7 +56,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from forcecoef.model import _finite  # one finiteness check for every input dataclass
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["PIDGains", "DiscretePID", "PIDState", "pid_output", "check_gain_signs",
            "INTEGRATORS"]

@@ -49,7 +49,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from thinwall.errors import InputFileError, InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InputFileError, InvalidParameterError, UnknownModelError
 
 __all__ = ["PositionErrorProfile", "position_error_case", "reconstruct_case2", "available_cases",
            "CASE2_PASS_LENGTH_MM", "Case2Targets", "case2_targets"]

@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, replace
 
 from forcecoef.model import Cut, CuttingCoefficients, Tool
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["Process", "face_process", "peripheral_process", "OPERATIONS"]
 

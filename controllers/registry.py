@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from controllers.pid import PIDGains
-from thinwall.errors import InputFileError, UnknownModelError
+from thinwall_base.errors import InputFileError, UnknownModelError
 
 __all__ = ["ControllerSpec", "controller_spec", "available_controllers", "default_gains", "SIGNALS",
            "THESIS_CONTROLLERS"]

@@ -17,7 +17,7 @@ from controllers.pid import PIDGains
 from controllers.position_error import position_error_case
 from controllers.process import Process, face_process, peripheral_process
 from controllers.registry import controller_spec
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["RunSpec", "ControlRun", "run_controller", "stiffness_for", "default_stiffness_model",
            "improvement_pct", "JSON_KEYS"]

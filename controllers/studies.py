@@ -36,7 +36,7 @@ from controllers.position_error import position_error_case
 from controllers.registry import default_gains
 from controllers.runs import _process, improvement_pct, stiffness_for
 from controllers.tuning import tune_pi
-from thinwall.errors import UnknownModelError
+from thinwall_base.errors import UnknownModelError
 
 __all__ = ["StudyTable", "STUDIES", "available_studies", "run_study", "case_study", "stiffness_study",
            "path_study", "immersion_study", "peripheral_study", "tuning_study", "planner_gain_over_tcm",

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from controllers.metrics import StepMetrics, step_metrics
 from controllers.pid import DiscretePID, PIDGains
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["TuningResult", "tune_pi"]
 

@@ -59,8 +59,8 @@ import numpy as np
 
 from forcecoef.io import Recording
 from forcecoef.model import Cut, Tool
-from thinwall.errors import InputFileError, InvalidParameterError
-from thinwall.units import RPM_TO_RAD_PER_S
+from thinwall_base.errors import InputFileError, InvalidParameterError
+from thinwall_base.units import RPM_TO_RAD_PER_S
 
 __all__ = [
     "Baseline",

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["DynoAxes", "DEFAULT_DYNO_AXES", "parse_dyno_axes"]
 

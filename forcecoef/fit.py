@@ -41,7 +41,7 @@ import numpy as np
 
 from forcecoef.averaging import TrialAverage
 from forcecoef.model import CuttingCoefficients, average_force_matrices
-from thinwall.errors import FitError
+from thinwall_base.errors import FitError
 
 __all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "AXES", "COEFFICIENT_NAMES",
            "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from thinwall.errors import InputFileError, InvalidParameterError
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 __all__ = [
     "Recording",

@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError
-from thinwall.units import N_MM_PER_S_TO_W, RPM_TO_RAD_PER_S
+from thinwall_base.errors import InvalidParameterError
+from thinwall_base.units import N_MM_PER_S_TO_W, RPM_TO_RAD_PER_S
 
 __all__ = [
     "Tool",

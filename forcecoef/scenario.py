@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from forcecoef.model import Cut, CuttingCoefficients, Tool
-from thinwall.errors import InputFileError, InvalidParameterError
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 __all__ = ["Scenario", "load_scenario", "scenario_from_dict", "SCENARIO_NAMES"]
 

@@ -24,8 +24,8 @@ import numpy as np
 from forcecoef.axes import DEFAULT_DYNO_AXES, DynoAxes
 from forcecoef.io import Recording
 from forcecoef.model import Cut, CuttingCoefficients, Tool, cutting_forces, immersion_angles
-from thinwall.errors import InvalidParameterError
-from thinwall.units import RPM_TO_RAD_PER_S
+from thinwall_base.errors import InvalidParameterError
+from thinwall_base.units import RPM_TO_RAD_PER_S
 
 __all__ = ["simulate_recording", "pass_duration_s"]
 

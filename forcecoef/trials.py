@@ -36,7 +36,7 @@ from pathlib import Path
 
 from forcecoef.axes import DEFAULT_DYNO_AXES, DynoAxes, parse_dyno_axes
 from forcecoef.model import Cut, Tool
-from thinwall.errors import InputFileError, InvalidParameterError
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 __all__ = ["Trial", "read_trial_table", "TRIAL_COLUMNS", "REQUIRED_TRIAL_COLUMNS"]
 

@@ -3,7 +3,7 @@
 Two phases, as every thinwall writer: :func:`build_report` computes
 everything (sections, PNG bytes, tables, summary) in memory and writes
 nothing; :func:`write_report` turns that into file contents, fills a
-temporary sibling folder (:func:`thinwall.outputs.new_output_dir`) and
+temporary sibling folder (:func:`thinwall_base.outputs.new_output_dir`) and
 publishes it under its final name only when every file is written. An
 existing folder is refused unless ``force``; an error while writing leaves
 nothing behind.
@@ -181,7 +181,7 @@ def _render(result, images: dict, dpi: int) -> None:
 
 
 def _assemble(results, images, *, dpi, build_time_s, timings, parallel) -> BuiltReport:
-    from thinwall import __version__
+    from thinwall_base import __version__
 
     _check_unique_tables(results)
     meta = {
@@ -207,7 +207,7 @@ def _check_unique_tables(results) -> None:
 
 def summary_of(report: BuiltReport) -> dict:
     """The content of ``summary.json``: meta plus every section's key numbers. [-]"""
-    from thinwall.cli._common import to_jsonable
+    from thinwall_base.jsonable import to_jsonable
 
     sections = {}
     for s in report.sections:
@@ -258,7 +258,7 @@ def write_report(report: BuiltReport, out_dir, *, force: bool = False) -> Path:
     OutputExistsError
         ``out_dir`` exists and ``force`` is False, or its parent folder does not exist.
     """
-    from thinwall.outputs import atomic_write_bytes, new_output_dir
+    from thinwall_base.outputs import atomic_write_bytes, new_output_dir
 
     files = report_files(report)            # everything computed before the first write
     tmp, publish, discard = new_output_dir(out_dir, force=force)

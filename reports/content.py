@@ -121,7 +121,7 @@ class SectionResult:
     notes : tuple of str
         Findings, departures from the thesis, warnings (one paragraph each). [-]
     summary : dict
-        Key numbers (JSON-serialisable after :func:`thinwall.cli._common.to_jsonable`). [-]
+        Key numbers (JSON-serialisable after :func:`thinwall_base.jsonable.to_jsonable`). [-]
     unavailable : str or None
         Why the section could not be built (None = it was built). [-]
     """

@@ -42,7 +42,7 @@ from forcecoef.axes import parse_dyno_axes
 from forcecoef.io import format_dynoware
 from forcecoef.model import Cut, CuttingCoefficients, Tool
 from forcecoef.synthetic import simulate_recording
-from thinwall.outputs import new_output_dir
+from thinwall_base.outputs import new_output_dir
 
 SEED = 20240611
 FEEDS_MM_PER_TOOTH = (0.05, 0.10, 0.15, 0.20)

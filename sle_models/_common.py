@@ -32,7 +32,7 @@ import numpy as np
 from forcecoef.model import Cut, CuttingCoefficients, Tool, cutting_forces, default_disc_count
 from sle_models._registry import check_required, sle_model_spec
 from sle_models.prediction import SLECase
-from thinwall.errors import InvalidParameterError, OutOfDomainError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["check_down_milling", "generation_height_mm", "generation_angles_rad", "force_period_rad",
            "period_angles_rad", "sample_angles", "NominalForces", "nominal_force_samples", "wall_normal_force_N",

@@ -14,7 +14,7 @@ import inspect
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["SLEModelSpec", "register_sle_model", "available_sle_models", "sle_model_spec",
            "predict_sle", "check_required", "SHARED_INPUTS", "OPTIONAL_INPUTS"]

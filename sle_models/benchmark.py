@@ -34,7 +34,7 @@ import pandas as pd
 
 from sle_models._registry import available_sle_models, predict_sle, sle_model_spec
 from sle_models.prediction import SLECase
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["VALIDATIONS", "BenchmarkResult", "run_benchmark", "training_case", "score_errors", "compare_with_d2",
            "thesis_claims", "THESIS_BAR_FORCES_N"]

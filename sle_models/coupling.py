@@ -28,7 +28,7 @@ from typing import Callable
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["DeflectedDepth", "solve_deflected_depth"]
 

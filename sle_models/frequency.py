@@ -36,8 +36,8 @@ from sle_models._common import (check_steps, force_period_rad, nominal_force_sam
 from sle_models._registry import register_sle_model
 from sle_models.frfs import frf_modes, frfs_per_position, receptance_matrix
 from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
-from thinwall.errors import InvalidParameterError
-from thinwall.units import RPM_TO_RAD_PER_S
+from thinwall_base.errors import InvalidParameterError
+from thinwall_base.units import RPM_TO_RAD_PER_S
 
 __all__ = ["frequency", "dynamic_cutting_deflection", "periodic_response_mm"]
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from stiffness.frf import ModalFRF
 from stiffness.maps import StiffnessMap
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["frfs_per_position", "receptance_matrix", "frf_modes", "scale_frf_to_stiffness", "wall_frfs", "fe_wall_frfs",
            "frf_modes_frame"]

@@ -64,7 +64,7 @@ from sle_models._common import check_steps, prepare_inputs, resolve_discs
 from sle_models._registry import register_sle_model
 from sle_models.epm import coupled_sle
 from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLEPrediction
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["NPMIdentification", "identify_npm", "npm_identified_stiffness", "npm_stiffness_table",
            "select_npm_stiffness", "npm", "npm_prediction", "default_identification_force_N",

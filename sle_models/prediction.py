@@ -28,7 +28,7 @@ import pandas as pd
 from forcecoef.model import Cut, CuttingCoefficients, Tool
 from stiffness.frf import ModalFRF
 from stiffness.maps import StiffnessMap, Wall
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["MeasuredSLE", "SLECase", "SLEPrediction", "MEASUREMENT_HEIGHT_MM"]
 

@@ -37,7 +37,7 @@ from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase
 from sle_models.simulations import (THESIS_SWEEP_FORCES_N, null_mean_support_force, support_force_profile,
                                     support_sweep)
 from sle_models.thesis import peripheral_scenario, wall_positions_mm
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["CONFIGURATIONS", "configuration_case", "reproduce_peripheral_simulations",
            "implied_stiffness_N_per_mm", "THESIS_LISTING_DISCS", "P1_P4_POINTS"]

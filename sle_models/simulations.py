@@ -30,7 +30,7 @@ import scipy.optimize
 
 from sle_models._registry import predict_sle
 from sle_models.prediction import MeasuredSLE, SLECase, SLEPrediction
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["SupportSweep", "support_sweep", "null_mean_support_force", "ConstantSupport",
            "optimal_constant_support_force", "SupportProfile", "support_force_profile",

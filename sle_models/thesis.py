@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLECase
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["peripheral_scenario", "measured_sle_table", "probe_positions_mm", "wall_positions_mm",
            "thesis_case", "FRF_SOURCES", "thesis_frfs"]

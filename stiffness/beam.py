@@ -33,7 +33,7 @@ import scipy.linalg
 import scipy.sparse
 
 from stiffness.maps import StiffnessMap, Wall
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["BeamModel", "BeamSystem", "BeamStiffnessMap", "beam_element_stiffness", "beam_element_mass",
            "hermite_shape_functions", "assemble_beam", "beam_static_compliance", "beam_height_profile",

@@ -67,7 +67,7 @@ from stiffness.measured import measured_points
 from stiffness.plate import (DEFAULT_PLATE_MESH_MM, PlateModel, PlateStiffnessMap, assemble_plate,
                              bottom_edge_spring_matrix)
 from stiffness.thickness import ThicknessField
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["CalibrationResult", "CalibratedStiffnessMap", "calibrate_plate", "calibrated_map",
            "calibrated_plate_model", "PARAMETER_NAMES", "DEFAULT_FREE", "COMPLIANCE_RESOLUTION_MM_PER_N"]

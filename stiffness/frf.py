@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["ModalFRF"]
 

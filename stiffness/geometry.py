@@ -32,7 +32,7 @@ import numpy as np
 
 from stiffness.maps import StiffnessMap, Wall
 from stiffness.thickness import ThicknessField
-from thinwall.errors import InputFileError, InvalidParameterError
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 __all__ = ["tprofile_mesh", "stepped_wall_mesh", "load_mesh", "validate_solid_mesh",
            "thickness_field_from_mesh", "map_surface_mesh", "map_mesh_bytes", "mesh_bytes",

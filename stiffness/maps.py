@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError, OutOfDomainError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["Wall", "StiffnessMap", "ScaledStiffnessMap"]
 

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from stiffness.maps import StiffnessMap, Wall
-from thinwall.errors import FitError, InputFileError, InvalidParameterError
+from thinwall_base.errors import FitError, InputFileError, InvalidParameterError
 
 __all__ = ["MeasuredStiffnessMap", "measured_map", "measured_points", "fit_polynomial_stiffness"]
 

@@ -28,7 +28,7 @@ import scipy.linalg
 import scipy.sparse.linalg
 
 from stiffness.frf import ModalFRF
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["ModalBasis", "modal_analysis", "point_frf", "rayleigh_damping_ratio", "DAMPING_MODELS"]
 

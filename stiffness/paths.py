@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["ToolPath", "polyline_path", "straight_path", "rectangle_path", "circle_path",
            "path_by_name", "available_paths", "RECTANGLE_CORNERS_MM", "CIRCLE_CENTER_MM",

@@ -52,7 +52,7 @@ import scipy.sparse
 from stiffness._blas import blas_threads
 from stiffness.maps import StiffnessMap, Wall
 from stiffness.thickness import ThicknessField
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["PlateModel", "PlateSystem", "PlateStiffnessMap", "assemble_plate", "plate_map",
            "hermite_1d", "top_edge_line_stiffness", "bottom_edge_spring_matrix", "DEFAULT_PLATE_MESH_MM", "MAX_PLATE_DOFS"]

@@ -12,7 +12,7 @@ import importlib
 from dataclasses import dataclass
 
 from stiffness.maps import StiffnessMap, Wall
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["build_map", "available_maps", "map_options", "MAP_OPTIONS"]
 

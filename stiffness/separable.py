@@ -37,7 +37,7 @@ from stiffness.beam import BeamModel, BeamStiffnessMap
 from stiffness.maps import StiffnessMap, Wall
 from stiffness.measured import MeasuredStiffnessMap, measured_map
 from stiffness.paths import path_by_name
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["SeparableStiffnessMap", "separable_map", "path_mean_stiffness", "path_means",
            "TABLE_4_4_MEAN_STIFFNESS_N_PER_MM", "THESIS_TOP_ELEMENT_Y_MM"]

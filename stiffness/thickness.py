@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from stiffness.maps import Wall
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["ThicknessField", "uniform_thickness"]
 

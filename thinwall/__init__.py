@@ -2,9 +2,11 @@
 
 The installable distribution holds the top-level packages ``forcecoef``,
 ``stiffness``, ``sle_models``, ``controllers``, ``calibration_data`` and
-``reports``; this small package holds what they share (errors, units, atomic
-output) and the ``thinwall`` console command.
+``reports`` on the ground package ``thinwall_base`` (errors, units, atomic
+output, JSON encoding); this package is the roof: the ``thinwall`` command,
+the pipelines and the public API.
 """
 
-__version__ = "0.1.0"
+from thinwall_base import __version__
+
 __all__ = ["__version__"]

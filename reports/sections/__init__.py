@@ -13,7 +13,7 @@ import importlib
 from dataclasses import dataclass
 
 from reports.content import SectionResult, SectionUnavailable
-from thinwall.errors import UnknownModelError
+from thinwall_base.errors import UnknownModelError
 
 __all__ = ["SECTIONS", "section_keys", "section_title", "build_section"]
 

@@ -12,7 +12,7 @@ import pytest
 import calibration_data as cd
 from calibration_data._catalog import CATALOG, TEXT, BOOL, TableSpec
 from calibration_data.load import _check_frame
-from thinwall.errors import InputFileError, ThinwallError, UnknownModelError
+from thinwall_base.errors import InputFileError, ThinwallError, UnknownModelError
 
 METADATA_KEYS = {"name", "kind", "file", "description", "source", "units", "columns", "notes",
                  "synthetic"}

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import calibration_data as cd
-from thinwall.units import GPA_TO_MPA, KG_PER_M3_TO_T_PER_MM3, N_PER_M_TO_N_PER_MM
+from thinwall_base.units import GPA_TO_MPA, KG_PER_M3_TO_T_PER_MM3, N_PER_M_TO_N_PER_MM
 
 SUPPORT_FORCES_N = [0, 60, 120, 200, 280]
 PROBE_X_MM = [-10, -30, -50, -70, -90, -110, -130, -150, -170, -190, -210, -230]

@@ -13,7 +13,7 @@ from controllers.position_error import (PositionErrorProfile, case2_targets, pos
 from controllers.process import face_process, peripheral_process
 from controllers.registry import available_controllers, controller_spec, default_gains
 from forcecoef.model import cutting_forces
-from thinwall.errors import InvalidParameterError, OutOfDomainError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError, UnknownModelError
 
 
 def test_case_0_and_1_are_the_thesis_values():

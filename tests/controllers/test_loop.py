@@ -16,7 +16,7 @@ from controllers.registry import default_gains
 from sle_models.coupling import solve_deflected_depth
 from stiffness import build_map
 from stiffness.paths import polyline_path, straight_path
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from controllers.metrics import closed_loop_poles, max_stable_plant_gain, step_metrics, step_response
 from controllers.pid import DiscretePID, PIDGains, PIDState, check_gain_signs, pid_output
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 PERIOD = 0.01
 EQ_4_1 = PIDGains(kp=9.86e-5, ki=1.97e-2, input_unit="N")    # thesis Eq 4.1, hard-coded on purpose

@@ -8,7 +8,7 @@ from controllers.metrics import step_metrics
 from controllers.pid import DiscretePID, PIDGains
 from controllers.studies import tuning_study
 from controllers.tuning import tune_pi
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 FMM_PLANT = 2035.3 ** 2 / (2035.3 + 25.6)   # pass start, Table 4.2 slot (see test_pid.py)
 TCM_PLANT = -2035.3 / (2035.3 + 25.6)

@@ -17,7 +17,7 @@ from forcecoef.io import Recording, read_recording
 from forcecoef.model import Cut, CuttingCoefficients, Tool, average_forces, cutting_forces
 from forcecoef.synthetic import pass_duration_s, simulate_recording
 from forcecoef.trials import Trial
-from thinwall.errors import InputFileError
+from thinwall_base.errors import InputFileError
 
 # the shared data sit beside the checkout (../shared), as in CI
 REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"

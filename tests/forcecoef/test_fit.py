@@ -20,7 +20,7 @@ from forcecoef.io import read_recording
 from forcecoef.model import Cut, CuttingCoefficients, Tool, average_force_matrices, average_forces
 from forcecoef.synthetic import simulate_recording
 from forcecoef.trials import Trial, read_trial_table
-from thinwall.errors import FitError
+from thinwall_base.errors import FitError
 
 ROOT = Path(__file__).resolve().parents[2]
 # the shared data sit beside the checkout (../shared), as in CI

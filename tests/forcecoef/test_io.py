@@ -14,7 +14,7 @@ from forcecoef.axes import DEFAULT_DYNO_AXES, parse_dyno_axes
 from forcecoef.io import (CLIP_MIN_RUN, Recording, detect_format, format_dynoware, read_dynoware,
                           read_recording, read_tdms)
 from forcecoef.trials import read_trial_table
-from thinwall.errors import InputFileError, InvalidParameterError
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 # the shared data sit beside the checkout (../shared), as in CI
 REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from forcecoef.model import (Cut, CuttingCoefficients, Tool, _forces_direct, average_force_matrices,
                              average_forces, cutting_forces, simulate_forces)
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 # Thesis Table 3.4 / 4.1 (peripheral) and Table 3.5 (face), hard-coded here so the
 # tests do not depend on the calibration_data package.

@@ -7,7 +7,7 @@ import re
 import pytest
 
 from reports import build_report, report_files, section_keys, write_report
-from thinwall.errors import OutputExistsError, UnknownModelError
+from thinwall_base.errors import OutputExistsError, UnknownModelError
 
 
 def _small_report():
@@ -50,10 +50,10 @@ def test_missing_parent_is_an_error(small_report, tmp_path):
 
 
 def test_error_while_writing_leaves_nothing(small_report, tmp_path, monkeypatch):
-    import thinwall.outputs
+    import thinwall_base.outputs
 
     calls = {"n": 0}
-    real = thinwall.outputs.atomic_write_bytes
+    real = thinwall_base.outputs.atomic_write_bytes
 
     def failing(path, data, **kw):
         calls["n"] += 1
@@ -61,14 +61,14 @@ def test_error_while_writing_leaves_nothing(small_report, tmp_path, monkeypatch)
             raise OSError("disk full")
         return real(path, data, **kw)
 
-    monkeypatch.setattr(thinwall.outputs, "atomic_write_bytes", failing)
+    monkeypatch.setattr(thinwall_base.outputs, "atomic_write_bytes", failing)
     with pytest.raises(OSError, match="disk full"):
         write_report(small_report, tmp_path / "rep")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_error_with_force_keeps_the_old_folder(small_report, tmp_path, monkeypatch):
-    import thinwall.outputs
+    import thinwall_base.outputs
 
     out = tmp_path / "rep"
     out.mkdir()
@@ -77,7 +77,7 @@ def test_error_with_force_keeps_the_old_folder(small_report, tmp_path, monkeypat
     def failing(path, data, **kw):
         raise OSError("disk full")
 
-    monkeypatch.setattr(thinwall.outputs, "atomic_write_bytes", failing)
+    monkeypatch.setattr(thinwall_base.outputs, "atomic_write_bytes", failing)
     with pytest.raises(OSError):
         write_report(small_report, out, force=True)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]

@@ -8,7 +8,7 @@ import pytest
 
 from forcecoef.model import Cut
 from sle_models import MeasuredSLE, SLECase, epm, predict_sle, static
-from thinwall.errors import InvalidParameterError, OutOfDomainError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError, UnknownModelError
 
 
 @pytest.mark.parametrize("x", [[10.0], [-250.5], [np.nan]])

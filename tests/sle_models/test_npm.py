@@ -7,7 +7,7 @@ import pytest
 
 from sle_models import identify_npm, npm_stiffness_table, predict_sle
 from sle_models.npm import npm_identified_stiffness, select_npm_stiffness
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 from sle_thesis_tables import FORCES_N, TABLE_6_4, TABLE_6_5
 

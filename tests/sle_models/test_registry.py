@@ -9,7 +9,7 @@ import sle_models
 from sle_models import SLEPrediction, available_sle_models, predict_sle, register_sle_model, sle_model_spec
 from sle_models._registry import OPTIONAL_INPUTS
 from stiffness.frf import ModalFRF
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 #: A hand-built one-mode FRF (800 Hz, 5 % damping, static stiffness 3000 N/mm) for the contract tests.
 ONE_MODE = ModalFRF(natural_frequency_Hz=[800.0], damping_ratio=[0.05], modal_compliance_mm_per_N=[1 / 3000.0])

@@ -144,7 +144,7 @@ def test_measured_null_profile_recovers_a_linear_law():
 
 
 def test_sweep_rejects_negative_forces(probe_case):
-    from thinwall.errors import InvalidParameterError
+    from thinwall_base.errors import InvalidParameterError
 
     with pytest.raises(InvalidParameterError, match="support forces must be finite numbers >= 0 N"):
         support_sweep("static", probe_case, [0.0, -5.0])

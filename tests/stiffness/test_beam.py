@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_element_stiffness, beam_height_profile,
                             beam_static_compliance)
 from stiffness.maps import Wall
-from thinwall.errors import InvalidParameterError, OutOfDomainError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 WALL = Wall()
 EI = WALL.youngs_modulus_MPa * WALL.length_mm * WALL.thickness_mm**3 / 12.0  # [N mm^2]

@@ -9,7 +9,7 @@ from stiffness.calibrated import (PARAMETER_NAMES, CalibratedStiffnessMap, calib
                                   calibrated_plate_model)
 from stiffness.plate import PlateStiffnessMap
 from stiffness.maps import Wall
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 D2_X = np.array([-10.0, -67.5, -125.0, -182.5, -240.0])
 D2_K = np.array([2500.0, 3333.0, 5000.0, 3333.0, 2500.0])

@@ -8,7 +8,7 @@ from stiffness.geometry import (map_mesh_bytes, map_surface_mesh, stepped_wall_m
                                 tprofile_mesh, validate_solid_mesh)
 from stiffness.plate import PlateModel, PlateStiffnessMap
 from stiffness.beam import BeamStiffnessMap
-from thinwall.errors import InputFileError, InvalidParameterError
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 POINTS_X = np.array([-10.0, -125.0, -200.0, -125.0])
 POINTS_Y = np.array([-6.0, -25.0, -60.0, -95.0])

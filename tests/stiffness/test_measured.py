@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from stiffness.maps import Wall
 from stiffness.measured import MeasuredStiffnessMap, measured_map, measured_points
-from thinwall.errors import FitError, InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 # Paper D.2 (Sun et al. 2019), Table 1, hard-coded so the fit test does not depend on the loader.
 D2_X_MM = np.array([-10.0, -67.5, -125.0, -182.5, -240.0])

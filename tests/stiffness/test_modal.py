@@ -9,7 +9,7 @@ from stiffness.beam import BeamModel, BeamStiffnessMap
 from stiffness.measured import measured_map
 from stiffness.modal import modal_analysis, point_frf, rayleigh_damping_ratio
 from stiffness.plate import PlateModel, PlateStiffnessMap
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 WALL_EI = 70000.0 * 250.0 * 9.5**3 / 12
 WALL_RHOA = 2.70e-9 * 250.0 * 9.5

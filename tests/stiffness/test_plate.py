@@ -11,7 +11,7 @@ from stiffness.beam import BeamModel, BeamStiffnessMap
 from stiffness.maps import Wall
 from stiffness.plate import PlateModel, PlateStiffnessMap, hermite_1d, top_edge_line_stiffness
 from stiffness.thickness import ThicknessField, uniform_thickness
-from thinwall.errors import InvalidParameterError, OutOfDomainError
+from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 MEASURED_X = np.array([-10.0, -67.5, -125.0, -182.5, -240.0])
 

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from stiffness import available_maps, build_map
 from stiffness.maps import StiffnessMap
-from thinwall.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 @pytest.mark.parametrize("name", available_maps())
 def test_builds_positive_map(name):

@@ -7,7 +7,7 @@ from stiffness.beam import BeamStiffnessMap
 from stiffness.measured import measured_map
 from stiffness.separable import TABLE_4_4_MEAN_STIFFNESS_N_PER_MM, path_mean_stiffness, path_means, separable_map
 from stiffness.paths import path_by_name
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 
 def test_is_product_of_profile_and_ratio():

@@ -2,7 +2,7 @@
 
 Every module in this package that defines ``register(subparsers)`` adds one
 subcommand; ``main`` discovers them, so a new subcommand is one new module.
-Errors that are the user's (:class:`thinwall.errors.ThinwallError`) become a
+Errors that are the user's (:class:`thinwall_base.errors.ThinwallError`) become a
 one-line message on stderr and exit status 2; nothing is written.
 """
 
@@ -16,7 +16,7 @@ import re
 import sys
 
 from thinwall import __version__
-from thinwall.errors import ThinwallError
+from thinwall_base.errors import ThinwallError
 
 __all__ = ["main", "build_parser"]
 

@@ -9,7 +9,8 @@ import sys
 
 import numpy as np
 
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
+from thinwall_base.jsonable import to_jsonable
 
 __all__ = ["add_common_options", "emit", "to_jsonable", "parse_points", "parse_float_list",
            "positive_float", "nonnegative_float", "positive_int"]
@@ -22,24 +23,6 @@ def add_common_options(parser, *, force: bool = True) -> None:
     if force:
         parser.add_argument("--force", action="store_true",
                             help="overwrite existing output files")
-
-
-def to_jsonable(value):
-    """Convert numpy scalars/arrays, NaN and nested containers for json.dumps."""
-    if isinstance(value, dict):
-        return {str(k): to_jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [to_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return to_jsonable(value.tolist())
-    if isinstance(value, (np.bool_,)):
-        return bool(value)
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        value = float(value)
-        return None if not math.isfinite(value) else value
-    return value
 
 
 def emit(args, payload, text: str | None = None) -> None:

@@ -109,7 +109,7 @@ def _settings(args):
 def _gains(args, controller: str):
     from controllers.pid import PIDGains, check_gain_signs
     from controllers.registry import SIGNALS, controller_spec, default_gains
-    from thinwall.errors import InvalidParameterError
+    from thinwall_base.errors import InvalidParameterError
 
     if args.kp is None and args.ki is None and args.kd is None:
         return None
@@ -131,7 +131,7 @@ def _check_names(args) -> None:
     """--path and --stiffness name known things (checked before any work; the error names the option)."""
     from stiffness.paths import available_paths
     from stiffness.registry import available_maps
-    from thinwall.errors import UnknownModelError
+    from thinwall_base.errors import UnknownModelError
 
     if args.path not in available_paths():
         raise UnknownModelError(f"--path: unknown path {args.path!r}; known paths: {', '.join(available_paths())}")
@@ -161,7 +161,7 @@ def _text(payload: dict) -> str:
 
 def run(args) -> int:
     from controllers.runs import RunSpec, run_controller
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     _check_names(args)
     if args.csv:
@@ -188,7 +188,7 @@ def run(args) -> int:
 
 def run_sweep(args) -> int:
     from controllers.studies import run_study
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     if args.csv:
         check_writable(args.csv, force=args.force)

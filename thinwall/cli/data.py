@@ -57,7 +57,7 @@ def _run_list(args) -> int:
 
 def _run_show(args) -> int:
     from calibration_data import load_parameters, load_table, table_spec
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     spec = table_spec(args.name)          # unknown name -> one-line error listing the names
     if args.csv is not None:

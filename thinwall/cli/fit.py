@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from thinwall.cli._common import add_common_options, emit, to_jsonable
-from thinwall.errors import FitError, InvalidParameterError, OutputExistsError
+from thinwall_base.errors import FitError, InvalidParameterError, OutputExistsError
 
 __all__ = ["register", "run", "build_payload", "format_table", "coefficients_csv", "plot_figure",
            "render_plot"]
@@ -89,7 +89,7 @@ def _rate(text):
 
 
 def _check_outputs(args):
-    from thinwall.outputs import check_writable
+    from thinwall_base.outputs import check_writable
 
     plot = None
     if args.plot:
@@ -147,7 +147,7 @@ def run(args) -> int:
 
 
 def _write(args, plot, out, figure, png, payload, results):
-    from thinwall.outputs import atomic_write_bytes, atomic_write_text, new_output_dir
+    from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, new_output_dir
 
     if out is not None:
         tmp, publish, discard = new_output_dir(out, force=args.force)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float, positive_int
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 _TOOL_OPTIONS = {  # option dest -> Tool field
     "flutes": "flutes", "diameter": "diameter_mm", "helix": "helix_deg",
@@ -104,7 +104,7 @@ def _history_csv(history) -> str:
 
 def run(args) -> int:
     from forcecoef.model import average_forces, simulate_forces
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     tool, cut, coefficients = build_inputs(args)
     if args.csv:

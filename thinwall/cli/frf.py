@@ -6,7 +6,7 @@ import argparse
 import math
 
 from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float, positive_int
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 MODELS = ("beam", "calibrated", "plate")
 #: Modes are added until the highest exceeds this multiple of --fmax (the rest is static correction).
@@ -69,7 +69,7 @@ def run(args) -> int:
     from stiffness.maps import Wall
     from stiffness.modal import point_frf
     from thinwall.cli.stiffness import build_map_from_args
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     if args.csv:
         check_writable(args.csv, force=args.force)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 
 def register(subparsers) -> None:
@@ -58,7 +58,7 @@ def _write_mesh(args, mesh, extra: dict) -> int:
     from pathlib import Path
 
     from stiffness.geometry import MESH_FORMATS, mesh_bytes
-    from thinwall.outputs import atomic_write_bytes
+    from thinwall_base.outputs import atomic_write_bytes
 
     fmt = Path(args.out).suffix.lower().lstrip(".")
     if fmt not in MESH_FORMATS:
@@ -74,7 +74,7 @@ def _write_mesh(args, mesh, extra: dict) -> int:
 
 def run_tprofile(args) -> int:
     from stiffness.geometry import tprofile_mesh
-    from thinwall.outputs import check_writable
+    from thinwall_base.outputs import check_writable
 
     check_writable(args.out, force=args.force)
     mesh = tprofile_mesh(_wall(args), flange_width_mm=args.flange_width, flange_thickness_mm=args.flange_thickness)
@@ -86,7 +86,7 @@ def run_pocket(args) -> int:
     import numpy as np
 
     from stiffness.geometry import stepped_wall_mesh
-    from thinwall.outputs import check_writable
+    from thinwall_base.outputs import check_writable
 
     check_writable(args.out, force=args.force)
     wall = _wall(args)
@@ -107,7 +107,7 @@ def run_thickness(args) -> int:
     import numpy as np
 
     from stiffness.geometry import load_mesh, thickness_field_from_mesh
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     if args.csv:
         check_writable(args.csv, force=args.force)

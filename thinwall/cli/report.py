@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from thinwall.cli._common import add_common_options, emit
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 
 def register(subparsers) -> None:
@@ -45,7 +45,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from reports import build_report, summary_of, write_report
-    from thinwall.errors import OutputExistsError
+    from thinwall_base.errors import OutputExistsError
 
     out = Path(args.out)
     keys = _sections(args.sections)

@@ -17,7 +17,7 @@ import argparse
 
 from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
                                   positive_int)
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["register"]
 
@@ -188,7 +188,7 @@ def run_models(args) -> int:
 
 def run_predict(args) -> int:
     from sle_models import predict_sle, sle_model_spec
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     spec = sle_model_spec(args.model)
     options = _model_options(args, spec.name)
@@ -229,7 +229,7 @@ def run_sweep(args) -> int:
     from sle_models import sle_model_spec
     from sle_models.simulations import (optimal_constant_support_force, support_force_profile,
                                         support_sweep)
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     spec = sle_model_spec(args.model)
     forces = parse_float_list(args.forces, option="--forces")
@@ -280,7 +280,7 @@ def run_sweep(args) -> int:
 def run_benchmark(args) -> int:
     from sle_models import available_sle_models
     from sle_models.benchmark import compare_with_d2, run_benchmark as bench, thesis_claims
-    from thinwall.outputs import atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_text, check_writable
 
     models = _model_names(args.models) or available_sle_models()
     if args.csv:

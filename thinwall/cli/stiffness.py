@@ -9,7 +9,7 @@ import re
 
 from thinwall.cli._common import (add_common_options, emit, parse_float_list, parse_points, positive_float,
                                   positive_int)
-from thinwall.errors import InvalidParameterError
+from thinwall_base.errors import InvalidParameterError
 
 MODELS = ("beam", "calibrated", "measured", "plate", "separable")  # checked against the registry in run()
 PATHS = ("straight", "rectangle", "circle")
@@ -129,7 +129,7 @@ def build_map_from_args(args, wall):
 
 def run(args) -> int:
     from stiffness.maps import Wall
-    from thinwall.outputs import atomic_write_bytes, atomic_write_text, check_writable
+    from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, check_writable
 
     wall = Wall()
     outputs = [p for p in (args.csv, args.png, args.mesh_out) if p]
@@ -160,7 +160,7 @@ def run(args) -> int:
     if mesh_data is not None:
         atomic_write_bytes(args.mesh_out, mesh_data, force=args.force)
     if png_fig is not None:
-        from thinwall.outputs import atomic_savefig
+        from thinwall_base.outputs import atomic_savefig
         import matplotlib.pyplot as plt
         try:
             atomic_savefig(png_fig, args.png, force=args.force, dpi=120)

@@ -13,7 +13,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from thinwall.errors import OutputExistsError
+from thinwall_base.errors import OutputExistsError
 
 __all__ = ["check_writable", "atomic_write_text", "atomic_write_bytes", "new_output_dir",
            "atomic_savefig"]
