@@ -33,7 +33,7 @@ def main() -> None:
     error = position_error_case(1)
     settings = SimulationSettings()
     t0 = time.perf_counter()
-    build_force_table(process.tool, process.cut, process.coefficients, depth_kind="axial", component="Fz",
+    build_force_table(process.scenario, depth_kind="axial", component="Fz",
                       depth_range_mm=(1.45, 2.5), angle_step_deg=settings.table_angle_step_deg,
                       disc_height_mm=settings.disc_height_mm)
     print(f"force table build (one-off per cut): {time.perf_counter() - t0:.3f} s")

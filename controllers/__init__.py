@@ -34,12 +34,16 @@ import importlib
 #: ``import controllers.registry`` (the CLI's option choices) stays light.
 _EXPORTS = {
     "controllers.contact": ("ContactEvent", "ContactReport", "EngagementGeometry", "critical_radial_immersion_pct",
-                            "engagement_geometry", "min_force_over_period"),
+                            "engagement_geometry", "min_force_over_period", "monitor_contact"),
     "controllers.forcetable": ("ForceTable", "build_force_table"),
-    "controllers.loop": ("ControllerConfig", "PassResult", "SimulationSettings", "force_operating_point",
-                         "simulate_pass", "thesis_tuning_stiffness"),
-    "controllers.metrics": ("StepMetrics", "closed_loop_poles", "max_stable_plant_gain", "plant_gain",
-                            "step_metrics", "step_response"),
+    "controllers.config": ("ControllerConfig", "SimulationSettings", "thesis_tuning_stiffness"),
+    "controllers.forces": ("DeflectingForce", "force_operating_point"),
+    "controllers.loop": ("simulate_pass", "pass_step_info"),
+    "controllers.result": ("PassResult",),
+    "controllers.metrics": ("StepMetrics", "SeriesStepInfo", "closed_loop_poles", "max_stable_plant_gain",
+                            "plant_gain", "series_step_info", "step_metrics", "step_response"),
+    "controllers.period_loop": ("run_periods",),
+    "controllers.sampling": ("PassSamples", "sample_pass"),
     "controllers.pid": ("DiscretePID", "PIDGains", "PIDState", "check_gain_signs", "pid_output"),
     "controllers.position_error": ("PositionErrorProfile", "available_cases", "position_error_case",
                                    "reconstruct_case2"),
@@ -70,18 +74,18 @@ def __dir__():
 
 __all__ = [
     # loop
-    "simulate_pass", "ControllerConfig", "SimulationSettings", "PassResult", "force_operating_point",
-    "thesis_tuning_stiffness", "Process", "face_process", "peripheral_process",
-    "ForceTable", "build_force_table",
+    "simulate_pass", "pass_step_info", "ControllerConfig", "SimulationSettings", "PassResult",
+    "force_operating_point", "DeflectingForce", "thesis_tuning_stiffness", "Process", "face_process",
+    "peripheral_process", "ForceTable", "build_force_table", "PassSamples", "sample_pass", "run_periods",
     # controllers
     "PIDGains", "DiscretePID", "PIDState", "pid_output", "check_gain_signs",
     "ControllerSpec", "available_controllers", "controller_spec", "default_gains",
     # disturbances and contact
     "PositionErrorProfile", "position_error_case", "reconstruct_case2", "available_cases",
     "ContactEvent", "ContactReport", "EngagementGeometry", "engagement_geometry",
-    "critical_radial_immersion_pct", "min_force_over_period",
+    "critical_radial_immersion_pct", "min_force_over_period", "monitor_contact",
     # metrics and tuning
-    "StepMetrics", "step_response", "step_metrics", "plant_gain", "closed_loop_poles", "max_stable_plant_gain",
+    "StepMetrics", "SeriesStepInfo", "step_response", "step_metrics", "series_step_info", "plant_gain", "closed_loop_poles", "max_stable_plant_gain",
     "TuningResult", "tune_pi",
     # runs and studies
     "RunSpec", "ControlRun", "run_controller", "JSON_KEYS",

@@ -42,7 +42,7 @@ import numpy as np
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["ContactEvent", "ContactReport", "EngagementGeometry", "engagement_geometry",
-           "critical_radial_immersion_pct", "min_force_over_period", "CONTACT_EVENT_KINDS"]
+           "critical_radial_immersion_pct", "min_force_over_period", "monitor_contact", "CONTACT_EVENT_KINDS"]
 
 CONTACT_EVENT_KINDS = {
     "support_force_zero": "the support withdrew: push <= 0, support force 0 (a caster cannot pull)",
@@ -189,17 +189,76 @@ def min_force_over_period(process, depth_mm: float, *, angle_step_deg: float = 0
     disc_height_mm : float
         Axial disc height of the force model. [mm]
     """
-    from controllers.forcetable import force_period_rad
-    from forcecoef.model import cutting_forces
+    from forcecoef.scenario import force_period_rad
 
     if depth_mm <= 0:
         return 0.0
     period = force_period_rad(process.tool)
     phi = np.arange(int(math.ceil(math.degrees(period) / angle_step_deg))) * math.radians(angle_step_deg)
-    axial = depth_mm if process.depth_kind == "axial" else process.cut.axial_depth_mm
-    radial = depth_mm if process.depth_kind == "radial" else process.cut.radial_depth_mm
-    n_discs = max(10, int(math.ceil(axial / disc_height_mm)))
-    forces = cutting_forces(phi, tool=process.tool, coefficients=process.coefficients,
-                            feed_mm_per_tooth=process.cut.feed_mm_per_tooth, axial_depth_mm=axial,
-                            radial_depth_mm=radial, milling=process.cut.milling, n_discs=n_discs)
-    return float(np.min(forces[{"Fx": 0, "Fy": 1, "Fz": 2}[process.component]]))
+    n_discs = process.disc_count(disc_height_mm, depth_mm)
+    return float(np.min(process.deflecting_force_N(phi, depth_mm, n_discs=n_discs)))
+
+
+def _first_event(kind: str, mask: np.ndarray, samples, detected_by: str = "samples") -> ContactEvent:
+    i = int(np.flatnonzero(mask)[0])
+    return ContactEvent(kind=kind, first_time_s=float(samples.time_s[i]), first_s_mm=float(samples.s_mm[i]),
+                        first_x_mm=float(samples.x_mm[i]), first_y_mm=float(samples.y_mm[i]),
+                        samples=int(np.count_nonzero(mask)) if detected_by == "samples" else 0,
+                        fraction=float(np.mean(mask)) if detected_by == "samples" else 0.0,
+                        detected_by=detected_by)
+
+
+def _largest_gap_depth(process, candidates: np.ndarray) -> float:
+    """Largest of the sorted candidate depths at which the force reaches 0 in a period (bisection:
+    a smaller depth has a shorter helix lag, hence a wider gap). The smallest must have a gap. [mm]"""
+    lo, hi = 0, candidates.size - 1
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if min_force_over_period(process, float(candidates[mid])) <= 0.0:
+            lo = mid
+        else:
+            hi = mid - 1
+    return float(candidates[lo])
+
+
+def monitor_contact(*, supported: bool, relies_on_cutting_force: bool, process, samples, push_mm,
+                    cutting_force_N, depth_mm, fine_check: bool) -> ContactReport:
+    """Contact events of a simulated pass (module docstring).
+
+    Parameters
+    ----------
+    supported : bool
+        The run has a support (False for the unsupported run). [-]
+    relies_on_cutting_force : bool
+        The controller balances the cutting force (FMM). [-]
+    process : controllers.process.Process
+        The cut. [-]
+    samples : controllers.sampling.PassSamples
+        Times, places and control periods of the samples. [-]
+    push_mm, cutting_force_N, depth_mm : ndarray
+        Per sample: push [mm], deflecting force on the tool [N], effective depth [mm].
+    fine_check : bool
+        Also look for zero-force gaps narrower than the sampling (:func:`min_force_over_period`). [-]
+    """
+    events = []
+    if supported:
+        no_push = push_mm <= 0.0
+        if np.any(no_push):
+            events.append(_first_event("support_force_zero", no_push, samples))
+    depth = depth_mm
+    zero_force = (cutting_force_N <= 0.0) & (depth > 0)
+    if np.any(zero_force):
+        events.append(_first_event("cutting_force_zero", zero_force, samples))
+    elif fine_check and np.any(depth > 0):
+        # gaps narrower than the sampling: the smallest depth has the shortest helix lag, the widest gap
+        positive = depth[depth > 0]
+        if min_force_over_period(process, float(positive.min())) <= 0.0:
+            period_min = np.minimum.reduceat(np.where(depth > 0, depth, np.inf), samples.starts)
+            candidates = np.unique(period_min[np.isfinite(period_min)])
+            gap_periods = period_min <= _largest_gap_depth(process, candidates)
+            mask = gap_periods[samples.period]
+            events.append(_first_event("cutting_force_zero", mask, samples, detected_by="fine angle check"))
+    out_of_cut = depth <= 0
+    if np.any(out_of_cut):
+        events.append(_first_event("tool_out_of_cut", out_of_cut, samples))
+    return ContactReport(events=tuple(events), supported=supported, relies_on_cutting_force=relies_on_cutting_force)

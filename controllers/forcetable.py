@@ -30,23 +30,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forcecoef.model import CuttingCoefficients, Cut, Tool, cutting_forces
+from forcecoef.scenario import COMPONENTS, DEPTH_KINDS, Scenario, force_period_rad
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["ForceTable", "build_force_table", "force_period_rad", "DEPTH_KINDS", "COMPONENTS"]
 
-#: Which depth of cut varies: the axial depth (face milling) or the radial depth (peripheral).
-DEPTH_KINDS = ("axial", "radial")
-#: Force components on the tool (tool frame) a table can hold.
-COMPONENTS = ("Fx", "Fy", "Fz")
-_COMPONENT_INDEX = {"Fx": 0, "Fy": 1, "Fz": 2}
-
-
-def force_period_rad(tool: Tool) -> float:
-    """Angular period of the force history: one tooth pitch if even and no runout, else 2 pi. [rad]"""
-    if tool.pitch_deg is None and tool.runout_mm == 0.0:
-        return 2.0 * math.pi / tool.flutes
-    return 2.0 * math.pi
+#: Fewest angle columns of a table, however coarse the requested step (bilinear interpolation needs a grid). [-]
+_MIN_ANGLES = 8
 
 
 @dataclass(frozen=True, slots=True)
@@ -133,15 +123,14 @@ class ForceTable:
         return low * (1 - wd) + high * wd, slope
 
 
-def build_force_table(tool: Tool, cut: Cut, coefficients: CuttingCoefficients, *, depth_kind: str,
-                      component: str, depth_range_mm: tuple[float, float],
-                      angle_step_deg: float = 0.25, disc_height_mm: float = 0.02,
-                      radial_step_mm: float = 0.01) -> ForceTable:
-    """Tabulate one force component over angle and depth with ``cutting_forces``.
+def build_force_table(scenario: Scenario, *, depth_kind: str, component: str,
+                      depth_range_mm: tuple[float, float], angle_step_deg: float = 0.25,
+                      disc_height_mm: float = 0.02, radial_step_mm: float = 0.01) -> ForceTable:
+    """Tabulate one force component over angle and depth with :meth:`Scenario.force_N`.
 
     Parameters
     ----------
-    tool, cut, coefficients : forcecoef objects
+    scenario : forcecoef.scenario.Scenario
         The cut; its own depth in ``depth_kind`` is replaced by the grid. [-]
     depth_kind : {"axial", "radial"}
         Which depth varies. [-]
@@ -167,34 +156,27 @@ def build_force_table(tool: Tool, cut: Cut, coefficients: CuttingCoefficients, *
                         ("radial_step_mm", radial_step_mm)):
         if not (math.isfinite(value) and value > 0):
             raise InvalidParameterError(f"force table {name} must be > 0, got {value!r}")
+    tool = scenario.tool
     if depth_kind == "radial":
         hi = min(hi, tool.diameter_mm)
         lo = min(lo, hi - radial_step_mm)
     period = force_period_rad(tool)
-    n_angles = max(8, int(math.ceil(period / math.radians(angle_step_deg))))
+    n_angles = max(_MIN_ANGLES, int(math.ceil(period / math.radians(angle_step_deg))))
     step = period / n_angles
     angles = np.arange(n_angles) * step
     if depth_kind == "axial":
-        n_discs = max(1, int(math.ceil(hi / disc_height_mm - 1e-9)))
+        # rows on the disc boundaries of one disc grid over 0..hi: exact in depth (module docstring)
+        n_discs = scenario.disc_count(disc_height_mm, axial_depth_mm=hi, minimum=1)
         h = hi / n_discs
         first = max(1, int(math.floor(lo / h)))
         rows = np.concatenate(([0.0], np.arange(first, n_discs + 1) * h))
     else:
-        n_discs = max(10, int(math.ceil(cut.axial_depth_mm / disc_height_mm - 1e-9)))
+        n_discs = scenario.disc_count(disc_height_mm)
         n_rows = max(2, int(math.ceil((hi - max(lo, 0.0)) / radial_step_mm)) + 1)
         rows = np.concatenate(([0.0], np.linspace(max(lo, radial_step_mm), hi, n_rows)))
         rows = np.unique(rows)
-    grid_angle = np.broadcast_to(angles[None, :], (rows.size, n_angles))
-    grid_depth = np.broadcast_to(rows[:, None], (rows.size, n_angles))
-    kwargs = dict(tool=tool, coefficients=coefficients, feed_mm_per_tooth=cut.feed_mm_per_tooth,
-                  milling=cut.milling, n_discs=n_discs)
-    if depth_kind == "axial":
-        forces = cutting_forces(grid_angle, axial_depth_mm=grid_depth, radial_depth_mm=cut.radial_depth_mm,
-                                **kwargs)
-    else:
-        forces = cutting_forces(grid_angle, axial_depth_mm=cut.axial_depth_mm, radial_depth_mm=grid_depth,
-                                **kwargs)
-    values = np.array(forces[_COMPONENT_INDEX[component]], dtype=float)
+    values = np.array(scenario.force_N(angles[None, :], rows[:, None], depth_kind=depth_kind, component=component,
+                                       n_discs=n_discs), dtype=float)
     values[0, :] = 0.0   # zero depth cuts nothing (exactly, whatever the edge terms)
     slopes = np.diff(values, axis=0) / np.diff(rows)[:, None]
     for arr in (rows, values, slopes):

@@ -9,12 +9,13 @@ gain (slope S = dFc/da of the force model):
 * FMM, total force:        dFw/ddz  = k^2 / (k + S)
 * TCM, thickness error:    dSLE/ddz = -k / (k + S)
 
-:func:`step_response` runs the very same :func:`controllers.pid.pid_output`
-as the closed-loop simulation on that gain for a unit setpoint step and
+:func:`step_response` runs the very same period loop
+(:func:`controllers.period_loop.run_periods`) as the closed-loop simulation on that gain for a unit setpoint step and
 :func:`step_metrics` reads rise time (10-90 %) and 2 % settling time off the
 simulated series with :func:`control.step_info` (python-control), the
 definitions of §4.3.4.1. The loop output only changes at period boundaries,
-so the times are multiples of the period.
+so the times are multiples of the period. :func:`series_step_info` reads the
+same metrics off any measured (t, y) series, e.g. a simulated pass.
 
 With the forward (Simulink) integrator and the Tustin structure of Eq 4.1/4.2
 (Kp = Ki T/2), the closed-loop pole is (2 - g)/(2 + g) with g = G Ki T: inside
@@ -28,10 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controllers.pid import DiscretePID, PIDState, pid_output
+from controllers.period_loop import run_periods
+from controllers.pid import DiscretePID
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["StepMetrics", "step_response", "step_metrics", "plant_gain", "closed_loop_poles", "max_stable_plant_gain"]
+__all__ = ["StepMetrics", "SeriesStepInfo", "step_response", "step_metrics", "series_step_info", "plant_gain",
+           "closed_loop_poles", "max_stable_plant_gain", "STEP_PERIODS"]
 
 
 def plant_gain(signal: str, stiffness_N_per_mm: float, force_slope_N_per_mm: float) -> float:
@@ -92,7 +95,18 @@ class StepMetrics:
                 "loop_gain": self.loop_gain, "stable": self.stable}
 
 
-def step_response(pid: DiscretePID, plant: float, *, n_periods: int = 200, gain_scale: float = 1.0,
+#: Default length of the design step response: 2 s at the 10 ms period, far beyond the thesis's 0.1 s settling. [-]
+STEP_PERIODS = 200
+#: A unit step response whose measurement leaves +-1e6 has diverged (stop before it overflows). [-]
+_DIVERGED = 1e6
+#: A design response is settled when its last value is within this of the unit set-point. [-]
+_SETTLED_TOL = 1e-3
+#: Rise time from 10 % to 90 % and 2 % settling band: the definitions of thesis §4.3.4.1. [-]
+RISE_TIME_LIMITS = (0.1, 0.9)
+SETTLING_THRESHOLD = 0.02
+
+
+def step_response(pid: DiscretePID, plant: float, *, n_periods: int = STEP_PERIODS, gain_scale: float = 1.0,
                   delay_periods: int = 0):
     """Closed-loop response to a unit setpoint step on a static plant.
 
@@ -117,41 +131,106 @@ def step_response(pid: DiscretePID, plant: float, *, n_periods: int = 200, gain_
     """
     if delay_periods not in (0, 1):
         raise InvalidParameterError(f"delay_periods must be 0 or 1, got {delay_periods!r}")
-    state = PIDState()
-    y = np.empty(n_periods)
-    previous = 0.0
-    for k in range(n_periods):
-        if delay_periods == 0:
-            u, _e, state = pid_output(pid, state, setpoint=1.0, offset=0.0, slope=plant, lower=-math.inf,
-                                      upper=math.inf, gain_scale=gain_scale, algebraic=True)
-        else:
-            u, _e, state = pid_output(pid, state, setpoint=1.0, offset=previous, slope=0.0, lower=-math.inf,
-                                      upper=math.inf, gain_scale=gain_scale, algebraic=False)
-        y[k] = plant * u
-        previous = y[k]
-        if not math.isfinite(y[k]) or abs(y[k]) > 1e6:
-            y[k:] = np.nan
-            break
+    ones = np.ones(n_periods)
+    _push, _error, y = run_periods(pid, np.zeros(n_periods), plant * ones, setpoint=1.0, lower=-math.inf * ones,
+                                   upper=math.inf * ones, feedforward=np.zeros(n_periods), gain_scale=gain_scale * ones,
+                                   algebraic=delay_periods == 0, divergence_limit=_DIVERGED)
     return np.arange(n_periods) * pid.period_s, y
 
 
-def step_metrics(pid: DiscretePID, plant: float, *, n_periods: int = 200, gain_scale: float = 1.0,
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SeriesStepInfo:
+    """Rise time, settling time and overshoot read off a measured (t, y) response.
+
+    Parameters
+    ----------
+    rise_time_s : float
+        10 % to 90 % of the step (inf if 90 % is never reached). [s]
+    settling_time_s : float
+        From the first sample to the time after which the response stays in the 2 % band
+        (inf if it leaves the band at the last sample). [s]
+    overshoot_pct : float
+        Peak beyond the final value, of the step. [%]
+    initial, final : float
+        Value the step starts from and the value it goes to. [signal unit]
+    """
+
+    rise_time_s: float
+    settling_time_s: float
+    overshoot_pct: float
+    initial: float
+    final: float
+
+    def as_dict(self) -> dict:
+        return {"rise_time_s": self.rise_time_s, "settling_time_s": self.settling_time_s,
+                "overshoot_pct": self.overshoot_pct, "initial": self.initial, "final": self.final}
+
+
+def series_step_info(time_s, output, *, initial: float = 0.0, final: float | None = None) -> SeriesStepInfo:
+    """Step metrics of a measured response with :func:`control.step_info` (python-control).
+
+    Like ``control.step_info(y, T=t)``, but for a step that starts at ``initial``
+    rather than 0: the response is normalised, (y - initial)/(final - initial),
+    so that it goes from 0 to 1, and read off with the thesis's definitions
+    (10-90 % rise, 2 % settling band).
+
+    Parameters
+    ----------
+    time_s : array_like
+        Sample times, increasing; the step is applied at ``time_s[0]``. [s]
+    output : array_like
+        The response. [signal unit]
+    initial : float
+        Value before the step. [signal unit]
+    final : float or None
+        Value the step asks for (the set-point); None = the last sample. [signal unit]
+
+    Raises
+    ------
+    InvalidParameterError
+        Series of unequal length, fewer than two samples, non-finite values or a zero step.
+    """
+    import control
+
+    t = np.asarray(time_s, dtype=float).reshape(-1)
+    y = np.asarray(output, dtype=float).reshape(-1)
+    if t.size != y.size or t.size < 2:
+        raise InvalidParameterError(f"step info: time and output need the same length >= 2, got {t.size}, {y.size}")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
+        raise InvalidParameterError("step info: time and output must be finite")
+    final = float(y[-1]) if final is None else float(final)
+    step = final - float(initial)
+    if step == 0.0:
+        raise InvalidParameterError("step info: the step from initial to final value is zero")
+    response = (y - float(initial)) / step
+    t0 = t - t[0]
+    if np.max(response) < RISE_TIME_LIMITS[1]:       # step_info indexes the first crossing: none here
+        return SeriesStepInfo(rise_time_s=math.inf, settling_time_s=math.inf, overshoot_pct=0.0,
+                              initial=float(initial), final=final)
+    info = control.step_info(response, T=t0, yfinal=1.0, SettlingTimeThreshold=SETTLING_THRESHOLD,
+                             RiseTimeLimits=RISE_TIME_LIMITS)
+    settling = float(info["SettlingTime"])
+    return SeriesStepInfo(rise_time_s=float(info["RiseTime"]),
+                          settling_time_s=settling if math.isfinite(settling) else math.inf,
+                          overshoot_pct=float(info["Overshoot"]), initial=float(initial), final=final)
+
+
+def step_metrics(pid: DiscretePID, plant: float, *, n_periods: int = STEP_PERIODS, gain_scale: float = 1.0,
                  delay_periods: int = 0) -> StepMetrics:
-    """Rise and settling times of the closed loop via :func:`control.step_info`."""
+    """Rise and settling times of the linearised design loop via :func:`control.step_info`."""
     import control
 
     t, y = step_response(pid, plant, n_periods=n_periods, gain_scale=gain_scale, delay_periods=delay_periods)
     g = plant * pid.gains.ki * pid.period_s * gain_scale
     stable = bool(np.all(np.abs(closed_loop_poles(pid, plant, gain_scale=gain_scale,
                                                    delay_periods=delay_periods)) < 1.0))
-    settled = stable and bool(np.all(np.isfinite(y)) and abs(y[-1] - 1.0) < 1e-3)
+    settled = stable and bool(np.all(np.isfinite(y)) and abs(y[-1] - 1.0) < _SETTLED_TOL)
     if not settled:
         return StepMetrics(rise_time_s=math.inf, settling_time_s=math.inf, overshoot_pct=math.inf,
                            plant_gain=plant, loop_gain=g, stable=stable)
-    info = control.step_info(y, t, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
+    info = control.step_info(y, t, SettlingTimeThreshold=SETTLING_THRESHOLD, RiseTimeLimits=RISE_TIME_LIMITS)
     return StepMetrics(rise_time_s=float(info["RiseTime"]), settling_time_s=float(info["SettlingTime"]),
                        overshoot_pct=float(info["Overshoot"]), plant_gain=plant, loop_gain=g, stable=True)
-
 
 
 def closed_loop_poles(pid: DiscretePID, plant: float, *, gain_scale: float = 1.0, delay_periods: int = 0):

@@ -14,8 +14,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from forcecoef.model import Cut, CuttingCoefficients, Tool
+from forcecoef.scenario import Scenario, load_scenario
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
+from thinwall_base.units import RPM_TO_RAD_PER_S
 
 __all__ = ["Process", "face_process", "peripheral_process", "OPERATIONS"]
 
@@ -25,29 +29,42 @@ OPERATIONS = {"face": ("axial", "Fz"), "peripheral": ("radial", "Fy")}
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Process:
-    """A tool, a cut and coefficients, and how the wall's deflection couples to them.
+    """A cutting scenario and how the wall's deflection couples to it.
 
     Parameters
     ----------
-    tool, cut, coefficients : forcecoef objects
-        The nominal cut. [-]
+    scenario : forcecoef.scenario.Scenario
+        The nominal cut: tool, cut, coefficients and their source. [-]
     operation : {"face", "peripheral"}
         Face milling (axial depth, Fz) or peripheral milling (radial depth, Fy). [-]
-    source : str
-        Where the parameters come from. [-]
     """
 
-    tool: Tool
-    cut: Cut
-    coefficients: CuttingCoefficients
+    scenario: Scenario
     operation: str
-    source: str = ""
 
     def __post_init__(self):
+        if not isinstance(self.scenario, Scenario):
+            raise InvalidParameterError(f"Process.scenario must be a forcecoef.scenario.Scenario, "
+                                        f"got {type(self.scenario).__name__}")
         if self.operation not in OPERATIONS:
             raise UnknownModelError(
                 f"unknown operation {self.operation!r}; known: {', '.join(sorted(OPERATIONS))}")
-        self.cut.check_tool(self.tool)
+
+    @property
+    def tool(self) -> Tool:
+        return self.scenario.tool
+
+    @property
+    def cut(self) -> Cut:
+        return self.scenario.cut
+
+    @property
+    def coefficients(self) -> CuttingCoefficients:
+        return self.scenario.coefficients
+
+    @property
+    def source(self) -> str:
+        return self.scenario.source
 
     @property
     def depth_kind(self) -> str:
@@ -62,7 +79,20 @@ class Process:
     @property
     def nominal_depth_mm(self) -> float:
         """d0: the programmed axial (face) or radial (peripheral) depth. [mm]"""
-        return self.cut.axial_depth_mm if self.depth_kind == "axial" else self.cut.radial_depth_mm
+        return self.scenario.nominal_depth_mm(self.depth_kind)
+
+    def deflecting_force_N(self, phi_rad, depth_mm, *, n_discs: int) -> np.ndarray:
+        """The force that deflects the wall (Fz face, Fy peripheral) at the effective depth d'. [N]
+
+        :meth:`forcecoef.scenario.Scenario.force_N` with this operation's depth and component.
+        """
+        return self.scenario.force_N(phi_rad, depth_mm, depth_kind=self.depth_kind, component=self.component,
+                                     n_discs=n_discs)
+
+    def disc_count(self, disc_height_mm: float, depth_mm: float) -> int:
+        """Axial discs of about ``disc_height_mm`` for the axial extent at deflecting depth ``depth_mm``. [-]"""
+        axial = depth_mm if self.depth_kind == "axial" else self.cut.axial_depth_mm
+        return self.scenario.disc_count(disc_height_mm, axial_depth_mm=axial)
 
     @property
     def feed_speed_mm_per_s(self) -> float:
@@ -72,7 +102,7 @@ class Process:
     @property
     def spindle_rad_per_s(self) -> float:
         """Spindle angular speed. [rad/s]"""
-        return self.cut.rpm * 2.0 * math.pi / 60.0
+        return self.cut.rpm * RPM_TO_RAD_PER_S
 
     @property
     def radial_immersion_pct(self) -> float:
@@ -84,20 +114,13 @@ class Process:
         if not (isinstance(percent, (int, float)) and math.isfinite(percent) and 0 < percent <= 100):
             raise InvalidParameterError(f"radial immersion must lie in (0, 100] %, got {percent!r}")
         cut = replace(self.cut, radial_depth_mm=self.tool.diameter_mm * percent / 100.0)
-        return replace(self, cut=cut, source=f"{self.source}, radial immersion {percent:g} %")
-
-
-def _load(name: str, operation: str) -> Process:
-    from forcecoef.scenario import load_scenario
-
-    scenario = load_scenario(name)
-    return Process(tool=scenario.tool, cut=scenario.cut, coefficients=scenario.coefficients,
-                   operation=operation, source=scenario.source)
+        scenario = replace(self.scenario, cut=cut, source=f"{self.source}, radial immersion {percent:g} %")
+        return replace(self, scenario=scenario)
 
 
 def face_process(radial_immersion_pct: float = 100.0) -> Process:
     """Thesis Table 4.2 (full slot, helix -35 deg), optionally at a smaller radial immersion. [%]"""
-    process = _load("scenario_face", "face")
+    process = Process(scenario=load_scenario("scenario_face"), operation="face")
     if radial_immersion_pct != 100.0:
         process = process.with_radial_immersion(radial_immersion_pct)
     return process
@@ -105,4 +128,4 @@ def face_process(radial_immersion_pct: float = 100.0) -> Process:
 
 def peripheral_process() -> Process:
     """Thesis Table 4.1/3.4 (2 flutes, D = 20 mm, a = 10 mm, b = 2 mm, down milling)."""
-    return _load("scenario_peripheral", "peripheral")
+    return Process(scenario=load_scenario("scenario_peripheral"), operation="peripheral")

@@ -40,6 +40,9 @@ __all__ = [
     "immersion_angles",
     "helix_sign",
     "default_disc_count",
+    "disc_count",
+    "DEFAULT_DISC_HEIGHT_MM",
+    "MIN_DISCS",
     "cutting_forces",
     "simulate_forces",
     "average_force_matrices",
@@ -289,9 +292,23 @@ def immersion_angles(radial_depth_mm, diameter_mm: float, milling: str):
     raise InvalidParameterError(f"milling must be 'up' or 'down', got {milling!r}")
 
 
+#: Default axial disc height of the force model (the thesis used 100 discs for a 10 mm cut). [mm]
+DEFAULT_DISC_HEIGHT_MM = 0.1
+#: Fewest discs a depth is cut into, however shallow: below ten the helix lag is resolved too coarsely. [-]
+MIN_DISCS = 10
+#: A depth within this fraction of a disc of a whole number of discs does not get one more. [-]
+_DISC_ROUNDING = 1e-9
+
+
+def disc_count(axial_depth_mm: float, disc_height_mm: float = DEFAULT_DISC_HEIGHT_MM, *,
+               minimum: int = MIN_DISCS) -> int:
+    """Discs of at most about ``disc_height_mm`` over ``axial_depth_mm``, at least ``minimum``. [-]"""
+    return max(int(minimum), int(math.ceil(float(axial_depth_mm) / disc_height_mm - _DISC_ROUNDING)))
+
+
 def default_disc_count(axial_depth_mm: float) -> int:
     """Discs for an axial depth: 0.1 mm thick, at least 10 (the thesis used 100 for 10 mm)."""
-    return max(10, int(math.ceil(float(axial_depth_mm) / 0.1 - 1e-9)))
+    return disc_count(axial_depth_mm)
 
 
 def _corner_geometry(z, tool: Tool):

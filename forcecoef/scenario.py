@@ -1,4 +1,9 @@
-"""Named or file-based cutting scenarios: a tool, a cut and coefficients.
+"""Cutting scenarios: a tool, a cut and coefficients, and the force they make at a depth.
+
+:class:`Scenario` is the one record of (tool, cut, coefficients) that the SLE
+models and the support controllers build on; :meth:`Scenario.force_N` is the
+one place where "the force of this process at depth d" is evaluated (which
+depth varies, which component, how many discs).
 
 A scenario is a TOML parameter set with three sections (units in the key
 names, as everywhere in thinwall)::
@@ -15,14 +20,24 @@ Table 3.4/4.1; ``scenario_face``: Table 4.2, helix -35 deg;
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from forcecoef.model import Cut, CuttingCoefficients, Tool
+import numpy as np
+
+from forcecoef.model import (DEFAULT_DISC_HEIGHT_MM, MIN_DISCS, Cut, CuttingCoefficients, Tool, cutting_forces,
+                             disc_count)
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-__all__ = ["Scenario", "load_scenario", "scenario_from_dict", "SCENARIO_NAMES"]
+__all__ = ["Scenario", "load_scenario", "scenario_from_dict", "force_period_rad", "SCENARIO_NAMES", "COMPONENTS",
+           "DEPTH_KINDS"]
+
+#: Force components on the tool (tool frame), in the order cutting_forces returns them.
+COMPONENTS = ("Fx", "Fy", "Fz")
+#: Which depth of cut a deflection changes: the axial (face milling) or the radial (peripheral) one.
+DEPTH_KINDS = ("axial", "radial")
 
 #: The thesis scenarios shipped in calibration_data.
 SCENARIO_NAMES = ("scenario_peripheral", "scenario_face", "scenario_face_positive_helix")
@@ -35,12 +50,89 @@ _COEFF_KEYS = {"ktc", "krc", "kac", "kte", "kre", "kae"}
 
 @dataclass(frozen=True, slots=True)
 class Scenario:
-    """A tool, a cut and cutting coefficients, with where they came from."""
+    """A tool, a cut and cutting coefficients, with where they came from.
+
+    Parameters
+    ----------
+    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
+        The cutter, the nominal cutting conditions and the edge-force coefficients. [-]
+    source : str
+        Where the parameters come from. [-]
+    """
 
     tool: Tool
     cut: Cut
     coefficients: CuttingCoefficients
-    source: str
+    source: str = ""
+
+    def __post_init__(self):
+        for name, kind in (("tool", Tool), ("cut", Cut), ("coefficients", CuttingCoefficients)):
+            if not isinstance(getattr(self, name), kind):
+                raise InvalidParameterError(f"{name} must be a forcecoef.model.{kind.__name__}, "
+                                            f"got {type(getattr(self, name)).__name__}")
+        self.cut.check_tool(self.tool)
+
+    def nominal_depth_mm(self, depth_kind: str) -> float:
+        """The programmed axial or radial depth of cut. [mm]"""
+        return self.cut.axial_depth_mm if _check_kind(depth_kind) == "axial" else self.cut.radial_depth_mm
+
+    def disc_count(self, disc_height_mm: float = DEFAULT_DISC_HEIGHT_MM, *, axial_depth_mm: float | None = None,
+                   minimum: int = MIN_DISCS) -> int:
+        """Axial discs of about ``disc_height_mm`` over ``axial_depth_mm`` (default: the cut's). [-]"""
+        depth = self.cut.axial_depth_mm if axial_depth_mm is None else axial_depth_mm
+        return disc_count(depth, disc_height_mm, minimum=minimum)
+
+    def force_N(self, phi_rad, depth_mm=None, *, depth_kind: str = "radial", component: str = "Fy",
+                n_discs: int | None = None) -> np.ndarray:
+        """One force component on the tool at rotation angles, at a varying depth of cut. [N]
+
+        Parameters
+        ----------
+        phi_rad : array_like
+            Rotation angles of the tool. [rad]
+        depth_mm : array_like or None
+            The ``depth_kind`` depth of cut, broadcast against ``phi_rad``
+            (a depth per sample, or a grid of depths); None = the nominal one. [mm]
+        depth_kind : {"axial", "radial"}
+            Which depth ``depth_mm`` replaces; the other stays the cut's. [-]
+        component : {"Fx", "Fy", "Fz"}
+            Force component on the tool, tool frame. [-]
+        n_discs : int or None
+            Axial discs of the force model; None = :meth:`disc_count` of the cut. [-]
+
+        Returns
+        -------
+        ndarray
+            Shape of ``phi_rad`` broadcast with ``depth_mm``. [N]
+        """
+        _check_kind(depth_kind)
+        if component not in COMPONENTS:
+            raise InvalidParameterError(f"component must be one of {', '.join(COMPONENTS)}, got {component!r}")
+        axial, radial = self.cut.axial_depth_mm, self.cut.radial_depth_mm
+        phi = np.asarray(phi_rad, dtype=float)
+        if depth_mm is not None:
+            depth = np.asarray(depth_mm, dtype=float)
+            shape = np.broadcast_shapes(phi.shape, depth.shape)
+            phi, depth = np.broadcast_to(phi, shape), np.broadcast_to(depth, shape)
+            axial, radial = (depth, radial) if depth_kind == "axial" else (axial, depth)
+        forces = cutting_forces(phi, tool=self.tool, coefficients=self.coefficients,
+                                feed_mm_per_tooth=self.cut.feed_mm_per_tooth, axial_depth_mm=axial,
+                                radial_depth_mm=radial, milling=self.cut.milling,
+                                n_discs=self.disc_count() if n_discs is None else n_discs)
+        return forces[COMPONENTS.index(component)]
+
+
+def force_period_rad(tool: Tool) -> float:
+    """Rotation over which the force repeats: one tooth pitch if the flutes are alike, else a turn. [rad]"""
+    if tool.pitch_deg is None and tool.runout_mm == 0.0:
+        return 2.0 * math.pi / tool.flutes
+    return 2.0 * math.pi
+
+
+def _check_kind(depth_kind: str) -> str:
+    if depth_kind not in DEPTH_KINDS:
+        raise InvalidParameterError(f"depth_kind must be one of {', '.join(DEPTH_KINDS)}, got {depth_kind!r}")
+    return depth_kind
 
 
 def scenario_from_dict(params: dict, source: str) -> Scenario:

@@ -60,7 +60,7 @@ def test_profile_validation():
 @pytest.fixture(scope="module")
 def face_table():
     p = face_process()
-    return p, build_force_table(p.tool, p.cut, p.coefficients, depth_kind="axial", component="Fz",
+    return p, build_force_table(p.scenario, depth_kind="axial", component="Fz",
                                 depth_range_mm=(1.0, 3.0), angle_step_deg=0.5, disc_height_mm=0.025)
 
 

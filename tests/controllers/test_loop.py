@@ -82,7 +82,7 @@ def sequential_reference(process, stiffness, path, error, controller, table, per
 def test_waveform_relaxation_equals_a_plain_sequential_loop(process, measured, controller):
     # the pass solver (linearise, run the controller, solve the plant for all samples, repeat) must
     # give the closed loop that a period-by-period simulation gives (same force table, same PID)
-    table = build_force_table(process.tool, process.cut, process.coefficients, depth_kind="axial",
+    table = build_force_table(process.scenario, depth_kind="axial",
                               component="Fz", depth_range_mm=(1.4, 2.6), angle_step_deg=0.5, disc_height_mm=0.025)
     sim, reference = sequential_reference(process, measured, short(3.0), CASE1, controller, table)
     assert sim.converged
@@ -194,7 +194,7 @@ def test_contact_loss_is_reported_not_raised():
     from forcecoef.scenario import load_scenario
 
     s = load_scenario("scenario_face_positive_helix")
-    positive = Process(tool=s.tool, cut=s.cut, coefficients=s.coefficients, operation="face", source=s.source)
+    positive = Process(scenario=s, operation="face")
     r = simulate_pass(positive, build_map("measured"), short(10.0), controller=ControllerConfig(controller="fmm"))
     assert r.contact.contact_lost
     support = r.contact.event("support_force_zero")
