@@ -32,9 +32,9 @@ def thesis_tuning_stiffness() -> float:
     hence the default reference of the gain-scheduled FMM.
     """
     from stiffness.measured import measured_map
-    from stiffness.paths import STRAIGHT_Y_MM
+    from calibration_data.geometry import PROBING_LINE_Y_MM
 
-    return float(measured_map().stiffness_N_per_mm(-250.0, STRAIGHT_Y_MM))
+    return float(measured_map().stiffness_N_per_mm(-250.0, PROBING_LINE_Y_MM))
 
 
 def _positive_or_none(owner, name, value, unit):

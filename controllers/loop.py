@@ -222,7 +222,8 @@ def _relax(spec, pid, process, samples, plant: _Plant, settings: SimulationSetti
     return push, errors, measured, float(offset[0]), sol, iterations, converged
 
 
-def pass_step_info(period_time_s, measured, *, unpushed: float, setpoint: float) -> SeriesStepInfo | None:
+def pass_step_info(period_time_s, measured, *, unpushed: float, setpoint: float,
+                   samples_per_period=None) -> SeriesStepInfo | None:
     """Rise and settling time of a simulated pass, read off the controller's measured signal.
 
     The controller is switched on at the start of the pass with no push: the
@@ -230,12 +231,21 @@ def pass_step_info(period_time_s, measured, *, unpushed: float, setpoint: float)
     support force 0 N for FCM, the total force or the SLE of the unsupported
     wall at the first period for FMM and TCM) and is asked to reach the
     set-point. The per-period measurement is that step response
-    (:func:`controllers.metrics.series_step_info`: 10-90 % rise, 2 % band).
+    (:func:`controllers.metrics.series_step_info`: 10-90 % rise, 2 % band of
+    the step, from the start of the first period). A last period cut short by
+    the end of the path (fewer samples than every other, ``samples_per_period``)
+    is left out: its mean covers only part of the tooth-passing ripple.
     None if the set-point equals the unpushed value (no step).
     """
-    if setpoint == unpushed or not np.all(np.isfinite(measured)):
+    t = np.asarray(period_time_s, dtype=float)
+    y = np.asarray(measured, dtype=float)
+    if samples_per_period is not None and y.size > 2:
+        counts = np.asarray(samples_per_period)
+        if counts[-1] < counts[:-1].min():
+            t, y = t[:-1], y[:-1]
+    if setpoint == unpushed or not np.all(np.isfinite(y)):
         return None
-    return series_step_info(period_time_s, measured, initial=unpushed, final=setpoint)
+    return series_step_info(t, y, initial=unpushed, final=setpoint)
 
 
 def simulate_pass(process: Process, stiffness_map, path, *, position_error: PositionErrorProfile | None = None,
@@ -311,7 +321,8 @@ def simulate_pass(process: Process, stiffness_map, path, *, position_error: Posi
         plant_slope = surface_slope if spec.signal == "thickness_error" else mean_slope
         step = step_metrics(pid, plant_gain(spec.signal, float(k[0]), plant_slope),
                             gain_scale=float(gain_scale[0]), delay_periods=settings.feedback_delay_periods)
-        pass_step = pass_step_info(samples.time_s[samples.starts], measured, unpushed=unpushed, setpoint=setpoint)
+        pass_step = pass_step_info(samples.time_s[samples.starts], measured, unpushed=unpushed, setpoint=setpoint,
+                                   samples_per_period=samples.counts)
     else:
         push = feedforward.copy() if spec.feedforward else np.zeros(samples.n_periods)
         sol = plant.solve(np.zeros(samples.n_periods))

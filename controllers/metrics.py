@@ -17,6 +17,13 @@ definitions of §4.3.4.1. The loop output only changes at period boundaries,
 so the times are multiples of the period. :func:`series_step_info` reads the
 same metrics off any measured (t, y) series, e.g. a simulated pass.
 
+The metrics are read with :func:`step_info`, the time-series branch of
+python-control's ``control.step_info(y, T, yfinal=...)`` (version 0.10)
+restated for one output: importing python-control (with scipy.signal) takes
+about 1.5 s, most of a ``thinwall control`` run, for three array reductions.
+``tests/controllers/test_pid.py`` checks it against ``control.step_info`` on
+design and simulated-pass responses.
+
 With the forward (Simulink) integrator and the Tustin structure of Eq 4.1/4.2
 (Kp = Ki T/2), the closed-loop pole is (2 - g)/(2 + g) with g = G Ki T: inside
 the unit circle for every g > 0, oscillating (but settling) for g > 2.
@@ -33,7 +40,8 @@ from controllers.period_loop import run_periods
 from controllers.pid import DiscretePID
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["StepMetrics", "SeriesStepInfo", "step_response", "step_metrics", "series_step_info", "plant_gain",
+__all__ = ["StepMetrics", "SeriesStepInfo", "step_response", "step_metrics", "step_info", "series_step_info",
+           "plant_gain",
            "closed_loop_poles", "max_stable_plant_gain", "STEP_PERIODS"]
 
 
@@ -166,8 +174,45 @@ class SeriesStepInfo:
                 "overshoot_pct": self.overshoot_pct, "initial": self.initial, "final": self.final}
 
 
+def step_info(y, T, *, yfinal: float | None = None, settling_threshold: float = SETTLING_THRESHOLD,
+              rise_time_limits: tuple[float, float] = RISE_TIME_LIMITS) -> dict:
+    """Rise time, settling time and overshoot of a step response series, as ``control.step_info(y, T)``.
+
+    Parameters
+    ----------
+    y : array_like
+        Response of a step from 0. [signal unit]
+    T : array_like
+        Sample times. [s]
+    yfinal : float or None
+        Final value; None = the last sample (python-control's default for data). [signal unit]
+    settling_threshold : float
+        Half-width of the settling band, relative to ``yfinal``. [-]
+    rise_time_limits : (float, float)
+        Fractions of ``yfinal`` between which the rise time runs. [-]
+
+    Returns
+    -------
+    dict
+        ``RiseTime`` [s] (from the first sample at the lower fraction to the first at the upper; the
+        series must reach it), ``SettlingTime`` [s] (the first sample after the last one outside the
+        band; NaN if the last is outside) and ``Overshoot`` [%], with python-control's key names.
+    """
+    yout = np.asarray(y, dtype=float)
+    T = np.asarray(T, dtype=float)
+    inf_value = float(yout[-1]) if not yfinal else float(yfinal)
+    sign = np.sign(inf_value)
+    lower = np.nonzero(sign * (yout - rise_time_limits[0] * inf_value) >= 0)[0][0]
+    upper = np.nonzero(sign * (yout - rise_time_limits[1] * inf_value) >= 0)[0][0]
+    outside = np.nonzero(np.abs(yout / inf_value - 1) >= settling_threshold)[0]
+    settled = 0 if outside.size == 0 else outside[-1] + 1
+    dy_os = np.abs((sign * yout).max()) - np.abs(inf_value)
+    return {"RiseTime": T[upper] - T[lower], "SettlingTime": T[settled] if settled < len(T) else np.nan,
+            "Overshoot": np.abs(100. * dy_os / inf_value) if dy_os > 0 else 0}
+
+
 def series_step_info(time_s, output, *, initial: float = 0.0, final: float | None = None) -> SeriesStepInfo:
-    """Step metrics of a measured response with :func:`control.step_info` (python-control).
+    """Step metrics of a measured response (:func:`step_info`, as python-control's ``step_info``).
 
     Like ``control.step_info(y, T=t)``, but for a step that starts at ``initial``
     rather than 0: the response is normalised, (y - initial)/(final - initial),
@@ -190,8 +235,6 @@ def series_step_info(time_s, output, *, initial: float = 0.0, final: float | Non
     InvalidParameterError
         Series of unequal length, fewer than two samples, non-finite values or a zero step.
     """
-    import control
-
     t = np.asarray(time_s, dtype=float).reshape(-1)
     y = np.asarray(output, dtype=float).reshape(-1)
     if t.size != y.size or t.size < 2:
@@ -207,8 +250,7 @@ def series_step_info(time_s, output, *, initial: float = 0.0, final: float | Non
     if np.max(response) < RISE_TIME_LIMITS[1]:       # step_info indexes the first crossing: none here
         return SeriesStepInfo(rise_time_s=math.inf, settling_time_s=math.inf, overshoot_pct=0.0,
                               initial=float(initial), final=final)
-    info = control.step_info(response, T=t0, yfinal=1.0, SettlingTimeThreshold=SETTLING_THRESHOLD,
-                             RiseTimeLimits=RISE_TIME_LIMITS)
+    info = step_info(response, t0, yfinal=1.0)
     settling = float(info["SettlingTime"])
     return SeriesStepInfo(rise_time_s=float(info["RiseTime"]),
                           settling_time_s=settling if math.isfinite(settling) else math.inf,
@@ -217,9 +259,7 @@ def series_step_info(time_s, output, *, initial: float = 0.0, final: float | Non
 
 def step_metrics(pid: DiscretePID, plant: float, *, n_periods: int = STEP_PERIODS, gain_scale: float = 1.0,
                  delay_periods: int = 0) -> StepMetrics:
-    """Rise and settling times of the linearised design loop via :func:`control.step_info`."""
-    import control
-
+    """Rise and settling times of the linearised design loop (:func:`step_info`)."""
     t, y = step_response(pid, plant, n_periods=n_periods, gain_scale=gain_scale, delay_periods=delay_periods)
     g = plant * pid.gains.ki * pid.period_s * gain_scale
     stable = bool(np.all(np.abs(closed_loop_poles(pid, plant, gain_scale=gain_scale,
@@ -228,7 +268,7 @@ def step_metrics(pid: DiscretePID, plant: float, *, n_periods: int = STEP_PERIOD
     if not settled:
         return StepMetrics(rise_time_s=math.inf, settling_time_s=math.inf, overshoot_pct=math.inf,
                            plant_gain=plant, loop_gain=g, stable=stable)
-    info = control.step_info(y, t, SettlingTimeThreshold=SETTLING_THRESHOLD, RiseTimeLimits=RISE_TIME_LIMITS)
+    info = step_info(y, t)
     return StepMetrics(rise_time_s=float(info["RiseTime"]), settling_time_s=float(info["SettlingTime"]),
                        overshoot_pct=float(info["Overshoot"]), plant_gain=plant, loop_gain=g, stable=True)
 

@@ -51,7 +51,7 @@ import numpy as np
 
 from thinwall_base.errors import InputFileError, InvalidParameterError, UnknownModelError
 
-__all__ = ["PositionErrorProfile", "position_error_case", "reconstruct_case2", "available_cases",
+__all__ = ["PositionErrorProfile", "position_error_case", "reconstruct_case2", "available_cases", "check_case",
            "CASE2_PASS_LENGTH_MM", "Case2Targets", "case2_targets"]
 
 #: Length over which the Case 2 profile is defined: the straight pass. [mm]
@@ -210,13 +210,21 @@ def reconstruct_case2(targets: Case2Targets | None = None) -> PositionErrorProfi
 
 
 def available_cases() -> list[int]:
+    """The position-error cases of thesis §4.3.3: 0 (none), 1 (constant), 2 (RECONSTRUCTED profile). [-]"""
     return [0, 1, 2]
+
+
+def check_case(case) -> int:
+    """``case`` if it is one of :func:`available_cases`, else UnknownModelError naming them."""
+    if isinstance(case, bool) or case not in available_cases():
+        raise UnknownModelError(f"unknown position-error case {case!r}; known cases: "
+                                f"{', '.join(map(str, available_cases()))}")
+    return case
 
 
 def position_error_case(case: int) -> PositionErrorProfile:
     """The position-error profile of thesis Case 0, 1 or 2 (§4.3.3)."""
-    if isinstance(case, bool) or case not in (0, 1, 2):
-        raise UnknownModelError(f"unknown position-error case {case!r}; known cases: 0, 1, 2")
+    check_case(case)
     if case == 2:
         return reconstruct_case2()
     value = float(_params("position_error_cases")[f"case{case}"]["position_error_mm"])

@@ -14,7 +14,7 @@ from functools import lru_cache
 
 from controllers.loop import ControllerConfig, PassResult, SimulationSettings, simulate_pass
 from controllers.pid import PIDGains
-from controllers.position_error import position_error_case
+from controllers.position_error import check_case, position_error_case
 from controllers.process import Process, face_process, peripheral_process
 from controllers.registry import controller_spec
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
@@ -100,8 +100,7 @@ class RunSpec:
 
         if self.path not in available_paths():
             raise UnknownModelError(f"unknown path {self.path!r}; known paths: {', '.join(available_paths())}")
-        if isinstance(self.case, bool) or self.case not in (0, 1, 2):
-            raise UnknownModelError(f"unknown position-error case {self.case!r}; known cases: 0, 1, 2")
+        check_case(self.case)
         if not (math.isfinite(self.stiffness_multiple) and self.stiffness_multiple > 0):
             raise InvalidParameterError(f"stiffness multiple must be > 0, got {self.stiffness_multiple!r}")
         if self.force_limit_N is not None and not (math.isfinite(self.force_limit_N) and self.force_limit_N > 0):

@@ -28,11 +28,12 @@ from typing import Callable
 
 import numpy as np
 
+from calibration_data.geometry import PROBING_LINE_Y_MM
 from controllers.contact import critical_radial_immersion_pct, engagement_geometry, min_force_over_period
 from controllers.loop import ControllerConfig, SimulationSettings, simulate_pass
 from controllers.metrics import max_stable_plant_gain, plant_gain, step_metrics
 from controllers.pid import DiscretePID
-from controllers.position_error import position_error_case
+from controllers.position_error import available_cases, position_error_case
 from controllers.registry import default_gains
 from controllers.runs import _process, improvement_pct, stiffness_for
 from controllers.tuning import tune_pi
@@ -118,9 +119,11 @@ def _config(controller: str, estimate: str, force_limit_N=None) -> ControllerCon
 
 # --- Table 4.3 ------------------------------------------------------------------------------
 
-def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=(0, 1, 2), rows=_FACE_ROWS,
+def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=None, rows=_FACE_ROWS,
                progress: Progress = None, keep_passes=()) -> StudyTable:
-    """Table 4.3: mean SLE of every controller for the three position-error cases (straight pass).
+    """Table 4.3: mean SLE of every controller for the position-error cases (straight pass).
+
+    ``cases``: which of :func:`controllers.position_error.available_cases` (None = all).
 
     ``keep_passes``: (case, row label) keys whose passes the table keeps in ``passes``
     (the report draws them instead of running them again).
@@ -137,7 +140,7 @@ def case_study(settings: SimulationSettings = SimulationSettings(), *, cases=(0,
     thesis_max_force = {(2, "tcm"): _reported("case2_support_force_tcm_max")}
     thesis_push = {(0, "fmm"): _reported("fmm_mean_push"), (0, "tcm"): _reported("tcm_mean_push")}
     out, kept = [], {}
-    for case in cases:
+    for case in (available_cases() if cases is None else cases):
         error = position_error_case(case)
         results = {}
         for label, controller, estimate in rows:
@@ -468,7 +471,7 @@ def tuning_study(*, period_s: float = 0.01, settling_time_s: float | None = None
         settling_time_s = float(params["spec"]["settling_time_s"])
     process = _process("face", 100.0)
     k_start = thesis_tuning_stiffness()
-    k_max = float(stiffness_for("measured").stiffness_N_per_mm(-125.0, -6.0))
+    k_max = float(stiffness_for("measured").stiffness_N_per_mm(-125.0, PROBING_LINE_Y_MM))
     _, slope = force_operating_point(process, process.cut.axial_depth_mm, settings=SimulationSettings(period_s=period_s))
     out = []
     for controller, signal in (("fmm", "total_force"), ("tcm", "thickness_error")):

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from thinwall_base.errors import InvalidParameterError
-from thinwall_base.units import N_MM_PER_S_TO_W, RPM_TO_RAD_PER_S
+from thinwall_base.units import N_MM_PER_S_TO_W, RPM_TO_RAD_PER_S, SECONDS_PER_MINUTE
 
 __all__ = [
     "Tool",
@@ -202,7 +202,7 @@ class Cut:
 
     def feed_speed_mm_per_s(self, tool: Tool) -> float:
         """Table feed speed c * N * n / 60. [mm/s]"""
-        return self.feed_mm_per_tooth * tool.flutes * self.rpm / 60.0
+        return self.feed_mm_per_tooth * tool.flutes * self.rpm / SECONDS_PER_MINUTE
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -10,7 +10,7 @@ scores the models against the measured Table 6.3.
 """
 
 from sle_models.coupling import DeflectedDepth, solve_deflected_depth
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLECase, SLEPrediction
+from sle_models.prediction import MeasuredSLE, SLECase, SLEPrediction
 from sle_models._registry import (SLEModelSpec, available_sle_models, predict_sle, register_sle_model,
                                   sle_model_spec)
 from sle_models.static import static
@@ -28,7 +28,7 @@ from sle_models.benchmark import (BenchmarkResult, compare_with_d2, run_benchmar
                                   training_case)
 from sle_models.thesis import measured_sle_table, probe_positions_mm, thesis_case, wall_positions_mm
 
-__all__ = ["DeflectedDepth", "solve_deflected_depth", "MEASUREMENT_HEIGHT_MM", "MeasuredSLE", "SLECase",
+__all__ = ["DeflectedDepth", "solve_deflected_depth", "MeasuredSLE", "SLECase",
            "SLEPrediction", "SLEModelSpec", "available_sle_models", "predict_sle", "register_sle_model",
            "sle_model_spec", "static", "frequency", "hybrid", "epm", "npm", "npm_m", "NPMIdentification",
            "identify_npm", "npm_identified_stiffness", "npm_stiffness_table", "frf_modes", "frf_modes_frame",

@@ -29,7 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forcecoef.model import Cut, CuttingCoefficients, Tool, cutting_forces, default_disc_count
+from forcecoef.model import Cut, Tool
+from forcecoef.scenario import force_period_rad
 from sle_models._registry import check_required, sle_model_spec
 from sle_models.prediction import SLECase
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
@@ -94,13 +95,6 @@ def generation_angles_rad(tool: Tool, height_mm: float) -> np.ndarray:
     return np.mod(math.pi - tool.flute_angles_rad() + lag, TWO_PI)
 
 
-def force_period_rad(tool: Tool) -> float:
-    """Rotation over which the force repeats: one tooth pitch if the flutes are alike, else a turn. [rad]"""
-    if tool.pitch_deg is None and tool.runout_mm == 0.0:
-        return TWO_PI / tool.flutes
-    return TWO_PI
-
-
 def period_angles_rad(tool: Tool, start_rad: float, steps_per_tooth: int) -> np.ndarray:
     """Rotation angles covering one force period, starting at ``start_rad``. [rad]"""
     period = force_period_rad(tool)
@@ -139,60 +133,47 @@ class NominalForces:
 def nominal_force_samples(case: SLECase, *, n_discs: int, steps_per_tooth: int) -> NominalForces:
     """Normal force at the nominal depth at the generation instants and over one period (one force-model call)."""
     height, angles, period = sample_angles(case, steps_per_tooth)
-    forces = wall_normal_force_N(np.concatenate([angles, period]), tool=case.tool, cut=case.cut,
-                                 coefficients=case.coefficients, radial_depth_mm=case.cut.radial_depth_mm,
-                                 n_discs=n_discs)
+    forces = wall_normal_force_N(case, np.concatenate([angles, period]), case.cut.radial_depth_mm, n_discs=n_discs)
     return NominalForces(height_mm=height, generation_rad=angles, period_rad=period,
                          at_generation_N=forces[:angles.size], over_period_N=forces[angles.size:])
 
 
-def prepare_inputs(model: str, *, tool, cut, coefficients, x_mm, y_mm, wall, support_force_N, stiffness=None,
-                   frf=None, measured_sle=None):
+def prepare_inputs(model: str, case: SLECase, support_force_N):
     """Checks every peripheral model starts with, in one place.
 
-    The inputs the registry says ``model`` requires must be given, they must
-    form a valid :class:`SLECase` (positions on the wall, line inside the cut),
-    the cut must be down milling, and the support force becomes one value per
+    The inputs the registry says ``model`` requires must be in ``case``, the
+    cut must be down milling, and the support force becomes one value per
     position.
 
     Returns
     -------
-    case : SLECase
     support_force_N : ndarray
         One value per position. [N]
     """
-    given = {"stiffness": stiffness, "frf": frf, "measured_sle": measured_sle}
-    check_required(model, **{need: given[need] for need in sle_model_spec(model).requires})
-    case = SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm, stiffness=stiffness,
-                   frf=frf, measured_sle=measured_sle, wall=wall)
-    check_down_milling(tool, cut)
-    return case, support_force_per_position(support_force_N, case.x_mm.size)
+    if not isinstance(case, SLECase):
+        raise InvalidParameterError(f"model {model!r}: case must be a sle_models.SLECase, got {type(case).__name__}")
+    check_required(model, **{need: getattr(case, need) for need in sle_model_spec(model).requires})
+    check_down_milling(case.tool, case.cut)
+    return support_force_per_position(support_force_N, case.x_mm.size)
 
 
-def resolve_discs(cut: Cut, n_discs) -> int:
+def resolve_discs(case: SLECase, n_discs) -> int:
+    """Axial discs of the force model: ``n_discs``, or 0.1 mm thick over the cut if None. [-]"""
     if n_discs is None:
-        return default_disc_count(cut.axial_depth_mm)
+        return case.scenario.disc_count()
     if isinstance(n_discs, bool) or not isinstance(n_discs, (int, np.integer)) or n_discs < 1:
         raise InvalidParameterError(f"n_discs must be an integer >= 1, got {n_discs!r}")
     return int(n_discs)
 
 
-def wall_normal_force_N(phi_rad, *, tool: Tool, cut: Cut, coefficients: CuttingCoefficients,
-                        radial_depth_mm, n_discs: int) -> np.ndarray:
+def wall_normal_force_N(case: SLECase, phi_rad, radial_depth_mm, *, n_discs: int) -> np.ndarray:
     """Normal cutting force on the tool, tool Y, at rotation angles ``phi_rad``. [N]
 
     In down milling the wall lies on the tool's -Y side, so Fy > 0 on the tool
     is the force pushing the wall away from it (thesis §3.2.3.1). The radial
-    depth may be an array (time-varying depth of EPM); ``phi_rad`` is
-    broadcast against it.
+    depth may be an array (time-varying depth of EPM), broadcast against ``phi_rad``.
     """
-    phi = np.asarray(phi_rad, dtype=float)
-    depth = np.asarray(radial_depth_mm, dtype=float)
-    shape = np.broadcast_shapes(phi.shape, depth.shape)
-    return cutting_forces(np.broadcast_to(phi, shape), tool=tool, coefficients=coefficients,
-                          feed_mm_per_tooth=cut.feed_mm_per_tooth, axial_depth_mm=cut.axial_depth_mm,
-                          radial_depth_mm=np.broadcast_to(depth, shape), milling=cut.milling,
-                          n_discs=n_discs)[1]
+    return case.scenario.force_N(phi_rad, radial_depth_mm, depth_kind="radial", component="Fy", n_discs=n_discs)
 
 
 def support_force_per_position(support_force_N, n_positions: int) -> np.ndarray:

@@ -1,9 +1,10 @@
 """One registry and one dispatcher for the SLE models (STYLE.md §2.3).
 
-Each model is a public function in its own module, decorated with
-:func:`register_sle_model`, which records its name, the optional inputs it
-cannot work without (``requires``) and its model-specific options (the
-keyword parameters beyond the shared inputs). :func:`predict_sle` checks the
+Each model is a public function ``model(case, support_force_N=0.0, *, options...)``
+in its own module, decorated with :func:`register_sle_model`, which records
+its name, the optional inputs of the :class:`~sle_models.prediction.SLECase`
+it cannot work without (``requires``) and its model-specific options (the
+keyword parameters after ``case`` and ``support_force_N``). :func:`predict_sle` checks the
 requirements and the options before calling it, so a missing FRF or a
 misspelt option fails with a message naming the model, never deep inside.
 """
@@ -19,9 +20,8 @@ from thinwall_base.errors import InvalidParameterError, UnknownModelError
 __all__ = ["SLEModelSpec", "register_sle_model", "available_sle_models", "sle_model_spec",
            "predict_sle", "check_required", "SHARED_INPUTS", "OPTIONAL_INPUTS"]
 
-#: Inputs every model takes from the :class:`~sle_models.prediction.SLECase` (plus support_force_N).
-SHARED_INPUTS = ("tool", "cut", "coefficients", "x_mm", "y_mm", "support_force_N", "stiffness",
-                 "frf", "measured_sle", "wall")
+#: The parameters every model takes first: the case and the support force.
+SHARED_INPUTS = ("case", "support_force_N")
 
 #: Inputs a model may require, with what to pass (used in the error messages).
 OPTIONAL_INPUTS = {
@@ -59,8 +59,8 @@ def register_sle_model(name: str, *, requires: tuple[str, ...] = ()):
     Raises
     ------
     InvalidParameterError
-        Duplicate name, unknown requirement, or a function that does not take
-        the inputs it requires.
+        Duplicate name, unknown requirement, or a function whose first
+        parameters are not ``case, support_force_N``.
     """
     if not isinstance(name, str) or not name or name != name.lower():
         raise InvalidParameterError(f"SLE model name must be a non-empty lowercase string, got {name!r}")
@@ -75,9 +75,9 @@ def register_sle_model(name: str, *, requires: tuple[str, ...] = ()):
         params = inspect.signature(func).parameters
         if any(p.kind in (p.VAR_KEYWORD, p.VAR_POSITIONAL) for p in params.values()):
             raise InvalidParameterError(f"SLE model {name!r}: *args/**kwargs are not allowed")
-        missing = [r for r in requires if r not in params]
-        if missing:
-            raise InvalidParameterError(f"SLE model {name!r} requires {missing} but does not take them")
+        if tuple(params)[:len(SHARED_INPUTS)] != SHARED_INPUTS:
+            raise InvalidParameterError(f"SLE model {name!r} must take ({', '.join(SHARED_INPUTS)}, *, options...), "
+                                        f"got ({', '.join(params)})")
         options = tuple(p for p in params if p not in SHARED_INPUTS)
         doc = inspect.getdoc(func) or ""
         _REGISTRY[name] = SLEModelSpec(name=name, function=func, requires=tuple(requires),
@@ -148,7 +148,4 @@ def predict_sle(model: str, case, support_force_N=0.0, *, options: Mapping[str, 
         raise InvalidParameterError(
             f"model {spec.name!r} has no option(s) {', '.join(bad)}; its options: "
             f"{', '.join(spec.options) if spec.options else '(none)'}")
-    params = inspect.signature(spec.function).parameters
-    inputs = {name: getattr(case, name) for name in SHARED_INPUTS
-              if name in params and name != "support_force_N"}
-    return spec.function(support_force_N=support_force_N, **inputs, **options)
+    return spec.function(case, support_force_N, **options)

@@ -43,7 +43,7 @@ from sle_models._common import (GENERATING_FORCES, check_generating_force, check
                                 resolve_discs, sample_angles, wall_normal_force_N)
 from sle_models._registry import register_sle_model
 from sle_models.coupling import solve_deflected_depth
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
+from sle_models.prediction import SLECase, SLEPrediction
 
 __all__ = ["epm", "coupled_sle"]
 
@@ -81,8 +81,7 @@ def coupled_sle(case: SLECase, stiffness_N_per_mm: np.ndarray, support_force_N: 
     b0 = case.cut.radial_depth_mm
 
     def evaluate(angles, depth):
-        return wall_normal_force_N(angles, tool=case.tool, cut=case.cut, coefficients=case.coefficients,
-                                   radial_depth_mm=depth, n_discs=n_discs)
+        return wall_normal_force_N(case, angles, depth, n_discs=n_discs)
 
     sol = solve_deflected_depth(_ChangedOnly(evaluate, phi), np.full(k.shape, b0), fs, k, tol_mm=tol_mm)
     force, depth = sol.cutting_force_N, sol.depth_mm
@@ -94,8 +93,6 @@ def coupled_sle(case: SLECase, stiffness_N_per_mm: np.ndarray, support_force_N: 
     col = peak_col if generating_force == "peak" else gen_col
     kk, ff = k[:, 0], fs[:, 0]
     chosen = force[rows, col]
-    cutting = chosen / kk
-    support = ff / kk
     info = {"n_discs": n_discs, "steps_per_tooth": steps_per_tooth, "generation_height_mm": height,
             "tol_mm": tol_mm,
             "sle_peak_mm": ((force[rows, peak_col] - ff) / kk).tolist(),
@@ -104,10 +101,9 @@ def coupled_sle(case: SLECase, stiffness_N_per_mm: np.ndarray, support_force_N: 
             "effective_depth_min_mm": depth.min(axis=1).tolist(),
             "effective_depth_max_mm": depth.max(axis=1).tolist()}
     info.update(extra_info or {})
-    return SLEPrediction(
-        model=model, x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=ff, sle_mm=cutting - support,
-        cutting_force_N=chosen, peak_cutting_force_N=force.max(axis=1), stiffness_N_per_mm=kk,
-        cutting_deflection_mm=cutting, support_deflection_mm=support, effective_depth_mm=depth[rows, col],
+    return SLEPrediction.from_deflections(
+        case, model, ff, cutting_deflection_mm=chosen / kk, support_deflection_mm=ff / kk, cutting_force_N=chosen,
+        peak_cutting_force_N=force.max(axis=1), stiffness_N_per_mm=kk, effective_depth_mm=depth[rows, col],
         generating_force=f"{generating_force}: {GENERATING_FORCES[generating_force]}, at the "
                          f"self-consistent depth (Eq 3.9-3.10)",
         converged=sol.converged, iterations=sol.iterations, max_residual_mm=sol.max_residual_mm, info=info)
@@ -152,25 +148,16 @@ class _ChangedOnly:
 
 
 @register_sle_model("epm", requires=("stiffness",))
-def epm(*, tool, cut, coefficients, x_mm, stiffness, support_force_N=0.0, y_mm=MEASUREMENT_HEIGHT_MM,
-        wall=None, generating_force: str = "peak", n_discs: int | None = None,
+def epm(case: SLECase, support_force_N=0.0, *, generating_force: str = "peak", n_discs: int | None = None,
         steps_per_tooth: int = 360, tol_mm: float = 1e-7) -> SLEPrediction:
     """Early proposed model: SLE = (Fc(b') - Fs)/k with b' = b0 + (Fs - Fc(b'))/k (thesis Eq 3.9-3.13).
 
     Parameters
     ----------
-    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
-        Cutter, peripheral down-milling conditions, edge-force coefficients.
-    x_mm : array_like
-        Positions along the wall, workpiece frame. [mm]
-    stiffness : StiffnessMap
-        Static stiffness k(x, y). [N/mm]
+    case : SLECase
+        Tool, cut (peripheral down milling), coefficients, positions, line and the inputs the model requires.
     support_force_N : float or array_like
         Support force, constant or one value per position (>= 0). [N]
-    y_mm : float
-        Height of the evaluated line, inside the cut. [mm]
-    wall : Wall, optional
-        The wall (default: the stiffness map's). [-]
     generating_force : {"peak", "generation"}
         Force that generates the surface (module docstring); default the thesis's peak. [-]
     n_discs : int, optional
@@ -186,9 +173,8 @@ def epm(*, tool, cut, coefficients, x_mm, stiffness, support_force_N=0.0, y_mm=M
         ``effective_depth_mm`` is b' at the generating sample, ``converged``,
         ``iterations`` and ``max_residual_mm`` report the depth solve.
     """
-    case, fs = prepare_inputs("epm", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                              wall=wall, support_force_N=support_force_N, stiffness=stiffness)
-    k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
-    return coupled_sle(case, k, fs, generating_force=generating_force, n_discs=resolve_discs(cut, n_discs),
+    fs = prepare_inputs("epm", case, support_force_N)
+    k = case.stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
+    return coupled_sle(case, k, fs, generating_force=generating_force, n_discs=resolve_discs(case, n_discs),
                        steps_per_tooth=check_steps(steps_per_tooth), tol_mm=tol_mm,
-                       extra_info={"stiffness_map": stiffness.describe()})
+                       extra_info={"stiffness_map": case.stiffness.describe()})

@@ -35,7 +35,7 @@ from sle_models._common import (check_steps, force_period_rad, nominal_force_sam
                                 resolve_discs)
 from sle_models._registry import register_sle_model
 from sle_models.frfs import frf_modes, frfs_per_position, receptance_matrix
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
+from sle_models.prediction import SLECase, SLEPrediction
 from thinwall_base.errors import InvalidParameterError
 from thinwall_base.units import RPM_TO_RAD_PER_S
 
@@ -104,7 +104,7 @@ def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
         The harmonics. [Hz]
     """
     frfs = frfs_per_position(case.frf, case.x_mm.size)
-    forces = nominal_force_samples(case, n_discs=resolve_discs(case.cut, n_discs),
+    forces = nominal_force_samples(case, n_discs=resolve_discs(case, n_discs),
                                    steps_per_tooth=check_steps(steps_per_tooth))
     angles = forces.generation_rad
     omega = case.cut.rpm * RPM_TO_RAD_PER_S
@@ -120,25 +120,19 @@ def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
 
 
 @register_sle_model("frequency", requires=("frf",))
-def frequency(*, tool, cut, coefficients, x_mm, frf, support_force_N=0.0, y_mm=MEASUREMENT_HEIGHT_MM,
-              wall=None, n_discs: int | None = None, steps_per_tooth: int = 360) -> SLEPrediction:
+def frequency(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
+              steps_per_tooth: int = 360) -> SLEPrediction:
     """Frequency-domain model: the periodic force Fc - Fs through the FRF, read at t_m (D.2 Eq 6-9).
+
+    The FRF (``case.frf``: the direct receptance normal to the wall, one for
+    all positions or one per position) carries the support force by its static limit.
 
     Parameters
     ----------
-    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
-        Cutter, peripheral down-milling conditions, edge-force coefficients.
-    x_mm : array_like
-        Positions along the wall, workpiece frame. [mm]
-    frf : ModalFRF or sequence of ModalFRF
-        Direct receptance normal to the wall at each position (one for all, or
-        one per position). Its static limit carries the support force. [mm/N]
+    case : SLECase
+        Tool, cut (peripheral down milling), coefficients, positions, line and the inputs the model requires.
     support_force_N : float or array_like
         Support force, constant or one value per position (>= 0). [N]
-    y_mm : float
-        Height of the evaluated line, inside the cut. [mm]
-    wall : Wall, optional
-        The wall (default ``Wall()``). [-]
     n_discs : int, optional
         Axial discs (default 0.1 mm thick). [-]
     steps_per_tooth : int
@@ -150,20 +144,17 @@ def frequency(*, tool, cut, coefficients, x_mm, frf, support_force_N=0.0, y_mm=M
         ``stiffness_N_per_mm`` = 1/H(0), ``support_deflection_mm`` = Fs H(0),
         ``info["frf_modes"]`` the modal parameters used at each position.
     """
-    case, fs = prepare_inputs("frequency", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                              wall=wall, support_force_N=support_force_N, frf=frf)
+    fs = prepare_inputs("frequency", case, support_force_N)
     frfs, cutting, force, peak, H, freqs = dynamic_cutting_deflection(case, n_discs=n_discs,
                                                                       steps_per_tooth=steps_per_tooth)
     static_compliance = np.real(H[:, 0])
     if np.any(static_compliance <= 0):
         raise InvalidParameterError("frf: the static limit H(0) must be > 0 mm/N at every position")
-    support = fs * static_compliance
-    return SLEPrediction(
-        model="frequency", x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=fs, sle_mm=cutting - support,
+    cut, tool = case.cut, case.tool
+    return SLEPrediction.from_deflections(
+        case, "frequency", fs, cutting_deflection_mm=cutting, support_deflection_mm=fs * static_compliance,
         cutting_force_N=force, peak_cutting_force_N=np.full(case.x_mm.size, peak),
-        stiffness_N_per_mm=1.0 / static_compliance, cutting_deflection_mm=cutting,
-        support_deflection_mm=support, effective_depth_mm=np.full(case.x_mm.size, cut.radial_depth_mm),
-        generating_force=_GENERATING,
+        stiffness_N_per_mm=1.0 / static_compliance, generating_force=_GENERATING,
         info={"frf_modes": frf_modes(frfs), "harmonics_Hz_max": float(freqs[-1]),
               "tooth_frequency_Hz": float(cut.rpm * RPM_TO_RAD_PER_S * tool.flutes / (2.0 * math.pi)),
               # displacement at t_m over the static one of the same force (nan where that force is 0)

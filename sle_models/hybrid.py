@@ -26,33 +26,25 @@ from sle_models._common import prepare_inputs
 from sle_models._registry import register_sle_model
 from sle_models.frequency import dynamic_cutting_deflection
 from sle_models.frfs import frf_modes
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLEPrediction
+from sle_models.prediction import SLECase, SLEPrediction
 
 __all__ = ["hybrid"]
 
 
 @register_sle_model("hybrid", requires=("stiffness", "frf"))
-def hybrid(*, tool, cut, coefficients, x_mm, stiffness, frf, support_force_N=0.0,
-           y_mm=MEASUREMENT_HEIGHT_MM, wall=None, n_discs: int | None = None,
+def hybrid(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
            steps_per_tooth: int = 360) -> SLEPrediction:
     """Hybrid model: dynamic cutting deflection at t_m minus the static push Fs/k (D.2 Eq 10-11).
 
+    The FRF (``case.frf``) carries the cutting force, the measured static
+    stiffness (``case.stiffness``) the support force.
+
     Parameters
     ----------
-    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
-        Cutter, peripheral down-milling conditions, edge-force coefficients.
-    x_mm : array_like
-        Positions along the wall, workpiece frame. [mm]
-    stiffness : StiffnessMap
-        Measured static stiffness, for the support force. [N/mm]
-    frf : ModalFRF or sequence of ModalFRF
-        Direct receptance at each position, for the cutting force. [mm/N]
+    case : SLECase
+        Tool, cut (peripheral down milling), coefficients, positions, line and the inputs the model requires.
     support_force_N : float or array_like
         Support force, constant or one value per position (>= 0). [N]
-    y_mm : float
-        Height of the evaluated line, inside the cut. [mm]
-    wall : Wall, optional
-        The wall (default: the stiffness map's). [-]
     n_discs : int, optional
         Axial discs (default 0.1 mm thick). [-]
     steps_per_tooth : int
@@ -62,18 +54,14 @@ def hybrid(*, tool, cut, coefficients, x_mm, stiffness, frf, support_force_N=0.0
     -------
     SLEPrediction
     """
-    case, fs = prepare_inputs("hybrid", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                              wall=wall, support_force_N=support_force_N, stiffness=stiffness, frf=frf)
+    fs = prepare_inputs("hybrid", case, support_force_N)
     frfs, cutting, force, peak, H, freqs = dynamic_cutting_deflection(case, n_discs=n_discs,
                                                                       steps_per_tooth=steps_per_tooth)
-    k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
-    support = fs / k
-    return SLEPrediction(
-        model="hybrid", x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=fs, sle_mm=cutting - support,
-        cutting_force_N=force, peak_cutting_force_N=np.full(case.x_mm.size, peak), stiffness_N_per_mm=k,
-        cutting_deflection_mm=cutting, support_deflection_mm=support,
-        effective_depth_mm=np.full(case.x_mm.size, cut.radial_depth_mm),
+    k = case.stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
+    return SLEPrediction.from_deflections(
+        case, "hybrid", fs, cutting_deflection_mm=cutting, support_deflection_mm=fs / k, cutting_force_N=force,
+        peak_cutting_force_N=np.full(case.x_mm.size, peak), stiffness_N_per_mm=k,
         generating_force=("cutting force: periodic history through the FRF read at the generation instant "
                           "(D.2 Eq 7-9); support force: static, through k(x) (D.2 Eq 10)"),
         info={"frf_modes": frf_modes(frfs), "frf_static_stiffness_N_per_mm": (1.0 / np.real(H[:, 0])).tolist(),
-              "harmonics_Hz_max": float(freqs[-1]), "stiffness_map": stiffness.describe()})
+              "harmonics_Hz_max": float(freqs[-1]), "stiffness_map": case.stiffness.describe()})

@@ -63,7 +63,7 @@ import pandas as pd
 from sle_models._common import check_steps, prepare_inputs, resolve_discs
 from sle_models._registry import register_sle_model
 from sle_models.epm import coupled_sle
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLEPrediction
+from sle_models.prediction import MeasuredSLE, SLECase, SLEPrediction
 from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["NPMIdentification", "identify_npm", "npm_identified_stiffness", "npm_stiffness_table",
@@ -279,19 +279,16 @@ def select_npm_stiffness(identification: NPMIdentification, x_mm, support_force_
     return k, source
 
 
-def npm_prediction(*, model: str, mean_supported: bool, tool, cut, coefficients, x_mm, measured_sle,
-                   support_force_N, y_mm, stiffness, wall, identification_force_N, cutting_force,
-                   degree, n_discs, steps_per_tooth) -> SLEPrediction:
+def npm_prediction(case: SLECase, support_force_N, *, model: str, mean_supported: bool, identification_force_N,
+                   cutting_force, degree, n_discs, steps_per_tooth) -> SLEPrediction:
     """Shared body of ``npm`` and ``npm-m`` (they differ only in ``mean_supported``)."""
-    case, fs = prepare_inputs(model, tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                              wall=wall, support_force_N=support_force_N, stiffness=stiffness,
-                              measured_sle=measured_sle)
+    fs = prepare_inputs(model, case, support_force_N)
     if cutting_force not in NPM_CUTTING_FORCES:
         raise InvalidParameterError(f"cutting_force must be one of {', '.join(map(repr, NPM_CUTTING_FORCES))}, "
                                     f"got {cutting_force!r}")
     ident = identify_npm(case.measured_sle, identification_force_N=identification_force_N,
                          degree=degree)
-    k0 = None if stiffness is None else stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
+    k0 = None if case.stiffness is None else case.stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
     k, source = select_npm_stiffness(ident, case.x_mm, fs, mean_supported=mean_supported,
                                      unsupported_stiffness_N_per_mm=k0)
     outside = (case.x_mm < ident.x_min_mm) | (case.x_mm > ident.x_max_mm)
@@ -300,43 +297,31 @@ def npm_prediction(*, model: str, mean_supported: bool, tool, cut, coefficients,
             "fit_residual_rms_mm": ident.residual_rms_mm.tolist(), "stiffness_source": source,
             "extrapolated_positions_mm": case.x_mm[outside].tolist(), "cutting_force": cutting_force}
     if cutting_force == "epm":
-        pred = coupled_sle(case, k, fs, generating_force="peak", n_discs=resolve_discs(cut, n_discs),
+        return coupled_sle(case, k, fs, generating_force="peak", n_discs=resolve_discs(case, n_discs),
                            steps_per_tooth=check_steps(steps_per_tooth), model=model, extra_info=info)
-        return pred
     f_id = ident.identification_force_N
-    cutting = f_id / k
-    support = fs / k
-    return SLEPrediction(
-        model=model, x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=fs, sle_mm=cutting - support,
-        cutting_force_N=np.full(k.size, f_id), peak_cutting_force_N=np.full(k.size, f_id),
-        stiffness_N_per_mm=k, cutting_deflection_mm=cutting, support_deflection_mm=support,
-        effective_depth_mm=np.full(k.size, cut.radial_depth_mm),
+    return SLEPrediction.from_deflections(
+        case, model, fs, cutting_deflection_mm=f_id / k, support_deflection_mm=fs / k,
+        cutting_force_N=np.full(k.size, f_id), peak_cutting_force_N=np.full(k.size, f_id), stiffness_N_per_mm=k,
         generating_force=f"identification: {NPM_CUTTING_FORCES['identification']}", info=info)
 
 
 @register_sle_model("npm", requires=("measured_sle",))
-def npm(*, tool, cut, coefficients, x_mm, measured_sle, support_force_N=0.0, y_mm=MEASUREMENT_HEIGHT_MM,
-        stiffness=None, wall=None, identification_force_N: float | None = None,
+def npm(case: SLECase, support_force_N=0.0, *, identification_force_N: float | None = None,
         cutting_force: str = "identification", degree: int = 2, n_discs: int | None = None,
         steps_per_tooth: int = 360) -> SLEPrediction:
     """Newly proposed model: SLE with the stiffness k_s = (F_id - Fs)/SLE_fit identified per support force.
 
+    k_s is identified from ``case.measured_sle`` (Table 6.3, or a training
+    subset); ``case.stiffness``, if given, is the unsupported stiffness used
+    for Fs = 0 when the measurements have no 0 N column.
+
     Parameters
     ----------
-    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
-        Cutter, peripheral down-milling conditions, edge-force coefficients.
-    x_mm : array_like
-        Positions along the wall, workpiece frame. [mm]
-    measured_sle : MeasuredSLE or DataFrame
-        Measurements to identify k_s from (Table 6.3, or a training subset). [mm]
+    case : SLECase
+        Tool, cut (peripheral down milling), coefficients, positions, line and the measured SLE.
     support_force_N : float or array_like
         Support force, constant or one value per position (>= 0). [N]
-    y_mm : float
-        Height of the evaluated line. [mm]
-    stiffness : StiffnessMap, optional
-        Unsupported stiffness, used for Fs = 0 when ``measured_sle`` has no 0 N column. [N/mm]
-    wall : Wall, optional
-        The wall. [-]
     identification_force_N : float, optional
         F_id (default 467 N, Table 6.5). [N]
     cutting_force : {"identification", "epm"}
@@ -354,8 +339,6 @@ def npm(*, tool, cut, coefficients, x_mm, measured_sle, support_force_N=0.0, y_m
         ``stiffness_N_per_mm`` is the identified k_s; ``info["stiffness_source"]``
         says how it was obtained at each position.
     """
-    return npm_prediction(model="npm", mean_supported=False, tool=tool, cut=cut, coefficients=coefficients,
-                          x_mm=x_mm, measured_sle=measured_sle, support_force_N=support_force_N, y_mm=y_mm,
-                          stiffness=stiffness, wall=wall, identification_force_N=identification_force_N,
-                          cutting_force=cutting_force, degree=degree, n_discs=n_discs,
-                          steps_per_tooth=steps_per_tooth)
+    return npm_prediction(case, support_force_N, model="npm", mean_supported=False,
+                          identification_force_N=identification_force_N, cutting_force=cutting_force,
+                          degree=degree, n_discs=n_discs, steps_per_tooth=steps_per_tooth)

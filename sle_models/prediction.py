@@ -1,9 +1,11 @@
 """Inputs and result records shared by every SLE model.
 
 :class:`SLECase` bundles what stays fixed while the support force varies (the
-tool, the cut, the cutting coefficients, the positions along the wall, the
-stiffness map, the FRFs, the measured SLE used for identification);
-:class:`SLEPrediction` is what every model returns.
+cutting scenario - tool, cut, cutting coefficients, :class:`forcecoef.scenario.Scenario` -,
+the positions along the wall, the stiffness map, the FRFs, the measured SLE
+used for identification); every model is ``model(case, support_force_N, **options)``.
+:class:`SLEPrediction` is what every model returns, built by
+:meth:`SLEPrediction.from_deflections`.
 
 Frames and signs (DESIGN.md): peripheral down milling, tool axis along Yw,
 tool Y normal to the wall. The normal force on the tool ``Fy > 0`` pushes the
@@ -25,15 +27,15 @@ from typing import Any, Mapping
 import numpy as np
 import pandas as pd
 
+from calibration_data import PROBING_LINE_Y_MM
 from forcecoef.model import Cut, CuttingCoefficients, Tool
+from forcecoef.scenario import Scenario
 from stiffness.frf import ModalFRF
 from stiffness.maps import StiffnessMap, Wall
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["MeasuredSLE", "SLECase", "SLEPrediction", "MEASUREMENT_HEIGHT_MM"]
+__all__ = ["MeasuredSLE", "SLECase", "SLEPrediction"]
 
-#: Height of the probing line of the thesis and D.2 (6 mm below the free top edge). [mm]
-MEASUREMENT_HEIGHT_MM = -6.0
 
 #: Tolerance of the internal check sle = cutting_deflection - support_deflection. [mm]
 _DECOMPOSITION_TOL_MM = 1e-9
@@ -123,9 +125,9 @@ class SLECase:
 
     Parameters
     ----------
-    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
+    scenario : Scenario
         The cutter, the cutting conditions (peripheral down milling) and the
-        linear edge-force coefficients (``forcecoef.model``).
+        linear edge-force coefficients (:class:`forcecoef.scenario.Scenario`).
     x_mm : array_like
         Positions along the wall where the SLE is wanted, workpiece frame
         (0 .. -length). [mm]
@@ -143,22 +145,30 @@ class SLECase:
         The wall; default the stiffness map's wall, else ``Wall()``.
     """
 
-    tool: Tool
-    cut: Cut
-    coefficients: CuttingCoefficients
+    scenario: Scenario
     x_mm: np.ndarray
-    y_mm: float = MEASUREMENT_HEIGHT_MM
+    y_mm: float = PROBING_LINE_Y_MM
     stiffness: StiffnessMap | None = None
     frf: ModalFRF | tuple[ModalFRF, ...] | None = None
     measured_sle: MeasuredSLE | None = None
     wall: Wall | None = None
 
+    @property
+    def tool(self) -> Tool:
+        return self.scenario.tool
+
+    @property
+    def cut(self) -> Cut:
+        return self.scenario.cut
+
+    @property
+    def coefficients(self) -> CuttingCoefficients:
+        return self.scenario.coefficients
+
     def __post_init__(self):
-        for name, kind in (("tool", Tool), ("cut", Cut), ("coefficients", CuttingCoefficients)):
-            if not isinstance(getattr(self, name), kind):
-                raise InvalidParameterError(f"SLECase.{name} must be a forcecoef.model.{kind.__name__}, "
-                                            f"got {type(getattr(self, name)).__name__}")
-        self.cut.check_tool(self.tool)
+        if not isinstance(self.scenario, Scenario):
+            raise InvalidParameterError(f"SLECase.scenario must be a forcecoef.scenario.Scenario, "
+                                        f"got {type(self.scenario).__name__}")
         if self.stiffness is not None and not isinstance(self.stiffness, StiffnessMap):
             raise InvalidParameterError(f"SLECase.stiffness must be a stiffness.StiffnessMap, "
                                         f"got {type(self.stiffness).__name__}")
@@ -286,6 +296,28 @@ class SLEPrediction:
                 f"SLEPrediction ({self.model}): sle_mm differs from cutting - support deflection by "
                 f"{float(np.max(gap)):.3g} mm")
         object.__setattr__(self, "info", MappingProxyType(dict(self.info)))
+
+    @classmethod
+    def from_deflections(cls, case: SLECase, model: str, support_force_N, *, cutting_deflection_mm,
+                         support_deflection_mm, cutting_force_N, peak_cutting_force_N, stiffness_N_per_mm,
+                         generating_force: str, effective_depth_mm=None, converged: bool = True,
+                         iterations: int = 0, max_residual_mm: float = 0.0,
+                         info: Mapping[str, Any] | None = None) -> "SLEPrediction":
+        """The prediction of ``model`` on ``case``: SLE = cutting - support deflection.
+
+        ``effective_depth_mm`` defaults to the nominal radial depth (the
+        uncoupled models); the other arrays are as in the class docstring.
+        """
+        if effective_depth_mm is None:
+            effective_depth_mm = case.cut.radial_depth_mm
+        cutting = np.asarray(cutting_deflection_mm, dtype=float)
+        support = np.asarray(support_deflection_mm, dtype=float)
+        return cls(model=model, x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=support_force_N,
+                   sle_mm=cutting - support, cutting_force_N=cutting_force_N,
+                   peak_cutting_force_N=peak_cutting_force_N, stiffness_N_per_mm=stiffness_N_per_mm,
+                   cutting_deflection_mm=cutting, support_deflection_mm=support,
+                   effective_depth_mm=effective_depth_mm, generating_force=generating_force, converged=converged,
+                   iterations=iterations, max_residual_mm=max_residual_mm, info=dict(info or {}))
 
     def to_frame(self) -> pd.DataFrame:
         """Tidy table, one row per position, units in the column names."""

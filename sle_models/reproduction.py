@@ -32,8 +32,10 @@ import numpy as np
 import pandas as pd
 import scipy.optimize
 
+from sle_models._common import resolve_discs
 from sle_models.epm import coupled_sle
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase
+from calibration_data.geometry import PROBING_LINE_Y_MM
+from sle_models.prediction import SLECase
 from sle_models.simulations import (THESIS_SWEEP_FORCES_N, null_mean_support_force, support_force_profile,
                                     support_sweep)
 from sle_models.thesis import peripheral_scenario, wall_positions_mm
@@ -54,7 +56,7 @@ CONFIGURATIONS = {
 }
 
 
-def configuration_case(configuration: str, x_mm=None, *, y_mm: float = MEASUREMENT_HEIGHT_MM):
+def configuration_case(configuration: str, x_mm=None, *, y_mm: float = PROBING_LINE_Y_MM):
     """The SLECase and EPM options of a configuration of :data:`CONFIGURATIONS`.
 
     Returns
@@ -76,7 +78,7 @@ def configuration_case(configuration: str, x_mm=None, *, y_mm: float = MEASUREME
         stiffness = measured_map()
     scenario = peripheral_scenario()
     x = wall_positions_mm(5.0) if x_mm is None else np.asarray(x_mm, dtype=float)
-    case = SLECase(tool=scenario.tool, cut=scenario.cut, coefficients=scenario.coefficients, x_mm=x, y_mm=y_mm,
+    case = SLECase(scenario=scenario, x_mm=x, y_mm=y_mm,
                    stiffness=stiffness)
     options = {} if configuration == "default" else {"n_discs": THESIS_LISTING_DISCS}
     return case, options
@@ -156,7 +158,7 @@ def reproduce_peripheral_simulations(configurations=tuple(CONFIGURATIONS), *, st
 
 
 def implied_stiffness_N_per_mm(target_sle_mm: float, *, support_force_N: float = 0.0, n_discs: int | None = None,
-                               steps_per_tooth: int = 360, y_mm: float = MEASUREMENT_HEIGHT_MM,
+                               steps_per_tooth: int = 360, y_mm: float = PROBING_LINE_Y_MM,
                                x_mm: float = -125.0) -> float:
     """Static stiffness at which the EPM (peak force, Table 3.4 cut) gives ``target_sle_mm``. [N/mm]
 
@@ -168,11 +170,8 @@ def implied_stiffness_N_per_mm(target_sle_mm: float, *, support_force_N: float =
     InvalidParameterError
         A target the model cannot reach in 10..1e7 N/mm.
     """
-    from forcecoef.model import default_disc_count
-
-    scenario = peripheral_scenario()
-    case = SLECase(tool=scenario.tool, cut=scenario.cut, coefficients=scenario.coefficients, x_mm=[x_mm], y_mm=y_mm)
-    discs = default_disc_count(scenario.cut.axial_depth_mm) if n_discs is None else int(n_discs)
+    case = SLECase(scenario=peripheral_scenario(), x_mm=[x_mm], y_mm=y_mm)
+    discs = resolve_discs(case, n_discs)
 
     def gap(log_k):
         pred = coupled_sle(case, np.array([np.exp(log_k)]), np.array([float(support_force_N)]),

@@ -32,7 +32,7 @@ import numpy as np
 from sle_models._common import (GENERATING_FORCES, check_generating_force, check_steps, generation_height_mm,
                                 nominal_force_samples, prepare_inputs, resolve_discs)
 from sle_models._registry import register_sle_model
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, SLECase, SLEPrediction
+from sle_models.prediction import SLECase, SLEPrediction
 
 __all__ = ["static", "nominal_forces"]
 
@@ -52,25 +52,16 @@ def nominal_forces(case: SLECase, *, n_discs: int, steps_per_tooth: int):
 
 
 @register_sle_model("static", requires=("stiffness",))
-def static(*, tool, cut, coefficients, x_mm, stiffness, support_force_N=0.0,
-           y_mm=MEASUREMENT_HEIGHT_MM, wall=None, generating_force: str = "generation",
+def static(case: SLECase, support_force_N=0.0, *, generating_force: str = "generation",
            n_discs: int | None = None, steps_per_tooth: int = 360) -> SLEPrediction:
     """Static deflection model: SLE = (Fc - Fs)/k (D.2 Eq 5).
 
     Parameters
     ----------
-    tool, cut, coefficients : Tool, Cut, CuttingCoefficients
-        Cutter, peripheral down-milling conditions, edge-force coefficients.
-    x_mm : array_like
-        Positions along the wall, workpiece frame. [mm]
-    stiffness : StiffnessMap
-        Static stiffness k(x, y) of the wall. [N/mm]
+    case : SLECase
+        Tool, cut (peripheral down milling), coefficients, positions, line and the inputs the model requires.
     support_force_N : float or array_like
         Support force, constant or one value per position (>= 0). [N]
-    y_mm : float
-        Height of the evaluated line, inside the cut Yw in [-a, 0]. [mm]
-    wall : Wall, optional
-        The wall (default: the stiffness map's). [-]
     generating_force : {"generation", "peak"}
         Force that generates the surface (module docstring). [-]
     n_discs : int, optional
@@ -86,28 +77,22 @@ def static(*, tool, cut, coefficients, x_mm, stiffness, support_force_N=0.0,
 
     Raises
     ------
-    OutOfDomainError
-        Positions outside the wall or ``y_mm`` outside the cut.
     InvalidParameterError
         Up milling, a negative support force, an unknown ``generating_force``.
     """
-    case, fs = prepare_inputs("static", tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, y_mm=y_mm,
-                              wall=wall, support_force_N=support_force_N, stiffness=stiffness)
+    fs = prepare_inputs("static", case, support_force_N)
     check_generating_force(generating_force)
-    n_discs = resolve_discs(cut, n_discs)
+    n_discs = resolve_discs(case, n_discs)
+    stiffness = case.stiffness
     k = stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
     at_generation, peak = nominal_forces(case, n_discs=n_discs, steps_per_tooth=check_steps(steps_per_tooth))
     # Several flutes generate the same point in turn; the deepest cut (least
     # force, so least deflection) is the surface left. Equal flutes: all alike.
     force = float(np.min(at_generation)) if generating_force == "generation" else peak
-    cutting = force / k
-    support = fs / k
-    return SLEPrediction(
-        model="static", x_mm=case.x_mm, y_mm=case.y_mm, support_force_N=fs, sle_mm=cutting - support,
+    return SLEPrediction.from_deflections(
+        case, "static", fs, cutting_deflection_mm=force / k, support_deflection_mm=fs / k,
         cutting_force_N=np.full(case.x_mm.size, force), peak_cutting_force_N=np.full(case.x_mm.size, peak),
-        stiffness_N_per_mm=k, cutting_deflection_mm=cutting, support_deflection_mm=support,
-        effective_depth_mm=np.full(case.x_mm.size, cut.radial_depth_mm),
-        generating_force=f"{generating_force}: {GENERATING_FORCES[generating_force]}",
+        stiffness_N_per_mm=k, generating_force=f"{generating_force}: {GENERATING_FORCES[generating_force]}",
         info={"n_discs": n_discs, "steps_per_tooth": int(steps_per_tooth),
-              "generation_height_mm": generation_height_mm(cut, case.y_mm),
+              "generation_height_mm": generation_height_mm(case.cut, case.y_mm),
               "force_at_generation_N": at_generation.tolist(), "stiffness_map": stiffness.describe()})

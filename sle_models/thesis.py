@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sle_models.prediction import MEASUREMENT_HEIGHT_MM, MeasuredSLE, SLECase
+from calibration_data.geometry import PROBING_LINE_Y_MM
+from sle_models.prediction import MeasuredSLE, SLECase
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["peripheral_scenario", "measured_sle_table", "probe_positions_mm", "wall_positions_mm",
@@ -56,7 +57,7 @@ def wall_positions_mm(step_mm: float = 1.0, length_mm: float = 250.0) -> np.ndar
     return np.linspace(-length_mm, 0.0, n + 1)
 
 
-def thesis_frfs(x_mm, *, stiffness, source: str = "plate", scaling: str = "measured", y_mm=MEASUREMENT_HEIGHT_MM,
+def thesis_frfs(x_mm, *, stiffness, source: str = "plate", scaling: str = "measured", y_mm=PROBING_LINE_Y_MM,
                 n_modes: int = 20):
     """FE FRFs along the wall (see module doc); ``scaling="fe"`` keeps the FE static limit."""
     from stiffness import build_map
@@ -72,7 +73,7 @@ def thesis_frfs(x_mm, *, stiffness, source: str = "plate", scaling: str = "measu
 
 
 def thesis_case(x_mm=None, *, stiffness=None, frf_source: str | None = "plate", frf_scaling: str = "measured",
-                measured: MeasuredSLE | None = None, y_mm: float = MEASUREMENT_HEIGHT_MM,
+                measured: MeasuredSLE | None = None, y_mm: float = PROBING_LINE_Y_MM,
                 scenario=None) -> SLECase:
     """An :class:`SLECase` with the thesis's inputs.
 
@@ -101,5 +102,5 @@ def thesis_case(x_mm=None, *, stiffness=None, frf_source: str | None = "plate", 
     x = probe_positions_mm() if x_mm is None else np.asarray(x_mm, dtype=float).reshape(-1)
     frf = None if frf_source is None else thesis_frfs(x, stiffness=stiffness, source=frf_source,
                                                         scaling=frf_scaling, y_mm=y_mm)
-    return SLECase(tool=scenario.tool, cut=scenario.cut, coefficients=scenario.coefficients, x_mm=x, y_mm=y_mm,
+    return SLECase(scenario=scenario, x_mm=x, y_mm=y_mm,
                    stiffness=stiffness, frf=frf, measured_sle=measured)

@@ -62,6 +62,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
+from calibration_data.geometry import PROBING_LINE_Y_MM
 from stiffness.maps import Wall
 from stiffness.measured import measured_points
 from stiffness.plate import (DEFAULT_PLATE_MESH_MM, PlateModel, PlateStiffnessMap, assemble_plate,
@@ -77,8 +78,6 @@ PARAMETER_NAMES = ("modulus_scale", "clamp_compliance_center", "clamp_compliance
 DEFAULT_FREE = ("modulus_scale",)
 #: Compliance floor that stands for "rigid" in the clamp spring (relative to H/D). [-]
 _RIGID_FLOOR = 1e-6
-#: Height at which the centre/edge ratio is reported (the measurement line). [mm]
-RATIO_Y_MM = -6.0
 
 
 def calibrated_plate_model(wall: Wall, parameters, *, mesh_size_mm: float = DEFAULT_PLATE_MESH_MM,
@@ -295,7 +294,7 @@ def calibrate_plate(wall: Wall = Wall(), *, free=PARAMETER_NAMES, x_mm=None, y_m
     predicted = fitted.stiffness_N_per_mm(x, y)
     nominal_map = fast.map(np.array([_NOMINAL[n] for n in PARAMETER_NAMES]))
     ratio = {"calibrated": _center_edge(fitted), "nominal_plate": _center_edge(nominal_map),
-             "x_center_mm": -wall.length_mm / 2, "x_edge_mm": EDGE_X_MM, "y_mm": RATIO_Y_MM}
+             "x_center_mm": -wall.length_mm / 2, "x_edge_mm": EDGE_X_MM, "y_mm": PROBING_LINE_Y_MM}
     centre = np.argmin(np.abs(x + wall.length_mm / 2))
     edge = np.argmin(np.abs(x - EDGE_X_MM))
     ratio["measured"] = float(k[centre] / k[edge])
@@ -314,7 +313,7 @@ EDGE_X_MM = -10.0
 
 def _center_edge(plate: PlateStiffnessMap) -> float:
     """k(mid-length) / k(Xw = -10 mm) at the measurement height. [-]"""
-    k = plate.stiffness_N_per_mm(np.array([-plate.wall.length_mm / 2, EDGE_X_MM]), RATIO_Y_MM)
+    k = plate.stiffness_N_per_mm(np.array([-plate.wall.length_mm / 2, EDGE_X_MM]), PROBING_LINE_Y_MM)
     return float(k[0] / k[1])
 
 

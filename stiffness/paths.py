@@ -18,19 +18,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from calibration_data.geometry import PROBING_LINE_Y_MM
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["ToolPath", "polyline_path", "straight_path", "rectangle_path", "circle_path",
            "path_by_name", "available_paths", "RECTANGLE_CORNERS_MM", "CIRCLE_CENTER_MM",
-           "CIRCLE_RADIUS_MM", "STRAIGHT_Y_MM"]
+           "CIRCLE_RADIUS_MM"]
 
 #: Corners of the §4.3.4.2 rectangle as we read them (see module docstring). [mm]
 RECTANGLE_CORNERS_MM = ((-160.0, 0.0), (-160.0, -5.0), (-90.0, -5.0), (-90.0, 0.0), (-160.0, 0.0))
 #: Centre and radius of the §4.3.4.2 circle. [mm]
 CIRCLE_CENTER_MM = (-125.0, -50.0)
 CIRCLE_RADIUS_MM = 25.0
-#: Height of the straight passes: the line where stiffness and SLE were measured (Yw = -6 mm). [mm]
-STRAIGHT_Y_MM = -6.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,7 +69,7 @@ def polyline_path(name: str, vertices_mm, spacing_mm: float = 0.1) -> ToolPath:
     return ToolPath(name, np.interp(s, knots, v[:, 0]), np.interp(s, knots, v[:, 1]), s)
 
 
-def straight_path(spacing_mm: float = 0.1, *, y_mm: float = STRAIGHT_Y_MM,
+def straight_path(spacing_mm: float = 0.1, *, y_mm: float = PROBING_LINE_Y_MM,
                   x_start_mm: float = -250.0, x_end_mm: float = 0.0) -> ToolPath:
     """The straight pass along the length at height ``y_mm`` (X-250 to X0, §4.2.1)."""
     return polyline_path("straight", [(x_start_mm, y_mm), (x_end_mm, y_mm)], spacing_mm)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from calibration_data.geometry import PROBING_LINE_Y_MM
 from reports.content import ReportFigure, ReportTable, SectionResult, slug
 from reports.context import require
 from reports.figures import COLORS, WALL_X_LABEL, new_figure
@@ -115,7 +116,7 @@ def _fig_npm_stiffness(context, npm_table):
         pts = printed[printed.support_force_N == force]
         ax.plot(pts.x_mm, pts.stiffness_N_per_mm, "x", color=color, markersize=6)
     xs = np.linspace(-230.0, -10.0, 100)
-    ax.plot(xs, measured_map.stiffness_N_per_mm(xs, np.full_like(xs, -6.0)), "k--", linewidth=1.2,
+    ax.plot(xs, measured_map.stiffness_N_per_mm(xs, np.full_like(xs, PROBING_LINE_Y_MM)), "k--", linewidth=1.2,
             label="measured k0 (parabola, Fig 5.11)")
     ax.set_yscale("log")
     ax.set_xlabel(WALL_X_LABEL)

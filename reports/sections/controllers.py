@@ -70,7 +70,9 @@ def _fig_4_13():
     fig, axes = new_figure(width_in=7.0, height_in=3.0)
     ax = axes[0, 0]
     s = np.linspace(0.0, 250.0, 501)
-    for color, case in zip(COLORS, (0, 1, 2)):
+    from controllers.position_error import available_cases
+
+    for color, case in zip(COLORS, available_cases()):
         profile = position_error_case(case)
         ax.plot(-250.0 + s, profile.at(s), color=color, label=f"Case {case}: {profile.label}")
     ax.set_xlabel(WALL_X_LABEL)
@@ -338,7 +340,9 @@ def build(context) -> SectionResult:
 def _notes(studies, threshold):
     notes = []
     cases = studies["cases"].frame.set_index(["case", "controller"])
-    for case in (0, 1, 2):
+    from controllers.position_error import available_cases
+
+    for case in available_cases():
         parts = [f"{k.upper()} {cases.loc[(case, k), 'mean_sle_mm']:.3g} mm (thesis "
                  f"{cases.loc[(case, k), 'thesis_mean_sle_mm']:.3g})" for k in ("none", "fmm", "tcm")]
         notes.append(f"Table 4.3, Case {case}: " + ", ".join(parts).replace("NONE", "unsupported") + ".")

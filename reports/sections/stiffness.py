@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from calibration_data.geometry import PROBING_LINE_Y_MM
 from reports.content import ReportFigure, ReportTable, SectionResult, SectionUnavailable
 from reports.context import require
 from reports.figures import COLORS, WALL_X_LABEL, WALL_Y_LABEL, contour_map, mark_points, new_figure
@@ -31,8 +32,6 @@ GRID_X, GRID_Y = 51, 21
 #: Path sampling for the Table 4.4 means: the means change < 1e-5 relative
 #: between 0.1 mm and 1 mm (checked for the separable map). [mm]
 PATH_SPACING_MM = 1.0
-#: Line of the stiffness and SLE measurements (D.2 Table 1, thesis Table 6.3). [mm]
-MEASUREMENT_Y_MM = -6.0
 
 
 def _maps(context):
@@ -58,7 +57,7 @@ def _fig_3_5(context, maps):
     ax = axes[0, 0]
     mark_points(ax, x, k, label="measured (D.2 Table 1)")
     xs = np.linspace(x.min(), x.max(), 200)
-    ax.plot(xs, maps["measured"].stiffness_N_per_mm(xs, np.full_like(xs, MEASUREMENT_Y_MM)),
+    ax.plot(xs, maps["measured"].stiffness_N_per_mm(xs, np.full_like(xs, PROBING_LINE_Y_MM)),
             color=COLORS[0], label="least-squares parabola")
     ax.set_xlabel(WALL_X_LABEL)
     ax.set_ylabel("static stiffness [N/mm]")
@@ -76,7 +75,7 @@ def _fig_4_1(context, maps):
     fig, axes = new_figure(width_in=7.0, height_in=3.6)
     ax = axes[0, 0]
     xs = np.linspace(-250.0, 0.0, 251)
-    ys = np.full_like(xs, MEASUREMENT_Y_MM)
+    ys = np.full_like(xs, PROBING_LINE_Y_MM)
     for color, (name, m) in zip(COLORS, maps.items()):
         ax.plot(xs, m.stiffness_N_per_mm(xs, ys), color=color, label=name,
                 linewidth=2.0 if name == "measured" else 1.2)
@@ -213,7 +212,7 @@ def build(context) -> SectionResult:
     sep = paths[paths["model"] == "separable"].set_index("path") if "separable" in maps else None
     notes = [
         "The least-squares parabola through the five measured points does not pass through them: it "
-        f"gives {maps['measured'].stiffness_N_per_mm(-125.0, MEASUREMENT_Y_MM):.0f} N/mm at X_w = -125 mm "
+        f"gives {maps['measured'].stiffness_N_per_mm(-125.0, PROBING_LINE_Y_MM):.0f} N/mm at X_w = -125 mm "
         "where 5000 N/mm was measured (residuals in the table above). The thesis uses this parabola "
         "for all its simulations.",
         f"The beam's stiffness grows by a factor {ratio_max:.0f} from the top edge down to the clamp "
@@ -221,8 +220,8 @@ def build(context) -> SectionResult:
         "the dynamometer spring keeps it finite).",
     ]
     if sep is not None:
-        ratio_line = float(maps["separable"].stiffness_N_per_mm(-125.0, MEASUREMENT_Y_MM)
-                           / maps["measured"].stiffness_N_per_mm(-125.0, MEASUREMENT_Y_MM))
+        ratio_line = float(maps["separable"].stiffness_N_per_mm(-125.0, PROBING_LINE_Y_MM)
+                           / maps["measured"].stiffness_N_per_mm(-125.0, PROBING_LINE_Y_MM))
         notes.append(
             f"Separable map (thesis section 4.3.4.1) path means: rectangle "
             f"{sep.loc['rectangle', 'mean_stiffness_N_per_mm']:.3g} N/mm, circle "

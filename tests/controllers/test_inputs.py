@@ -115,3 +115,14 @@ def test_registry_names_and_default_gains():
     assert controller_spec("tcm").plant_sign == -1 and controller_spec("fmm").plant_sign == +1
     with pytest.raises(UnknownModelError, match="known controllers: none, fcm, fmm, tcm, fmm-gs, tcm-ff, planner"):
         controller_spec("lqr")
+
+
+def test_available_cases_are_the_shipped_ones():
+    import calibration_data
+
+    from controllers.position_error import available_cases, check_case
+
+    params, _ = calibration_data.load_parameters("position_error_cases")
+    assert [f"case{c}" for c in available_cases()] == sorted(k for k in params if k.startswith("case"))
+    with pytest.raises(UnknownModelError, match="known cases: 0, 1, 2"):
+        check_case(3)

@@ -276,3 +276,41 @@ def test_reconstructed_case_is_labelled_in_the_result(process, measured):
     r = simulate_pass(process, measured, short(2.0), position_error=position_error_case(2))
     assert "RECONSTRUCTED" in r.position_error
     assert any("RECONSTRUCTED" in note for note in r.notes)
+
+
+def test_pass_step_on_a_uniform_wall_is_the_design_step(process):
+    """FCM measures Fs = k dz: on a wall of uniform stiffness the pass's plant is the design's static
+    gain k, so the step read off the simulated pass (0 N -> set-point) is the design step response."""
+    from stiffness import measured_map
+
+    uniform = measured_map(x_mm=[-250.0, -125.0, 0.0], stiffness_N_per_mm=[3000.0] * 3)
+    r = simulate_pass(process, uniform, short(60.0), controller=ControllerConfig(controller="fcm"))
+    assert r.pass_step is not None and r.pass_step.initial == 0.0 and r.pass_step.final == 120.0
+    assert r.pass_step.rise_time_s == pytest.approx(r.step.rise_time_s, abs=1e-12)
+    assert r.pass_step.settling_time_s == pytest.approx(r.step.settling_time_s, abs=1e-12)
+    np.testing.assert_allclose(r.period_measured, r.period_push_mm * 3000.0, rtol=1e-12)
+
+
+def test_pass_step_is_undefined_without_feedback(process, measured):
+    for name in ("none", "planner"):
+        r = simulate_pass(process, measured, short(5.0), controller=ControllerConfig(controller=name))
+        s = r.summary()
+        assert r.pass_step is None and s["pass_rise_time_s"] is None and s["pass_settling_time_s"] is None
+        assert np.all(np.isnan(r.period_measured))
+
+
+@pytest.mark.parametrize("controller", ["fmm", "tcm"])
+def test_pass_step_starts_from_the_unpushed_signal(process, measured, controller):
+    """The step of the pass runs from the signal the first period would measure without push to 0."""
+    r = simulate_pass(process, measured, short(40.0), position_error=CASE1,
+                      controller=ControllerConfig(controller=controller))
+    unsupported = simulate_pass(process, measured, short(40.0), position_error=CASE1,
+                                controller=ControllerConfig(controller="none"))
+    first = unsupported.period_index == 0
+    if controller == "tcm":    # thickness error: the period-mean SLE of the unsupported wall
+        expected = float(np.mean(unsupported.sle_mm[first]))
+    else:                      # total force Fs - Fc with Fs = 0
+        expected = float(np.mean(-unsupported.cutting_force_N[first]))
+    assert r.pass_step.initial == pytest.approx(expected, rel=1e-6)
+    assert r.pass_step.final == 0.0
+    assert 0 < r.pass_step.rise_time_s <= r.pass_step.settling_time_s < r.time_s[-1]

@@ -157,3 +157,52 @@ def test_all_zero_gains_and_unknown_integrator_are_rejected():
         PIDGains(kp=0.0, ki=0.0)
     with pytest.raises(InvalidParameterError, match="integrator must be one of forward, backward"):
         DiscretePID(gains=EQ_4_1, integrator="trapezoid")
+
+
+@settings(deadline=None, max_examples=30)
+@given(gain=st.floats(0.05, 3.9), delay=st.sampled_from([0, 1]), kp_share=st.floats(0.0, 1.0))
+def test_step_info_is_python_controls(gain, delay, kp_share):
+    """controllers.metrics.step_info restates control.step_info's time-series branch (lazy import
+    cost); on the loops' responses both must give the same numbers, bit for bit."""
+    import control
+
+    from controllers.metrics import step_info
+
+    ki = gain / PERIOD
+    pid = DiscretePID(gains=PIDGains(kp=kp_share * ki * PERIOD / 2, ki=ki), period_s=PERIOD)
+    t, y = step_response(pid, 1.0, delay_periods=delay)
+    if not np.all(np.isfinite(y)) or np.max(y) < 0.9:
+        return
+    for yfinal in (None, 1.0):
+        ours = step_info(y, t, yfinal=yfinal)
+        theirs = control.step_info(y, t, yfinal=yfinal, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
+        for key in ("RiseTime", "SettlingTime", "Overshoot"):
+            assert ours[key] == theirs[key] or (np.isnan(ours[key]) and np.isnan(theirs[key])), key
+
+
+def test_series_step_info_reads_a_first_order_step_from_any_start():
+    """y = y0 + (r - y0)(1 - a^k): rise 10-90 % takes ln(9)/ln(1/a) periods, to the next sample,
+    the 2 % band is reached after ln(50)/ln(1/a); the offset y0 and the step size do not matter."""
+    from controllers.metrics import series_step_info
+
+    a, n = 0.6, 60
+    k = np.arange(n)
+    t = 0.5 + k * PERIOD                          # the step is applied at the first sample, not at t = 0
+    for y0, r in ((0.0, 1.0), (-47.6, 0.0), (0.139, 0.0), (20.0, 120.0)):
+        info = series_step_info(t, y0 + (r - y0) * (1 - a ** k), initial=y0, final=r)
+        first_90, first_10 = math.ceil(math.log(0.1) / math.log(a)), math.ceil(math.log(0.9) / math.log(a))
+        assert info.rise_time_s == pytest.approx((first_90 - first_10) * PERIOD, abs=1e-12)
+        assert info.settling_time_s == pytest.approx(math.ceil(math.log(0.02) / math.log(a)) * PERIOD, abs=1e-12)
+        assert info.overshoot_pct == 0.0
+
+
+def test_series_step_info_of_a_response_that_never_arrives():
+    from controllers.metrics import series_step_info
+
+    t = np.arange(10) * PERIOD
+    info = series_step_info(t, 0.5 * np.ones(10), initial=0.0, final=1.0)
+    assert info.rise_time_s == math.inf and info.settling_time_s == math.inf
+    with pytest.raises(InvalidParameterError, match="same length"):
+        series_step_info(t, np.ones(3))
+    with pytest.raises(InvalidParameterError, match="step from initial to final value is zero"):
+        series_step_info(t, np.ones(10), initial=1.0, final=1.0)

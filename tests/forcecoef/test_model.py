@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from forcecoef.model import (Cut, CuttingCoefficients, Tool, _forces_direct, average_force_matrices,
-                             average_forces, cutting_forces, simulate_forces)
+                             average_forces, cutting_forces, immersion_angles, simulate_forces)
 from thinwall_base.errors import InvalidParameterError
 
 # Thesis Table 3.4 / 4.1 (peripheral) and Table 3.5 (face), hard-coded here so the
@@ -188,17 +188,33 @@ def test_zero_immersion_gives_zero_force():
 @settings(deadline=None, max_examples=25)
 @given(tool_and_cut(), coefficient_sets, st.floats(0, 2 * math.pi))
 def test_forces_are_periodic_with_the_tooth_pitch(tc, coeffs, phi0):
+    """Turning the tool by one tooth pitch gives the same forces (even pitch, no runout).
+
+    The samples are a whole revolution on a grid of 25 steps per pitch, so the turned samples
+    are the same grid shifted by 25 steps: the forces must be that shift of the first ones, to
+    rounding (the turned angles differ from the grid's by ~1e-15 rad). The one exception is a
+    sample at which some flute-disc sits on an edge of the engagement arc to within 1e-9 rad:
+    rounding can put it on either side, so those samples (found from the geometry, not from
+    the forces) are left out.
+    """
     tool, cut = tc
-    phi = phi0 + np.linspace(0, 2 * math.pi, 50)
+    steps, n_discs = 25, 20
+    phi = phi0 + np.arange(steps * tool.flutes) * (2 * math.pi / (steps * tool.flutes))
     kw = dict(tool=tool, coefficients=coeffs, feed_mm_per_tooth=cut.feed_mm_per_tooth,
               axial_depth_mm=cut.axial_depth_mm, radial_depth_mm=cut.radial_depth_mm, milling=cut.milling,
-              n_discs=20)
+              n_discs=n_discs)
     base = cutting_forces(phi, **kw)
-    shifted = cutting_forces(phi + 2 * math.pi / tool.flutes, **kw)
-    for a, b in zip(base, shifted):
-        # equal except where a sample sits exactly on an engagement boundary (measure zero)
-        close = np.isclose(a, b, rtol=1e-7, atol=1e-6 * (1 + np.abs(a).max()))
-        assert close.mean() > 0.95
+    turned = cutting_forces(phi + 2 * math.pi / tool.flutes, **kw)
+    z = (np.arange(n_discs) + 0.5) * cut.axial_depth_mm / n_discs
+    lag = 2.0 * math.tan(math.radians(tool.helix_deg)) * z / tool.diameter_mm
+    phi_j = np.mod(phi[:, None, None] + tool.flute_angles_rad()[None, :, None] - lag[None, None, :], 2 * math.pi)
+    start, exit_ = (float(e) for e in immersion_angles(cut.radial_depth_mm, tool.diameter_mm, cut.milling))
+    edges = np.array([start, exit_, start + 2 * math.pi, exit_ - 2 * math.pi, 0.0, 2 * math.pi])
+    on_edge = np.any(np.abs(phi_j[..., None] - edges) < 1e-9, axis=(1, 2, 3))
+    keep = ~(on_edge | np.roll(on_edge, -steps))
+    assert keep.sum() >= keep.size - 2 * tool.flutes   # edge samples are the exception
+    for a, b in zip(base, turned):
+        np.testing.assert_allclose(b[keep], np.roll(a, -steps)[keep], rtol=1e-9, atol=1e-9 * (1 + np.abs(a).max()))
 
 
 def test_uneven_pitch_keeps_the_revolution_average():

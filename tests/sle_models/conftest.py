@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from forcecoef.model import Cut, CuttingCoefficients, Tool
+from forcecoef.scenario import Scenario
 from sle_models import MeasuredSLE, SLECase
 from stiffness import measured_map
 
@@ -53,5 +54,5 @@ def probe_x():
 @pytest.fixture(scope="session")
 def probe_case(peripheral, table1_map, table_6_3, probe_x):
     tool, cut, coefficients = peripheral
-    return SLECase(tool=tool, cut=cut, coefficients=coefficients, x_mm=probe_x, stiffness=table1_map,
+    return SLECase(scenario=Scenario(tool, cut, coefficients), x_mm=probe_x, stiffness=table1_map,
                    measured_sle=table_6_3)

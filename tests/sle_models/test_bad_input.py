@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 from forcecoef.model import Cut
-from sle_models import MeasuredSLE, SLECase, epm, predict_sle, static
+from forcecoef.scenario import Scenario
+from sle_models import MeasuredSLE, SLECase, epm, predict_sle, register_sle_model, static
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError, UnknownModelError
 
 
@@ -19,8 +20,7 @@ def test_positions_outside_the_wall(probe_case, x):
 
 def test_position_outside_names_the_point(probe_case):
     with pytest.raises(OutOfDomainError, match=r"point \(x=10, y=-6\) mm lies outside the wall"):
-        static(tool=probe_case.tool, cut=probe_case.cut, coefficients=probe_case.coefficients, x_mm=[10.0],
-               stiffness=probe_case.stiffness)
+        static(SLECase(scenario=probe_case.scenario, x_mm=[10.0], stiffness=probe_case.stiffness))
 
 
 def test_height_outside_the_cut(probe_case):
@@ -40,15 +40,14 @@ def test_support_profile_of_the_wrong_length(probe_case):
 
 
 def test_up_milling_is_refused(probe_case):
-    case = replace(probe_case, cut=replace(probe_case.cut, milling="up"))
+    case = replace(probe_case, scenario=replace(probe_case.scenario, cut=replace(probe_case.cut, milling="up")))
     with pytest.raises(InvalidParameterError, match="implemented for down milling"):
         predict_sle("epm", case, 0.0)
 
 
 def test_missing_stiffness_when_calling_a_model_directly(probe_case):
     with pytest.raises(InvalidParameterError, match="model 'epm' requires stiffness"):
-        epm(tool=probe_case.tool, cut=probe_case.cut, coefficients=probe_case.coefficients, x_mm=[-10.0],
-            stiffness=None)
+        epm(replace(probe_case, x_mm=[-10.0], stiffness=None))
 
 
 def test_missing_inputs_through_the_dispatcher(probe_case):
@@ -90,7 +89,14 @@ def test_measured_table_needs_its_columns():
 
 
 def test_case_type_checks(probe_case):
-    with pytest.raises(InvalidParameterError, match="SLECase.cut must be a forcecoef.model.Cut"):
-        SLECase(tool=probe_case.tool, cut={"feed": 0.1}, coefficients=probe_case.coefficients, x_mm=[-10.0])
+    with pytest.raises(InvalidParameterError, match="cut must be a forcecoef.model.Cut"):
+        Scenario(probe_case.tool, {"feed": 0.1}, probe_case.coefficients)
+    with pytest.raises(InvalidParameterError, match="SLECase.scenario must be a forcecoef.scenario.Scenario"):
+        SLECase(scenario=(probe_case.tool, probe_case.cut, probe_case.coefficients), x_mm=[-10.0])
     with pytest.raises(InvalidParameterError, match="exceeds the tool diameter"):
-        replace(probe_case, cut=Cut(feed_mm_per_tooth=0.1, axial_depth_mm=10, radial_depth_mm=25, rpm=7000))
+        replace(probe_case.scenario, cut=Cut(feed_mm_per_tooth=0.1, axial_depth_mm=10, radial_depth_mm=25, rpm=7000))
+
+
+def test_models_take_the_case_first(probe_case):
+    with pytest.raises(InvalidParameterError, match="must take \\(case, support_force_N, \\*, options...\\)"):
+        register_sle_model("old-style-test")(lambda *, tool, cut, support_force_N=0.0: None)

@@ -48,12 +48,10 @@ def test_identified_models_only_see_the_training_columns(probe_case):
     """A spy model records the support forces of the measurements it receives."""
     seen = []
 
-    def spy(*, tool, cut, coefficients, x_mm, measured_sle, support_force_N=0.0, y_mm=-6.0, stiffness=None,
-            wall=None):
+    def spy(case, support_force_N=0.0):
         """Spy."""
-        seen.append((float(support_force_N), tuple(measured_sle.forces_N)))
-        return npm(tool=tool, cut=cut, coefficients=coefficients, x_mm=x_mm, measured_sle=measured_sle,
-                   support_force_N=support_force_N, y_mm=y_mm, stiffness=stiffness, wall=wall)
+        seen.append((float(support_force_N), tuple(case.measured_sle.forces_N)))
+        return npm(case, support_force_N)
 
     register_sle_model("spy-test", requires=("measured_sle",))(spy)
     try:

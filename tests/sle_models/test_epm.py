@@ -72,18 +72,16 @@ def test_unsupported_wall_deflects_away_and_the_force_drops(few):
 
 
 def test_change_only_evaluation_matches_the_plain_force(few):
-    tool, cut, coefficients = few.tool, few.cut, few.coefficients
+    tool = few.tool
     angles = generation_angles_rad(tool, 4.0)
     phi = np.concatenate([angles, period_angles_rad(tool, angles[0], 90)])[None, :]
     k = few.stiffness.stiffness_N_per_mm(few.x_mm, -6.0)[:, None]
 
     def plain(depth):
-        return wall_normal_force_N(phi, tool=tool, cut=cut, coefficients=coefficients, radial_depth_mm=depth,
-                                   n_discs=100)
+        return wall_normal_force_N(few, phi, depth, n_discs=100)
 
     def evaluate(angle, depth):
-        return wall_normal_force_N(angle, tool=tool, cut=cut, coefficients=coefficients, radial_depth_mm=depth,
-                                   n_discs=100)
+        return wall_normal_force_N(few, angle, depth, n_discs=100)
 
     a = solve_deflected_depth(plain, np.full(k.shape, 2.0), 50.0, k)
     b = solve_deflected_depth(_ChangedOnly(evaluate, phi), np.full(k.shape, 2.0), 50.0, k)

@@ -87,13 +87,39 @@ def test_harmonic_response_of_a_cosine_force():
     np.testing.assert_allclose(got[0], expected, rtol=1e-12)
 
 
-def test_resonance_amplifies_the_cutting_deflection(few):
-    """A mode at a tooth-passing harmonic with little damping changes the SLE; far above, it does not."""
-    k = few.stiffness.stiffness_N_per_mm(few.x_mm, few.y_mm)
-    tooth_Hz = few.cut.rpm * few.tool.flutes / 60.0
-    far = predict_sle("hybrid", replace(few, frf=tuple(one_mode(1e6, 0.05, ki) for ki in k)), 0.0)
-    near = predict_sle("hybrid", replace(few, frf=tuple(one_mode(3 * tooth_Hz, 0.01, ki) for ki in k)), 0.0)
-    assert np.all(np.abs(near.sle_mm - far.sle_mm) > 0.1 * np.abs(far.sle_mm))
+def test_a_mode_on_a_harmonic_amplifies_that_harmonic_by_one_over_two_zeta():
+    """F(t) = F0 + F1 cos(w_n t) on a one-mode FRF tuned to w_n: the static term is F0/k and the
+    harmonic comes out amplified by 1/(2 zeta) and a quarter period late (x1 = F1/(2 zeta k) sin(w_n t))."""
+    period = 1.0 / 233.3
+    n = 64
+    t = np.arange(n) * period / n
+    zeta, k = 0.01, 2000.0
+    force = 10.0 + 50.0 * np.cos(2 * math.pi * t / period)
+    frf = one_mode(1.0 / period, zeta, k)
+    H = frf.receptance_mm_per_N(np.arange(n // 2 + 1) / period)[None, :]
+    got = periodic_response_mm(force, H, t, period)[0]
+    expected = 10.0 / k + 50.0 / (2 * zeta * k) * np.sin(2 * math.pi * t / period)
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-15)
+
+
+@settings(deadline=None, max_examples=15)
+@given(shift=st.integers(1, 359), fn=st.floats(150.0, 3000.0), zeta=st.floats(0.005, 0.3))
+def test_shifting_the_force_history_shifts_the_response(few, shift, fn, zeta):
+    """The response to a periodic force is periodic: a force history delayed by m samples gives the
+    response delayed by m samples, and a whole tooth period leaves it unchanged (within rounding)."""
+    from sle_models._common import nominal_force_samples
+
+    forces = nominal_force_samples(few, n_discs=100, steps_per_tooth=360).over_period_N
+    n = forces.size
+    period = 2 * math.pi / few.tool.flutes / (few.cut.rpm * 2 * math.pi / 60.0)
+    t = np.arange(n) * period / n
+    H = one_mode(fn, zeta, 3000.0).receptance_mm_per_N(np.arange(n // 2 + 1) / period)[None, :]
+    base = periodic_response_mm(forces, H, t, period)[0]
+    delayed = periodic_response_mm(np.roll(forces, shift), H, t, period)[0]
+    scale = np.max(np.abs(base))
+    np.testing.assert_allclose(delayed, np.roll(base, shift), rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(periodic_response_mm(forces, H, t + period, period)[0], base, rtol=0,
+                               atol=1e-12 * scale)
 
 
 def test_modal_parameters_are_reported(few):

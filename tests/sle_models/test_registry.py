@@ -32,7 +32,7 @@ def test_unknown_model_lists_the_known_ones(full_case):
 
 def test_duplicate_registration_is_an_error():
     with pytest.raises(InvalidParameterError, match="already registered"):
-        register_sle_model("static")(lambda *, tool: None)
+        register_sle_model("static")(lambda case, support_force_N=0.0: None)
 
 
 def test_unknown_requirement_is_an_error():
@@ -86,12 +86,7 @@ def test_public_function_equals_dispatch(full_case, model):
     """Each model is also a public function (its module's), with the same result as the dispatcher."""
     spec = sle_model_spec(model)
     func = getattr(sle_models, spec.function.__name__)
-    import inspect
-
-    params = inspect.signature(func).parameters
-    inputs = {k: getattr(full_case, k) for k in ("tool", "cut", "coefficients", "x_mm", "y_mm", "stiffness", "frf",
-                                                 "measured_sle", "wall") if k in params}
-    direct = func(support_force_N=60.0, **inputs)
+    direct = func(full_case, 60.0)
     np.testing.assert_array_equal(direct.sle_mm, predict_sle(model, full_case, 60.0).sle_mm)
 
 

@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from forcecoef.model import Cut, cutting_forces
+from forcecoef.scenario import Scenario
 from sle_models import predict_sle, static
 from sle_models._common import generation_angles_rad, generation_height_mm
 
@@ -23,7 +24,7 @@ def test_d2_force_when_the_flute_passes_yw_minus_6(peripheral):
     from sle_models import SLECase
     from stiffness import measured_map
 
-    case = SLECase(tool=tool, cut=d2_cut, coefficients=coefficients, x_mm=[-125.0], stiffness=measured_map())
+    case = SLECase(scenario=Scenario(tool, d2_cut, coefficients), x_mm=[-125.0], stiffness=measured_map())
     pred = predict_sle("static", case, 0.0)
     assert 65.0 <= pred.cutting_force_N[0] <= 75.0
 
@@ -53,30 +54,52 @@ def test_peak_option_uses_the_largest_force(probe_case):
     assert pred.cutting_force_N[0] > 400.0  # the peak of Table 3.4 (Fig 3.7), not the ~77 N at generation
 
 
-@settings(deadline=None, max_examples=25)
-@given(support=st.floats(0.0, 600.0), scale=st.floats(0.2, 5.0), feed=st.floats(0.02, 0.3),
-       radial=st.floats(0.2, 10.0))
-def test_sle_is_zero_when_the_support_equals_the_generating_force(probe_case, support, scale, feed, radial):
-    case = replace(probe_case, stiffness=probe_case.stiffness.scaled(scale),
-                   cut=Cut(feed_mm_per_tooth=feed, axial_depth_mm=10.0, radial_depth_mm=radial, rpm=7000.0))
-    first = predict_sle("static", case, support)
-    balanced = predict_sle("static", case, first.cutting_force_N)
-    np.testing.assert_allclose(balanced.sle_mm, 0.0, atol=1e-15)
+@settings(deadline=None, max_examples=20)
+@given(f1=st.floats(0.0, 600.0), f2=st.floats(0.0, 600.0))
+@pytest.mark.parametrize("model", ["static", "epm"])
+def test_sle_never_grows_with_the_support_force(probe_case, model, f1, f2):
+    """More push never leaves more material: SLE is non-increasing in Fs at every position.
+
+    For EPM this is the coupling at work: a larger Fs deepens the cut, which raises Fc, but the
+    self-consistent depth d' = d0 + (Fs - Fc(d'))/k still moves toward the tool (dFc/dd > -k).
+    """
+    lo, hi = sorted((f1, f2))
+    a, b = predict_sle(model, probe_case, lo), predict_sle(model, probe_case, hi)
+    # Tolerance: in down milling a disc enters the cut with a finite chip (h = c sin(phi_st) > 0), so
+    # the discretised force jumps by one disc's share when the entry angle passes it; at such a jump
+    # d' = d0 + (Fs - Fc(d'))/k has no exact root and the solve stops at the jump with the residual it
+    # reports (up to 2.5e-3 mm for Table 3.4 with 100 discs). Between two solves the SLE is only
+    # defined to within those residuals (plus the 1e-7 mm solve tolerance).
+    slack = a.max_residual_mm + b.max_residual_mm + 1e-7
+    assert np.all(b.sle_mm <= a.sle_mm + slack)
 
 
-@settings(deadline=None, max_examples=25)
-@given(f1=st.floats(0.0, 500.0), f2=st.floats(0.0, 500.0), scale=st.floats(0.2, 5.0))
-def test_sle_falls_linearly_with_the_support_force_with_slope_minus_one_over_k(probe_case, f1, f2, scale):
-    case = replace(probe_case, stiffness=probe_case.stiffness.scaled(scale))
-    a, b = predict_sle("static", case, f1), predict_sle("static", case, f2)
-    k = case.stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
-    np.testing.assert_allclose(b.sle_mm - a.sle_mm, -(f2 - f1) / k, rtol=1e-9, atol=1e-15)
-    np.testing.assert_allclose(a.support_deflection_mm, f1 / k, rtol=1e-12)
+@settings(deadline=None, max_examples=20)
+@given(support=st.floats(0.0, 600.0), scale=st.floats(0.2, 5.0))
+def test_static_sle_is_inverse_in_the_stiffness_at_a_fixed_force(probe_case, support, scale):
+    """The generating force does not depend on the wall, so a wall s times stiffer has an SLE s times smaller."""
+    base = predict_sle("static", probe_case, support)
+    stiffer = predict_sle("static", replace(probe_case, stiffness=probe_case.stiffness.scaled(scale)), support)
+    np.testing.assert_array_equal(stiffer.cutting_force_N, base.cutting_force_N)
+    np.testing.assert_allclose(stiffer.sle_mm * scale, base.sle_mm, rtol=1e-9, atol=1e-15)
+
+
+@settings(deadline=None, max_examples=15)
+@given(fraction=st.floats(0.05, 0.95), feed=st.floats(0.02, 0.3), radial=st.floats(0.5, 10.0))
+@pytest.mark.parametrize("model", ["static", "epm"])
+def test_sle_changes_sign_where_the_support_exceeds_the_generating_force(probe_case, model, fraction, feed, radial):
+    """Undercut (SLE > 0) below the generating force of the nominal cut, overcut above it."""
+    cut = Cut(feed_mm_per_tooth=feed, axial_depth_mm=10.0, radial_depth_mm=radial, rpm=7000.0)
+    case = replace(probe_case, scenario=replace(probe_case.scenario, cut=cut))
+    options = {"generating_force": "peak"}
+    nominal = predict_sle("static", case, 0.0, options=options).cutting_force_N   # peak force at b0 [N]
+    below = predict_sle(model, case, fraction * nominal, options=options)
+    above = predict_sle(model, case, nominal / fraction, options=options)
+    assert np.all(below.sle_mm > 0) and np.all(above.sle_mm < 0)
 
 
 def test_support_force_profile_is_applied_position_by_position(probe_case):
     profile = np.linspace(0.0, 280.0, probe_case.x_mm.size)
-    pred = static(tool=probe_case.tool, cut=probe_case.cut, coefficients=probe_case.coefficients,
-                  x_mm=probe_case.x_mm, stiffness=probe_case.stiffness, support_force_N=profile)
+    pred = static(probe_case, profile)
     k = probe_case.stiffness.stiffness_N_per_mm(probe_case.x_mm, -6.0)
     np.testing.assert_allclose(pred.sle_mm, (pred.cutting_force_N - profile) / k, rtol=1e-12)

@@ -47,6 +47,7 @@ def _add_numerics(parser) -> None:
 
 
 def register(subparsers) -> None:
+    from controllers.position_error import available_cases
     from controllers.registry import available_controllers
 
     parser = subparsers.add_parser(
@@ -60,7 +61,7 @@ def register(subparsers) -> None:
     parser.add_argument("--controller", choices=available_controllers(), default="none",
                         help="none, fcm (target force), fmm (Eq 4.1), tcm (Eq 4.2), fmm-gs (gain-scheduled), "
                              "tcm-ff (TCM + feedforward), planner (feedforward only)")
-    parser.add_argument("--case", type=int, choices=(0, 1, 2), default=0,
+    parser.add_argument("--case", type=int, choices=available_cases(), default=0,
                         help="robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile)")
     parser.add_argument("--path", default="straight", help="straight, rectangle or circle (§4.3.4.2)")
     parser.add_argument("--stiffness", metavar="MODEL",

@@ -15,14 +15,13 @@ from __future__ import annotations
 
 import argparse
 
+from calibration_data.geometry import PROBING_LINE_Y_MM
 from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
                                   positive_int)
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["register"]
 
-#: Probing height of Table 6.3 (sle_models.MEASUREMENT_HEIGHT_MM; not imported here to keep --help fast). [mm]
-MEASUREMENT_HEIGHT_MM = -6.0
 
 _PREDICT_COLUMNS = ("x_mm", "y_mm", "support_force_N", "sle_mm", "cutting_force_N", "peak_cutting_force_N",
                     "stiffness_N_per_mm", "cutting_deflection_mm", "support_deflection_mm", "effective_depth_mm")
@@ -40,10 +39,10 @@ def _add_inputs(parser, *, positions: bool = True, height: bool = True) -> None:
     group.add_argument("--frf-scaling", default="measured", choices=("measured", "fe"),
                        help="scale each FRF's static limit to the stiffness map, or keep the FE one")
     if height:
-        group.add_argument("--y", type=float, default=MEASUREMENT_HEIGHT_MM, dest="y_mm",
+        group.add_argument("--y", type=float, default=PROBING_LINE_Y_MM, dest="y_mm",
                            help="height of the evaluated line, inside the cut [mm]")
     else:  # the benchmark compares with Table 6.3, probed at Yw = -6 mm only
-        parser.set_defaults(y_mm=MEASUREMENT_HEIGHT_MM)
+        parser.set_defaults(y_mm=PROBING_LINE_Y_MM)
     group.add_argument("--discs", type=positive_int("--discs"),
                        help="axial discs of the force model (default 0.1 mm thick)")
     if positions:
