@@ -164,6 +164,17 @@ class _Plant:
             return self._solve(push_per_period)
 
 
+#: Per measured signal (controllers.registry.SIGNALS), y = alpha + beta dz per sample from the
+#: linearised plant d = p + q dz (see _affine_measurement): arguments k, f, s, guess, p, q, d0.
+_MEASURED = {
+    "support_force": lambda k, f, s, guess, p, q, d0: (np.zeros_like(k), k),              # Fs = k dz
+    "total_force": lambda k, f, s, guess, p, q, d0: (-(f + s * (p - guess)), k - s * q),  # Fs - Fc(d)
+    "thickness_error": lambda k, f, s, guess, p, q, d0: (d0 - p, -q),                     # SLE = d0 - d
+}
+#: Signals measured on the generated surface only (a thickness sensor); the others on every sample.
+_SURFACE_SIGNALS = ("thickness_error",)
+
+
 def _affine_measurement(signal: str, samples: PassSamples, d0: float, f, s, guess):
     """Per sample, y = alpha + beta dz of the measured signal, linearised around the depths ``guess``.
 
@@ -173,11 +184,7 @@ def _affine_measurement(signal: str, samples: PassSamples, d0: float, f, s, gues
     k = samples.k
     q = 1.0 / (1.0 + s / k)
     p = q * (d0 + samples.delta - (f - s * guess) / k)
-    if signal == "support_force":
-        return np.zeros_like(k), k
-    if signal == "total_force":
-        return -(f + s * (p - guess)), k - s * q
-    return d0 - p, -q      # thickness error SLE = d0 - d
+    return _MEASURED[signal](k, f, s, guess, p, q, d0)
 
 
 def _relax(spec, pid, process, samples, plant: _Plant, settings: SimulationSettings, *, lower, upper, feedforward,
@@ -206,7 +213,7 @@ def _relax(spec, pid, process, samples, plant: _Plant, settings: SimulationSetti
         f, s = plant.forces.force_and_slope(samples.phi, guess)
         alpha, beta = _affine_measurement(spec.signal, samples, plant.d0, f, s, guess)
         # a thickness sensor sees the generated surface, a force sensor every sample
-        weights = generating_samples(process, samples, f) if spec.signal == "thickness_error" else None
+        weights = generating_samples(process, samples, f) if spec.signal in _SURFACE_SIGNALS else None
         offset = period_reduce(alpha, samples, settings.measurement, weights)
         new_push, errors, measured = run_periods(
             pid, offset, period_reduce(beta, samples, settings.measurement, weights), setpoint=setpoint,
@@ -318,7 +325,7 @@ def simulate_pass(process: Process, stiffness_map, path, *, position_error: Posi
         push, errors, measured, unpushed, sol, iterations, converged = _relax(
             spec, pid, process, samples, plant, settings, lower=lower, upper=upper, feedforward=feedforward,
             gain_scale=gain_scale, setpoint=setpoint)
-        plant_slope = surface_slope if spec.signal == "thickness_error" else mean_slope
+        plant_slope = surface_slope if spec.signal in _SURFACE_SIGNALS else mean_slope
         step = step_metrics(pid, plant_gain(spec.signal, float(k[0]), plant_slope),
                             gain_scale=float(gain_scale[0]), delay_periods=settings.feedback_delay_periods)
         pass_step = pass_step_info(samples.time_s[samples.starts], measured, unpushed=unpushed, setpoint=setpoint,

@@ -20,9 +20,19 @@ from controllers.registry import controller_spec
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["RunSpec", "ControlRun", "run_controller", "stiffness_for", "default_stiffness_model",
-           "improvement_pct", "JSON_KEYS"]
+           "improvement_pct", "JSON_KEYS", "STEP_METRICS"]
 
 #: Keys ``thinwall control --json`` always prints (issue 5), in order.
+#: Where the two sets of step metrics of a run come from (said in the --json record).
+STEP_METRICS = {
+    "rise_time_s, settling_time_s, step": "design: unit set-point step of the linearised static plant at the "
+                                          "start of the pass (k there, dFc/dd at the nominal depth)",
+    "pass_rise_time_s, pass_settling_time_s, pass_overshoot_pct": (
+        "simulated pass: the controller's measured signal per control period, read as a step from its value "
+        "without push in the first period to the set-point (10-90 % rise, 2 % band of the step; "
+        "null without feedback)"),
+}
+
 JSON_KEYS = ("controller", "case", "mean_sle_mm", "improvement_pct", "mean_support_force_N",
              "max_support_force_N", "mean_push_mm", "contact_lost", "rise_time_s", "settling_time_s")
 
@@ -165,6 +175,10 @@ class ControlRun:
             "gains": self.result.gains.as_dict() if self.result.gains else None,
             "contact": self.result.contact.as_dict(),
             "step": self.result.step.as_dict() if self.result.step else None,
+            "pass_rise_time_s": summary["pass_rise_time_s"],
+            "pass_settling_time_s": summary["pass_settling_time_s"],
+            "pass_overshoot_pct": summary["pass_overshoot_pct"],
+            "step_metrics": dict(STEP_METRICS),
             "duration_s": summary["duration_s"], "periods": summary["periods"],
             "converged": summary["converged"], "notes": list(self.result.notes),
         }
