@@ -40,7 +40,7 @@ def test_generation_geometry(peripheral):
 
 
 def test_generation_force_is_the_force_model_at_that_angle(probe_case):
-    tool, cut, coefficients = probe_case.tool, probe_case.cut, probe_case.coefficients
+    tool, coefficients = probe_case.tool, probe_case.coefficients
     pred = predict_sle("static", probe_case, 0.0)
     phi = generation_angles_rad(tool, 4.0)[0]
     expected = cutting_forces(np.array([phi]), tool=tool, coefficients=coefficients, feed_mm_per_tooth=0.107,
