@@ -160,6 +160,11 @@ class BeamModel:
     def __post_init__(self):
         if not isinstance(self.wall, Wall):
             raise InvalidParameterError(f"BeamModel.wall must be a Wall, got {type(self.wall).__name__}")
+        if self.wall.clamped != ("bottom",):
+            raise InvalidParameterError(
+                f"the beam model is a cantilever along the height and can only clamp the bottom edge; this wall is "
+                f"clamped on {', '.join(self.wall.clamped)} (a side clamp makes the stiffness vary along Xw): "
+                f"use the plate model")
         n = self.n_elements
         if not (isinstance(n, (int, np.integer)) and 1 <= n <= MAX_BEAM_ELEMENTS):
             raise InvalidParameterError(

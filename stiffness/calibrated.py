@@ -103,9 +103,7 @@ def calibrated_plate_model(wall: Wall, parameters, *, mesh_size_mm: float = DEFA
         raise InvalidParameterError(f"clamp compliances must be >= 0, got {c_c!r}, {c_e!r}")
     D0 = wall.youngs_modulus_MPa * wall.thickness_mm**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
     H, L = wall.height_mm, wall.length_mm
-    model_wall = Wall(length_mm=wall.length_mm, height_mm=wall.height_mm, thickness_mm=wall.thickness_mm,
-                      youngs_modulus_MPa=wall.youngs_modulus_MPa * scale, poisson_ratio=wall.poisson_ratio,
-                      density_t_per_mm3=wall.density_t_per_mm3)
+    model_wall = dataclasses.replace(wall, youngs_modulus_MPa=wall.youngs_modulus_MPa * scale)
 
     def k_theta(x_mm):
         u2 = (2.0 * (np.asarray(x_mm) + L / 2.0) / L) ** 2

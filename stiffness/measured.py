@@ -100,6 +100,7 @@ class MeasuredStiffnessMap(StiffnessMap):
     """
 
     name = "measured"
+    near_clamp_band = False   # measured data: no thin-plate model error near the clamp
 
     def __init__(self, x_mm, stiffness_N_per_mm, *, wall: Wall = Wall(), degree: int = 2, y_mm=None):
         super().__init__(wall)

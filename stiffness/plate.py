@@ -1,4 +1,4 @@
-"""Kirchhoff plate finite-element model of the wall (250 x 101.6 x 9.5 mm, clamped at the bottom).
+"""Kirchhoff plate finite-element model of the wall (any size; clamped along the bottom and/or side edges).
 
 Element: the Bogner–Fox–Schmit (BFS) rectangle — bicubic Hermite, DOFs
 (w, w_x, w_y, w_xy) at each node, C1-conforming on a rectangular grid, so
@@ -27,10 +27,23 @@ elements share one reference element, so we assemble it directly and
 vectorized (the tests check our matrices against scikit-fem's on a coarse
 mesh). Thickness enters at the quadrature points, D = E t^3 / (12 (1 - nu^2)).
 
-Boundary conditions: along the bottom edge Yw = -height either fully clamped
-(w = w_x = w_y = w_xy = 0) or elastic — a rotational spring per unit length
-k_theta(x) [N·mm/rad per mm] and/or a translational spring per unit length
-k_w(x) [N/mm per mm]; the three other edges are free (natural conditions).
+Boundary conditions: every edge in ``wall.clamped`` ("bottom" Yw = -height,
+"left" Xw = -length, "right" Xw = 0) is clamped (w = w_x = w_y = w_xy = 0 at
+its nodes); the bottom edge may instead be elastic — a rotational spring per
+unit length k_theta(x) [N·mm/rad per mm] and/or a translational spring per
+unit length k_w(x) [N/mm per mm]; the other edges are free (natural
+conditions). The top edge (Yw = 0) is always free: it is the machined edge.
+
+Thickness steps (pockets). The grid is uniform (one reference element), so a
+pocket edge generally falls inside elements. When the thickness field is not
+uniform, each element is integrated with a composite Gauss rule (the element
+split into ``quadrature_subdivisions``^2 sub-cells, 4 x 4 points each), so a
+step in D = E t^3/12(1-nu^2) is resolved to 1/(4·subdivisions) of an element
+instead of being smeared over the 4 Gauss points; with the default 4
+subdivisions and 5 mm elements that is 0.3 mm. The displacement field stays
+bicubic per element: the kink of w'' across a pocket edge is represented to
+the element size (the tests check the pocketed stiffness converges with the
+mesh). A uniform wall keeps the plain 4 x 4 rule (exact there).
 
 Solver: the free-DOF stiffness is banded (nodes numbered along the short
 side, bandwidth ~ 4·(ny+2)); one banded Cholesky factorization K = U^T U
@@ -63,6 +76,8 @@ DEFAULT_PLATE_MESH_MM = 5.0
 MAX_PLATE_DOFS = 400_000
 #: Gauss–Legendre points per direction (exact for the constant-thickness bicubic energy). [-]
 _GAUSS_POINTS = 4
+#: Sub-cells per direction of the composite rule used for a non-uniform thickness field. [-]
+DEFAULT_QUADRATURE_SUBDIVISIONS = 4
 #: BLAS threads for the dense kernels (see stiffness._blas; None = the library default). [-]
 BLAS_THREADS = 1
 #: Columns per block of the forward substitution. [-]
@@ -121,6 +136,11 @@ class PlateModel:
     base_translation_stiffness_N_per_mm2 : float, callable or None
         Translational spring per unit length along the bottom edge, k_w(x); None = no
         translation. [N/mm per mm]
+    quadrature_subdivisions : int or None
+        Sub-cells per direction of the composite quadrature of each element; None = 1 for a
+        uniform wall, :data:`DEFAULT_QUADRATURE_SUBDIVISIONS` for a non-uniform thickness. [-]
+
+    The clamped edges are ``wall.clamped``; the base springs need "bottom" among them.
     """
 
     wall: Wall = field(default_factory=Wall)
@@ -128,6 +148,7 @@ class PlateModel:
     thickness: ThicknessField | None = None
     base_rotation_stiffness_N_per_rad: EdgeSpring = None
     base_translation_stiffness_N_per_mm2: EdgeSpring = None
+    quadrature_subdivisions: int | None = None
 
     def __post_init__(self):
         if not isinstance(self.wall, Wall):
@@ -148,6 +169,12 @@ class PlateModel:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise InvalidParameterError(
                     f"PlateModel.{name} must be > 0, a callable of x [mm], or None, got {value!r}")
+        q = self.quadrature_subdivisions
+        if q is not None and not (isinstance(q, (int, np.integer)) and 1 <= q <= 16):
+            raise InvalidParameterError(f"PlateModel.quadrature_subdivisions must be an integer in [1, 16], got {q!r}")
+        if "bottom" not in self.wall.clamped and not self.clamped:
+            raise InvalidParameterError("PlateModel base springs act on the bottom edge, which this wall does not "
+                                        f"clamp (clamped: {', '.join(self.wall.clamped)})")
         if self.n_dofs > MAX_PLATE_DOFS:
             raise InvalidParameterError(
                 f"PlateModel.mesh_size_mm={h!r} mm gives {self.n_dofs} DOFs, more than {MAX_PLATE_DOFS}")
@@ -166,6 +193,14 @@ class PlateModel:
     @property
     def clamped(self) -> bool:
         return self.base_rotation_stiffness_N_per_rad is None and self.base_translation_stiffness_N_per_mm2 is None
+
+    @property
+    def subdivisions(self) -> int:
+        """Sub-cells per direction of the element quadrature actually used. [-]"""
+        if self.quadrature_subdivisions is not None:
+            return int(self.quadrature_subdivisions)
+        uniform = self.thickness is None or self.thickness.is_uniform()
+        return 1 if uniform else DEFAULT_QUADRATURE_SUBDIVISIONS
 
     def thickness_at(self, x_mm, y_mm) -> np.ndarray:
         if self.thickness is None:
@@ -201,14 +236,21 @@ def _element_dofs(nx: int, ny: int) -> np.ndarray:
     return (4 * (ni * (ny + 1) + nj) + kind).reshape(len(i), 16)
 
 
-def _reference_operators(hx: float, hy: float, nu: float):
+def _quadrature_1d(subdivisions: int = 1):
+    """Composite Gauss rule on [0, 1]: ``subdivisions`` sub-intervals of 4 points. [-]"""
+    k = np.arange(subdivisions)[:, None]
+    return ((k + _G_XI[None, :]) / subdivisions).reshape(-1), np.tile(_G_W / subdivisions, subdivisions)
+
+
+def _reference_operators(hx: float, hy: float, nu: float, subdivisions: int = 1):
     """Per-quadrature-point element energy and mass operators (nq, 16, 16), weights included."""
-    Hx, dHx, ddHx = hermite_1d(_G_XI, hx)
-    Hy, dHy, ddHy = hermite_1d(_G_XI, hy)
-    # qp index p*4+q <-> (xi_p, eta_q); basis index a*4+b
-    prod = lambda fx, fy: np.einsum("pa,qb->pqab", fx, fy).reshape(_GAUSS_POINTS**2, 16)
+    xi, wq = _quadrature_1d(subdivisions)
+    Hx, dHx, ddHx = hermite_1d(xi, hx)
+    Hy, dHy, ddHy = hermite_1d(xi, hy)
+    # qp index p*nq1 + q <-> (xi_p, eta_q); basis index a*4+b
+    prod = lambda fx, fy: np.einsum("pa,qb->pqab", fx, fy).reshape(xi.size**2, 16)
     N, Bxx, Byy, Bxy = prod(Hx, Hy), prod(ddHx, Hy), prod(Hx, ddHy), prod(dHx, dHy)
-    w = np.outer(_G_W, _G_W).reshape(-1) * hx * hy
+    w = np.outer(wq, wq).reshape(-1) * hx * hy
     outer = lambda A, B: np.einsum("qi,qj->qij", A, B)
     energy = (outer(Bxx, Bxx) + outer(Byy, Byy) + nu * (outer(Bxx, Byy) + outer(Byy, Bxx))
               + 2.0 * (1.0 - nu) * outer(Bxy, Bxy))
@@ -271,11 +313,13 @@ def assemble_plate(model: PlateModel) -> PlateSystem:
     nx, ny = model.shape
     hx, hy = x_nodes[1] - x_nodes[0], y_nodes[1] - y_nodes[0]
     wall = model.wall
-    energy, mass = _reference_operators(hx, hy, wall.poisson_ratio)
+    sub = model.subdivisions
+    energy, mass = _reference_operators(hx, hy, wall.poisson_ratio, sub)
+    xi, _ = _quadrature_1d(sub)
     # thickness at every quadrature point of every element (e = i*ny + j)
     ie, je = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
-    xq = x_nodes[ie.reshape(-1)][:, None] + np.repeat(_G_XI, _GAUSS_POINTS)[None, :] * hx
-    yq = y_nodes[je.reshape(-1)][:, None] + np.tile(_G_XI, _GAUSS_POINTS)[None, :] * hy
+    xq = x_nodes[ie.reshape(-1)][:, None] + np.repeat(xi, xi.size)[None, :] * hx
+    yq = y_nodes[je.reshape(-1)][:, None] + np.tile(xi, xi.size)[None, :] * hy
     t = model.thickness_at(xq, yq)
     D = wall.youngs_modulus_MPa * t**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
     ke = (D @ energy.reshape(energy.shape[0], -1)).reshape(-1, 16, 16)
@@ -288,12 +332,16 @@ def assemble_plate(model: PlateModel) -> PlateSystem:
     M = scipy.sparse.csr_matrix((me.reshape(-1), (rows, cols)), shape=(n, n))
     bottom = 4 * np.arange(nx + 1) * (ny + 1)                           # w DOF of bottom nodes
     fixed = []
-    for kind, spring in (("translation", model.base_translation_stiffness_N_per_mm2),
-                         ("rotation", model.base_rotation_stiffness_N_per_rad)):
-        if spring is None:   # no spring: those edge DOFs are clamped
-            fixed.extend((bottom[:, None] + np.array(_EDGE_KINDS[kind])[None, :]).reshape(-1))
-        else:
-            K = K + _edge_spring(spring, x_nodes, ny, kind, n)
+    if "bottom" in wall.clamped:
+        for kind, spring in (("translation", model.base_translation_stiffness_N_per_mm2),
+                             ("rotation", model.base_rotation_stiffness_N_per_rad)):
+            if spring is None:   # no spring: those edge DOFs are clamped
+                fixed.extend((bottom[:, None] + np.array(_EDGE_KINDS[kind])[None, :]).reshape(-1))
+            else:
+                K = K + _edge_spring(spring, x_nodes, ny, kind, n)
+    for edge, i in (("left", 0), ("right", nx)):
+        if edge in wall.clamped:   # all four DOFs of the edge's nodes
+            fixed.extend((4 * (i * (ny + 1) + np.arange(ny + 1))[:, None] + np.arange(4)[None, :]).reshape(-1))
     free = np.setdiff1d(np.arange(n), np.asarray(fixed, dtype=int))
     g2f = np.full(n, -1)
     g2f[free] = np.arange(free.size)
@@ -451,6 +499,7 @@ class PlateStiffnessMap(StiffnessMap):
         return {"model": self.name, "element": "Bogner-Fox-Schmit Kirchhoff plate", "mesh_size_mm": m.mesh_size_mm,
                 "elements": [nx, ny], "dofs": int(self.system.free.size),
                 "bandwidth": self._chol.bandwidth, "clamp": "rigid" if m.clamped else "elastic",
+                "clamped_edges": list(m.wall.clamped), "quadrature_subdivisions": m.subdivisions,
                 "youngs_modulus_MPa": m.wall.youngs_modulus_MPa, "poisson_ratio": m.wall.poisson_ratio,
                 "thickness": (m.thickness.describe() if m.thickness is not None
                               else {"uniform_mm": m.wall.thickness_mm}),

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_element_stiffness, beam_height_profile,
@@ -89,6 +89,7 @@ def test_properties_linear_in_E_cubic_in_thickness(E, t, y):
 @settings(deadline=None, max_examples=25)
 @given(st.floats(-250.0, 0.0), st.floats(-101.6, 0.0), st.integers(1, 40))
 def test_properties_positive_finite_with_spring(x, y, n):
+    assume(not _looks_like_metres(x, y))
     k = BeamStiffnessMap(BeamModel(n_elements=n)).stiffness_N_per_mm(x, y)
     assert np.isfinite(k) and k > 0
 
@@ -96,6 +97,7 @@ def test_properties_positive_finite_with_spring(x, y, n):
 @settings(deadline=None, max_examples=15)
 @given(st.floats(-250.0, 0.0), st.floats(-101.6, 0.0))
 def test_unit_invariance_mm_vs_m(x, y):
+    assume(not _looks_like_metres(x, y))
     # the same beam in metres/pascals: k [N/m] = 1000 k [N/mm]; no hidden unit constant
     m_mm = BeamStiffnessMap(BeamModel())
     wall_m = Wall(length_mm=0.25, height_mm=0.1016, thickness_mm=0.0095, youngs_modulus_MPa=70e9,
@@ -136,3 +138,8 @@ def test_bad_wall(kwargs):
 def test_point_outside_wall():
     with pytest.raises(OutOfDomainError, match="outside the wall"):
         BeamStiffnessMap().stiffness_N_per_mm(-10.0, -120.0)
+
+
+def _looks_like_metres(x, y):
+    """Points within 1/1000 of the thesis wall from its corner are refused as metres (stiffness.maps)."""
+    return -x <= 0.25 and -y <= 0.1016 and (x != 0 or y != 0)
