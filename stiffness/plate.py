@@ -34,16 +34,20 @@ unit length k_theta(x) [N·mm/rad per mm] and/or a translational spring per
 unit length k_w(x) [N/mm per mm]; the other edges are free (natural
 conditions). The top edge (Yw = 0) is always free: it is the machined edge.
 
-Thickness steps (pockets). The grid is uniform (one reference element), so a
-pocket edge generally falls inside elements. When the thickness field is not
-uniform, each element is integrated with a composite Gauss rule (the element
-split into ``quadrature_subdivisions``^2 sub-cells, 4 x 4 points each), so a
-step in D = E t^3/12(1-nu^2) is resolved to 1/(4·subdivisions) of an element
-instead of being smeared over the 4 Gauss points; with the default 4
-subdivisions and 5 mm elements that is 0.3 mm. The displacement field stays
-bicubic per element: the kink of w'' across a pocket edge is represented to
-the element size (the tests check the pocketed stiffness converges with the
-mesh). A uniform wall keeps the plain 4 x 4 rule (exact there).
+Thickness steps (pockets). The grid is a tensor grid: uniform at
+``mesh_size_mm``, with a mesh line through every break line of the thickness
+field (``ThicknessField.breaks_x_mm/breaks_y_mm``: the pocket edges of
+:func:`stiffness.thickness.pocketed_thickness`); a uniform node closer than
+0.35 element to a break line is moved onto it rather than kept. So no element
+straddles a pocket edge: the jump of D = E t^3/12(1-nu^2), and of w'' with
+it, falls on element boundaries, where the C1 element allows it. Without
+that, a misaligned pocket converges slowly (the bicubic w cannot kink inside
+an element; measured +4 % at 5 mm, +1.7 % at 1.25 mm on a 2 mm pocket of a
+5 mm wall). For thickness fields without break lines (STL ray casting) each
+element of a non-uniform field is integrated with a composite Gauss rule
+(``quadrature_subdivisions``^2 sub-cells of 4 x 4 points), so a step is at
+least located to 1/16 of an element. A uniform wall keeps the plain 4 x 4 rule
+(exact there) and the uniform grid.
 
 Solver: the free-DOF stiffness is banded (nodes numbered along the short
 side, bandwidth ~ 4·(ny+2)); one banded Cholesky factorization K = U^T U
@@ -182,8 +186,8 @@ class PlateModel:
     @property
     def shape(self) -> tuple[int, int]:
         """Elements along the length and along the height. [-]"""
-        return (max(1, math.ceil(self.wall.length_mm / self.mesh_size_mm - 1e-9)),
-                max(1, math.ceil(self.wall.height_mm / self.mesh_size_mm - 1e-9)))
+        x, y = _grid(self)
+        return x.size - 1, y.size - 1
 
     @property
     def n_dofs(self) -> int:
@@ -220,9 +224,28 @@ class PlateSystem:
     y_nodes_mm: np.ndarray
 
 
+#: A uniform node closer than this fraction of an element to a break line is moved onto it. [-]
+_SNAP_FRACTION = 0.35
+
+
 def _grid(model: PlateModel):
-    nx, ny = model.shape
-    return (np.linspace(-model.wall.length_mm, 0.0, nx + 1), np.linspace(-model.wall.height_mm, 0.0, ny + 1))
+    """Node positions along the length and the height: uniform plus the thickness field's break lines. [mm]"""
+    breaks = ((), ()) if model.thickness is None else (model.thickness.breaks_x_mm, model.thickness.breaks_y_mm)
+    return tuple(_axis_nodes(size, model.mesh_size_mm, b) for size, b in
+                 ((model.wall.length_mm, breaks[0]), (model.wall.height_mm, breaks[1])))
+
+
+def _axis_nodes(size: float, h: float, breaks) -> np.ndarray:
+    n = max(1, math.ceil(size / h - 1e-9))
+    u = np.linspace(-size, 0.0, n + 1)
+    b = np.asarray(breaks, dtype=float)
+    b = np.unique(b[(b > -size + 1e-9 * size) & (b < -1e-9 * size)])
+    if b.size == 0:
+        return u
+    step = size / n
+    near = np.min(np.abs(u[1:-1, None] - b[None, :]), axis=1) < _SNAP_FRACTION * step
+    nodes = np.unique(np.concatenate(([u[0]], u[1:-1][~near], b, [u[-1]])))
+    return nodes[np.concatenate(([True], np.diff(nodes) > 1e-9 * size))]
 
 
 def _element_dofs(nx: int, ny: int) -> np.ndarray:
@@ -259,13 +282,14 @@ def _reference_operators(hx: float, hy: float, nu: float, subdivisions: int = 1)
 
 def _edge_spring_matrix(spring: EdgeSpring, x_nodes: np.ndarray) -> np.ndarray:
     """Element matrices int k(x) Hx_a Hx_c dx along the bottom edge, shape (nx, 4, 4)."""
-    hx = x_nodes[1] - x_nodes[0]
-    H, _, _ = hermite_1d(_G_XI, hx)
+    hx = np.diff(x_nodes)[:, None]                                       # (nx, 1)
+    xi = np.broadcast_to(_G_XI[None, :], (hx.size, _G_XI.size))
+    H, _, _ = hermite_1d(xi, hx)                                         # (nx, nq, 4)
     xq = x_nodes[:-1, None] + _G_XI[None, :] * hx                      # (nx, nq)
     k = np.broadcast_to(np.asarray(spring(xq) if callable(spring) else spring, dtype=float), xq.shape)
     if not (np.all(np.isfinite(k)) and np.all(k > 0)):
         raise InvalidParameterError("PlateModel base spring must be finite and > 0 along the bottom edge")
-    return np.einsum("eq,q,qa,qc->eac", k, _G_W * hx, H, H)
+    return np.einsum("eq,eq,eqa,eqc->eac", k, _G_W[None, :] * hx, H, H)
 
 
 #: Bottom-edge DOFs a spring per unit length acts on: translation (w, w_x) or rotation about the edge
@@ -310,20 +334,29 @@ def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: Ed
 def assemble_plate(model: PlateModel) -> PlateSystem:
     """Assemble the plate's stiffness and consistent mass on the free DOFs (vectorized)."""
     x_nodes, y_nodes = _grid(model)
-    nx, ny = model.shape
-    hx, hy = x_nodes[1] - x_nodes[0], y_nodes[1] - y_nodes[0]
+    nx, ny = x_nodes.size - 1, y_nodes.size - 1
     wall = model.wall
     sub = model.subdivisions
-    energy, mass = _reference_operators(hx, hy, wall.poisson_ratio, sub)
     xi, _ = _quadrature_1d(sub)
-    # thickness at every quadrature point of every element (e = i*ny + j)
+    # element sizes, grouped (a uniform grid has one size per direction: one reference element)
+    hx_all, hy_all = np.diff(x_nodes), np.diff(y_nodes)
+    hx_u, ix = _size_classes(hx_all)
+    hy_u, iy = _size_classes(hy_all)
     ie, je = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
-    xq = x_nodes[ie.reshape(-1)][:, None] + np.repeat(xi, xi.size)[None, :] * hx
-    yq = y_nodes[je.reshape(-1)][:, None] + np.tile(xi, xi.size)[None, :] * hy
+    ie, je = ie.reshape(-1), je.reshape(-1)
+    # thickness at every quadrature point of every element (e = i*ny + j)
+    xq = x_nodes[ie][:, None] + np.repeat(xi, xi.size)[None, :] * hx_all[ie][:, None]
+    yq = y_nodes[je][:, None] + np.tile(xi, xi.size)[None, :] * hy_all[je][:, None]
     t = model.thickness_at(xq, yq)
     D = wall.youngs_modulus_MPa * t**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
-    ke = (D @ energy.reshape(energy.shape[0], -1)).reshape(-1, 16, 16)
-    me = ((wall.density_t_per_mm3 * t) @ mass.reshape(mass.shape[0], -1)).reshape(-1, 16, 16)
+    ke = np.empty((ie.size, 16, 16))
+    me = np.empty((ie.size, 16, 16))
+    group = ix[ie] * hy_u.size + iy[je]
+    for g in np.unique(group):
+        sel = group == g
+        energy, mass = _reference_operators(hx_u[g // hy_u.size], hy_u[g % hy_u.size], wall.poisson_ratio, sub)
+        ke[sel] = (D[sel] @ energy.reshape(energy.shape[0], -1)).reshape(-1, 16, 16)
+        me[sel] = ((wall.density_t_per_mm3 * t[sel]) @ mass.reshape(mass.shape[0], -1)).reshape(-1, 16, 16)
     dofs = _element_dofs(nx, ny)
     rows = np.repeat(dofs, 16, axis=1).reshape(-1)
     cols = np.tile(dofs, (1, 16)).reshape(-1)
@@ -350,6 +383,13 @@ def assemble_plate(model: PlateModel) -> PlateSystem:
     for arr in (free, g2f, x_nodes, y_nodes):
         arr.flags.writeable = False
     return PlateSystem(stiffness=K, mass=M, free=free, global_to_free=g2f, x_nodes_mm=x_nodes, y_nodes_mm=y_nodes)
+
+
+def _size_classes(h: np.ndarray):
+    """Distinct element sizes (equal to 1e-9 relative) and each element's class index. [mm], [-]"""
+    key = np.round(h / h.max(), 9)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    return h[first], inverse.reshape(-1)
 
 
 class _BandedCholesky:
@@ -437,10 +477,10 @@ class PlateStiffnessMap(StiffnessMap):
         sysm = self.system
         xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
         nx, ny = xn.size - 1, yn.size - 1
-        hx, hy = xn[1] - xn[0], yn[1] - yn[0]
         x, y = x_mm.reshape(-1), y_mm.reshape(-1)
-        i = np.clip(((x - xn[0]) / hx).astype(int), 0, nx - 1)
-        j = np.clip(((y - yn[0]) / hy).astype(int), 0, ny - 1)
+        i = np.clip(np.searchsorted(xn, x, side="right") - 1, 0, nx - 1)
+        j = np.clip(np.searchsorted(yn, y, side="right") - 1, 0, ny - 1)
+        hx, hy = xn[i + 1] - xn[i], yn[j + 1] - yn[j]
         Hx, _, _ = hermite_1d(np.clip((x - xn[i]) / hx, 0, 1), hx)
         Hy, _, _ = hermite_1d(np.clip((y - yn[j]) / hy, 0, 1), hy)
         values = np.einsum("ma,mb->mab", Hx, Hy).reshape(-1, 16)
@@ -521,14 +561,14 @@ def top_edge_line_stiffness(plate: PlateStiffnessMap) -> float:
     sysm = plate.system
     xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
     nx, ny = xn.size - 1, yn.size - 1
-    hx = xn[1] - xn[0]
+    hx = np.diff(xn)[:, None]
     L = xn[-1] - xn[0]
     # phi_ab = int Hx_a dx along the top (eta = 1: only b = 2, the w DOF of the top nodes)
-    phi_x = hx * np.array([0.5, hx / 12.0, 0.5, -hx / 12.0])
+    phi_x = hx * np.concatenate([0.5 + 0 * hx, hx / 12.0, 0.5 + 0 * hx, -hx / 12.0], axis=1)
     dofs = _element_dofs(nx, ny)[np.arange(nx) * ny + (ny - 1)][:, [2, 6, 10, 14]]   # (a, b=2)
     phi = np.zeros(sysm.free.size)
     fd = sysm.global_to_free[dofs]
-    np.add.at(phi, fd[fd >= 0], np.broadcast_to(phi_x, fd.shape)[fd >= 0])
+    np.add.at(phi, fd[fd >= 0], phi_x[fd >= 0])
     mean_deflection_per_N = phi @ plate.solve(phi) / L**2
     return float(1.0 / mean_deflection_per_N)
 

@@ -5,11 +5,13 @@ grid in the workpiece frame, interpolated bilinearly between grid points and
 held constant beyond the outermost ones. The plate model evaluates it at its
 quadrature points; the beam averages it over the length at each element.
 :func:`stiffness.geometry.thickness_field_from_mesh` builds one from a
-watertight mesh by ray casting.
+watertight mesh by ray casting. :func:`pocketed_thickness` builds one from
+rectangular pockets milled into the back face.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +19,11 @@ import numpy as np
 from stiffness.maps import Wall
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["ThicknessField", "uniform_thickness"]
+__all__ = ["ThicknessField", "uniform_thickness", "Pocket", "pocketed_thickness", "POCKET_STEP_MM"]
+
+#: Width of the linear ramp that stands for a pocket's vertical side in the bilinear field
+#: (the plate's composite quadrature resolves steps to ~0.3 mm, so this is a sharp step). [mm]
+POCKET_STEP_MM = 1e-3
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -35,12 +41,17 @@ class ThicknessField:
         wall, which a plate model cannot represent). [mm]
     source : str
         Where the field came from (file name, "uniform"), for reports. [-]
+    breaks_x_mm, breaks_y_mm : tuple of float
+        Lines x = const / y = const along which the thickness jumps (pocket edges); the plate
+        puts mesh lines on them. [mm]
     """
 
     x_mm: np.ndarray
     y_mm: np.ndarray
     thickness_mm: np.ndarray
     source: str = ""
+    breaks_x_mm: tuple = ()
+    breaks_y_mm: tuple = ()
 
     def __post_init__(self):
         x = np.array(self.x_mm, dtype=float).reshape(-1)
@@ -60,6 +71,11 @@ class ThicknessField:
             raise InvalidParameterError(
                 f"ThicknessField has a hole or invalid thickness {t[j, i]!r} mm at (x={x[i]:g}, y={y[j]:g}) mm; "
                 f"thickness must be > 0 everywhere on the wall")
+        for name in ("breaks_x_mm", "breaks_y_mm"):
+            b = tuple(float(v) for v in np.asarray(getattr(self, name), dtype=float).reshape(-1))
+            if not all(math.isfinite(v) for v in b):
+                raise InvalidParameterError(f"ThicknessField.{name} must be finite [mm]")
+            object.__setattr__(self, name, b)
         for name, arr in (("x_mm", x), ("y_mm", y), ("thickness_mm", t)):
             arr.flags.writeable = False
             object.__setattr__(self, name, arr)
@@ -99,6 +115,7 @@ class ThicknessField:
 
     def describe(self) -> dict:
         return {"source": self.source, "nx": int(self.x_mm.size), "ny": int(self.y_mm.size),
+                "break_lines_x_mm": list(self.breaks_x_mm), "break_lines_y_mm": list(self.breaks_y_mm),
                 "thickness_mm_min": self.min_mm, "thickness_mm_max": self.max_mm}
 
 
@@ -119,3 +136,122 @@ def uniform_thickness(wall: Wall = Wall(), thickness_mm: float | None = None) ->
     t = wall.thickness_mm if thickness_mm is None else float(thickness_mm)
     return ThicknessField(x_mm=[-wall.length_mm, 0.0], y_mm=[-wall.height_mm, 0.0],
                           thickness_mm=np.full((2, 2), t), source="uniform")
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Pocket:
+    """A rectangular pocket milled into the back face of the wall.
+
+    Parameters
+    ----------
+    x_mm : (float, float)
+        Extent along the length (lo, hi), workpiece frame. [mm]
+    y_mm : (float, float)
+        Extent along the height (lo, hi), workpiece frame. [mm]
+    floor_mm : float
+        Wall thickness left at the pocket floor. [mm]
+    name : str
+        Name for messages (e.g. "pockets[0]"). [-]
+    """
+
+    x_mm: tuple
+    y_mm: tuple
+    floor_mm: float
+    name: str = "pocket"
+
+    def __post_init__(self):
+        for key in ("x_mm", "y_mm"):
+            value = getattr(self, key)
+            try:
+                lo, hi = (float(v) for v in value)
+            except (TypeError, ValueError):
+                raise InvalidParameterError(f"{self.name}: {key} must be two numbers (lo, hi) [mm], "
+                                            f"got {value!r}") from None
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise InvalidParameterError(f"{self.name}: {key} must be finite with lo < hi [mm], got {value!r}")
+            object.__setattr__(self, key, (lo, hi))
+        f = self.floor_mm
+        if not (isinstance(f, (int, float)) and math.isfinite(f) and f > 0):
+            raise InvalidParameterError(f"{self.name}: floor_mm must be > 0 mm (a floor of 0 is a hole through "
+                                        f"the wall), got {f!r}")
+
+    def check_on(self, wall: Wall, thickness_mm: float) -> None:
+        """Raise unless the pocket lies on ``wall`` and leaves a floor thinner than ``thickness_mm``."""
+        (x0, x1), (y0, y1) = self.x_mm, self.y_mm
+        tol = 1e-9
+        if x0 < -wall.length_mm - tol or x1 > tol or y0 < -wall.height_mm - tol or y1 > tol:
+            raise InvalidParameterError(
+                f"{self.name}: x_mm=[{x0:g}, {x1:g}], y_mm=[{y0:g}, {y1:g}] does not lie on the wall ({wall.extent})")
+        if self.floor_mm >= thickness_mm:
+            raise InvalidParameterError(f"{self.name}: floor_mm={self.floor_mm:g} mm is not thinner than the wall "
+                                        f"({thickness_mm:g} mm there): nothing is removed")
+
+
+def pocketed_thickness(wall: Wall, pockets, *, base: ThicknessField | None = None) -> ThicknessField:
+    """Thickness field of a wall with rectangular pockets milled into its back face.
+
+    Inside a pocket the thickness is its ``floor_mm``; where pockets overlap, the thinnest floor
+    wins. The field is bilinear on a grid through every pocket edge, with a ramp of
+    :data:`POCKET_STEP_MM` for each side wall (a step, for the plate's quadrature).
+
+    Parameters
+    ----------
+    wall : Wall
+        The wall (its ``thickness_mm`` outside the pockets). [-]
+    pockets : sequence of Pocket or dict
+        The pockets; a dict takes the keys ``x_mm``, ``y_mm``, ``floor_mm``. [-]
+    base : ThicknessField or None
+        Thickness before the pockets; None = uniform ``wall.thickness_mm``. (A base field
+        is sampled at the grid points only.) [mm]
+
+    Returns
+    -------
+    ThicknessField
+
+    Raises
+    ------
+    InvalidParameterError
+        A pocket off the wall, or a floor >= the wall thickness or <= 0 (the message names
+        the pocket).
+    """
+    items = []
+    for n, p in enumerate(pockets):
+        if isinstance(p, dict):
+            unknown = sorted(set(p) - {"x_mm", "y_mm", "floor_mm"})
+            if unknown:
+                raise InvalidParameterError(f"pockets[{n}]: unknown key {unknown[0]!r} (keys: x_mm, y_mm, floor_mm)")
+            missing = [k for k in ("x_mm", "y_mm", "floor_mm") if k not in p]
+            if missing:
+                raise InvalidParameterError(f"pockets[{n}]: missing key {missing[0]!r}")
+            p = Pocket(name=f"pockets[{n}]", **p)
+        elif not isinstance(p, Pocket):
+            raise InvalidParameterError(f"pockets[{n}] must be a Pocket or a dict, got {type(p).__name__}")
+        items.append(p)
+    d = POCKET_STEP_MM
+    xs = [-wall.length_mm, 0.0]
+    ys = [-wall.height_mm, 0.0]
+    for p in items:
+        xs += [p.x_mm[0] - d, p.x_mm[0], p.x_mm[1], p.x_mm[1] + d]
+        ys += [p.y_mm[0] - d, p.y_mm[0], p.y_mm[1], p.y_mm[1] + d]
+    if base is not None:
+        xs += list(base.x_mm)
+        ys += list(base.y_mm)
+    x = _grid_points(xs, -wall.length_mm, 0.0)
+    y = _grid_points(ys, -wall.height_mm, 0.0)
+    X, Y = np.meshgrid(x, y)
+    t = np.full(X.shape, wall.thickness_mm) if base is None else base.at(X, Y)
+    for p in items:
+        inside = (X >= p.x_mm[0]) & (X <= p.x_mm[1]) & (Y >= p.y_mm[0]) & (Y <= p.y_mm[1])
+        p.check_on(wall, float(t[inside].min()) if inside.any() else wall.thickness_mm)
+        t = np.where(inside, np.minimum(t, p.floor_mm), t)
+    source = "uniform" if base is None else base.source
+    return ThicknessField(x_mm=x, y_mm=y, thickness_mm=t,
+                          source=f"{source} with {len(items)} pocket(s)" if items else source,
+                          breaks_x_mm=tuple(v for p in items for v in p.x_mm) + (base.breaks_x_mm if base else ()),
+                          breaks_y_mm=tuple(v for p in items for v in p.y_mm) + (base.breaks_y_mm if base else ()))
+
+
+def _grid_points(values, lo: float, hi: float) -> np.ndarray:
+    """Sorted distinct grid points within [lo, hi] (points closer than 1e-9 mm merged). [mm]"""
+    v = np.unique(np.clip(np.asarray(values, dtype=float), lo, hi))
+    return v[np.concatenate(([True], np.diff(v) > 1e-9))]
