@@ -21,7 +21,7 @@ import numpy as np
 
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
-__all__ = ["Wall", "StiffnessMap", "ScaledStiffnessMap", "CLAMP_EDGES", "FE_DAMPING_MODELS",
+__all__ = ["Wall", "StiffnessMap", "ScaledStiffnessMap", "looks_like_metres", "CLAMP_EDGES", "FE_DAMPING_MODELS",
            "TRUST_BAND_THICKNESSES"]
 
 #: Points this close outside the wall (rounding in a path or a file) are accepted. [mm]
@@ -141,12 +141,19 @@ class Wall:
 
     def _refuse_metres(self, x: np.ndarray, y: np.ndarray) -> None:
         """Refuse query points that look like metres: all within 1/1000 of the wall from its corner."""
-        if x.size == 0 or self.length_mm < _METRE_CHECK_MIN_LENGTH_MM or not (np.any(x) or np.any(y)):
-            return
-        if np.max(-x) <= self.length_mm / 1000.0 and np.max(-y) <= self.height_mm / 1000.0:
+        if looks_like_metres(self, x, y):
             raise OutOfDomainError(
                 f"point(s) (x={x.reshape(-1)[0]:g}, y={y.reshape(-1)[0]:g}) look like metres: every point lies "
                 f"within 1/1000 of the wall from its top-right corner; give them in mm ({self.extent})")
+
+
+def looks_like_metres(wall: Wall, x_mm, y_mm) -> bool:
+    """True when every point lies within 1/1000 of the wall's extent from its top-right corner
+    (and not all at the corner itself) on a wall given in mm: points typed in metres. [-]"""
+    x, y = np.asarray(x_mm, dtype=float), np.asarray(y_mm, dtype=float)
+    if x.size == 0 or wall.length_mm < _METRE_CHECK_MIN_LENGTH_MM or not (np.any(x) or np.any(y)):
+        return False
+    return bool(np.max(-x) <= wall.length_mm / 1000.0 and np.max(-y) <= wall.height_mm / 1000.0)
 
 
 class StiffnessMap(ABC):

@@ -142,7 +142,8 @@ class PlateModel:
         translation. [N/mm per mm]
     quadrature_subdivisions : int or None
         Sub-cells per direction of the composite quadrature of each element; None = 1 for a
-        uniform wall, :data:`DEFAULT_QUADRATURE_SUBDIVISIONS` for a non-uniform thickness. [-]
+        uniform wall or a field with break lines (pockets), :data:`DEFAULT_QUADRATURE_SUBDIVISIONS`
+        for another non-uniform thickness (STL). [-]
 
     The clamped edges are ``wall.clamped``; the base springs need "bottom" among them.
     """
@@ -203,8 +204,10 @@ class PlateModel:
         """Sub-cells per direction of the element quadrature actually used. [-]"""
         if self.quadrature_subdivisions is not None:
             return int(self.quadrature_subdivisions)
-        uniform = self.thickness is None or self.thickness.is_uniform()
-        return 1 if uniform else DEFAULT_QUADRATURE_SUBDIVISIONS
+        t = self.thickness
+        # a field with break lines is smooth between them (mesh lines sit on them): 4 x 4 Gauss suffices
+        plain = t is None or t.is_uniform() or bool(t.breaks_x_mm or t.breaks_y_mm)
+        return 1 if plain else DEFAULT_QUADRATURE_SUBDIVISIONS
 
     def thickness_at(self, x_mm, y_mm) -> np.ndarray:
         if self.thickness is None:

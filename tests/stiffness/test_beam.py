@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_element_stiffness, beam_height_profile,
                             beam_static_compliance)
-from stiffness.maps import Wall
+from stiffness.maps import Wall, looks_like_metres
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 WALL = Wall()
@@ -89,7 +89,7 @@ def test_properties_linear_in_E_cubic_in_thickness(E, t, y):
 @settings(deadline=None, max_examples=25)
 @given(st.floats(-250.0, 0.0), st.floats(-101.6, 0.0), st.integers(1, 40))
 def test_properties_positive_finite_with_spring(x, y, n):
-    assume(not _looks_like_metres(x, y))
+    assume(not looks_like_metres(Wall(), x, y))   # refused as metres
     k = BeamStiffnessMap(BeamModel(n_elements=n)).stiffness_N_per_mm(x, y)
     assert np.isfinite(k) and k > 0
 
@@ -97,7 +97,7 @@ def test_properties_positive_finite_with_spring(x, y, n):
 @settings(deadline=None, max_examples=15)
 @given(st.floats(-250.0, 0.0), st.floats(-101.6, 0.0))
 def test_unit_invariance_mm_vs_m(x, y):
-    assume(not _looks_like_metres(x, y))
+    assume(not looks_like_metres(Wall(), x, y))   # refused as metres
     # the same beam in metres/pascals: k [N/m] = 1000 k [N/mm]; no hidden unit constant
     m_mm = BeamStiffnessMap(BeamModel())
     wall_m = Wall(length_mm=0.25, height_mm=0.1016, thickness_mm=0.0095, youngs_modulus_MPa=70e9,
@@ -138,8 +138,3 @@ def test_bad_wall(kwargs):
 def test_point_outside_wall():
     with pytest.raises(OutOfDomainError, match="outside the wall"):
         BeamStiffnessMap().stiffness_N_per_mm(-10.0, -120.0)
-
-
-def _looks_like_metres(x, y):
-    """Points within 1/1000 of the thesis wall from its corner are refused as metres (stiffness.maps)."""
-    return -x <= 0.25 and -y <= 0.1016 and (x != 0 or y != 0)

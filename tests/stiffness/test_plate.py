@@ -8,7 +8,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from stiffness.beam import BeamModel, BeamStiffnessMap
-from stiffness.maps import Wall
+from stiffness.maps import Wall, looks_like_metres
 from stiffness.plate import PlateModel, PlateStiffnessMap, hermite_1d, top_edge_line_stiffness
 from stiffness.thickness import ThicknessField, uniform_thickness
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
@@ -144,7 +144,7 @@ def test_properties_linear_in_E_cubic_in_thickness(E, t):
 @settings(deadline=None, max_examples=25)
 @given(st.floats(-250.0, 0.0), st.floats(-101.0, 0.0))
 def test_positive_and_finite_off_the_clamp(plate10, x, y):
-    assume(not _looks_like_metres(x, y))
+    assume(not looks_like_metres(Wall(), x, y))   # refused as metres
     k = plate10.stiffness_N_per_mm(x, y)
     assert np.isfinite(k) and k > 0
 
@@ -152,7 +152,7 @@ def test_positive_and_finite_off_the_clamp(plate10, x, y):
 @settings(deadline=None, max_examples=10)
 @given(st.floats(-250.0, 0.0), st.floats(-101.0, 0.0))
 def test_unit_invariance_mm_vs_m(plate10, x, y):
-    assume(not _looks_like_metres(x, y))
+    assume(not looks_like_metres(Wall(), x, y))   # refused as metres
     wall_m = Wall(length_mm=0.25, height_mm=0.1016, thickness_mm=0.0095, youngs_modulus_MPa=7e10,
                   density_t_per_mm3=2700.0)
     metres = _metre_plate(wall_m)
@@ -204,8 +204,3 @@ def test_thickness_field_with_hole_rejected():
 def test_point_outside(plate10):
     with pytest.raises(OutOfDomainError, match="outside the wall"):
         plate10.stiffness_N_per_mm(10.0, -6.0)
-
-
-def _looks_like_metres(x, y):
-    """Points within 1/1000 of the thesis wall from its corner are refused as metres (stiffness.maps)."""
-    return -x <= 0.25 and -y <= 0.1016 and (x != 0 or y != 0)

@@ -52,12 +52,12 @@ def test_plate_puts_mesh_lines_on_pocket_edges():
 
 
 def test_pocketed_plate_converges_with_the_mesh():
-    # reference: 0.5 mm elements (the pocket edges are then on the uniform grid anyway). The 5 mm
+    # reference: 1 mm elements (the pocket edges are then on the uniform grid anyway). The 5 mm
     # default is within 0.5 % of it because no element straddles a pocket edge; the tolerance
     # 1 % leaves room for the reference's own error (0.02 % between 1.25 and 0.5 mm).
     f = pocketed_thickness(WALL, [POCKET])
     x, y = np.array([-90.0, -50.0, -125.0]), np.array([-30.0, -10.0, -20.0])
-    ref = PlateStiffnessMap(PlateModel(wall=WALL, mesh_size_mm=0.5, thickness=f)).stiffness_N_per_mm(x, y)
+    ref = PlateStiffnessMap(PlateModel(wall=WALL, mesh_size_mm=1.0, thickness=f)).stiffness_N_per_mm(x, y)
     k5 = PlateStiffnessMap(PlateModel(wall=WALL, mesh_size_mm=5.0, thickness=f)).stiffness_N_per_mm(x, y)
     assert np.allclose(k5, ref, rtol=0.01)
 

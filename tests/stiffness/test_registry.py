@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from stiffness import available_maps, build_map
-from stiffness.maps import StiffnessMap
+from stiffness.maps import StiffnessMap, Wall, looks_like_metres
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 @pytest.mark.parametrize("name", available_maps())
@@ -35,6 +35,7 @@ def test_option_not_taken():
 @settings(deadline=None, max_examples=15)
 @given(st.sampled_from(available_maps()), st.floats(-250.0, 0.0), st.floats(-101.0, 0.0))
 def test_every_model_positive_finite_off_the_clamp(name, x, y):
+    assume(not looks_like_metres(Wall(), x, y))   # refused as metres (test_clamps)
     k = _cached(name).stiffness_N_per_mm(x, y)
     assert np.isfinite(k) and k > 0
 
