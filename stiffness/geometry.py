@@ -16,7 +16,11 @@ Thickness by ray casting. For each point of a grid over the wall face we cast
 a ray along +Zw and sum sign(n_z)·z over every crossing of the mesh surface
 (n the outward face normal): entering the solid through a face with n_z < 0
 and leaving through n_z > 0, the sum is the length of material on the ray,
-so walls with pockets, steps or several layers are measured correctly. The
+so walls with pockets and steps are measured correctly. A ray that enters
+and leaves more than once (two ribs, a hollow) is refused with the place
+where it happens: the plate model is one plate, and summing the material of
+two ribs would make a wall about four times too stiff. The wall must be flat
+(its front or back face within a tolerance of a plane normal to Zw). The
 mesh must be watertight, consistently wound and outward oriented (positive
 volume); anything else is rejected with a message saying which. Grid points
 are offset by a few 1e-7 of the cell size so that rays do not run exactly
@@ -238,18 +242,31 @@ def validate_solid_mesh(mesh, name: str = "mesh") -> None:
         raise InputFileError(f"{name}: mesh is mis-oriented (normals point inward, volume {mesh.volume:g} mm^3)")
 
 
-def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = THICKNESS_GRID_MM,
+def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, scale: float = 1.0, offset_mm=(0.0, 0.0, 0.0),
+                              spacing_mm: float = THICKNESS_GRID_MM, flatness_tolerance_mm: float | None = None,
                               name: str = "mesh") -> ThicknessField:
     """Wall thickness on a grid over the wall face, by ray casting along Zw.
+
+    The mesh is placed in the workpiece frame as ``vertices * scale + offset_mm``. Every ray
+    must cross the solid exactly once (enter and leave once): a ray through two ribs or a
+    hollow is refused, never summed. The wall must be flat: the front or the back face must
+    lie within ``flatness_tolerance_mm`` of a plane normal to Zw.
 
     Parameters
     ----------
     mesh : trimesh.Trimesh
-        Watertight solid in the workpiece frame. [mm]
+        Watertight solid (any units; see ``scale``). [-]
     wall : Wall
         The wall whose face is sampled (x in [-length, 0], y in [-height, 0]). [-]
+    scale : float
+        Factor from the mesh's units to mm (1000 for a mesh in metres, 25.4 for inches). [mm/unit]
+    offset_mm : (float, float, float)
+        Translation applied after scaling. [mm]
     spacing_mm : float
         Grid spacing; samples sit at cell centres. [mm]
+    flatness_tolerance_mm : float or None
+        Largest deviation of the flatter face from a plane normal to Zw; None = 10 % of the
+        median thickness. [mm]
     name : str
         Name for messages (the file). [-]
 
@@ -260,13 +277,21 @@ def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = 
     Raises
     ------
     InputFileError
-        Mesh not a valid solid.
+        Mesh not a valid solid, or a ray crosses the part more than once (ribs, a hollow).
     InvalidParameterError
-        The wall region has holes (rays that meet no material).
+        The placed mesh does not cover the wall (the message gives its bounds and a
+        scale/offset that would place it), the wall region has holes, or it is not flat.
     """
     validate_solid_mesh(mesh, name)
     if not (math.isfinite(spacing_mm) and spacing_mm > 0):
         raise InvalidParameterError(f"thickness grid spacing must be > 0 mm, got {spacing_mm!r}")
+    if not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
+        raise InvalidParameterError(f"{name}: mesh scale must be > 0, got {scale!r}")
+    offset = np.asarray(offset_mm, dtype=float).reshape(-1)
+    if offset.size != 3 or not np.all(np.isfinite(offset)):
+        raise InvalidParameterError(f"{name}: offset_mm must be three finite numbers [mm], got {offset_mm!r}")
+    vertices = np.asarray(mesh.vertices, dtype=float) * scale + offset
+    _check_coverage(np.asarray(mesh.vertices, dtype=float), vertices, wall, scale, offset, name)
     nx = max(1, math.ceil(wall.length_mm / spacing_mm))
     ny = max(1, math.ceil(wall.height_mm / spacing_mm))
     if nx * ny > MAX_THICKNESS_CELLS:
@@ -278,8 +303,11 @@ def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = 
     ys = -wall.height_mm + (np.arange(ny) + 0.5) * dy + math.sqrt(3) * 1e-7 * dy
     thick = np.zeros((ny, nx))
     hits = np.zeros((ny, nx), dtype=int)
-    tri = mesh.vertices[mesh.faces]                          # (nt, 3, 3)
-    nz = mesh.face_normals[:, 2]
+    z_back = np.full((ny, nx), np.inf)
+    z_front = np.full((ny, nx), -np.inf)
+    tri = vertices[np.asarray(mesh.faces)]                   # (nt, 3, 3)
+    nz = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])[:, 2]
+    nz = nz / np.maximum(np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1), 1e-300)
     keep = np.abs(nz) > 1e-12                                 # faces parallel to the rays are never crossed
     tri, nz = tri[keep], nz[keep]
     lo, hi = tri[:, :, :2].min(axis=1), tri[:, :, :2].max(axis=1)
@@ -305,8 +333,11 @@ def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = 
         l2 = ((b[:, 0] - a[:, 0]) * (py - a[:, 1]) - (px - a[:, 0]) * (b[:, 1] - a[:, 1])) / det
         inside = (l1 >= 0) & (l2 >= 0) & (l1 + l2 <= 1)
         z = a[:, 2] + l1 * (b[:, 2] - a[:, 2]) + l2 * (c[:, 2] - a[:, 2])
-        np.add.at(thick, (jj[inside], ii[inside]), np.sign(nz[f[inside]]) * z[inside])
-        np.add.at(hits, (jj[inside], ii[inside]), 1)
+        cell = (jj[inside], ii[inside])
+        np.add.at(thick, cell, np.sign(nz[f[inside]]) * z[inside])
+        np.add.at(hits, cell, 1)
+        np.minimum.at(z_back, cell, z[inside])
+        np.maximum.at(z_front, cell, z[inside])
     if np.any(hits % 2):
         raise InputFileError(f"{name}: some rays cross the surface an odd number of times; the mesh is not a "
                              f"closed solid over the wall")
@@ -314,9 +345,83 @@ def thickness_field_from_mesh(mesh, wall: Wall = Wall(), *, spacing_mm: float = 
     if np.any(empty):
         j, i = np.argwhere(empty)[0]
         raise InvalidParameterError(
-            f"{name}: no material at (x={xs[i]:.3g}, y={ys[j]:.3g}) mm of the wall (the mesh does not cover the "
-            f"wall x in [-{wall.length_mm:g}, 0], y in [-{wall.height_mm:g}, 0] mm, or the wall has a hole)")
+            f"{name}: no material at (x={xs[i]:.3g}, y={ys[j]:.3g}) mm of the wall (the wall has a hole there, "
+            f"or the mesh does not cover {wall.extent})")
+    multiple = hits > 2
+    if np.any(multiple):
+        j, i = np.argwhere(multiple)[0]
+        raise InputFileError(
+            f"{name}: the ray through (x={xs[i]:.4g}, y={ys[j]:.4g}) mm crosses the part {hits[j, i] // 2} times "
+            f"(material {thick[j, i]:.4g} mm spread over {z_front[j, i] - z_back[j, i]:.4g} mm: ribs or a hollow) "
+            f"at {int(multiple.sum())} of {multiple.size} grid points; a single plate cannot represent it and the "
+            f"thicknesses are not summed - model one rib at a time")
+    _check_flat(xs, ys, z_back, z_front, thick, flatness_tolerance_mm, name)
     return ThicknessField(x_mm=xs, y_mm=ys, thickness_mm=thick, source=name)
+
+
+#: Unit factors to mm the placement hint snaps to (m, inch, cm, mm, and the inverse of m). [mm/unit]
+_UNIT_SCALES = (1000.0, 25.4, 10.0, 1.0, 0.001)
+
+
+def _check_coverage(raw: np.ndarray, placed: np.ndarray, wall: Wall, scale: float, offset: np.ndarray,
+                    name: str) -> None:
+    """Raise when the placed mesh's bounds do not cover the wall, with its bounds and a placement hint."""
+    lo, hi = placed.min(axis=0), placed.max(axis=0)
+    tol = 1e-6 * max(wall.length_mm, wall.height_mm)
+    if lo[0] <= -wall.length_mm + tol and hi[0] >= -tol and lo[1] <= -wall.height_mm + tol and hi[1] >= -tol:
+        return
+    rlo, rhi = raw.min(axis=0), raw.max(axis=0)
+    extent = rhi - rlo
+    hints = []
+    thin = int(np.argmin(extent))
+    if thin != 2:
+        hints.append(f"its thinnest extent is along {'XYZ'[thin]}, not Z: rotate it so the thickness is along Zw")
+    ratio = wall.length_mm / extent[0] if extent[0] > 0 else 1.0
+    near = [u for u in _UNIT_SCALES if abs(ratio / u - 1.0) < 0.05]
+    s = near[0] if near else ratio
+    off = np.array([-s * rhi[0], -s * rhi[1], -s * rlo[2]])
+    hints.append(f"to put its right end at Xw = 0, its top at Yw = 0 and its back face at Zw = 0: "
+                 f"scale = {s:.6g}, offset_mm = [{off[0]:.6g}, {off[1]:.6g}, {off[2]:.6g}]"
+                 + ("" if near else f" (mesh length {extent[0]:.6g} units vs wall length {wall.length_mm:g} mm)"))
+    raise InvalidParameterError(
+        f"{name}: the mesh does not cover the wall: placed with scale = {scale:g}, offset_mm = "
+        f"[{offset[0]:g}, {offset[1]:g}, {offset[2]:g}] its bounds are x [{lo[0]:.6g}, {hi[0]:.6g}], "
+        f"y [{lo[1]:.6g}, {hi[1]:.6g}], z [{lo[2]:.6g}, {hi[2]:.6g}] mm, the wall needs {wall.extent}; "
+        + "; ".join(hints))
+
+
+def _plane_deviation(xs: np.ndarray, ys: np.ndarray, z: np.ndarray):
+    """Least-squares plane z = a + b x + c y over the grid: (max |residual| [mm], where, slopes (b, c))."""
+    X, Y = np.meshgrid(xs, ys)
+    A = np.column_stack([np.ones(X.size), X.reshape(-1), Y.reshape(-1)])
+    coef, *_ = np.linalg.lstsq(A, z.reshape(-1), rcond=None)
+    r = np.abs(z.reshape(-1) - A @ coef)
+    k = int(np.argmax(r))
+    return float(r[k]), (float(X.reshape(-1)[k]), float(Y.reshape(-1)[k])), coef[1:]
+
+
+#: Largest tilt of the flat face against the wall plane (Xw, Yw) before the mesh is refused. [rad]
+_MAX_TILT_RAD = math.radians(1.0)
+
+
+def _check_flat(xs, ys, z_back, z_front, thick, tolerance_mm, name) -> None:
+    """Refuse a curved or tilted wall: neither face within the tolerance of a plane normal to Zw."""
+    tol = 0.1 * float(np.median(thick)) if tolerance_mm is None else float(tolerance_mm)
+    if not (math.isfinite(tol) and tol >= 0):
+        raise InvalidParameterError(f"{name}: flatness tolerance must be >= 0 mm, got {tolerance_mm!r}")
+    faces = {"back": _plane_deviation(xs, ys, z_back), "front": _plane_deviation(xs, ys, z_front)}
+    face, (dev, (x, y), slope) = min(faces.items(), key=lambda kv: kv[1][0])
+    if dev > tol:
+        other = faces["front" if face == "back" else "back"]
+        raise InvalidParameterError(
+            f"{name}: the wall is not flat: its flatter ({face}) face deviates from a plane by {dev:.3g} mm at "
+            f"(x={x:.4g}, y={y:.4g}) mm (the other by {other[0]:.3g} mm), more than the tolerance {tol:.3g} mm; "
+            f"the flat-plate model cannot represent a curved wall")
+    tilt = math.atan(float(np.hypot(*slope)))
+    if tilt > _MAX_TILT_RAD:
+        raise InvalidParameterError(
+            f"{name}: the wall's {face} face is tilted by {math.degrees(tilt):.3g} deg against the Xw-Yw plane; "
+            f"place the mesh with the wall normal along Zw (thickness is measured along Zw)")
 
 
 # Viridis at 9 stops (matplotlib's colormap data), so colouring a mesh needs no matplotlib.

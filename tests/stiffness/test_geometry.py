@@ -113,7 +113,7 @@ def test_degenerate_mesh_rejected():
 def test_mesh_not_covering_wall_rejected():
     small = trimesh.creation.box(extents=[10, 10, 9.5])
     small.apply_translation([-125, -50, 4.75])
-    with pytest.raises(InvalidParameterError, match="no material"):
+    with pytest.raises(InvalidParameterError, match="does not cover the wall"):
         thickness_field_from_mesh(small)
 
 
