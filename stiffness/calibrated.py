@@ -70,9 +70,12 @@ from stiffness.thickness import ThicknessField
 from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["CalibrationResult", "CalibratedStiffnessMap", "calibrate_plate", "calibrated_map",
-           "calibrated_plate_model", "PARAMETER_NAMES", "DEFAULT_FREE", "COMPLIANCE_RESOLUTION_MM_PER_N"]
+           "calibrated_plate_model", "PARAMETER_NAMES", "FREE_NAMES", "DEFAULT_FREE", "COMPLIANCE_RESOLUTION_MM_PER_N",
+           "DEFAULT_RELATIVE_UNCERTAINTY", "CORRELATION_LIMIT"]
 
 PARAMETER_NAMES = ("modulus_scale", "clamp_compliance_center", "clamp_compliance_edge")
+#: Names ``free`` accepts: the three above, or "clamp_compliance" (one compliance along the whole clamp).
+FREE_NAMES = PARAMETER_NAMES + ("clamp_compliance",)
 #: Parameters fitted by default (see the module docstring for the choice).
 DEFAULT_FREE = ("modulus_scale",)
 #: Compliance floor that stands for "rigid" in the clamp spring (relative to H/D). [-]
@@ -104,6 +107,11 @@ def calibrated_plate_model(wall: Wall, parameters, *, mesh_size_mm: float = DEFA
     D0 = wall.youngs_modulus_MPa * wall.thickness_mm**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
     H, L = wall.height_mm, wall.length_mm
     model_wall = dataclasses.replace(wall, youngs_modulus_MPa=wall.youngs_modulus_MPa * scale)
+    if "bottom" not in wall.clamped:   # no bottom clamp, no clamp spring: only the modulus scale applies
+        if c_c or c_e:
+            raise InvalidParameterError("clamp compliances need a clamped bottom edge; this wall is clamped on "
+                                        f"{', '.join(wall.clamped)}")
+        return PlateModel(wall=model_wall, mesh_size_mm=mesh_size_mm, thickness=thickness)
 
     def k_theta(x_mm):
         u2 = (2.0 * (np.asarray(x_mm) + L / 2.0) / L) ** 2
@@ -134,11 +142,13 @@ class CalibrationResult:
     nominal_N_per_mm: np.ndarray
     chi_square: float
     degrees_of_freedom: int
-    compliance_sigma_mm_per_N: float
+    compliance_sigma_mm_per_N: np.ndarray
+    uncertainty: str
     center_edge_ratio: dict
     message: str
     n_evaluations: int
     fit_mesh_size_mm: float
+    warnings: tuple = ()
 
     @property
     def residuals_N_per_mm(self) -> np.ndarray:
@@ -155,10 +165,11 @@ class CalibrationResult:
                 "standard_deviation": dict(self.standard_deviation),
                 "correlation": self.correlation.tolist(), "chi_square": self.chi_square,
                 "degrees_of_freedom": self.degrees_of_freedom,
-                "compliance_sigma_mm_per_N": self.compliance_sigma_mm_per_N,
+                "compliance_sigma_mm_per_N": np.asarray(self.compliance_sigma_mm_per_N).tolist(),
+                "uncertainty": self.uncertainty, "warnings": list(self.warnings),
                 "points": [{"x_mm": float(x), "y_mm": float(y), "measured_N_per_mm": float(m),
                             "calibrated_N_per_mm": float(p), "nominal_plate_N_per_mm": float(n),
-                            "residual_N_per_mm": float(p - m)}
+                            "residual_N_per_mm": float(p - m), "relative_residual": float(p / m - 1.0)}
                            for x, y, m, p, n in zip(self.x_mm, self.y_mm, self.measured_N_per_mm,
                                                     self.predicted_N_per_mm, self.nominal_N_per_mm)],
                 "center_edge_ratio": dict(self.center_edge_ratio), "message": self.message,
@@ -170,17 +181,20 @@ class _FastPlate:
 
     def __init__(self, wall: Wall, mesh_size_mm: float, thickness: ThicknessField | None):
         self.wall = wall
+        self.spring = "bottom" in wall.clamped
         self.base = PlateModel(wall=wall, mesh_size_mm=mesh_size_mm, thickness=thickness,
-                               base_rotation_stiffness_N_per_rad=1.0)
+                               base_rotation_stiffness_N_per_rad=1.0 if self.spring else None)
         self.system = assemble_plate(self.base)
-        self.bending = (self.system.stiffness
-                        - bottom_edge_spring_matrix(self.base, self.system, 1.0)).tocsr()
+        self.bending = self.system.stiffness
+        if self.spring:
+            self.bending = (self.bending - bottom_edge_spring_matrix(self.base, self.system, 1.0)).tocsr()
 
     def map(self, params) -> PlateStiffnessMap:
         model = calibrated_plate_model(self.wall, params, mesh_size_mm=self.base.mesh_size_mm,
                                        thickness=self.base.thickness)
-        K = params[0] * self.bending + bottom_edge_spring_matrix(
-            self.base, self.system, model.base_rotation_stiffness_N_per_rad)
+        K = params[0] * self.bending
+        if self.spring:
+            K = K + bottom_edge_spring_matrix(self.base, self.system, model.base_rotation_stiffness_N_per_rad)
         return PlateStiffnessMap(model, system=dataclasses.replace(self.system, stiffness=K.tocsr()))
 
 
@@ -190,83 +204,106 @@ COMPLIANCE_RESOLUTION_MM_PER_N = 1e-4
 #: Mesh of the fit: point stiffness within 0.03 % of a 2.5 mm mesh. [mm]
 FIT_MESH_MM = 10.0
 _BOUNDS = {"modulus_scale": (0.05, 20.0), "clamp_compliance_center": (0.0, 50.0),
-           "clamp_compliance_edge": (0.0, 50.0)}
-_NOMINAL = {"modulus_scale": 1.0, "clamp_compliance_center": 0.0, "clamp_compliance_edge": 0.0}
+           "clamp_compliance_edge": (0.0, 50.0), "clamp_compliance": (0.0, 50.0)}
+_NOMINAL = {"modulus_scale": 1.0, "clamp_compliance_center": 0.0, "clamp_compliance_edge": 0.0,
+            "clamp_compliance": 0.0}
+#: Default standard uncertainty of measured stiffness points given by the user (relative). [-]
+DEFAULT_RELATIVE_UNCERTAINTY = 0.05
 
 
-def calibrate_plate(wall: Wall = Wall(), *, free=PARAMETER_NAMES, x_mm=None, y_mm=None, stiffness_N_per_mm=None,
-                    compliance_resolution_mm_per_N: float = COMPLIANCE_RESOLUTION_MM_PER_N,
-                    fit_mesh_size_mm: float = FIT_MESH_MM,
-                    thickness: ThicknessField | None = None) -> CalibrationResult:
-    """Fit modulus scale and clamp compliance profile to measured stiffness points.
+def calibrate_plate(wall: Wall = Wall(), x_mm=None, y_mm=None, stiffness_N_per_mm=None, *, free=None,
+                    thickness: ThicknessField | None = None, relative_uncertainty: float | None = None,
+                    compliance_resolution_mm_per_N: float | None = None,
+                    fit_mesh_size_mm: float = FIT_MESH_MM) -> CalibrationResult:
+    """Fit modulus scale and clamp compliance to measured stiffness points of any wall.
 
     Residuals are in compliance (the measured quantity: deflection per force), weighted by
-    the measurement's rounding, sigma = resolution / sqrt(12) (uniform rounding error).
+    the measurement uncertainty: either a relative uncertainty of each measured value
+    (default :data:`DEFAULT_RELATIVE_UNCERTAINTY`, 5 %, for points you give) or, for D.2
+    Table 1 (no points given), its rounding, sigma = resolution / sqrt(12).
 
     Parameters
     ----------
     wall : Wall
-        Nominal wall. [-]
-    free : sequence of str
-        Parameters to fit (subset of :data:`PARAMETER_NAMES`); the others stay nominal
-        (scale 1, rigid clamp). [-]
+        Nominal wall (dimensions, material, clamped edges). [-]
     x_mm, y_mm, stiffness_N_per_mm : array_like or None
-        Measured points; None = D.2 Table 1 from ``calibration_data``. [mm], [N/mm]
-    compliance_resolution_mm_per_N : float
-        Rounding step of the measured compliance. [mm/N]
-    fit_mesh_size_mm : float
-        Plate element size used in the fit. [mm]
+        Measured points, workpiece frame; None = D.2 Table 1 from ``calibration_data``. [mm], [N/mm]
+    free : sequence of str or None
+        Parameters to fit, from :data:`FREE_NAMES`: "modulus_scale"; "clamp_compliance" (one
+        rotational compliance along the whole bottom clamp) or the profile
+        "clamp_compliance_center" / "clamp_compliance_edge". None = all three of
+        :data:`PARAMETER_NAMES` for D.2 Table 1 (today's behaviour), and for given points
+        ("modulus_scale", "clamp_compliance") when the bottom edge is clamped, else
+        ("modulus_scale",). The others stay nominal (scale 1, rigid clamp). [-]
     thickness : ThicknessField or None
         Thickness field of the wall. [mm]
+    relative_uncertainty : float or None
+        Standard uncertainty of each measurement relative to its value. [-]
+    compliance_resolution_mm_per_N : float or None
+        Rounding step of the measured compliance (alternative to ``relative_uncertainty``). [mm/N]
+    fit_mesh_size_mm : float
+        Plate element size used in the fit. [mm]
 
     Returns
     -------
     CalibrationResult
+        With ``warnings`` naming parameters the points do not identify (correlation above
+        :data:`CORRELATION_LIMIT`, no sensitivity, or at a bound).
 
     Raises
     ------
     FitError
         Fewer points than free parameters, or the optimiser failed.
     """
-    free = tuple(free)
-    unknown = [p for p in free if p not in PARAMETER_NAMES]
-    if unknown or not free or len(set(free)) != len(free):
-        raise InvalidParameterError(
-            f"free parameters must be distinct names from {', '.join(PARAMETER_NAMES)}, got {free!r}")
-    if not (math.isfinite(compliance_resolution_mm_per_N) and compliance_resolution_mm_per_N > 0):
-        raise InvalidParameterError(
-            f"compliance_resolution_mm_per_N must be > 0 mm/N, got {compliance_resolution_mm_per_N!r}")
     if x_mm is None and y_mm is None and stiffness_N_per_mm is None:
         x, y, k = measured_points()
+        thesis_points = True
     elif x_mm is None or y_mm is None or stiffness_N_per_mm is None:
         raise InvalidParameterError("calibrate_plate: give x_mm, y_mm and stiffness_N_per_mm together, or none")
     else:
         x, y, k = (np.array(v, dtype=float) for v in np.broadcast_arrays(
             *(np.asarray(v, dtype=float).reshape(-1) for v in (x_mm, y_mm, stiffness_N_per_mm))))
+        thesis_points = False
+    if free is None:
+        free = (PARAMETER_NAMES if thesis_points else
+                ("modulus_scale", "clamp_compliance") if "bottom" in wall.clamped else ("modulus_scale",))
+    free = tuple(free)
+    unknown = [p for p in free if p not in FREE_NAMES]
+    if unknown or not free or len(set(free)) != len(free):
+        raise InvalidParameterError(
+            f"free parameters must be distinct names from {', '.join(FREE_NAMES)}, got {free!r}")
+    if "clamp_compliance" in free and set(free) & {"clamp_compliance_center", "clamp_compliance_edge"}:
+        raise InvalidParameterError("free: clamp_compliance (uniform) excludes clamp_compliance_center/_edge")
+    if set(free) - {"modulus_scale"} and "bottom" not in wall.clamped:
+        raise InvalidParameterError(f"free: the clamp compliance is a spring along the bottom clamp, and this wall "
+                                    f"is clamped on {', '.join(wall.clamped)} only; fit modulus_scale alone")
     if np.any(~np.isfinite(k)) or np.any(k <= 0):
         raise InvalidParameterError("measured stiffness must be finite and > 0 N/mm")
     wall.check_points(x, y)
     if x.size < len(free):
         raise FitError(f"calibration of {len(free)} parameters needs at least {len(free)} measured points, "
                        f"got {x.size}")
-    sigma = compliance_resolution_mm_per_N / math.sqrt(12.0)
+    sigma, uncertainty = _compliance_sigma(k, thesis_points, relative_uncertainty, compliance_resolution_mm_per_N)
     fast = _FastPlate(wall, fit_mesh_size_mm, thickness)
-    index = [PARAMETER_NAMES.index(p) for p in free]
 
     def full(p):
-        values = np.array([_NOMINAL[n] for n in PARAMETER_NAMES])
-        values[index] = p
-        return values
+        values = dict(_NOMINAL)
+        values.update(zip(free, p))
+        if "clamp_compliance" in free:   # one compliance along the whole clamp
+            values["clamp_compliance_center"] = values["clamp_compliance_edge"] = values["clamp_compliance"]
+        return np.array([values[n] for n in PARAMETER_NAMES])
 
     def residual(p):
         return (1.0 / fast.map(full(p)).stiffness_N_per_mm(x, y) - 1.0 / k) / sigma
 
-    nominal = fast.map(full([_NOMINAL[n] for n in free])).stiffness_N_per_mm(x, y)
+    nominal_map = fast.map(full([_NOMINAL[n] for n in free]))
+    nominal = nominal_map.stiffness_N_per_mm(x, y)
     start = {"modulus_scale": float(np.mean(k / nominal)), "clamp_compliance_center": 0.05,
-             "clamp_compliance_edge": 0.2}
+             "clamp_compliance_edge": 0.2, "clamp_compliance": 0.1}
     lower = [_BOUNDS[n][0] for n in free]
     upper = [_BOUNDS[n][1] for n in free]
-    sol = scipy.optimize.least_squares(residual, [start[n] for n in free], bounds=(lower, upper),
+    x0 = np.clip([start[n] for n in free], np.array(lower) * 1.001, np.array(upper) * 0.999)
+    sol = scipy.optimize.least_squares(residual, x0, bounds=(lower, upper),
                                        x_scale=0.1, diff_step=1e-4, xtol=1e-10, ftol=1e-12)
     if not sol.success:
         raise FitError(f"calibration did not converge: {sol.message}")
@@ -287,23 +324,88 @@ def calibrate_plate(wall: Wall = Wall(), *, free=PARAMETER_NAMES, x_mm=None, y_m
         except np.linalg.LinAlgError:
             pass
     at_bound = tuple(free[i] for i in np.flatnonzero(sol.active_mask != 0))
-    std = dict.fromkeys(PARAMETER_NAMES, 0.0)
+    std = dict.fromkeys(FREE_NAMES, 0.0)
     std.update(zip(free, std_free.tolist()))
     fitted = fast.map(params)
     predicted = fitted.stiffness_N_per_mm(x, y)
-    nominal_map = fast.map(np.array([_NOMINAL[n] for n in PARAMETER_NAMES]))
-    ratio = {"calibrated": _center_edge(fitted), "nominal_plate": _center_edge(nominal_map),
-             "x_center_mm": -wall.length_mm / 2, "x_edge_mm": EDGE_X_MM, "y_mm": RATIO_Y_MM}
-    centre = np.argmin(np.abs(x + wall.length_mm / 2))
-    edge = np.argmin(np.abs(x - EDGE_X_MM))
-    ratio["measured"] = float(k[centre] / k[edge])
+    if thesis_points:
+        ratio = {"calibrated": _center_edge(fitted), "nominal_plate": _center_edge(nominal_map),
+                 "x_center_mm": -wall.length_mm / 2, "x_edge_mm": EDGE_X_MM, "y_mm": RATIO_Y_MM}
+        centre = np.argmin(np.abs(x + wall.length_mm / 2))
+        edge = np.argmin(np.abs(x - EDGE_X_MM))
+        ratio["measured"] = float(k[centre] / k[edge])
+    else:
+        ratio = {}
     corr.flags.writeable = False
-    return CalibrationResult(parameters=dict(zip(PARAMETER_NAMES, params.tolist())), free=free, at_bound=at_bound,
+    parameters = dict(zip(PARAMETER_NAMES, params.tolist()))
+    if "clamp_compliance" in free:
+        parameters["clamp_compliance"] = parameters["clamp_compliance_center"]
+    return CalibrationResult(parameters=parameters, free=free, at_bound=at_bound,
                              standard_deviation=std, correlation=corr, x_mm=x, y_mm=y, measured_N_per_mm=k,
-                             predicted_N_per_mm=predicted, nominal_N_per_mm=nominal_map.stiffness_N_per_mm(x, y),
+                             predicted_N_per_mm=predicted, nominal_N_per_mm=nominal,
                              chi_square=float(np.sum(sol.fun**2)), degrees_of_freedom=dof,
-                             compliance_sigma_mm_per_N=sigma, center_edge_ratio=ratio, message=str(sol.message),
-                             n_evaluations=int(sol.nfev), fit_mesh_size_mm=float(fit_mesh_size_mm))
+                             compliance_sigma_mm_per_N=sigma, uncertainty=uncertainty,
+                             center_edge_ratio=ratio, message=str(sol.message),
+                             n_evaluations=int(sol.nfev), fit_mesh_size_mm=float(fit_mesh_size_mm),
+                             warnings=tuple(_identifiability_warnings(free, sol.jac, at_bound, y)))
+
+
+def _compliance_sigma(k: np.ndarray, thesis_points: bool, relative: float | None, resolution: float | None):
+    """Standard uncertainty of each measured compliance [mm/N] and a sentence saying which."""
+    if relative is not None and resolution is not None:
+        raise InvalidParameterError("give relative_uncertainty or compliance_resolution_mm_per_N, not both")
+    if relative is None and resolution is None:
+        if thesis_points:
+            resolution = COMPLIANCE_RESOLUTION_MM_PER_N
+        else:
+            relative = DEFAULT_RELATIVE_UNCERTAINTY
+    if resolution is not None:
+        if not (math.isfinite(resolution) and resolution > 0):
+            raise InvalidParameterError(f"compliance_resolution_mm_per_N must be > 0 mm/N, got {resolution!r}")
+        sigma = np.full(k.shape, resolution / math.sqrt(12.0))
+        return sigma, f"compliance rounded to {resolution:g} mm/N: sigma = {sigma[0]:.3g} mm/N (uniform rounding)"
+    if not (math.isfinite(relative) and relative > 0):
+        raise InvalidParameterError(f"relative_uncertainty must be > 0, got {relative!r}")
+    return relative / k, f"{100 * relative:g} % of each measured value (standard uncertainty)"
+
+
+#: Parameters correlated beyond this (|r|) are reported as not separately identifiable. [-]
+CORRELATION_LIMIT = 0.99
+
+
+def _identifiability_warnings(free, jac: np.ndarray, at_bound, y_mm: np.ndarray) -> list[str]:
+    """Warnings for parameters the points do not identify, from the weighted Jacobian at the optimum."""
+    out = []
+    norms = np.linalg.norm(jac, axis=0)
+    dead = [free[i] for i in np.flatnonzero(norms <= 1e-9 * max(float(norms.max()), 1e-300))]
+    for name in dead:
+        out.append(f"{name} is not identifiable: the measured points are insensitive to it")
+    live = [i for i in range(len(free)) if free[i] not in dead]
+    if len(live) >= 2:
+        Jn = jac[:, live] / norms[live]
+        sv = np.linalg.svd(Jn, compute_uv=False)
+        one_height = np.ptp(y_mm) < 1e-9
+        where = " (all points are at one height)" if one_height else ""
+        if sv[-1] <= 1e-7 * sv[0]:
+            rank = int(np.sum(sv > 1e-7 * sv[0]))
+            names = ", ".join(free[i] for i in live)
+            return out + [f"{names} are not identifiable from these points{where}: they determine only {rank} "
+                          f"combination(s) of them (condition number {sv[0] / max(sv[-1], 1e-300):.3g}); fit fewer "
+                          f"parameters or add points"]
+        cov = np.linalg.inv(Jn.T @ Jn)
+        d = np.sqrt(np.diag(cov))
+        corr = cov / np.outer(d, d)
+        for a in range(len(live)):
+            for b in range(a + 1, len(live)):
+                r = abs(float(corr[a, b]))
+                if r > CORRELATION_LIMIT:
+                    out.append(f"{free[live[a]]} and {free[live[b]]} are not separately identifiable from these "
+                               f"points{where}: correlation {r:.3f} > {CORRELATION_LIMIT}; fix one (e.g. fit "
+                               f"modulus_scale alone) or add points at other heights")
+    for name in at_bound:
+        out.append(f"{name} ended at its bound {_BOUNDS[name]}: the points do not constrain it there "
+                   f"(no two-sided uncertainty)")
+    return out
 
 
 #: Edge point of the centre/edge ratio (the measured P1). [mm]
@@ -348,27 +450,48 @@ def _cached_fit(wall: Wall, free: tuple) -> CalibrationResult:
     return calibrate_plate(wall, free=free)
 
 
-def calibrated_map(wall: Wall = Wall(), *, free=DEFAULT_FREE, mesh_size_mm: float = DEFAULT_PLATE_MESH_MM,
-                   thickness: ThicknessField | None = None) -> CalibratedStiffnessMap:
-    """Calibrate the plate to D.2 Table 1 and return its map (fits of a uniform wall are cached).
+def calibrated_map(wall: Wall = Wall(), *, free=None, mesh_size_mm: float = DEFAULT_PLATE_MESH_MM,
+                   thickness: ThicknessField | None = None, points=None,
+                   relative_uncertainty: float | None = None) -> CalibratedStiffnessMap:
+    """Calibrate the plate to measured points and return its map (D.2 fits of a uniform wall are cached).
 
     Parameters
     ----------
     wall : Wall
         Nominal wall. [-]
-    free : sequence of str
-        Fitted parameters (default :data:`DEFAULT_FREE`). [-]
+    free : sequence of str or None
+        Fitted parameters; None = :data:`DEFAULT_FREE` for D.2 Table 1, the default of
+        :func:`calibrate_plate` for given points. [-]
     mesh_size_mm : float
         Element size of the returned map. [mm]
     thickness : ThicknessField or None
         Thickness field. [mm]
+    points : (x_mm, y_mm, stiffness_N_per_mm) or None
+        The wall's own measured points; None = D.2 Table 1. [mm, mm, N/mm]
+    relative_uncertainty : float or None
+        Measurement uncertainty for given points (default 5 %). [-]
     """
-    result = (_cached_fit(wall, tuple(free)) if thickness is None
-              else calibrate_plate(wall, free=free, thickness=thickness))
+    if points is None:
+        free = DEFAULT_FREE if free is None else free
+        result = (_cached_fit(wall, tuple(free)) if thickness is None
+                  else calibrate_plate(wall, free=free, thickness=thickness))
+    else:
+        x, y, k = _points(points)
+        result = calibrate_plate(wall, x, y, k, free=free, thickness=thickness,
+                                 relative_uncertainty=relative_uncertainty)
     return CalibratedStiffnessMap(result, wall, mesh_size_mm=mesh_size_mm, thickness=thickness)
 
 
-def _build_calibrated(wall, *, mesh_size_mm=None, thickness=None):
+def _points(points):
+    """(x_mm, y_mm, stiffness_N_per_mm) arrays from a 3-sequence; one clear error otherwise."""
+    try:
+        x, y, k = points
+    except (TypeError, ValueError):
+        raise InvalidParameterError("points must be (x_mm, y_mm, stiffness_N_per_mm) arrays") from None
+    return x, y, k
+
+
+def _build_calibrated(wall, *, mesh_size_mm=None, thickness=None, points=None):
     """Registry factory (stiffness.registry)."""
-    return calibrated_map(wall, thickness=thickness,
+    return calibrated_map(wall, thickness=thickness, points=points,
                           mesh_size_mm=DEFAULT_PLATE_MESH_MM if mesh_size_mm is None else mesh_size_mm)

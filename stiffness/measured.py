@@ -22,7 +22,8 @@ import numpy as np
 from stiffness.maps import StiffnessMap, Wall
 from thinwall_base.errors import FitError, InputFileError, InvalidParameterError
 
-__all__ = ["MeasuredStiffnessMap", "measured_map", "measured_points", "fit_polynomial_stiffness"]
+__all__ = ["MeasuredStiffnessMap", "measured_map", "measured_map_from_points", "measured_points",
+           "fit_polynomial_stiffness"]
 
 #: Name of the calibration_data table with the D.2 Table 1 measurements.
 MEASURED_TABLE = "stiffness_measured"
@@ -183,3 +184,22 @@ def measured_map(wall: Wall = Wall(), degree: int = 2, *, x_mm=None, stiffness_N
     if x_mm is None:
         x_mm, y, stiffness_N_per_mm = measured_points()
     return MeasuredStiffnessMap(x_mm, stiffness_N_per_mm, wall=wall, degree=degree, y_mm=y)
+
+
+def measured_map_from_points(wall: Wall = Wall(), degree: int = 2, points=None) -> MeasuredStiffnessMap:
+    """The measured map through ``points`` = (x_mm, y_mm, stiffness_N_per_mm) of this wall; None = D.2 Table 1.
+
+    The points are checked against the wall (in mm, on it). The map is a polynomial in x only:
+    points at several heights are fitted together, as if the stiffness did not vary over the
+    height (the separable map adds the height dependence). [mm, mm, N/mm]
+    """
+    if points is None:
+        return measured_map(wall, degree)
+    try:
+        x, y, k = (np.asarray(v, dtype=float).reshape(-1) for v in points)
+    except (TypeError, ValueError):
+        raise InvalidParameterError("points must be (x_mm, y_mm, stiffness_N_per_mm) arrays") from None
+    if not (x.size == y.size == k.size):
+        raise InvalidParameterError(f"points: {x.size} x, {y.size} y and {k.size} stiffness values")
+    wall.check_points(x, y)
+    return MeasuredStiffnessMap(x, k, wall=wall, degree=degree, y_mm=y)

@@ -308,11 +308,12 @@ def _edge_spring(spring: EdgeSpring, x_nodes: np.ndarray, ny: int, kind: str, n:
     edge = np.stack([bottom[:-1] + first, bottom[:-1] + second, bottom[1:] + first, bottom[1:] + second], axis=1)
     if dof_map is not None:
         edge = dof_map[edge]
-        if np.any(edge < 0):
+        if np.all(edge < 0):
             raise InvalidParameterError(f"bottom-edge {kind} DOFs are clamped in this plate system")
-    ks = _edge_spring_matrix(spring, x_nodes)
-    return scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
-                                                     np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+    ks = _edge_spring_matrix(spring, x_nodes).reshape(-1)
+    rows, cols = np.repeat(edge, 4, axis=1).reshape(-1), np.tile(edge, (1, 4)).reshape(-1)
+    keep = (rows >= 0) & (cols >= 0)   # corner nodes held by a side clamp: the spring adds nothing there
+    return scipy.sparse.csr_matrix((ks[keep], (rows[keep], cols[keep])), shape=(n, n))
 
 
 def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: EdgeSpring,

@@ -24,6 +24,7 @@ MAP_OPTIONS = {
     "reference_y_mm": "height where the separable map's height ratio is 1 [mm]",
     "mesh_size_mm": "plate element size [mm]",
     "thickness": "thickness: a ThicknessField over the wall (plate, beam) or per-element values (beam) [mm]",
+    "points": "the wall's own measured points (x_mm, y_mm, stiffness_N_per_mm); default D.2 Table 1 [mm, mm, N/mm]",
 }
 
 
@@ -38,15 +39,16 @@ class _Entry:
 _REGISTRY = {
     "beam": _Entry("stiffness.registry", "_build_beam", ("n_elements", "base_stiffness_N_per_mm", "thickness"),
                    "Euler-Bernoulli cantilever along the height on the dynamometer spring (App. B.4)"),
-    "measured": _Entry("stiffness.registry", "_build_measured", ("degree",),
-                       "least-squares parabola through D.2 Table 1 along Xw, constant over the height"),
+    "measured": _Entry("stiffness.registry", "_build_measured", ("degree", "points"),
+                       "least-squares parabola through the measured points (D.2 Table 1) along Xw, constant over the height"),
     "separable": _Entry("stiffness.registry", "_build_separable",
-                        ("degree", "n_elements", "base_stiffness_N_per_mm", "reference_y_mm"),
+                        ("degree", "n_elements", "base_stiffness_N_per_mm", "reference_y_mm", "points"),
                         "measured k(x) times the beam height ratio r(y) (thesis §4.3.4.1)"),
     "plate": _Entry("stiffness.plate", "_build_plate", ("mesh_size_mm", "thickness"),
                     "Kirchhoff plate FE (Bogner-Fox-Schmit), clamped along the bottom edge"),
-    "calibrated": _Entry("stiffness.calibrated", "_build_calibrated", ("mesh_size_mm", "thickness"),
-                         "plate with a base rotational spring varying along Xw, fitted to D.2 Table 1"),
+    "calibrated": _Entry("stiffness.calibrated", "_build_calibrated", ("mesh_size_mm", "thickness", "points"),
+                         "plate with fitted modulus scale (and bottom-clamp compliance), fitted to the measured "
+                         "points (D.2 Table 1)"),
 }
 
 
@@ -71,7 +73,7 @@ def _lookup(name: str) -> _Entry:
 def build_map(name: str, *, wall: Wall | None = None, n_elements: int | None = None,
               base_stiffness_N_per_mm: float | None = None, degree: int | None = None,
               reference_y_mm: float | None = None, mesh_size_mm: float | None = None,
-              thickness=None) -> StiffnessMap:
+              thickness=None, points=None) -> StiffnessMap:
     """Build a stiffness map by model name.
 
     Parameters
@@ -80,7 +82,7 @@ def build_map(name: str, *, wall: Wall | None = None, n_elements: int | None = N
         One of :func:`available_maps` ("beam", "calibrated", "measured", "plate", "separable").
     wall : Wall or None
         The wall; None = the thesis's T-profile wall. [-]
-    n_elements, base_stiffness_N_per_mm, degree, reference_y_mm, mesh_size_mm, thickness
+    n_elements, base_stiffness_N_per_mm, degree, reference_y_mm, mesh_size_mm, thickness, points
         Model options (see :data:`MAP_OPTIONS`); None = the model's default. Giving an
         option the model does not take raises. [see MAP_OPTIONS]
 
@@ -97,7 +99,8 @@ def build_map(name: str, *, wall: Wall | None = None, n_elements: int | None = N
     """
     entry = _lookup(name)
     given = {"n_elements": n_elements, "base_stiffness_N_per_mm": base_stiffness_N_per_mm, "degree": degree,
-             "reference_y_mm": reference_y_mm, "mesh_size_mm": mesh_size_mm, "thickness": thickness}
+             "reference_y_mm": reference_y_mm, "mesh_size_mm": mesh_size_mm, "thickness": thickness,
+             "points": points}
     given = {k: v for k, v in given.items() if v is not None}
     extra = sorted(set(given) - set(entry.options))
     if extra:
@@ -128,13 +131,17 @@ def _beam_thickness(thickness, wall, n_elements):
     return thickness
 
 
-def _build_measured(wall, *, degree=None):
-    from stiffness.measured import measured_map
-    return measured_map(wall, 2 if degree is None else degree)
+def _build_measured(wall, *, degree=None, points=None):
+    from stiffness.measured import measured_map_from_points
+    return measured_map_from_points(wall, 2 if degree is None else degree, points)
 
 
-def _build_separable(wall, *, degree=None, n_elements=None, base_stiffness_N_per_mm=None, reference_y_mm=None):
+def _build_separable(wall, *, degree=None, n_elements=None, base_stiffness_N_per_mm=None, reference_y_mm=None,
+                     points=None):
+    from stiffness.measured import measured_map_from_points
     from stiffness.separable import separable_map
-    return separable_map(wall, degree=2 if degree is None else degree, n_elements=n_elements,
+    degree = 2 if degree is None else degree
+    return separable_map(wall, degree=degree, n_elements=n_elements,
                          base_stiffness_N_per_mm=base_stiffness_N_per_mm,
-                         reference_y_mm=0.0 if reference_y_mm is None else reference_y_mm)
+                         reference_y_mm=0.0 if reference_y_mm is None else reference_y_mm,
+                         measured=None if points is None else measured_map_from_points(wall, degree, points))

@@ -67,7 +67,7 @@ def test_round_trip_recovers_known_parameters():
     x = np.tile(D2_X, 2)
     y = np.repeat([-6.0, -40.0], 5)
     k = PlateStiffnessMap(calibrated_plate_model(wall, truth, mesh_size_mm=20.0)).stiffness_N_per_mm(x, y)
-    fit = calibrate_plate(wall, x_mm=x, y_mm=y, stiffness_N_per_mm=k, fit_mesh_size_mm=20.0)
+    fit = calibrate_plate(wall, x_mm=x, y_mm=y, stiffness_N_per_mm=k, free=PARAMETER_NAMES, fit_mesh_size_mm=20.0)
     got = [fit.parameters[n] for n in PARAMETER_NAMES]
     assert np.allclose(got, truth, rtol=1e-3, atol=1e-4)
     assert np.max(np.abs(fit.relative_residuals)) < 1e-6
@@ -83,7 +83,7 @@ def test_calibrated_map_and_registry():
 
 def test_bad_inputs():
     with pytest.raises(FitError, match="at least 3 measured points"):
-        calibrate_plate(x_mm=[-10, -125], y_mm=[-6, -6], stiffness_N_per_mm=[1, 2])
+        calibrate_plate(x_mm=[-10, -125], y_mm=[-6, -6], stiffness_N_per_mm=[1, 2], free=PARAMETER_NAMES)
     with pytest.raises(InvalidParameterError, match="free parameters"):
         calibrate_plate(free=("youngs",))
     with pytest.raises(InvalidParameterError, match="together"):
@@ -92,3 +92,71 @@ def test_bad_inputs():
         calibrate_plate(x_mm=[-10.0], y_mm=[-6.0], stiffness_N_per_mm=[-1.0], free=("modulus_scale",))
     with pytest.raises(InvalidParameterError, match="clamp compliances"):
         calibrated_plate_model(Wall(), (1.0, -1.0, 0.0))
+
+
+# --- any wall, any points --------------------------------------------------------------------------------
+OTHER = Wall(length_mm=180.0, height_mm=60.0, thickness_mm=5.0)
+
+
+def _synthetic(wall, truth, x, y, noise=0.0):
+    k = PlateStiffnessMap(calibrated_plate_model(wall, truth, mesh_size_mm=10.0)).stiffness_N_per_mm(x, y)
+    return k * (1 + noise * np.random.default_rng(1).standard_normal(k.size))
+
+
+def test_other_wall_two_heights_recovers_scale_and_clamp():
+    x = np.tile([-150.0, -90.0, -30.0], 2)
+    y = np.repeat([-5.0, -30.0], 3)
+    k = _synthetic(OTHER, (1.1, 0.3, 0.3), x, y)
+    fit = calibrate_plate(OTHER, x, y, k)
+    assert fit.free == ("modulus_scale", "clamp_compliance")
+    assert fit.parameters["modulus_scale"] == pytest.approx(1.1, rel=1e-3)
+    assert fit.parameters["clamp_compliance"] == pytest.approx(0.3, rel=1e-3)
+    assert fit.warnings == ()
+    assert fit.chi_square < 1e-6 and fit.degrees_of_freedom == 4
+    assert "5 % of each measured value" in fit.uncertainty
+    d = fit.as_dict()
+    assert len(d["points"]) == 6 and all("relative_residual" in p for p in d["points"])
+
+
+def test_one_height_warns_that_scale_and_clamp_are_confounded():
+    x = np.array([-120.0, -90.0, -60.0])
+    k = _synthetic(OTHER, (1.1, 0.3, 0.3), x, np.full(3, -5.0))
+    fit = calibrate_plate(OTHER, x, np.full(3, -5.0), k)
+    assert len(fit.warnings) == 1
+    assert "not separately identifiable" in fit.warnings[0] and "one height" in fit.warnings[0]
+    # modulus alone is identifiable from the same points
+    assert calibrate_plate(OTHER, x, np.full(3, -5.0), k, free=("modulus_scale",)).warnings == ()
+
+
+def test_symmetric_points_rank_deficient_warning():
+    # two mirror points at one height carry one number: two parameters cannot both be found
+    x = np.array([-60.0, -120.0])
+    k = _synthetic(OTHER, (1.1, 0.3, 0.3), x, np.full(2, -5.0))
+    fit = calibrate_plate(OTHER, x, np.full(2, -5.0), k)
+    assert any("determine only 1 combination" in w for w in fit.warnings)
+
+
+def test_side_clamped_wall_without_bottom_fits_modulus_only():
+    wall = Wall(length_mm=180.0, height_mm=60.0, thickness_mm=5.0, clamped=("left", "right"))
+    x, y = np.array([-120.0, -90.0, -60.0]), np.array([-10.0, -30.0, -50.0])
+    k = _synthetic(wall, (0.9, 0.0, 0.0), x, y, noise=0.03)
+    fit = calibrate_plate(wall, x, y, k)
+    assert fit.free == ("modulus_scale",)
+    assert fit.parameters["modulus_scale"] == pytest.approx(0.9, rel=0.05)
+    # chi^2 with 3 % noise and a stated 5 % uncertainty: each residual is ~0.6 sigma
+    assert fit.chi_square < 3 * 2
+    with pytest.raises(InvalidParameterError, match="bottom clamp"):
+        calibrate_plate(wall, x, y, k, free=("modulus_scale", "clamp_compliance"))
+
+
+def test_calibrated_map_on_own_points_via_registry():
+    from stiffness import build_map
+    x = np.tile([-150.0, -90.0, -30.0], 2)
+    y = np.repeat([-5.0, -30.0], 3)
+    k = _synthetic(OTHER, (1.1, 0.3, 0.3), x, y)
+    m = build_map("calibrated", wall=OTHER, points=(x, y, k))
+    assert np.allclose(m.stiffness_N_per_mm(x, y), k, rtol=5e-3)   # 5 mm map vs 10 mm data
+    meas = build_map("measured", wall=OTHER, points=(x, y, k))
+    assert meas.describe()["points"][0]["x_mm"] == -150.0
+    with pytest.raises(Exception, match="look like metres"):
+        build_map("measured", wall=OTHER, points=(x / 1000, y / 1000, k))
