@@ -72,7 +72,7 @@ from stiffness.thickness import ThicknessField
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["PlateModel", "PlateSystem", "PlateStiffnessMap", "assemble_plate", "plate_map",
-           "hermite_1d", "top_edge_line_stiffness", "bottom_edge_spring_matrix", "DEFAULT_PLATE_MESH_MM", "MAX_PLATE_DOFS"]
+           "hermite_1d", "top_edge_line_stiffness", "edge_line_stiffness", "bottom_edge_spring_matrix", "DEFAULT_PLATE_MESH_MM", "MAX_PLATE_DOFS"]
 
 #: Default plate element size: 50 x 21 elements, ~4500 DOFs, point stiffness converged to ~0.1 %. [mm]
 DEFAULT_PLATE_MESH_MM = 5.0
@@ -562,18 +562,47 @@ def top_edge_line_stiffness(plate: PlateStiffnessMap) -> float:
     For a wide plate this approaches the beam's 3EI/H^3 (times 1/(1 - nu^2) in pure
     cylindrical bending); the tests use it to tie the plate to the beam.
     """
+    return edge_line_stiffness(plate, "top")
+
+
+#: For each edge: (axis along the edge, node index across it, DOF kinds of the along-edge Hermite pair).
+_EDGE_LINES = {"top": ("x", -1, (0, 1)), "bottom": ("x", 0, (0, 1)), "left": ("y", 0, (0, 2)),
+               "right": ("y", -1, (0, 2))}
+
+
+def edge_line_stiffness(plate: PlateStiffnessMap, edge: str = "top") -> float:
+    """Total force over mean deflection for a uniform line load along one edge. [N/mm]
+
+    Parameters
+    ----------
+    plate : PlateStiffnessMap
+        The plate. [-]
+    edge : {"top", "bottom", "left", "right"}
+        The loaded edge (a free one). [-]
+    """
+    if edge not in _EDGE_LINES:
+        raise InvalidParameterError(f"edge must be one of {', '.join(_EDGE_LINES)}, got {edge!r}")
     sysm = plate.system
     xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
     nx, ny = xn.size - 1, yn.size - 1
-    hx = np.diff(xn)[:, None]
-    L = xn[-1] - xn[0]
-    # phi_ab = int Hx_a dx along the top (eta = 1: only b = 2, the w DOF of the top nodes)
-    phi_x = hx * np.concatenate([0.5 + 0 * hx, hx / 12.0, 0.5 + 0 * hx, -hx / 12.0], axis=1)
-    dofs = _element_dofs(nx, ny)[np.arange(nx) * ny + (ny - 1)][:, [2, 6, 10, 14]]   # (a, b=2)
-    phi = np.zeros(sysm.free.size)
-    fd = sysm.global_to_free[dofs]
-    np.add.at(phi, fd[fd >= 0], phi_x[fd >= 0])
-    mean_deflection_per_N = phi @ plate.solve(phi) / L**2
+    axis, across, (k_value, k_slope) = _EDGE_LINES[edge]
+    along = xn if axis == "x" else yn
+    h = np.diff(along)
+    if axis == "x":
+        nodes = np.arange(nx + 1) * (ny + 1) + (ny if across == -1 else 0)
+    else:
+        nodes = (nx if across == -1 else 0) * (ny + 1) + np.arange(ny + 1)
+    # int H_a ds over each segment: value functions h/2, slope functions +-h^2/12
+    phi = np.zeros(4 * (nx + 1) * (ny + 1))
+    np.add.at(phi, 4 * nodes[:-1] + k_value, h / 2)
+    np.add.at(phi, 4 * nodes[1:] + k_value, h / 2)
+    np.add.at(phi, 4 * nodes[:-1] + k_slope, h**2 / 12)
+    np.add.at(phi, 4 * nodes[1:] + k_slope, -(h**2) / 12)
+    g2f = sysm.global_to_free
+    phi_free = np.zeros(sysm.free.size)
+    phi_free[g2f[sysm.free]] = phi[sysm.free]
+    span = along[-1] - along[0]
+    mean_deflection_per_N = phi_free @ plate.solve(phi_free) / span**2
     return float(1.0 / mean_deflection_per_N)
 
 
