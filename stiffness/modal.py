@@ -16,6 +16,11 @@ the model's static compliance exactly.
 Damping: Rayleigh C = alpha M + beta K (thesis: alpha = 1 1/s, beta = 2e-5 s)
 gives zeta_r = alpha / (2 omega_r) + beta omega_r / 2 for every mode
 (classical damping, so the modal sum is exact), or a constant modal ratio.
+By default the wall's material decides (``Wall.fe_damping``,
+``Wall.damping_ratio``): the thesis wall keeps Rayleigh (its outputs are
+unchanged), a part file for a new wall sets "modal" with its material's
+ratio (2 % by default). Rayleigh's beta = 2e-5 s was fitted to the beam; on
+the plate's modes (1-8 kHz) it gives 5-20 %, not physical for aluminium.
 """
 
 from __future__ import annotations
@@ -92,8 +97,8 @@ def modal_analysis(stiffness_map, n_modes: int = 10) -> ModalBasis:
     return ModalBasis(natural_frequency_Hz=f, shapes=phi)
 
 
-def point_frf(stiffness_map, x_mm: float, y_mm: float, *, n_modes: int = 20, damping: str = "rayleigh",
-              damping_ratio: float = 0.02, rayleigh_mass_per_s: float | None = None,
+def point_frf(stiffness_map, x_mm: float, y_mm: float, *, n_modes: int = 20, damping: str | None = None,
+              damping_ratio: float | None = None, rayleigh_mass_per_s: float | None = None,
               rayleigh_stiffness_s: float | None = None, modes: ModalBasis | None = None) -> ModalFRF:
     """Direct receptance FRF at a point of the wall, normal to it.
 
@@ -105,10 +110,12 @@ def point_frf(stiffness_map, x_mm: float, y_mm: float, *, n_modes: int = 20, dam
         The point, workpiece frame. [mm]
     n_modes : int
         Modes kept; the rest enter the static correction. [-]
-    damping : {"rayleigh", "modal"}
-        Rayleigh damping (zeta from alpha, beta) or one modal damping ratio for all modes. [-]
-    damping_ratio : float
-        Modal damping ratio for ``damping="modal"``. [-]
+    damping : {"rayleigh", "modal"} or None
+        Rayleigh damping (zeta from alpha, beta) or one modal damping ratio for all modes;
+        None = the wall's ``fe_damping`` ("rayleigh" for the thesis wall). [-]
+    damping_ratio : float or None
+        Modal damping ratio for ``damping="modal"``; None = the wall's ``damping_ratio``
+        (default 0.02). [-]
     rayleigh_mass_per_s, rayleigh_stiffness_s : float or None
         Rayleigh alpha [1/s] and beta [s]; None = the beam model's values, or the thesis's
         1 and 2e-5 for other models. [1/s], [s]
@@ -120,6 +127,11 @@ def point_frf(stiffness_map, x_mm: float, y_mm: float, *, n_modes: int = 20, dam
     ModalFRF
         With ``static_compliance_mm_per_N`` equal to the model's static compliance. [mm/N]
     """
+    wall = getattr(stiffness_map, "wall", None)
+    if damping is None:
+        damping = getattr(wall, "fe_damping", "rayleigh")
+    if damping_ratio is None:
+        damping_ratio = getattr(wall, "damping_ratio", 0.02)
     if damping not in DAMPING_MODELS:
         raise InvalidParameterError(f"damping must be one of {', '.join(DAMPING_MODELS)}, got {damping!r}")
     if damping == "modal" and not (math.isfinite(damping_ratio) and damping_ratio >= 0):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from stiffness.beam import BeamModel, BeamStiffnessMap
+from stiffness.maps import Wall
 from stiffness.measured import measured_map
 from stiffness.modal import modal_analysis, point_frf, rayleigh_damping_ratio
 from stiffness.plate import PlateModel, PlateStiffnessMap
@@ -98,3 +99,18 @@ def test_beam_solve_uses_its_factorization():
     K, _ = beam.fe_matrices()
     rhs = np.arange(K.shape[0], dtype=float)
     assert np.allclose(K @ beam.solve(rhs), rhs, rtol=1e-10, atol=1e-9 * np.abs(rhs).max())
+
+
+def test_damping_follows_the_wall_material():
+    # the thesis wall keeps Rayleigh (today's outputs); a wall with fe_damping="modal" gets its material's
+    # ratio on every mode, and an explicit damping= still wins
+    thesis = PlateStiffnessMap(PlateModel(mesh_size_mm=25.0))
+    modes = modal_analysis(thesis, 4)
+    old = point_frf(thesis, -125.0, 0.0, modes=modes)
+    assert np.allclose(old.damping_ratio, rayleigh_damping_ratio(modes.natural_frequency_Hz, 1.0, 2e-5))
+    part = PlateStiffnessMap(PlateModel(wall=Wall(fe_damping="modal", damping_ratio=0.015), mesh_size_mm=25.0))
+    new = point_frf(part, -125.0, 0.0, modes=modes)
+    assert np.all(new.damping_ratio == 0.015)
+    assert np.allclose(point_frf(part, -125.0, 0.0, modes=modes, damping="rayleigh").damping_ratio,
+                       old.damping_ratio)
+    assert np.all(point_frf(thesis, -125.0, 0.0, modes=modes, damping="modal").damping_ratio == 0.02)
