@@ -379,7 +379,7 @@ def _check_coverage(raw: np.ndarray, placed: np.ndarray, wall: Wall, scale: floa
     ratio = wall.length_mm / extent[0] if extent[0] > 0 else 1.0
     near = [u for u in _UNIT_SCALES if abs(ratio / u - 1.0) < 0.05]
     s = near[0] if near else ratio
-    off = np.array([-s * rhi[0], -s * rhi[1], -s * rlo[2]])
+    off = np.array([-s * rhi[0], -s * rhi[1], -s * rlo[2]]) + 0.0   # + 0.0: no "-0" in the hint
     hints.append(f"to put its right end at Xw = 0, its top at Yw = 0 and its back face at Zw = 0: "
                  f"scale = {s:.6g}, offset_mm = [{off[0]:.6g}, {off[1]:.6g}, {off[2]:.6g}]"
                  + ("" if near else f" (mesh length {extent[0]:.6g} units vs wall length {wall.length_mm:g} mm)"))

@@ -186,8 +186,9 @@ class StiffnessMap(ABC):
 
         A Kirchhoff plate (and the Euler-Bernoulli beam) has no transverse shear and a rigid
         clamp root, so closer than ``band_thicknesses`` wall thicknesses to a clamped edge it
-        overstates the stiffness (the thesis wall against a solid model: +10 % at 34 mm from the
-        clamp, +180 % at 6 mm).
+        overstates the stiffness (the thesis wall against :mod:`stiffness.solid`: +180 % at 6 mm
+        = 0.6 t from the clamp, +31 % at 1.7 t, +7.7 % at 3.6 t, +3.9 % at 5 t, +1.9 % at 10 t; the
+        issue quotes +10 % at 3.6 t from another solid model).
 
         Parameters
         ----------
@@ -213,7 +214,8 @@ class StiffnessMap(ABC):
         return [f"{near.size} of {d.size} point(s) lie closer than {band_thicknesses:g} thicknesses ({band:g} mm) to a "
                 f"clamped edge ({', '.join(self.wall.clamped)}), e.g. (x={x.reshape(-1)[i]:g}, y={y.reshape(-1)[i]:g}) "
                 f"mm at {d[i]:.3g} mm: the {self.name} model overstates the stiffness there (no transverse shear, "
-                f"rigid clamp root; +10 % at 3.6 t, +180 % at 0.6 t on the thesis wall against a solid model)"]
+                f"rigid clamp root; on the thesis wall against the solid model: +8 % at 3.6 t, +31 % at 1.7 t, "
+                f"+180 % at 0.6 t)"]
 
     def sample_path(self, path) -> np.ndarray:
         """Stiffness at every point of a :class:`stiffness.paths.ToolPath`. [N/mm]"""

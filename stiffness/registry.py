@@ -45,7 +45,7 @@ _REGISTRY = {
                         ("degree", "n_elements", "base_stiffness_N_per_mm", "reference_y_mm", "points"),
                         "measured k(x) times the beam height ratio r(y) (thesis §4.3.4.1)"),
     "plate": _Entry("stiffness.plate", "_build_plate", ("mesh_size_mm", "thickness"),
-                    "Kirchhoff plate FE (Bogner-Fox-Schmit), clamped along the bottom edge"),
+                    "Kirchhoff plate FE (Bogner-Fox-Schmit), clamped on the wall's clamped edges (default: bottom)"),
     "calibrated": _Entry("stiffness.calibrated", "_build_calibrated", ("mesh_size_mm", "thickness", "points"),
                          "plate with fitted modulus scale (and bottom-clamp compliance), fitted to the measured "
                          "points (D.2 Table 1)"),
