@@ -136,3 +136,27 @@ def test_a_pocket_never_raises_stiffness(wall, a, b, c, d, floor):
     finite = np.isfinite(k_plain)
     assert np.all(np.isinf(k_pocket[~finite]))
     assert np.all(k_pocket[finite] <= k_plain[finite] * (1 + 1e-9))
+
+
+def test_clamped_clamped_strip_under_a_central_line_load_nu0():
+    # left and right clamped, top and bottom free, nu = 0, a line load P over the height at mid-length:
+    # every horizontal strip is a clamped-clamped beam with a central load, w = P L^3 / (192 E I),
+    # I = H t^3 / 12 -- exact in the cubic Hermite elements (the node line x = -L/2 carries the load)
+    wall = Wall(length_mm=120.0, height_mm=50.0, thickness_mm=4.0, poisson_ratio=0.0, clamped=("left", "right"))
+    plate = _plate(wall, 10.0)
+    sysm = plate.system
+    xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
+    i = int(np.argmin(np.abs(xn + 60.0)))
+    assert abs(xn[i] + 60.0) < 1e-9
+    ny = yn.size - 1
+    h = np.diff(yn)
+    nodes = i * (ny + 1) + np.arange(ny + 1)
+    phi = np.zeros(4 * xn.size * (ny + 1))
+    np.add.at(phi, 4 * nodes[:-1], h / 2)           # int of the value functions along y
+    np.add.at(phi, 4 * nodes[1:], h / 2)
+    np.add.at(phi, 4 * nodes[:-1] + 2, h**2 / 12)   # and of the slope functions
+    np.add.at(phi, 4 * nodes[1:] + 2, -(h**2) / 12)
+    b = phi[sysm.free]
+    k = wall.height_mm**2 / (b @ plate.solve(b))
+    EI = wall.youngs_modulus_MPa * wall.height_mm * wall.thickness_mm**3 / 12
+    assert k == pytest.approx(192 * EI / wall.length_mm**3, rel=1e-9)
