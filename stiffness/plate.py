@@ -1,4 +1,4 @@
-"""Kirchhoff plate finite-element model of the wall (250 x 101.6 x 9.5 mm, clamped at the bottom).
+"""Kirchhoff plate finite-element model of the wall (any size; clamped along the bottom and/or side edges).
 
 Element: the Bogner–Fox–Schmit (BFS) rectangle — bicubic Hermite, DOFs
 (w, w_x, w_y, w_xy) at each node, C1-conforming on a rectangular grid, so
@@ -27,10 +27,27 @@ elements share one reference element, so we assemble it directly and
 vectorized (the tests check our matrices against scikit-fem's on a coarse
 mesh). Thickness enters at the quadrature points, D = E t^3 / (12 (1 - nu^2)).
 
-Boundary conditions: along the bottom edge Yw = -height either fully clamped
-(w = w_x = w_y = w_xy = 0) or elastic — a rotational spring per unit length
-k_theta(x) [N·mm/rad per mm] and/or a translational spring per unit length
-k_w(x) [N/mm per mm]; the three other edges are free (natural conditions).
+Boundary conditions: every edge in ``wall.clamped`` ("bottom" Yw = -height,
+"left" Xw = -length, "right" Xw = 0) is clamped (w = w_x = w_y = w_xy = 0 at
+its nodes); the bottom edge may instead be elastic — a rotational spring per
+unit length k_theta(x) [N·mm/rad per mm] and/or a translational spring per
+unit length k_w(x) [N/mm per mm]; the other edges are free (natural
+conditions). The top edge (Yw = 0) is always free: it is the machined edge.
+
+Thickness steps (pockets). The grid is a tensor grid: uniform at
+``mesh_size_mm``, with a mesh line through every break line of the thickness
+field (``ThicknessField.breaks_x_mm/breaks_y_mm``: the pocket edges of
+:func:`stiffness.thickness.pocketed_thickness`); a uniform node closer than
+0.35 element to a break line is moved onto it rather than kept. So no element
+straddles a pocket edge: the jump of D = E t^3/12(1-nu^2), and of w'' with
+it, falls on element boundaries, where the C1 element allows it. Without
+that, a misaligned pocket converges slowly (the bicubic w cannot kink inside
+an element; measured +4 % at 5 mm, +1.7 % at 1.25 mm on a 2 mm pocket of a
+5 mm wall). For thickness fields without break lines (STL ray casting) each
+element of a non-uniform field is integrated with a composite Gauss rule
+(``quadrature_subdivisions``^2 sub-cells of 4 x 4 points), so a step is at
+least located to 1/16 of an element. A uniform wall keeps the plain 4 x 4 rule
+(exact there) and the uniform grid.
 
 Solver: the free-DOF stiffness is banded (nodes numbered along the short
 side, bandwidth ~ 4·(ny+2)); one banded Cholesky factorization K = U^T U
@@ -55,7 +72,7 @@ from stiffness.thickness import ThicknessField
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["PlateModel", "PlateSystem", "PlateStiffnessMap", "assemble_plate", "plate_map",
-           "hermite_1d", "top_edge_line_stiffness", "bottom_edge_spring_matrix", "DEFAULT_PLATE_MESH_MM", "MAX_PLATE_DOFS"]
+           "hermite_1d", "top_edge_line_stiffness", "edge_line_stiffness", "bottom_edge_spring_matrix", "DEFAULT_PLATE_MESH_MM", "MAX_PLATE_DOFS"]
 
 #: Default plate element size: 50 x 21 elements, ~4500 DOFs, point stiffness converged to ~0.1 %. [mm]
 DEFAULT_PLATE_MESH_MM = 5.0
@@ -63,6 +80,8 @@ DEFAULT_PLATE_MESH_MM = 5.0
 MAX_PLATE_DOFS = 400_000
 #: Gauss–Legendre points per direction (exact for the constant-thickness bicubic energy). [-]
 _GAUSS_POINTS = 4
+#: Sub-cells per direction of the composite rule used for a non-uniform thickness field. [-]
+DEFAULT_QUADRATURE_SUBDIVISIONS = 4
 #: BLAS threads for the dense kernels (see stiffness._blas; None = the library default). [-]
 BLAS_THREADS = 1
 #: Columns per block of the forward substitution. [-]
@@ -121,6 +140,12 @@ class PlateModel:
     base_translation_stiffness_N_per_mm2 : float, callable or None
         Translational spring per unit length along the bottom edge, k_w(x); None = no
         translation. [N/mm per mm]
+    quadrature_subdivisions : int or None
+        Sub-cells per direction of the composite quadrature of each element; None = 1 for a
+        uniform wall or a field with break lines (pockets), :data:`DEFAULT_QUADRATURE_SUBDIVISIONS`
+        for another non-uniform thickness (STL). [-]
+
+    The clamped edges are ``wall.clamped``; the base springs need "bottom" among them.
     """
 
     wall: Wall = field(default_factory=Wall)
@@ -128,6 +153,7 @@ class PlateModel:
     thickness: ThicknessField | None = None
     base_rotation_stiffness_N_per_rad: EdgeSpring = None
     base_translation_stiffness_N_per_mm2: EdgeSpring = None
+    quadrature_subdivisions: int | None = None
 
     def __post_init__(self):
         if not isinstance(self.wall, Wall):
@@ -148,6 +174,12 @@ class PlateModel:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise InvalidParameterError(
                     f"PlateModel.{name} must be > 0, a callable of x [mm], or None, got {value!r}")
+        q = self.quadrature_subdivisions
+        if q is not None and not (isinstance(q, (int, np.integer)) and 1 <= q <= 16):
+            raise InvalidParameterError(f"PlateModel.quadrature_subdivisions must be an integer in [1, 16], got {q!r}")
+        if "bottom" not in self.wall.clamped and not self.clamped:
+            raise InvalidParameterError("PlateModel base springs act on the bottom edge, which this wall does not "
+                                        f"clamp (clamped: {', '.join(self.wall.clamped)})")
         if self.n_dofs > MAX_PLATE_DOFS:
             raise InvalidParameterError(
                 f"PlateModel.mesh_size_mm={h!r} mm gives {self.n_dofs} DOFs, more than {MAX_PLATE_DOFS}")
@@ -155,8 +187,8 @@ class PlateModel:
     @property
     def shape(self) -> tuple[int, int]:
         """Elements along the length and along the height. [-]"""
-        return (max(1, math.ceil(self.wall.length_mm / self.mesh_size_mm - 1e-9)),
-                max(1, math.ceil(self.wall.height_mm / self.mesh_size_mm - 1e-9)))
+        x, y = _grid(self)
+        return x.size - 1, y.size - 1
 
     @property
     def n_dofs(self) -> int:
@@ -166,6 +198,16 @@ class PlateModel:
     @property
     def clamped(self) -> bool:
         return self.base_rotation_stiffness_N_per_rad is None and self.base_translation_stiffness_N_per_mm2 is None
+
+    @property
+    def subdivisions(self) -> int:
+        """Sub-cells per direction of the element quadrature actually used. [-]"""
+        if self.quadrature_subdivisions is not None:
+            return int(self.quadrature_subdivisions)
+        t = self.thickness
+        # a field with break lines is smooth between them (mesh lines sit on them): 4 x 4 Gauss suffices
+        plain = t is None or t.is_uniform() or bool(t.breaks_x_mm or t.breaks_y_mm)
+        return 1 if plain else DEFAULT_QUADRATURE_SUBDIVISIONS
 
     def thickness_at(self, x_mm, y_mm) -> np.ndarray:
         if self.thickness is None:
@@ -185,9 +227,28 @@ class PlateSystem:
     y_nodes_mm: np.ndarray
 
 
+#: A uniform node closer than this fraction of an element to a break line is moved onto it. [-]
+_SNAP_FRACTION = 0.35
+
+
 def _grid(model: PlateModel):
-    nx, ny = model.shape
-    return (np.linspace(-model.wall.length_mm, 0.0, nx + 1), np.linspace(-model.wall.height_mm, 0.0, ny + 1))
+    """Node positions along the length and the height: uniform plus the thickness field's break lines. [mm]"""
+    breaks = ((), ()) if model.thickness is None else (model.thickness.breaks_x_mm, model.thickness.breaks_y_mm)
+    return tuple(_axis_nodes(size, model.mesh_size_mm, b) for size, b in
+                 ((model.wall.length_mm, breaks[0]), (model.wall.height_mm, breaks[1])))
+
+
+def _axis_nodes(size: float, h: float, breaks) -> np.ndarray:
+    n = max(1, math.ceil(size / h - 1e-9))
+    u = np.linspace(-size, 0.0, n + 1)
+    b = np.asarray(breaks, dtype=float)
+    b = np.unique(b[(b > -size + 1e-9 * size) & (b < -1e-9 * size)])
+    if b.size == 0:
+        return u
+    step = size / n
+    near = np.min(np.abs(u[1:-1, None] - b[None, :]), axis=1) < _SNAP_FRACTION * step
+    nodes = np.unique(np.concatenate(([u[0]], u[1:-1][~near], b, [u[-1]])))
+    return nodes[np.concatenate(([True], np.diff(nodes) > 1e-9 * size))]
 
 
 def _element_dofs(nx: int, ny: int) -> np.ndarray:
@@ -201,14 +262,21 @@ def _element_dofs(nx: int, ny: int) -> np.ndarray:
     return (4 * (ni * (ny + 1) + nj) + kind).reshape(len(i), 16)
 
 
-def _reference_operators(hx: float, hy: float, nu: float):
+def _quadrature_1d(subdivisions: int = 1):
+    """Composite Gauss rule on [0, 1]: ``subdivisions`` sub-intervals of 4 points. [-]"""
+    k = np.arange(subdivisions)[:, None]
+    return ((k + _G_XI[None, :]) / subdivisions).reshape(-1), np.tile(_G_W / subdivisions, subdivisions)
+
+
+def _reference_operators(hx: float, hy: float, nu: float, subdivisions: int = 1):
     """Per-quadrature-point element energy and mass operators (nq, 16, 16), weights included."""
-    Hx, dHx, ddHx = hermite_1d(_G_XI, hx)
-    Hy, dHy, ddHy = hermite_1d(_G_XI, hy)
-    # qp index p*4+q <-> (xi_p, eta_q); basis index a*4+b
-    prod = lambda fx, fy: np.einsum("pa,qb->pqab", fx, fy).reshape(_GAUSS_POINTS**2, 16)
+    xi, wq = _quadrature_1d(subdivisions)
+    Hx, dHx, ddHx = hermite_1d(xi, hx)
+    Hy, dHy, ddHy = hermite_1d(xi, hy)
+    # qp index p*nq1 + q <-> (xi_p, eta_q); basis index a*4+b
+    prod = lambda fx, fy: np.einsum("pa,qb->pqab", fx, fy).reshape(xi.size**2, 16)
     N, Bxx, Byy, Bxy = prod(Hx, Hy), prod(ddHx, Hy), prod(Hx, ddHy), prod(dHx, dHy)
-    w = np.outer(_G_W, _G_W).reshape(-1) * hx * hy
+    w = np.outer(wq, wq).reshape(-1) * hx * hy
     outer = lambda A, B: np.einsum("qi,qj->qij", A, B)
     energy = (outer(Bxx, Bxx) + outer(Byy, Byy) + nu * (outer(Bxx, Byy) + outer(Byy, Bxx))
               + 2.0 * (1.0 - nu) * outer(Bxy, Bxy))
@@ -217,13 +285,14 @@ def _reference_operators(hx: float, hy: float, nu: float):
 
 def _edge_spring_matrix(spring: EdgeSpring, x_nodes: np.ndarray) -> np.ndarray:
     """Element matrices int k(x) Hx_a Hx_c dx along the bottom edge, shape (nx, 4, 4)."""
-    hx = x_nodes[1] - x_nodes[0]
-    H, _, _ = hermite_1d(_G_XI, hx)
+    hx = np.diff(x_nodes)[:, None]                                       # (nx, 1)
+    xi = np.broadcast_to(_G_XI[None, :], (hx.size, _G_XI.size))
+    H, _, _ = hermite_1d(xi, hx)                                         # (nx, nq, 4)
     xq = x_nodes[:-1, None] + _G_XI[None, :] * hx                      # (nx, nq)
     k = np.broadcast_to(np.asarray(spring(xq) if callable(spring) else spring, dtype=float), xq.shape)
     if not (np.all(np.isfinite(k)) and np.all(k > 0)):
         raise InvalidParameterError("PlateModel base spring must be finite and > 0 along the bottom edge")
-    return np.einsum("eq,q,qa,qc->eac", k, _G_W * hx, H, H)
+    return np.einsum("eq,eq,eqa,eqc->eac", k, _G_W[None, :] * hx, H, H)
 
 
 #: Bottom-edge DOFs a spring per unit length acts on: translation (w, w_x) or rotation about the edge
@@ -239,11 +308,12 @@ def _edge_spring(spring: EdgeSpring, x_nodes: np.ndarray, ny: int, kind: str, n:
     edge = np.stack([bottom[:-1] + first, bottom[:-1] + second, bottom[1:] + first, bottom[1:] + second], axis=1)
     if dof_map is not None:
         edge = dof_map[edge]
-        if np.any(edge < 0):
+        if np.all(edge < 0):
             raise InvalidParameterError(f"bottom-edge {kind} DOFs are clamped in this plate system")
-    ks = _edge_spring_matrix(spring, x_nodes)
-    return scipy.sparse.csr_matrix((ks.reshape(-1), (np.repeat(edge, 4, axis=1).reshape(-1),
-                                                     np.tile(edge, (1, 4)).reshape(-1))), shape=(n, n))
+    ks = _edge_spring_matrix(spring, x_nodes).reshape(-1)
+    rows, cols = np.repeat(edge, 4, axis=1).reshape(-1), np.tile(edge, (1, 4)).reshape(-1)
+    keep = (rows >= 0) & (cols >= 0)   # corner nodes held by a side clamp: the spring adds nothing there
+    return scipy.sparse.csr_matrix((ks[keep], (rows[keep], cols[keep])), shape=(n, n))
 
 
 def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: EdgeSpring,
@@ -268,18 +338,29 @@ def bottom_edge_spring_matrix(model: PlateModel, system: PlateSystem, spring: Ed
 def assemble_plate(model: PlateModel) -> PlateSystem:
     """Assemble the plate's stiffness and consistent mass on the free DOFs (vectorized)."""
     x_nodes, y_nodes = _grid(model)
-    nx, ny = model.shape
-    hx, hy = x_nodes[1] - x_nodes[0], y_nodes[1] - y_nodes[0]
+    nx, ny = x_nodes.size - 1, y_nodes.size - 1
     wall = model.wall
-    energy, mass = _reference_operators(hx, hy, wall.poisson_ratio)
-    # thickness at every quadrature point of every element (e = i*ny + j)
+    sub = model.subdivisions
+    xi, _ = _quadrature_1d(sub)
+    # element sizes, grouped (a uniform grid has one size per direction: one reference element)
+    hx_all, hy_all = np.diff(x_nodes), np.diff(y_nodes)
+    hx_u, ix = _size_classes(hx_all)
+    hy_u, iy = _size_classes(hy_all)
     ie, je = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
-    xq = x_nodes[ie.reshape(-1)][:, None] + np.repeat(_G_XI, _GAUSS_POINTS)[None, :] * hx
-    yq = y_nodes[je.reshape(-1)][:, None] + np.tile(_G_XI, _GAUSS_POINTS)[None, :] * hy
+    ie, je = ie.reshape(-1), je.reshape(-1)
+    # thickness at every quadrature point of every element (e = i*ny + j)
+    xq = x_nodes[ie][:, None] + np.repeat(xi, xi.size)[None, :] * hx_all[ie][:, None]
+    yq = y_nodes[je][:, None] + np.tile(xi, xi.size)[None, :] * hy_all[je][:, None]
     t = model.thickness_at(xq, yq)
     D = wall.youngs_modulus_MPa * t**3 / (12.0 * (1.0 - wall.poisson_ratio**2))
-    ke = (D @ energy.reshape(energy.shape[0], -1)).reshape(-1, 16, 16)
-    me = ((wall.density_t_per_mm3 * t) @ mass.reshape(mass.shape[0], -1)).reshape(-1, 16, 16)
+    ke = np.empty((ie.size, 16, 16))
+    me = np.empty((ie.size, 16, 16))
+    group = ix[ie] * hy_u.size + iy[je]
+    for g in np.unique(group):
+        sel = group == g
+        energy, mass = _reference_operators(hx_u[g // hy_u.size], hy_u[g % hy_u.size], wall.poisson_ratio, sub)
+        ke[sel] = (D[sel] @ energy.reshape(energy.shape[0], -1)).reshape(-1, 16, 16)
+        me[sel] = ((wall.density_t_per_mm3 * t[sel]) @ mass.reshape(mass.shape[0], -1)).reshape(-1, 16, 16)
     dofs = _element_dofs(nx, ny)
     rows = np.repeat(dofs, 16, axis=1).reshape(-1)
     cols = np.tile(dofs, (1, 16)).reshape(-1)
@@ -288,12 +369,16 @@ def assemble_plate(model: PlateModel) -> PlateSystem:
     M = scipy.sparse.csr_matrix((me.reshape(-1), (rows, cols)), shape=(n, n))
     bottom = 4 * np.arange(nx + 1) * (ny + 1)                           # w DOF of bottom nodes
     fixed = []
-    for kind, spring in (("translation", model.base_translation_stiffness_N_per_mm2),
-                         ("rotation", model.base_rotation_stiffness_N_per_rad)):
-        if spring is None:   # no spring: those edge DOFs are clamped
-            fixed.extend((bottom[:, None] + np.array(_EDGE_KINDS[kind])[None, :]).reshape(-1))
-        else:
-            K = K + _edge_spring(spring, x_nodes, ny, kind, n)
+    if "bottom" in wall.clamped:
+        for kind, spring in (("translation", model.base_translation_stiffness_N_per_mm2),
+                             ("rotation", model.base_rotation_stiffness_N_per_rad)):
+            if spring is None:   # no spring: those edge DOFs are clamped
+                fixed.extend((bottom[:, None] + np.array(_EDGE_KINDS[kind])[None, :]).reshape(-1))
+            else:
+                K = K + _edge_spring(spring, x_nodes, ny, kind, n)
+    for edge, i in (("left", 0), ("right", nx)):
+        if edge in wall.clamped:   # all four DOFs of the edge's nodes
+            fixed.extend((4 * (i * (ny + 1) + np.arange(ny + 1))[:, None] + np.arange(4)[None, :]).reshape(-1))
     free = np.setdiff1d(np.arange(n), np.asarray(fixed, dtype=int))
     g2f = np.full(n, -1)
     g2f[free] = np.arange(free.size)
@@ -302,6 +387,13 @@ def assemble_plate(model: PlateModel) -> PlateSystem:
     for arr in (free, g2f, x_nodes, y_nodes):
         arr.flags.writeable = False
     return PlateSystem(stiffness=K, mass=M, free=free, global_to_free=g2f, x_nodes_mm=x_nodes, y_nodes_mm=y_nodes)
+
+
+def _size_classes(h: np.ndarray):
+    """Distinct element sizes (equal to 1e-9 relative) and each element's class index. [mm], [-]"""
+    key = np.round(h / h.max(), 9)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    return h[first], inverse.reshape(-1)
 
 
 class _BandedCholesky:
@@ -389,10 +481,10 @@ class PlateStiffnessMap(StiffnessMap):
         sysm = self.system
         xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
         nx, ny = xn.size - 1, yn.size - 1
-        hx, hy = xn[1] - xn[0], yn[1] - yn[0]
         x, y = x_mm.reshape(-1), y_mm.reshape(-1)
-        i = np.clip(((x - xn[0]) / hx).astype(int), 0, nx - 1)
-        j = np.clip(((y - yn[0]) / hy).astype(int), 0, ny - 1)
+        i = np.clip(np.searchsorted(xn, x, side="right") - 1, 0, nx - 1)
+        j = np.clip(np.searchsorted(yn, y, side="right") - 1, 0, ny - 1)
+        hx, hy = xn[i + 1] - xn[i], yn[j + 1] - yn[j]
         Hx, _, _ = hermite_1d(np.clip((x - xn[i]) / hx, 0, 1), hx)
         Hy, _, _ = hermite_1d(np.clip((y - yn[j]) / hy, 0, 1), hy)
         values = np.einsum("ma,mb->mab", Hx, Hy).reshape(-1, 16)
@@ -451,6 +543,7 @@ class PlateStiffnessMap(StiffnessMap):
         return {"model": self.name, "element": "Bogner-Fox-Schmit Kirchhoff plate", "mesh_size_mm": m.mesh_size_mm,
                 "elements": [nx, ny], "dofs": int(self.system.free.size),
                 "bandwidth": self._chol.bandwidth, "clamp": "rigid" if m.clamped else "elastic",
+                "clamped_edges": list(m.wall.clamped), "quadrature_subdivisions": m.subdivisions,
                 "youngs_modulus_MPa": m.wall.youngs_modulus_MPa, "poisson_ratio": m.wall.poisson_ratio,
                 "thickness": (m.thickness.describe() if m.thickness is not None
                               else {"uniform_mm": m.wall.thickness_mm}),
@@ -469,18 +562,47 @@ def top_edge_line_stiffness(plate: PlateStiffnessMap) -> float:
     For a wide plate this approaches the beam's 3EI/H^3 (times 1/(1 - nu^2) in pure
     cylindrical bending); the tests use it to tie the plate to the beam.
     """
+    return edge_line_stiffness(plate, "top")
+
+
+#: For each edge: (axis along the edge, node index across it, DOF kinds of the along-edge Hermite pair).
+_EDGE_LINES = {"top": ("x", -1, (0, 1)), "bottom": ("x", 0, (0, 1)), "left": ("y", 0, (0, 2)),
+               "right": ("y", -1, (0, 2))}
+
+
+def edge_line_stiffness(plate: PlateStiffnessMap, edge: str = "top") -> float:
+    """Total force over mean deflection for a uniform line load along one edge. [N/mm]
+
+    Parameters
+    ----------
+    plate : PlateStiffnessMap
+        The plate. [-]
+    edge : {"top", "bottom", "left", "right"}
+        The loaded edge (a free one). [-]
+    """
+    if edge not in _EDGE_LINES:
+        raise InvalidParameterError(f"edge must be one of {', '.join(_EDGE_LINES)}, got {edge!r}")
     sysm = plate.system
     xn, yn = sysm.x_nodes_mm, sysm.y_nodes_mm
     nx, ny = xn.size - 1, yn.size - 1
-    hx = xn[1] - xn[0]
-    L = xn[-1] - xn[0]
-    # phi_ab = int Hx_a dx along the top (eta = 1: only b = 2, the w DOF of the top nodes)
-    phi_x = hx * np.array([0.5, hx / 12.0, 0.5, -hx / 12.0])
-    dofs = _element_dofs(nx, ny)[np.arange(nx) * ny + (ny - 1)][:, [2, 6, 10, 14]]   # (a, b=2)
-    phi = np.zeros(sysm.free.size)
-    fd = sysm.global_to_free[dofs]
-    np.add.at(phi, fd[fd >= 0], np.broadcast_to(phi_x, fd.shape)[fd >= 0])
-    mean_deflection_per_N = phi @ plate.solve(phi) / L**2
+    axis, across, (k_value, k_slope) = _EDGE_LINES[edge]
+    along = xn if axis == "x" else yn
+    h = np.diff(along)
+    if axis == "x":
+        nodes = np.arange(nx + 1) * (ny + 1) + (ny if across == -1 else 0)
+    else:
+        nodes = (nx if across == -1 else 0) * (ny + 1) + np.arange(ny + 1)
+    # int H_a ds over each segment: value functions h/2, slope functions +-h^2/12
+    phi = np.zeros(4 * (nx + 1) * (ny + 1))
+    np.add.at(phi, 4 * nodes[:-1] + k_value, h / 2)
+    np.add.at(phi, 4 * nodes[1:] + k_value, h / 2)
+    np.add.at(phi, 4 * nodes[:-1] + k_slope, h**2 / 12)
+    np.add.at(phi, 4 * nodes[1:] + k_slope, -(h**2) / 12)
+    g2f = sysm.global_to_free
+    phi_free = np.zeros(sysm.free.size)
+    phi_free[g2f[sysm.free]] = phi[sysm.free]
+    span = along[-1] - along[0]
+    mean_deflection_per_N = phi_free @ plate.solve(phi_free) / span**2
     return float(1.0 / mean_deflection_per_N)
 
 
