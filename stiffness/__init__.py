@@ -3,7 +3,9 @@
 Build any model by name with :func:`build_map` (``available_maps()`` lists the
 names); every model is a :class:`StiffnessMap` answering k(x, y) [N/mm] in
 the workpiece frame [mm]. ``point_frf`` gives the receptance FRF of the beam
-and plate models. Geometry (trimesh: T-profile mesh, thickness fields from
+and plate models; measured FRFs are read with :func:`read_frf` (UFF 58, CSV),
+fitted with :func:`fit_modal` and interpolated between tapped points with
+:func:`interpolate_modal`. Geometry (trimesh: T-profile mesh, thickness fields from
 meshes, coloured map meshes) lives in :mod:`stiffness.geometry`, imported on
 use because trimesh is slow to import.
 """
@@ -13,9 +15,12 @@ from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_height_profile, be
 from stiffness.calibrated import (CalibratedStiffnessMap, CalibrationResult, calibrate_plate,
                                   calibrated_map)
 from stiffness.frf import ModalFRF
+from stiffness.frf_measured import MeasuredFRF, read_frf, write_frf_csv, write_frf_uff
 from stiffness.maps import ScaledStiffnessMap, StiffnessMap, Wall
 from stiffness.measured import MeasuredStiffnessMap, measured_map, measured_points
 from stiffness.modal import ModalBasis, modal_analysis, point_frf
+from stiffness.modal_fit import ModalFit, fit_modal
+from stiffness.modal_interp import interpolate_modal
 from stiffness.paths import ToolPath, available_paths, path_by_name
 from stiffness.plate import PlateModel, PlateStiffnessMap, plate_map, top_edge_line_stiffness
 from stiffness.registry import available_maps, build_map
@@ -30,4 +35,6 @@ __all__ = ["Wall", "StiffnessMap", "ScaledStiffnessMap", "ModalFRF", "ToolPath",
            "SeparableStiffnessMap", "separable_map", "path_mean_stiffness", "path_means",
            "PlateModel", "PlateStiffnessMap", "plate_map", "top_edge_line_stiffness",
            "CalibratedStiffnessMap", "CalibrationResult", "calibrate_plate", "calibrated_map",
-           "ModalBasis", "modal_analysis", "point_frf", "ThicknessField", "uniform_thickness"]
+           "ModalBasis", "modal_analysis", "point_frf", "ThicknessField", "uniform_thickness",
+           "MeasuredFRF", "read_frf", "write_frf_csv", "write_frf_uff", "ModalFit", "fit_modal",
+           "interpolate_modal"]

@@ -63,6 +63,28 @@ class ModalFRF:
             value.flags.writeable = False
             object.__setattr__(self, name, value)
 
+    @classmethod
+    def single_mode(cls, fn_Hz: float, damping_ratio: float, stiffness_N_per_mm: float, *,
+                    x_mm: float = float("nan"), y_mm: float = float("nan")) -> "ModalFRF":
+        """One mode, for a quick study: H(f) = (1/k) / (1 - (f/fn)^2 + 2 i zeta f/fn).
+
+        Parameters
+        ----------
+        fn_Hz : float
+            Natural frequency. [Hz]
+        damping_ratio : float
+            Modal damping ratio. [-]
+        stiffness_N_per_mm : float
+            Static stiffness of the mode at the point, 1/H(0). [N/mm]
+        x_mm, y_mm : float
+            The point, workpiece frame. [mm]
+        """
+        k = float(stiffness_N_per_mm)
+        if not (np.isfinite(k) and k > 0):
+            raise InvalidParameterError(f"stiffness_N_per_mm must be finite and > 0 N/mm, got {stiffness_N_per_mm!r}")
+        return cls(natural_frequency_Hz=[float(fn_Hz)], damping_ratio=[float(damping_ratio)],
+                   modal_compliance_mm_per_N=[1.0 / k], residual_mm_per_N=0.0, x_mm=x_mm, y_mm=y_mm)
+
     @property
     def static_compliance_mm_per_N(self) -> float:
         """H(0): the static compliance at the point. [mm/N]"""

@@ -1,0 +1,322 @@
+"""Modal parameters fitted to a measured point receptance (tap test).
+
+The model is the one :class:`~stiffness.frf.ModalFRF` evaluates (real modes,
+viscous modal damping), plus residuals for the modes outside the band::
+
+    H(f) = sum_r A_r / (1 - (f/f_r)^2 + 2 i zeta_r f/f_r) + R_u - R_l / f^2     [mm/N]
+
+``A_r`` is the modal compliance (1/A_r the modal stiffness), ``R_u`` the upper
+residual (modes above the band: a constant compliance) and ``R_l`` the lower
+residual (modes below the band, mass-like) [mm Hz^2/N].
+
+The fit separates the two kinds of parameter (variable projection): for given
+poles (f_r, zeta_r) the A_r and residuals enter linearly and are solved by
+linear least squares on the real and imaginary parts (an LSFD step); the
+poles are refined by :func:`scipy.optimize.least_squares` from peak-picking
+starts (peak of |H|, half-power bandwidth). The objective is the complex
+residual over the band, so the reported fit error
+
+    error = ||H_fit - H|| / ||H||        (2-norm over the band's points)
+
+is what was minimised. With ``n_modes=None`` the mode count is chosen from
+the peaks of |H|: fits with 1..``max_modes`` modes (highest peaks first), keeping the smallest count whose error is within ``tolerance`` (10 %)
+of the best. Two modes closer than their half-power bandwidth make one peak
+and are fitted as one; give their count with ``n_modes`` (the starts are then
+split) to try otherwise.
+
+The fitted :attr:`ModalFit.modes` keeps the FRF's own static limit
+H(0) = sum A_r + R_u; it is not forced to 1/k of a stiffness map (the lower
+residual has no static limit and is left out of ``modes``, see
+:attr:`ModalFit.lower_residual_mm_Hz2_per_N`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from stiffness.frf import ModalFRF
+from stiffness.frf_measured import MeasuredFRF
+from thinwall_base.errors import FitError, InvalidParameterError
+
+__all__ = ["ModalFit", "fit_modal", "peak_pick"]
+
+_RESIDUALS = ("upper", "both", "none")
+_ZETA_BOUNDS = (1e-5, 0.5)
+
+
+@dataclass(frozen=True, slots=True)
+class ModalFit:
+    """Modal parameters fitted to one measured FRF.
+
+    Attributes
+    ----------
+    modes : ModalFRF
+        Fitted modes and upper residual at the tapped point (H(0) is the FRF's own). [Hz, -, mm/N]
+    lower_residual_mm_Hz2_per_N : float
+        R_l of the term -R_l/f^2 (0 unless fitted with ``residuals="both"``). [mm Hz^2/N]
+    error : float
+        Relative RMS of the complex residual over the band, ||H_fit - H|| / ||H||. [-]
+    band_Hz : tuple of float
+        Frequencies fitted (first, last). [Hz]
+    n_points : int
+        Points fitted.
+    errors_by_count : dict
+        Fit error for each mode count tried (automatic selection). [-]
+    source : str
+        The FRF's source.
+    warnings : tuple of str
+        Implausible results and their likely cause.
+    """
+
+    modes: ModalFRF
+    lower_residual_mm_Hz2_per_N: float
+    error: float
+    band_Hz: tuple[float, float]
+    n_points: int
+    errors_by_count: dict = field(default_factory=dict)
+    source: str = ""
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.modes.natural_frequency_Hz.size)
+
+    @property
+    def modal_stiffness_N_per_mm(self) -> np.ndarray:
+        """1/A_r per mode (inf where A_r = 0). [N/mm]"""
+        with np.errstate(divide="ignore"):
+            return 1.0 / self.modes.modal_compliance_mm_per_N
+
+    def receptance_mm_per_N(self, freq_Hz) -> np.ndarray:
+        """The fitted H(f), lower residual included (f > 0 when it is nonzero). [mm/N]"""
+        f = np.asarray(freq_Hz, dtype=float)
+        h = self.modes.receptance_mm_per_N(f)
+        if self.lower_residual_mm_Hz2_per_N != 0.0:
+            h = h - self.lower_residual_mm_Hz2_per_N / (f * f)
+        return h
+
+    def to_frame(self):
+        """One row per mode, units in the column names (pandas DataFrame)."""
+        import pandas as pd
+
+        m = self.modes
+        return pd.DataFrame({
+            "mode": np.arange(1, self.n_modes + 1),
+            "natural_frequency_Hz": m.natural_frequency_Hz,
+            "damping_ratio": m.damping_ratio,
+            "modal_compliance_mm_per_N": m.modal_compliance_mm_per_N,
+            "modal_stiffness_N_per_mm": self.modal_stiffness_N_per_mm,
+        })
+
+    def to_record(self) -> dict:
+        """Summary for --json (units in the keys)."""
+        return {"source": self.source, "n_modes": self.n_modes,
+                "natural_frequency_Hz": self.modes.natural_frequency_Hz.tolist(),
+                "damping_ratio": self.modes.damping_ratio.tolist(),
+                "modal_compliance_mm_per_N": self.modes.modal_compliance_mm_per_N.tolist(),
+                "upper_residual_mm_per_N": float(self.modes.residual_mm_per_N),
+                "lower_residual_mm_Hz2_per_N": float(self.lower_residual_mm_Hz2_per_N),
+                "static_compliance_mm_per_N": self.modes.static_compliance_mm_per_N,
+                "fit_error": self.error, "band_Hz": list(self.band_Hz), "n_points": self.n_points,
+                "x_mm": float(self.modes.x_mm), "y_mm": float(self.modes.y_mm)}
+
+    def __repr__(self):
+        m = self.modes
+        modes = ", ".join(f"{f:.1f} Hz/{100 * z:.2f} %" for f, z in zip(m.natural_frequency_Hz, m.damping_ratio))
+        return (f"ModalFit({self.n_modes} mode(s): {modes}; H(0) {m.static_compliance_mm_per_N:.3g} mm/N; "
+                f"error {100 * self.error:.2f} % over {self.band_Hz[0]:g}-{self.band_Hz[1]:g} Hz)")
+
+
+# --------------------------------------------------------------------------- starts
+
+def _half_power_damping(freq_Hz, mag, i):
+    """zeta from the half-power bandwidth around peak ``i`` (None where a side is missing)."""
+    level = mag[i] / np.sqrt(2.0)
+    left = np.flatnonzero(mag[:i] < level)
+    right = np.flatnonzero(mag[i:] < level)
+    if left.size == 0 or right.size == 0:
+        return None
+    f1, f2 = freq_Hz[left[-1]], freq_Hz[i + right[0]]
+    return float(np.clip((f2 - f1) / (2.0 * freq_Hz[i]), *_ZETA_BOUNDS))
+
+
+def peak_pick(freq_Hz, receptance_mm_per_N, *, prominence: float = 1.5, max_peaks: int | None = None):
+    """Starting values from the peaks of |H|.
+
+    Parameters
+    ----------
+    freq_Hz, receptance_mm_per_N : ndarray
+        The FRF. [Hz], [mm/N]
+    prominence : float
+        A peak must stand this factor above its surroundings in |H|. [-]
+    max_peaks : int, optional
+        Keep the most prominent ones.
+
+    Returns
+    -------
+    list of (natural_frequency_Hz, damping_ratio), highest |H| first
+    """
+    from scipy.signal import find_peaks  # scipy.signal takes ~1 s to import: only when fitting
+
+    mag = np.abs(receptance_mm_per_N)
+    peaks, _ = find_peaks(np.log(np.maximum(mag, np.finfo(float).tiny)), prominence=np.log(prominence))
+    order = peaks[np.argsort(mag[peaks])[::-1]]  # strongest first: prominence only admits a peak
+    if max_peaks is not None:
+        order = order[:max_peaks]
+    return [(float(freq_Hz[i]), _half_power_damping(freq_Hz, mag, i) or 0.02) for i in order]
+
+
+# --------------------------------------------------------------------------- fit
+
+def _basis(freq_Hz, fn_Hz, zeta, residuals):
+    """Columns of the linear part: one per mode, then the residual terms (complex)."""
+    r = freq_Hz[:, None] / fn_Hz
+    cols = [1.0 / (1.0 - r * r + 2j * zeta * r)]
+    if residuals in ("upper", "both"):
+        cols.append(np.ones((freq_Hz.size, 1), dtype=complex))
+    if residuals == "both":
+        cols.append((-1.0 / (freq_Hz * freq_Hz))[:, None].astype(complex))
+    return np.hstack(cols)
+
+
+def _linear_part(basis, h):
+    """Real coefficients minimising |basis c - h| (real and imaginary parts stacked)."""
+    a = np.vstack([basis.real, basis.imag])
+    scale = np.linalg.norm(a, axis=0)
+    scale[scale == 0] = 1.0
+    c, *_ = np.linalg.lstsq(a / scale, np.r_[h.real, h.imag], rcond=None)
+    return c / scale
+
+
+def _fit_poles(freq_Hz, h, starts, residuals):
+    """Refine (f_r, zeta_r) from ``starts``; return poles, linear coefficients, error."""
+    fn0 = np.array([s[0] for s in starts])
+    z0 = np.array([s[1] for s in starts])
+    norm = np.linalg.norm(h)
+    lo_f, hi_f = 0.5 * freq_Hz[freq_Hz > 0][0], 1.5 * freq_Hz[-1]
+
+    def unpack(p):
+        n = fn0.size
+        return np.exp(p[:n]), np.exp(p[n:])
+
+    def residual(p):
+        fn, z = unpack(p)
+        b = _basis(freq_Hz, fn, z, residuals)
+        d = b @ _linear_part(b, h) - h
+        return np.r_[d.real, d.imag] / norm
+
+    p0 = np.r_[np.log(np.clip(fn0, lo_f * 1.001, hi_f * 0.999)), np.log(np.clip(z0, *_ZETA_BOUNDS))]
+    lower = np.r_[np.full(fn0.size, np.log(lo_f)), np.full(fn0.size, np.log(_ZETA_BOUNDS[0]))]
+    upper = np.r_[np.full(fn0.size, np.log(hi_f)), np.full(fn0.size, np.log(_ZETA_BOUNDS[1]))]
+    sol = least_squares(residual, np.clip(p0, lower, upper), bounds=(lower, upper), x_scale=1.0,
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200 * (p0.size + 1))
+    fn, z = unpack(sol.x)
+    coef = _linear_part(_basis(freq_Hz, fn, z, residuals), h)
+    order = np.argsort(fn)
+    n = fn.size
+    lin = np.r_[coef[:n][order], coef[n:]]
+    return fn[order], z[order], lin, float(np.linalg.norm(sol.fun))
+
+
+def _split_starts(starts, n_modes, freq_Hz):
+    """Add starts up to ``n_modes`` by splitting the strongest peak (close modes hide in one peak)."""
+    starts = list(starts)
+    if not starts:
+        span = freq_Hz[-1] - freq_Hz[0]
+        starts = [(float(freq_Hz[0] + span * (k + 1) / (n_modes + 1)), 0.02) for k in range(n_modes)]
+    while len(starts) < n_modes:
+        f, z = starts[0]
+        starts[0:1] = [(f * (1 - z), z), (f * (1 + z), z)]
+    return starts
+
+
+def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 6,
+              residuals: str = "upper", fmin_Hz: float | None = None, fmax_Hz: float | None = None,
+              tolerance: float = 0.1, prominence: float = 1.5) -> ModalFit:
+    """Fit natural frequencies, damping ratios, modal compliances and residuals to a measured FRF.
+
+    Parameters
+    ----------
+    frf : MeasuredFRF
+        Measured direct receptance. [mm/N]
+    n_modes : int, optional
+        Number of modes; None chooses it (see module docstring).
+    max_modes : int
+        Most modes tried by the automatic choice.
+    residuals : {"upper", "both", "none"}
+        Residual terms: upper (constant compliance; default), upper and lower (-R_l/f^2), or none.
+    fmin_Hz, fmax_Hz : float, optional
+        Band to fit (default: all the FRF's points). [Hz]
+    tolerance : float
+        Automatic choice: smallest mode count whose error <= (1 + tolerance) x the best. [-]
+    prominence : float
+        Factor a peak of |H| must stand above its surroundings to start a mode. [-]
+
+    Returns
+    -------
+    ModalFit
+
+    Raises
+    ------
+    FitError
+        Too few points, no peak to start from, or a singular fit.
+    """
+    if residuals not in _RESIDUALS:
+        raise InvalidParameterError(f"residuals: expected one of {', '.join(_RESIDUALS)}, got {residuals!r}")
+    if n_modes is not None and (int(n_modes) != n_modes or n_modes < 1):
+        raise InvalidParameterError(f"n_modes must be a positive integer, got {n_modes!r}")
+    if not (np.isfinite(tolerance) and tolerance >= 0):
+        raise InvalidParameterError(f"tolerance must be >= 0, got {tolerance!r}")
+    f = frf.freq_Hz
+    keep = np.ones(f.shape, dtype=bool)
+    if fmin_Hz is not None:
+        keep &= f >= fmin_Hz
+    if fmax_Hz is not None:
+        keep &= f <= fmax_Hz
+    if residuals == "both":
+        keep &= f > 0  # -R_l/f^2 is undefined at 0 Hz
+    f, h = f[keep], frf.receptance_mm_per_N[keep]
+    candidates = peak_pick(f, h, prominence=prominence, max_peaks=max_modes if n_modes is None else n_modes)
+    counts = [int(n_modes)] if n_modes is not None else list(range(1, len(candidates) + 1))
+    if not counts:
+        raise FitError(f"{frf.source}: no resonance peak in |H| over {f[0]:g}-{f[-1]:g} Hz "
+                       f"(prominence {prominence:g}); give n_modes to fit anyway")
+    n_lin = max(counts) + {"upper": 1, "both": 2, "none": 0}[residuals]
+    if 2 * f.size < 2 * max(counts) + n_lin + 1:
+        raise FitError(f"{frf.source}: {f.size} points are too few to fit {max(counts)} mode(s)")
+    fits = {}
+    for n in counts:
+        starts = _split_starts(candidates[:n], n, f)
+        fits[n] = _fit_poles(f, h, starts, residuals)
+    errors = {n: fit[3] for n, fit in fits.items()}
+    best = min(errors.values())
+    chosen = min(n for n, e in errors.items() if e <= (1.0 + tolerance) * best)
+    fn, z, lin, err = fits[chosen]
+    return _build(frf, fn, z, lin, err, residuals, (float(f[0]), float(f[-1])), int(f.size), errors)
+
+
+def _build(frf, fn, z, lin, err, residuals, band, n_points, errors):
+    n = fn.size
+    upper = float(lin[n]) if residuals in ("upper", "both") else 0.0
+    lower = float(lin[n + 1]) if residuals == "both" else 0.0
+    modes = ModalFRF(natural_frequency_Hz=fn, damping_ratio=z, modal_compliance_mm_per_N=lin[:n],
+                     residual_mm_per_N=upper, x_mm=frf.x_mm, y_mm=frf.y_mm)
+    notes = []
+    for r in np.flatnonzero(lin[:n] <= 0):
+        notes.append(f"{frf.source}: mode {r + 1} ({fn[r]:.1f} Hz) has modal compliance {lin[r]:.3g} mm/N <= 0, "
+                     "impossible for a driving-point FRF: a spurious mode (noise, too many modes) "
+                     "or not a direct (collocated) measurement")
+    for r in np.flatnonzero((z <= _ZETA_BOUNDS[0] * 1.01) | (z >= _ZETA_BOUNDS[1] * 0.99)):
+        notes.append(f"{frf.source}: mode {r + 1} ({fn[r]:.1f} Hz) damping {z[r]:.3g} hit its bound: "
+                     "the mode is not resolved by the data (frequency resolution, band edge)")
+    if err > 0.2:
+        notes.append(f"{frf.source}: fit error {100 * err:.0f} % of |H|: the modal model does not describe "
+                     "this FRF (missing modes, noise, a non-collocated or nonlinear measurement)")
+    if modes.static_compliance_mm_per_N <= 0:
+        notes.append(f"{frf.source}: static limit H(0) = {modes.static_compliance_mm_per_N:.3g} mm/N <= 0: "
+                     "the band does not constrain the static compliance (start the band lower)")
+    return ModalFit(modes=modes, lower_residual_mm_Hz2_per_N=lower, error=err, band_Hz=band,
+                    n_points=n_points, errors_by_count=errors, source=frf.source, warnings=tuple(notes))
