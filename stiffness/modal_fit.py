@@ -18,11 +18,16 @@ residual over the band, so the reported fit error
 
     error = ||H_fit - H|| / ||H||        (2-norm over the band's points)
 
-is what was minimised. With ``n_modes=None`` the mode count is chosen from
-the peaks of |H|: fits with 1..``max_modes`` modes (highest peaks first), keeping the smallest count whose error is within ``tolerance`` (10 %)
-of the best. Two modes closer than their half-power bandwidth make one peak
-and are fitted as one; give their count with ``n_modes`` (the starts are then
-split) to try otherwise.
+is what was minimised. Modes are added one at a time, each fit starting
+from the previous one's poles: first at the resolved peaks of |H| (highest
+first; a peak must stand ``prominence`` above its surroundings and its
+half-power band span >= 3 frequency steps, so a noise spike is not a mode),
+then, once the peaks are used up, where the smoothed misfit |H - H_fit| is
+largest (two modes closer than their half-power bandwidth make one peak; the
+misfit finds the second). With ``n_modes=None`` adding stops at ``max_modes``
+or when a mode beyond the peaks lowers the error by less than ``tolerance``
+(10 %), and the count kept is the smallest whose error is within
+``tolerance`` of the best tried.
 
 The fitted :attr:`ModalFit.modes` keeps the FRF's own static limit
 H(0) = sum A_r + R_u; it is not forced to 1/k of a stiffness map (the lower
@@ -37,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
+from stiffness._blas import blas_threads
 from stiffness.frf import ModalFRF
 from stiffness.frf_measured import MeasuredFRF
 from thinwall_base.errors import FitError, InvalidParameterError
@@ -45,6 +51,8 @@ __all__ = ["ModalFit", "fit_modal", "peak_pick"]
 
 _RESIDUALS = ("upper", "both", "none")
 _ZETA_BOUNDS = (1e-5, 0.5)
+#: a relative fit error this small is exact (rounding): more modes cannot improve on it
+_ERROR_FLOOR = 1e-6
 
 
 @dataclass(frozen=True, slots=True)
@@ -132,19 +140,25 @@ class ModalFit:
 
 # --------------------------------------------------------------------------- starts
 
-def _half_power_damping(freq_Hz, mag, i):
-    """zeta from the half-power bandwidth around peak ``i`` (None where a side is missing)."""
+def _half_power_start(freq_Hz, mag, i, min_points):
+    """(f_peak, zeta) from the half-power band around peak ``i``; None if it spans < ``min_points`` points."""
     level = mag[i] / np.sqrt(2.0)
     left = np.flatnonzero(mag[:i] < level)
     right = np.flatnonzero(mag[i:] < level)
-    if left.size == 0 or right.size == 0:
-        return None
-    f1, f2 = freq_Hz[left[-1]], freq_Hz[i + right[0]]
-    return float(np.clip((f2 - f1) / (2.0 * freq_Hz[i]), *_ZETA_BOUNDS))
+    lo = left[-1] if left.size else None
+    hi = i + right[0] if right.size else None
+    if lo is None and hi is None:
+        return None  # never falls 3 dB inside the band: not resolved
+    lo = lo if lo is not None else max(0, 2 * i - hi)  # one side missing (band edge): mirror the other
+    hi = hi if hi is not None else min(mag.size - 1, 2 * i - lo)
+    if hi - lo < min_points:
+        return None  # a spike of noise, or a mode the frequency resolution does not resolve
+    zeta = (freq_Hz[hi] - freq_Hz[lo]) / (2.0 * freq_Hz[i])
+    return float(freq_Hz[i]), float(np.clip(zeta, *_ZETA_BOUNDS))
 
 
-def peak_pick(freq_Hz, receptance_mm_per_N, *, prominence: float = 1.5, max_peaks: int | None = None):
-    """Starting values from the peaks of |H|.
+def peak_pick(freq_Hz, receptance_mm_per_N, *, prominence: float = 1.5, min_points: int = 3):
+    """Starting values from the resolved peaks of |H|.
 
     Parameters
     ----------
@@ -152,8 +166,9 @@ def peak_pick(freq_Hz, receptance_mm_per_N, *, prominence: float = 1.5, max_peak
         The FRF. [Hz], [mm/N]
     prominence : float
         A peak must stand this factor above its surroundings in |H|. [-]
-    max_peaks : int, optional
-        Keep the most prominent ones.
+    min_points : int
+        Its half-power band must span at least this many frequency steps
+        (a narrower peak is noise or unresolved).
 
     Returns
     -------
@@ -164,9 +179,8 @@ def peak_pick(freq_Hz, receptance_mm_per_N, *, prominence: float = 1.5, max_peak
     mag = np.abs(receptance_mm_per_N)
     peaks, _ = find_peaks(np.log(np.maximum(mag, np.finfo(float).tiny)), prominence=np.log(prominence))
     order = peaks[np.argsort(mag[peaks])[::-1]]  # strongest first: prominence only admits a peak
-    if max_peaks is not None:
-        order = order[:max_peaks]
-    return [(float(freq_Hz[i]), _half_power_damping(freq_Hz, mag, i) or 0.02) for i in order]
+    starts = (_half_power_start(freq_Hz, mag, i, min_points) for i in order)
+    return [st for st in starts if st is not None and st[0] > 0]
 
 
 # --------------------------------------------------------------------------- fit
@@ -212,7 +226,7 @@ def _fit_poles(freq_Hz, h, starts, residuals):
     lower = np.r_[np.full(fn0.size, np.log(lo_f)), np.full(fn0.size, np.log(_ZETA_BOUNDS[0]))]
     upper = np.r_[np.full(fn0.size, np.log(hi_f)), np.full(fn0.size, np.log(_ZETA_BOUNDS[1]))]
     sol = least_squares(residual, np.clip(p0, lower, upper), bounds=(lower, upper), x_scale=1.0,
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200 * (p0.size + 1))
+                        xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=100)
     fn, z = unpack(sol.x)
     coef = _linear_part(_basis(freq_Hz, fn, z, residuals), h)
     order = np.argsort(fn)
@@ -221,16 +235,13 @@ def _fit_poles(freq_Hz, h, starts, residuals):
     return fn[order], z[order], lin, float(np.linalg.norm(sol.fun))
 
 
-def _split_starts(starts, n_modes, freq_Hz):
-    """Add starts up to ``n_modes`` by splitting the strongest peak (close modes hide in one peak)."""
-    starts = list(starts)
-    if not starts:
-        span = freq_Hz[-1] - freq_Hz[0]
-        starts = [(float(freq_Hz[0] + span * (k + 1) / (n_modes + 1)), 0.02) for k in range(n_modes)]
-    while len(starts) < n_modes:
-        f, z = starts[0]
-        starts[0:1] = [(f * (1 - z), z), (f * (1 + z), z)]
-    return starts
+def _residual_start(freq_Hz, h, fitted, residuals):
+    """Start for one more mode: where the smoothed |H - H_fit| is largest (a mode the peaks missed)."""
+    fn, z, lin, _ = fitted
+    misfit = np.abs(_basis(freq_Hz, fn, z, residuals) @ lin - h)
+    smooth = np.convolve(misfit, np.ones(5) / 5.0, mode="same")  # a noise point is not a mode
+    i = int(np.argmax(np.where(freq_Hz > 0, smooth, -np.inf)))
+    return float(freq_Hz[i]), float(np.median(z))
 
 
 def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 6,
@@ -251,7 +262,8 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
     fmin_Hz, fmax_Hz : float, optional
         Band to fit (default: all the FRF's points). [Hz]
     tolerance : float
-        Automatic choice: smallest mode count whose error <= (1 + tolerance) x the best. [-]
+        Automatic choice: smallest mode count whose error <= (1 + tolerance) x the best;
+        stop adding modes beyond the peaks when one lowers the error by less than this. [-]
     prominence : float
         Factor a peak of |H| must stand above its surroundings to start a mode. [-]
 
@@ -279,21 +291,31 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
     if residuals == "both":
         keep &= f > 0  # -R_l/f^2 is undefined at 0 Hz
     f, h = f[keep], frf.receptance_mm_per_N[keep]
-    candidates = peak_pick(f, h, prominence=prominence, max_peaks=max_modes if n_modes is None else n_modes)
-    counts = [int(n_modes)] if n_modes is not None else list(range(1, len(candidates) + 1))
-    if not counts:
-        raise FitError(f"{frf.source}: no resonance peak in |H| over {f[0]:g}-{f[-1]:g} Hz "
+    if f.size < 2 * (n_modes or 1) + 3:
+        raise FitError(f"{frf.source}: {f.size} points are too few to fit {n_modes or 1} mode(s)")
+    peaks = peak_pick(f, h, prominence=prominence)
+    if not peaks and n_modes is None:
+        raise FitError(f"{frf.source}: no resolved resonance peak in |H| over {f[0]:g}-{f[-1]:g} Hz "
                        f"(prominence {prominence:g}); give n_modes to fit anyway")
-    n_lin = max(counts) + {"upper": 1, "both": 2, "none": 0}[residuals]
-    if 2 * f.size < 2 * max(counts) + n_lin + 1:
-        raise FitError(f"{frf.source}: {f.size} points are too few to fit {max(counts)} mode(s)")
+    if not peaks:
+        i = int(np.argmax(np.where(f > 0, np.abs(h), -np.inf)))
+        peaks = [(float(f[i]), 0.02)]
+    target = int(n_modes) if n_modes is not None else int(max_modes)
     fits = {}
-    for n in counts:
-        starts = _split_starts(candidates[:n], n, f)
-        fits[n] = _fit_poles(f, h, starts, residuals)
+    for n in range(1, target + 1):
+        new = peaks[n - 1] if n <= len(peaks) else _residual_start(f, h, fits[n - 1], residuals)
+        previous = list(zip(*fits[n - 1][:2])) if n > 1 else []
+        with blas_threads(1):  # small products: BLAS threads only thrash on the shared machine
+            fits[n] = _fit_poles(f, h, previous + [new], residuals)
+        if n_modes is None and n > 1 and (fits[n - 1][3] <= _ERROR_FLOOR
+                                          or fits[n][3] > (1.0 - tolerance) * fits[n - 1][3]):
+            break  # one more mode no longer pays (or the fit is already exact): stop adding
+    if n_modes is not None:
+        chosen = int(n_modes)
+    else:
+        best = min(fit[3] for fit in fits.values())
+        chosen = min(n for n, fit in fits.items() if fit[3] <= (1.0 + tolerance) * best + _ERROR_FLOOR)
     errors = {n: fit[3] for n, fit in fits.items()}
-    best = min(errors.values())
-    chosen = min(n for n, e in errors.items() if e <= (1.0 + tolerance) * best)
     fn, z, lin, err = fits[chosen]
     return _build(frf, fn, z, lin, err, residuals, (float(f[0]), float(f[-1])), int(f.size), errors)
 

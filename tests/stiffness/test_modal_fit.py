@@ -73,6 +73,34 @@ def test_given_mode_count_and_band():
     assert np.allclose(fit.modes.natural_frequency_Hz, [420.0, 980.0], rtol=0.005)
 
 
+def test_two_modes_in_one_peak_are_found_from_the_misfit():
+    # 800 and 824 Hz at 1 % damping: one peak of |H|; the second mode comes from the misfit
+    pair = ModalFRF(natural_frequency_Hz=[800.0, 824.0], damping_ratio=[0.01, 0.01],
+                    modal_compliance_mm_per_N=[1e-4, 5e-5])
+    frf = noisy(pair, 0.01, 3)
+    assert len(peak_pick(frf.freq_Hz, frf.receptance_mm_per_N)) == 1
+    fit = fit_modal(frf)
+    assert fit.n_modes == 2, fit.errors_by_count
+    df, dz, _ = relative_errors(fit, pair)
+    assert np.max(np.abs(df)) < 0.005 and np.max(np.abs(dz)) < 0.10
+
+
+def test_noise_spikes_are_not_modes():
+    # additive noise at 1 % of max|H| makes spikes around the antiresonances: the resolved-peak rule drops
+    # most, the rest are lower than the modes and adding them does not lower the error: not kept
+    rng = np.random.default_rng(5)
+    h = THREE.receptance_mm_per_N(FREQ_HZ)
+    h = h + 0.01 * np.abs(h).max() * (rng.standard_normal(h.size) + 1j * rng.standard_normal(h.size)) / np.sqrt(2)
+    frf = MeasuredFRF(freq_Hz=FREQ_HZ, receptance_mm_per_N=h)
+    raw_peaks = np.sum((np.abs(h[1:-1]) > np.abs(h[:-2])) & (np.abs(h[1:-1]) > np.abs(h[2:])))
+    starts = peak_pick(FREQ_HZ, h)
+    assert raw_peaks > 50 and len(starts) < raw_peaks / 3
+    np.testing.assert_allclose(sorted(f for f, _ in starts[:3]), [420, 980, 1650], rtol=0.005)  # highest first
+    fit = fit_modal(frf)
+    assert fit.n_modes == 3
+    assert np.max(np.abs(relative_errors(fit, THREE)[0])) < 0.005
+
+
 def test_lower_residual_stands_for_a_mode_below_the_band():
     # the band starts above the first mode: its tail -A f1^2/f^2 is the lower residual
     band = FREQ_HZ[FREQ_HZ >= 700]
@@ -108,7 +136,7 @@ def test_negative_modal_compliance_is_flagged():
 
 def test_flat_frf_has_no_mode_to_fit():
     frf = MeasuredFRF(freq_Hz=FREQ_HZ, receptance_mm_per_N=np.full(FREQ_HZ.size, 1e-4 + 0j), source="flat")
-    with pytest.raises(FitError, match="flat: no resonance peak"):
+    with pytest.raises(FitError, match="flat: no resolved resonance peak"):
         fit_modal(frf)
 
 
