@@ -25,7 +25,7 @@ import warnings
 import numpy as np
 
 from stiffness.frf import ModalFRF
-from stiffness.frf_measured import MeasuredFRF
+from stiffness.frf_measured import MeasuredFRF, synthetic_frf
 from stiffness.modal_fit import fit_modal
 
 CASES = {
@@ -41,10 +41,11 @@ SEEDS = range(10)
 
 
 def noisy(true, sigma, seed, additive=False):
+    if not additive:
+        return synthetic_frf(true, FREQ_HZ, noise_rms=sigma, seed=seed).receptance_mm_per_N
     rng = np.random.default_rng(seed)
     h = true.receptance_mm_per_N(FREQ_HZ)
-    n = sigma * (rng.standard_normal(h.size) + 1j * rng.standard_normal(h.size)) / np.sqrt(2)
-    return h + n * np.abs(h).max() if additive else h * (1 + n)
+    return h + sigma * np.abs(h).max() * (rng.standard_normal(h.size) + 1j * rng.standard_normal(h.size)) / np.sqrt(2)
 
 
 def own_fit(h, n_modes=None):
@@ -95,7 +96,7 @@ def main() -> None:
                 print("  sdypy-EMA LSCF (pole order 60, closest stable poles):")
                 summarise(name, true, [sdypy_fit(noisy(true, sigma, s), true) for s in SEEDS])
     true = CASES["3 modes"]
-    print("3 modes, additive noise 1 % of max|H| (a floor: the weak modes drown)")
+    print("3 modes, additive noise floor 1 % of max|H| (spikes at the antiresonances)")
     summarise("3 modes", true, [own_fit(noisy(true, 0.01, s, additive=True)) for s in SEEDS])
     true = CASES["close pair (3 % apart)"]
     print("close pair 800/824 Hz, zeta 1 %, 1 % multiplicative noise: automatic count")

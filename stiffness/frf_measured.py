@@ -37,7 +37,7 @@ from thinwall_base.errors import InputFileError, InvalidParameterError
 from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, check_writable
 from thinwall_base.units import MM_PER_M
 
-__all__ = ["MeasuredFRF", "read_frf", "read_frf_csv", "read_frf_uff", "write_frf_csv", "write_frf_uff",
+__all__ = ["MeasuredFRF", "synthetic_frf", "read_frf", "read_frf_csv", "read_frf_uff", "write_frf_csv", "write_frf_uff",
            "to_receptance_mm_per_N", "from_receptance_mm_per_N", "trim_frf", "CSV_UNITS"]
 
 #: CSV unit tag -> (response kind, factor to mm of the length unit)
@@ -118,6 +118,42 @@ class MeasuredFRF:
         return MeasuredFRF(freq_Hz=self.freq_Hz, receptance_mm_per_N=self.receptance_mm_per_N,
                            coherence=self.coherence, source=self.source, notes=self.notes,
                            x_mm=float(x_mm), y_mm=float(y_mm))
+
+
+def synthetic_frf(modal, freq_Hz, *, noise_rms: float = 0.0, seed: int | None = 0,
+                  coherence=None, source: str = "synthetic") -> MeasuredFRF:
+    """A measured-looking FRF from modal parameters, for examples and tests.
+
+    Noise model: multiplicative complex Gaussian, H (1 + noise_rms (n1 + i n2)/sqrt(2))
+    with n1, n2 ~ N(0, 1) from ``numpy.random.default_rng(seed)``, so the RMS of
+    |noise|/|H| is ``noise_rms`` at every frequency.
+
+    Parameters
+    ----------
+    modal : ModalFRF
+        The true modes (its point labels the result). [Hz, -, mm/N]
+    freq_Hz : array_like
+        Frequencies. [Hz]
+    noise_rms : float
+        Relative noise level (0.02 = 2 %). [-]
+    seed : int or None
+        Seed of the noise.
+    coherence : array_like, optional
+        Coherence to attach. [-]
+    source : str
+        Label stored in ``source`` (say that it is synthetic).
+    """
+    if not (np.isfinite(noise_rms) and noise_rms >= 0):
+        raise InvalidParameterError(f"noise_rms must be >= 0, got {noise_rms!r}")
+    f = np.asarray(freq_Hz, dtype=float)
+    h = modal.receptance_mm_per_N(f)
+    if noise_rms > 0:
+        rng = np.random.default_rng(seed)
+        h = h * (1.0 + noise_rms * (rng.standard_normal(h.shape) + 1j * rng.standard_normal(h.shape)) / math.sqrt(2))
+    notes = (f"synthetic: {modal.natural_frequency_Hz.size} mode(s), multiplicative noise {noise_rms:g} RMS, "
+             f"seed {seed}",)
+    return MeasuredFRF(freq_Hz=f, receptance_mm_per_N=h, coherence=coherence, source=source, notes=notes,
+                       x_mm=modal.x_mm, y_mm=modal.y_mm)
 
 
 # --------------------------------------------------------------------------- conversions

@@ -47,7 +47,7 @@ from stiffness.frf import ModalFRF
 from stiffness.frf_measured import MeasuredFRF
 from thinwall_base.errors import FitError, InvalidParameterError
 
-__all__ = ["ModalFit", "fit_modal", "peak_pick"]
+__all__ = ["ModalFit", "fit_modal", "peak_pick", "comparison_frame"]
 
 _RESIDUALS = ("upper", "both", "none")
 _ZETA_BOUNDS = (1e-5, 0.5)
@@ -342,3 +342,17 @@ def _build(frf, fn, z, lin, err, residuals, band, n_points, errors):
                      "the band does not constrain the static compliance (start the band lower)")
     return ModalFit(modes=modes, lower_residual_mm_Hz2_per_N=lower, error=err, band_Hz=band,
                     n_points=n_points, errors_by_count=errors, source=frf.source, warnings=tuple(notes))
+
+
+def comparison_frame(frf: MeasuredFRF, fit: ModalFit):
+    """Measured against fitted at the FRF's frequencies, for a plot (pandas DataFrame, units in the names)."""
+    import pandas as pd
+
+    f = frf.freq_Hz
+    ok = f > 0 if fit.lower_residual_mm_Hz2_per_N != 0.0 else np.ones(f.shape, dtype=bool)
+    measured, fitted = frf.receptance_mm_per_N[ok], fit.receptance_mm_per_N(f[ok])
+    return pd.DataFrame({"freq_Hz": f[ok],
+                         "measured_mag_mm_per_N": np.abs(measured), "fitted_mag_mm_per_N": np.abs(fitted),
+                         "measured_phase_deg": np.rad2deg(np.angle(measured)),
+                         "fitted_phase_deg": np.rad2deg(np.angle(fitted)),
+                         "in_band": (f[ok] >= fit.band_Hz[0]) & (f[ok] <= fit.band_Hz[1])})

@@ -1,9 +1,9 @@
 """Modal fit of measured FRFs, single-mode FRFs, and interpolation between tapped points.
 
-Noise model of the recovery tests: multiplicative complex Gaussian noise,
-H_noisy = H (1 + sigma (n1 + i n2)/sqrt(2)) with n1, n2 ~ N(0, 1) from
-numpy.random.default_rng(seed), so the RMS of |noise|/|H| is sigma (1 % or 3 %)
-at every frequency. Tolerances are the issue's: natural frequency 0.5 %,
+Noise model of the recovery tests (stiffness.frf_measured.synthetic_frf):
+multiplicative complex Gaussian noise, H_noisy = H (1 + sigma (n1 + i n2)/sqrt(2))
+with n1, n2 ~ N(0, 1) from numpy.random.default_rng(seed), seeds 0-4, so the
+RMS of |noise|/|H| is sigma (1 % or 3 %) at every frequency. Tolerances are the issue's: natural frequency 0.5 %,
 damping ratio 10 %.
 """
 
@@ -15,8 +15,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from stiffness.frf import ModalFRF
-from stiffness.frf_measured import MeasuredFRF, read_frf, write_frf_csv
-from stiffness.modal_fit import ModalFit, fit_modal, peak_pick
+from stiffness.frf_measured import MeasuredFRF, read_frf, synthetic_frf, write_frf_csv
+from stiffness.modal_fit import ModalFit, comparison_frame, fit_modal, peak_pick
 from stiffness.modal_interp import interpolate_modal, static_limit_ratio
 from thinwall_base.errors import FitError, InvalidParameterError, OutOfDomainError
 
@@ -28,10 +28,7 @@ FREQ_HZ = np.arange(0.0, 2500.0, 1.0)
 
 
 def noisy(true: ModalFRF, sigma: float, seed: int, freq_Hz=FREQ_HZ) -> MeasuredFRF:
-    rng = np.random.default_rng(seed)
-    h = true.receptance_mm_per_N(freq_Hz)
-    h = h * (1 + sigma * (rng.standard_normal(h.size) + 1j * rng.standard_normal(h.size)) / np.sqrt(2))
-    return MeasuredFRF(freq_Hz=freq_Hz, receptance_mm_per_N=h, source=f"seed {seed}")
+    return synthetic_frf(true, freq_Hz, noise_rms=sigma, seed=seed, source=f"seed {seed}")
 
 
 def relative_errors(fit: ModalFit, true: ModalFRF):
@@ -164,6 +161,22 @@ def test_frame_record_and_repr():
     assert "2 mode(s)" in repr(fit) and "610.0 Hz" in repr(fit)
 
 
+def test_synthetic_noise_has_the_stated_rms():
+    frf = synthetic_frf(TWO, np.arange(1.0, 20001.0), noise_rms=0.02, seed=9)
+    rel = frf.receptance_mm_per_N / TWO.receptance_mm_per_N(frf.freq_Hz) - 1
+    assert np.sqrt(np.mean(np.abs(rel) ** 2)) == pytest.approx(0.02, rel=0.03)  # 20 000 samples: ~0.5 % spread
+    assert np.array_equal(synthetic_frf(TWO, FREQ_HZ, noise_rms=0.02, seed=9).receptance_mm_per_N,
+                          synthetic_frf(TWO, FREQ_HZ, noise_rms=0.02, seed=9).receptance_mm_per_N)
+
+
+def test_comparison_frame_for_plots():
+    frf = noisy(TWO, 0.01, 0)
+    fit = fit_modal(frf, fmin_Hz=100.0)
+    frame = comparison_frame(frf, fit)
+    assert frame.shape[0] == FREQ_HZ.size and frame["in_band"].sum() == np.sum(FREQ_HZ >= 100)
+    np.testing.assert_allclose(frame["fitted_mag_mm_per_N"], np.abs(fit.receptance_mm_per_N(FREQ_HZ)))
+
+
 def test_peak_pick_orders_by_height():
     starts = peak_pick(FREQ_HZ, THREE.receptance_mm_per_N(FREQ_HZ))
     # peaks of |H| sit near, not at, f_r (damping, neighbouring modes): the fit refines them
@@ -268,3 +281,18 @@ def test_fits_interpolate_directly():
 def test_bad_interpolation_inputs(items, kwargs, match):
     with pytest.raises(InvalidParameterError, match=match):
         interpolate_modal(items, -50, -6, **kwargs)
+
+
+def test_fit_recovers_the_plate_fe_modes_in_a_band(plate10):
+    # the toolkit's own FE FRF (20 modes, 2 % modal damping) at D.2 point 2, fitted over 0-4000 Hz with 2 %
+    # noise: four modes in the band (one with only 0.9 % of H(0)), the other 16 in the upper residual
+    from stiffness.modal import point_frf
+
+    fe = point_frf(plate10, -67.5, -6.0, n_modes=20, damping="modal", damping_ratio=0.02)
+    in_band = fe.natural_frequency_Hz < 4000.0
+    assert in_band.sum() == 4
+    fit = fit_modal(noisy(fe, 0.02, 0, np.arange(0.0, 4000.0, 1.0)))
+    assert fit.n_modes == 4
+    np.testing.assert_allclose(fit.modes.natural_frequency_Hz, fe.natural_frequency_Hz[in_band], rtol=0.005)
+    np.testing.assert_allclose(fit.modes.damping_ratio, 0.02, rtol=0.10)
+    assert fit.modes.static_compliance_mm_per_N == pytest.approx(fe.static_compliance_mm_per_N, rel=0.02)
