@@ -46,6 +46,7 @@ CSV_UNITS = {"m_per_N": ("displacement", MM_PER_M), "mm_per_N": ("displacement",
 
 #: number of time derivatives of each response kind (receptance 0, mobility 1, accelerance 2)
 _DERIVATIVES = {"displacement": 0, "velocity": 1, "acceleration": 2}
+_FORM_NAME = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}
 #: UFF58 ordinate specific data type -> response kind
 _UFF_ORDINATE = {8: "displacement", 11: "velocity", 12: "acceleration"}
 _UFF_KIND_CODE = {v: k for k, v in _UFF_ORDINATE.items()}
@@ -232,7 +233,7 @@ def trim_frf(freq_Hz, values, coherence, *, kind: str, fmin_Hz=None, coherence_m
     if _DERIVATIVES[kind] > 0:
         zero = freq_Hz <= 0
         if zero.any():
-            notes.append(f"dropped f = 0 Hz: a {kind} FRF has no receptance there")
+            notes.append(f"dropped f = 0 Hz: {_FORM_NAME[kind]} gives no receptance there")
         keep &= ~zero
     if fmin_Hz is not None:
         low = freq_Hz < fmin_Hz
@@ -276,7 +277,7 @@ def _finish(path, freq, values, coherence, *, kind, length_to_mm, fmin_Hz, coher
                                                 coherence_min=coherence_min, source=source)
     h = to_receptance_mm_per_N(freq, values, kind, length_to_mm)
     if kind != "displacement":
-        notes.append(f"converted {'mobility' if kind == 'velocity' else 'accelerance'} to receptance")
+        notes.append(f"converted {_FORM_NAME[kind]} to receptance")
     return MeasuredFRF(freq_Hz=freq, receptance_mm_per_N=h, coherence=coherence, source=source,
                        notes=tuple(notes + trimmed))
 
@@ -372,7 +373,7 @@ def write_frf_csv(path, frf: MeasuredFRF, *, unit: str = "mm_per_N", form: str =
         Target file (refused if it exists, unless ``force``).
     frf : MeasuredFRF
     unit : str
-        One of :data:`CSV_UNITS`; mobility and accelerance need f > 0 everywhere.
+        One of :data:`CSV_UNITS` (mobility and accelerance are 0 at 0 Hz; the readers drop that point).
     form : {"re_im", "mag_phase"}
     force : bool
         Overwrite an existing file.
@@ -382,8 +383,6 @@ def write_frf_csv(path, frf: MeasuredFRF, *, unit: str = "mm_per_N", form: str =
     if form not in ("re_im", "mag_phase"):
         raise InvalidParameterError(f"form: expected 're_im' or 'mag_phase', got {form!r}")
     kind, to_mm = CSV_UNITS[unit]
-    if kind != "displacement" and frf.freq_Hz[0] <= 0:
-        raise InvalidParameterError(f"unit {unit}: the FRF starts at 0 Hz, where a {kind} FRF is undefined")
     check_writable(path, force=force)
     h = from_receptance_mm_per_N(frf.freq_Hz, frf.receptance_mm_per_N, kind, to_mm)
     if form == "re_im":
@@ -533,8 +532,6 @@ def write_frf_uff(path, frf: MeasuredFRF, *, unit: str = "m_per_N", node: int = 
     if unit not in si:
         raise InvalidParameterError(f"unit: UFF is written in SI, one of {', '.join(si)}; got {unit!r}")
     kind, to_mm = CSV_UNITS[unit]
-    if kind != "displacement" and frf.freq_Hz[0] <= 0:
-        raise InvalidParameterError(f"unit {unit}: the FRF starts at 0 Hz, where a {kind} FRF is undefined")
     written = np.array([float(f"{v:.5e}") for v in frf.freq_Hz])  # what E13.5 keeps
     if np.any(np.diff(written) <= 0):
         i = int(np.flatnonzero(np.diff(written) <= 0)[0])

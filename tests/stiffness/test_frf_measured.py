@@ -261,12 +261,12 @@ def test_writers_do_not_overwrite_without_force(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "a.uff"]  # no temporary files left
 
 
-def test_writers_refuse_mobility_at_zero_frequency(tmp_path):
+def test_mobility_written_from_zero_frequency_reads_back_without_it(tmp_path):
     frf = synthetic(np.arange(0.0, 50.0))
-    for write, unit in ((write_frf_csv, "m_per_s_per_N"), (write_frf_uff, "m_per_s2_per_N")):
-        with pytest.raises(InvalidParameterError, match="0 Hz"):
-            write(tmp_path / "x.out", frf, unit=unit)
-    assert list(tmp_path.iterdir()) == []
+    for write, unit, name in ((write_frf_csv, "m_per_s_per_N", "v.csv"), (write_frf_uff, "m_per_s2_per_N", "a.uff")):
+        back = read_frf(write(tmp_path / name, frf, unit=unit))
+        assert back.freq_Hz[0] == 1.0 and any("f = 0 Hz" in n for n in back.notes)
+        np.testing.assert_allclose(back.receptance_mm_per_N, frf.receptance_mm_per_N[1:], rtol=1e-10)
 
 
 def test_measured_frf_validates_its_arrays():
