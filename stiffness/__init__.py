@@ -15,7 +15,7 @@ from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_height_profile, be
 from stiffness.calibrated import (CalibratedStiffnessMap, CalibrationResult, calibrate_plate,
                                   calibrated_map)
 from stiffness.frf import ModalFRF
-from stiffness.frf_measured import MeasuredFRF, read_frf, write_frf_csv, write_frf_uff
+from stiffness.frf_measured import MeasuredFRF, read_frf, read_frf_points, write_frf_csv, write_frf_uff
 from stiffness.maps import ScaledStiffnessMap, StiffnessMap, Wall
 from stiffness.measured import MeasuredStiffnessMap, measured_map, measured_points
 from stiffness.modal import ModalBasis, modal_analysis, point_frf
@@ -36,5 +36,5 @@ __all__ = ["Wall", "StiffnessMap", "ScaledStiffnessMap", "ModalFRF", "ToolPath",
            "PlateModel", "PlateStiffnessMap", "plate_map", "top_edge_line_stiffness",
            "CalibratedStiffnessMap", "CalibrationResult", "calibrate_plate", "calibrated_map",
            "ModalBasis", "modal_analysis", "point_frf", "ThicknessField", "uniform_thickness",
-           "MeasuredFRF", "read_frf", "write_frf_csv", "write_frf_uff", "ModalFit", "fit_modal",
+           "MeasuredFRF", "read_frf", "read_frf_points", "write_frf_csv", "write_frf_uff", "ModalFit", "fit_modal",
            "interpolate_modal"]

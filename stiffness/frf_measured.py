@@ -37,7 +37,7 @@ from thinwall_base.errors import InputFileError, InvalidParameterError
 from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, check_writable
 from thinwall_base.units import MM_PER_M
 
-__all__ = ["MeasuredFRF", "synthetic_frf", "read_frf", "read_frf_csv", "read_frf_uff", "write_frf_csv", "write_frf_uff",
+__all__ = ["MeasuredFRF", "synthetic_frf", "read_frf", "read_frf_points", "read_frf_csv", "read_frf_uff", "write_frf_csv", "write_frf_uff",
            "to_receptance_mm_per_N", "from_receptance_mm_per_N", "trim_frf", "CSV_UNITS"]
 
 #: CSV unit tag -> (response kind, factor to mm of the length unit)
@@ -573,3 +573,47 @@ def read_frf(path, *, fmin_Hz=None, coherence_min: float | None = 0.8, **kwargs)
             raise InvalidParameterError(f"{path}: option(s) {', '.join(kwargs)} only apply to UFF files")
         return read_frf_csv(path, fmin_Hz=fmin_Hz, coherence_min=coherence_min)
     raise InputFileError(f"{path}: unknown FRF format '{suffix}' (expected .uff, .unv or .csv)")
+
+
+def read_frf_points(path, *, fmin_Hz=None, coherence_min: float | None = 0.8) -> tuple[MeasuredFRF, ...]:
+    """Read a table of tapped points ``x_mm,y_mm,file`` and every FRF it names.
+
+    Parameters
+    ----------
+    path : str or Path
+        CSV with columns ``x_mm``, ``y_mm`` [mm] and ``file`` (UFF or CSV, relative to the table's folder).
+    fmin_Hz, coherence_min
+        Passed to :func:`read_frf` for every file. [Hz], [-]
+
+    Returns
+    -------
+    tuple of MeasuredFRF
+        One per row, labelled with its point.
+    """
+    import pandas as pd
+
+    path_s = str(path)
+    try:
+        table = pd.read_csv(path, comment="#", skipinitialspace=True, dtype={"file": str})
+    except FileNotFoundError:
+        raise InputFileError(f"{path_s}: file not found") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{path_s}: not a readable CSV ({str(exc).splitlines()[0]})") from None
+    table.columns = [str(c).strip() for c in table.columns]
+    for column in ("x_mm", "y_mm", "file"):
+        if column not in table.columns:
+            raise InputFileError(f"{path_s}: missing column '{column}' (expected x_mm,y_mm,file)")
+    if table.empty:
+        raise InputFileError(f"{path_s}: no tapped points")
+    x = _numeric_column(table, "x_mm", path_s)
+    y = _numeric_column(table, "y_mm", path_s)
+    folder = Path(path).parent
+    out = []
+    for row, (xi, yi, name) in enumerate(zip(x, y, table["file"]), start=2):
+        if not isinstance(name, str) or not name.strip():
+            raise InputFileError(f"{path_s}: column 'file' row {row}: empty")
+        target = folder / name.strip()
+        if not target.is_file():
+            raise InputFileError(f"{path_s}: column 'file' row {row}: {target} not found")
+        out.append(read_frf(target, fmin_Hz=fmin_Hz, coherence_min=coherence_min).at_point(xi, yi))
+    return tuple(out)

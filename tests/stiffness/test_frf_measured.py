@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from stiffness.frf import ModalFRF
-from stiffness.frf_measured import (CSV_UNITS, MeasuredFRF, from_receptance_mm_per_N, read_frf,
+from stiffness.frf_measured import (CSV_UNITS, MeasuredFRF, from_receptance_mm_per_N, read_frf, read_frf_points,
                                     to_receptance_mm_per_N, write_frf_csv, write_frf_uff)
 from thinwall_base.errors import InputFileError, InvalidParameterError, OutputExistsError
 
@@ -276,3 +276,26 @@ def test_measured_frf_validates_its_arrays():
         MeasuredFRF(freq_Hz=[1.0, 2.0], receptance_mm_per_N=[1])
     frf = MeasuredFRF(freq_Hz=[1.0, 2.0], receptance_mm_per_N=[1, 2j], source="s").at_point(-10, -5)
     assert (frf.x_mm, frf.y_mm) == (-10.0, -5.0) and "2 points" in repr(frf)
+
+
+def test_table_of_tapped_points(tmp_path):
+    f = np.arange(1.0, 200.0)
+    (tmp_path / "taps").mkdir()
+    write_frf_csv(tmp_path / "taps" / "p1.csv", synthetic(f))
+    write_frf_uff(tmp_path / "taps" / "p2.uff", synthetic(f))
+    (tmp_path / "taptests.csv").write_text("x_mm,y_mm,file\n-10,-6,taps/p1.csv\n-67.5,-6,taps/p2.uff\n")
+    frfs = read_frf_points(tmp_path / "taptests.csv")
+    assert [(p.x_mm, p.y_mm) for p in frfs] == [(-10.0, -6.0), (-67.5, -6.0)]
+    assert frfs[1].source.endswith("p2.uff")
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("x_mm,file\n-10,a.csv\n", "missing column 'y_mm'"),
+    ("x_mm,y_mm,file\n-10,-6,missing.csv\n", "column 'file' row 2"),
+    ("x_mm,y_mm,file\nabc,-6,a.csv\n", "column 'x_mm' row 2"),
+])
+def test_bad_table_of_tapped_points(tmp_path, text, expected):
+    (tmp_path / "taptests.csv").write_text(text)
+    with pytest.raises(InputFileError) as exc:
+        read_frf_points(tmp_path / "taptests.csv")
+    assert_one_line_naming(exc, "taptests.csv", expected)
