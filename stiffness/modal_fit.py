@@ -25,9 +25,9 @@ half-power band span >= 3 frequency steps, so a noise spike is not a mode),
 then, once the peaks are used up, where the smoothed misfit |H - H_fit| is
 largest (two modes closer than their half-power bandwidth make one peak; the
 misfit finds the second). With ``n_modes=None`` adding stops at ``max_modes``
-or when a mode beyond the peaks lowers the error by less than ``tolerance``
-(10 %), and the count kept is the smallest whose error is within
-``tolerance`` of the best tried.
+or when one more mode lowers the error by less than ``tolerance`` (10 %), and
+the count kept is the smallest whose error is within ``tolerance`` of the
+best tried.
 
 The fitted :attr:`ModalFit.modes` keeps the FRF's own static limit
 H(0) = sum A_r + R_u; it is not forced to 1/k of a stiffness map (the lower
@@ -206,7 +206,7 @@ def _linear_part(basis, h):
 
 
 def _fit_poles(freq_Hz, h, starts, residuals):
-    """Refine (f_r, zeta_r) from ``starts``; return poles, linear coefficients, error."""
+    """Refine (f_r, zeta_r) from ``starts``; return poles, linear coefficients, error, converged."""
     fn0 = np.array([s[0] for s in starts])
     z0 = np.array([s[1] for s in starts])
     norm = np.linalg.norm(h)
@@ -232,12 +232,12 @@ def _fit_poles(freq_Hz, h, starts, residuals):
     order = np.argsort(fn)
     n = fn.size
     lin = np.r_[coef[:n][order], coef[n:]]
-    return fn[order], z[order], lin, float(np.linalg.norm(sol.fun))
+    return fn[order], z[order], lin, float(np.linalg.norm(sol.fun)), bool(sol.status > 0)
 
 
 def _residual_start(freq_Hz, h, fitted, residuals):
     """Start for one more mode: where the smoothed |H - H_fit| is largest (a mode the peaks missed)."""
-    fn, z, lin, _ = fitted
+    fn, z, lin = fitted[:3]
     misfit = np.abs(_basis(freq_Hz, fn, z, residuals) @ lin - h)
     smooth = np.convolve(misfit, np.ones(5) / 5.0, mode="same")  # a noise point is not a mode
     i = int(np.argmax(np.where(freq_Hz > 0, smooth, -np.inf)))
@@ -263,7 +263,7 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
         Band to fit (default: all the FRF's points). [Hz]
     tolerance : float
         Automatic choice: smallest mode count whose error <= (1 + tolerance) x the best;
-        stop adding modes beyond the peaks when one lowers the error by less than this. [-]
+        stop adding modes when one lowers the error by less than this. [-]
     prominence : float
         Factor a peak of |H| must stand above its surroundings to start a mode. [-]
 
@@ -274,12 +274,14 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
     Raises
     ------
     FitError
-        Too few points, no peak to start from, or a singular fit.
+        Too few points, or no peak to start from (automatic mode count).
     """
     if residuals not in _RESIDUALS:
         raise InvalidParameterError(f"residuals: expected one of {', '.join(_RESIDUALS)}, got {residuals!r}")
     if n_modes is not None and (int(n_modes) != n_modes or n_modes < 1):
         raise InvalidParameterError(f"n_modes must be a positive integer, got {n_modes!r}")
+    if int(max_modes) != max_modes or max_modes < 1:
+        raise InvalidParameterError(f"max_modes must be a positive integer, got {max_modes!r}")
     if not (np.isfinite(tolerance) and tolerance >= 0):
         raise InvalidParameterError(f"tolerance must be >= 0, got {tolerance!r}")
     f = frf.freq_Hz
@@ -316,17 +318,18 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
         best = min(fit[3] for fit in fits.values())
         chosen = min(n for n, fit in fits.items() if fit[3] <= (1.0 + tolerance) * best + _ERROR_FLOOR)
     errors = {n: fit[3] for n, fit in fits.items()}
-    fn, z, lin, err = fits[chosen]
-    return _build(frf, fn, z, lin, err, residuals, (float(f[0]), float(f[-1])), int(f.size), errors)
+    fn, z, lin, err, converged = fits[chosen]
+    return _build(frf, fn, z, lin, err, converged, residuals, (float(f[0]), float(f[-1])), int(f.size), errors)
 
 
-def _build(frf, fn, z, lin, err, residuals, band, n_points, errors):
+def _build(frf, fn, z, lin, err, converged, residuals, band, n_points, errors):
     n = fn.size
     upper = float(lin[n]) if residuals in ("upper", "both") else 0.0
     lower = float(lin[n + 1]) if residuals == "both" else 0.0
     modes = ModalFRF(natural_frequency_Hz=fn, damping_ratio=z, modal_compliance_mm_per_N=lin[:n],
                      residual_mm_per_N=upper, x_mm=frf.x_mm, y_mm=frf.y_mm)
-    notes = []
+    notes = [] if converged else [f"{frf.source}: the pole refinement stopped at its evaluation limit before "
+                                  "converging: the modes may be off (too many modes for the data?)"]
     for r in np.flatnonzero(lin[:n] <= 0):
         notes.append(f"{frf.source}: mode {r + 1} ({fn[r]:.1f} Hz) has modal compliance {lin[r]:.3g} mm/N <= 0, "
                      "impossible for a driving-point FRF: a spurious mode (noise, too many modes) "

@@ -137,7 +137,8 @@ def test_flat_frf_has_no_mode_to_fit():
         fit_modal(frf)
 
 
-@pytest.mark.parametrize("kwargs", [{"n_modes": 0}, {"n_modes": 1.5}, {"residuals": "lower"}, {"tolerance": -1}])
+@pytest.mark.parametrize("kwargs", [{"n_modes": 0}, {"n_modes": 1.5}, {"max_modes": 0}, {"residuals": "lower"},
+                                    {"tolerance": -1}])
 def test_bad_fit_options(kwargs):
     with pytest.raises(InvalidParameterError):
         fit_modal(noisy(TWO, 0.01, 0), **kwargs)
