@@ -1,0 +1,145 @@
+"""``thinwall part``: write, check, show and list part files.
+
+``part new FILE`` writes a commented template; ``part check NAME|FILE``
+validates a part and prints what every model will use (defaults marked);
+``part show NAME|FILE`` prints the part file; ``part list`` the shipped parts.
+"""
+
+from __future__ import annotations
+
+from thinwall.cli._common import add_common_options, emit
+
+__all__ = ["register"]
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "part", help="write, check, show and list part files (your workpiece and its measurements)",
+        description="A part file (TOML) describes one workpiece - wall, material, clamps, "
+                    "thickness, process, support - and the measurements made on it. Every "
+                    "model reads its inputs from it; the shipped 'thesis' part is the default.")
+    actions = parser.add_subparsers(dest="part_action", metavar="ACTION")
+    actions.required = True
+
+    new = actions.add_parser("new", help="write a commented template part file",
+                             description="Write a commented template part file (it passes "
+                                         "`thinwall part check`).")
+    new.add_argument("file", metavar="FILE", help="the part file to write (.toml)")
+    new.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    new.set_defaults(func=_run_new)
+
+    check = actions.add_parser("check", help="validate a part and print what every model will use",
+                               description="Validate a part file (or shipped part) and print every "
+                                           "value the models will use, with defaults marked.")
+    check.add_argument("part", metavar="NAME|FILE", help="shipped part name or part file")
+    add_common_options(check, force=False)
+    check.set_defaults(func=_run_check)
+
+    show = actions.add_parser("show", help="print a part file (shipped name or file)",
+                              description="Print a part file: a shipped part by name, or a file.")
+    show.add_argument("part", metavar="NAME|FILE", help="shipped part name or part file")
+    add_common_options(show, force=False)
+    show.set_defaults(func=_run_show)
+
+    listing = actions.add_parser("list", help="list the shipped parts",
+                                 description="List the shipped parts (use them with --part NAME).")
+    add_common_options(listing, force=False)
+    listing.set_defaults(func=_run_list)
+
+
+def _run_new(args) -> int:
+    from thinwall.parts import TEMPLATE
+    from thinwall_base.outputs import atomic_write_text
+
+    atomic_write_text(args.file, TEMPLATE, force=args.force)
+    print(f"wrote {args.file}; edit it, then run: thinwall part check {args.file}")
+    return 0
+
+
+def _feature_warnings(part) -> list[str]:
+    """What the installed stiffness package cannot do yet for this part."""
+    from thinwall.parts import stiffness_supports
+
+    have = stiffness_supports()
+    w = part.wall_spec
+    needs = []
+    if w.clamped != ("bottom",) and not have["clamped"]:
+        needs.append(("wall.clamped", "clamped sides"))
+    if w.pockets and not have["pockets"]:
+        needs.append(("wall.pockets", "pockets"))
+    if w.geometry is not None and (w.scale != 1.0 or any(w.offset_mm)) and not have["mesh_scale_offset"]:
+        needs.append(("wall.scale/offset_mm", "mesh placement"))
+    if part.measurements.frf is not None and not have["read_frf"]:
+        needs.append(("measurements.frf", "the measured-FRF reader"))
+    return [f"{key}: this build's stiffness models lack {what}; stiffness/frf will refuse this "
+            "part until that support is merged" for key, what in needs]
+
+
+def _run_check(args) -> int:
+    from thinwall.parts import resolve_part
+
+    part = resolve_part(args.part)
+    info = part.describe()
+    warnings = info["warnings"] + _feature_warnings(part)
+    payload = {"results": info["records"], "warnings": warnings,
+               "inputs": {"part": args.part, "file": info["file"]},
+               "part": {k: info[k] for k in ("name", "shipped", "synthetic", "note", "not_given")}}
+    emit(args, payload, _check_text(part, info, warnings))
+    return 0
+
+
+def _value(value) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, dict):
+        return ", ".join(f"{k}={_value(v)}" for k, v in value.items())
+    if isinstance(value, list):
+        return "[" + ", ".join(_value(v) for v in value) + "]"
+    return str(value)
+
+
+def _check_text(part, info, warnings) -> str:
+    from thinwall.cli.data import _format_rows
+
+    rows = [[r["key"], _value(r["value"]), r["unit"], r["source"], r["used_by"]]
+            for r in info["records"]]
+    lines = [f"{part.label}: OK - {part!r}"]
+    if part.synthetic:
+        lines.append("SYNTHETIC measurements" + (f": {part.note}" if part.note else ""))
+    elif part.note:
+        lines.append(part.note)
+    lines += ["", _format_rows(["key", "value", "unit", "source", "used by"], rows)]
+    notes = [f"{r['key']}: {r['note']}" for r in info["records"] if r["note"]]
+    if notes:
+        lines += ["", "notes:"] + [f"  {n}" for n in notes]
+    if info["not_given"]:
+        lines += ["", "not given: " + ", ".join(info["not_given"])]
+    lines += ["", "process, support, measurements.sle and measurements.position_error are checked "
+                  "but no model consumes them yet (issue 10)."]
+    lines += [f"warning: {w}" for w in warnings]
+    return "\n".join(lines)
+
+
+def _run_show(args) -> int:
+    from thinwall.parts import resolve_part
+
+    part = resolve_part(args.part)
+    text = part.file.read_text(encoding="utf-8")
+    payload = {"results": [{"name": part.name, "shipped": part.shipped, "synthetic": part.synthetic,
+                            "file": str(part.file), "text": text}],
+               "warnings": list(part.warnings), "inputs": {"part": args.part}}
+    emit(args, payload, f"# {part.label}\n{text}")
+    return 0
+
+
+def _run_list(args) -> int:
+    from thinwall.cli.data import _format_rows
+    from thinwall.parts import resolve_part, shipped_parts
+
+    parts = [resolve_part(name) for name in shipped_parts()]
+    records = [{"name": name, "title": p.name, "synthetic": p.synthetic, "file": str(p.file)}
+               for name, p in zip(shipped_parts(), parts)]
+    rows = [[r["name"], "synthetic" if r["synthetic"] else "measured", r["title"]] for r in records]
+    emit(args, {"results": records, "warnings": [], "inputs": {}},
+         _format_rows(["name", "data", "part"], rows))
+    return 0

@@ -1,0 +1,202 @@
+"""The :class:`Part`: one workpiece and the measurements made on it, resolved and checked.
+
+A ``Part`` comes from :func:`thinwall.parts.load_part` (or
+:func:`thinwall.parts.resolve_part`); every path in it is absolute, every
+default filled in. The model objects (``stiffness.Wall``, thickness fields,
+FRFs) are built by the adapter methods, each in one place
+(:mod:`thinwall.parts.adapters`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+__all__ = ["Part", "WallSpec", "PocketSpec", "MaterialSpec", "ModeSpec", "Measurements",
+           "ProcessSpec", "SupportSpec"]
+
+
+@dataclass(frozen=True, slots=True)
+class PocketSpec:
+    """A rectangular pocket milled from the back face, workpiece frame. [mm]"""
+
+    x_mm: tuple[float, float]
+    y_mm: tuple[float, float]
+    floor_mm: float
+
+
+@dataclass(frozen=True, slots=True)
+class WallSpec:
+    """Wall size [mm], thickness (uniform, pockets or a mesh) and clamped edges."""
+
+    length_mm: float
+    height_mm: float
+    thickness_mm: float | None
+    geometry: Path | None
+    scale: float
+    offset_mm: tuple[float, float, float]
+    clamped: tuple[str, ...]
+    pockets: tuple[PocketSpec, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class MaterialSpec:
+    """Elastic constants [MPa, -, t/mm^3] and modal damping ratio [-]; ``name`` if from the table."""
+
+    name: str | None
+    E_MPa: float
+    poisson: float
+    density_t_per_mm3: float
+    damping_ratio: float
+    from_table: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class ModeSpec:
+    """A single mode given inline: natural frequency [Hz], damping [-], modal stiffness [N/mm]."""
+
+    x_mm: float
+    y_mm: float
+    fn_Hz: float
+    damping_ratio: float
+    stiffness_N_per_mm: float
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Measurements:
+    """Files (absolute) and inline modes; ``tables`` holds the checked CSV contents."""
+
+    stiffness: Path | None = None
+    frf: Path | None = None
+    modes: tuple[ModeSpec, ...] = ()
+    sle: Path | None = None
+    position_error: tuple[str | Path, ...] = ()
+    tables: dict = field(default_factory=dict, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class ProcessSpec:
+    """Cutting scenario (shipped name or TOML path), coefficients and the probe line [mm]."""
+
+    scenario: str | Path | None
+    coefficients: Path | None
+    group: str | None
+    inline_coefficients: tuple[tuple[str, float], ...] | None
+    probe_y_mm: float
+
+
+@dataclass(frozen=True, slots=True)
+class SupportSpec:
+    """Support robot: force limit [N], paths (names or CSV paths), contact stiffness [N/mm]."""
+
+    force_limit_N: float
+    paths: tuple[str | Path, ...]
+    contact_stiffness_N_per_mm: float | None
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Part:
+    """One workpiece: wall, material, measurements, process and support, all checked.
+
+    ``wall_spec`` is the [wall] section as read; :meth:`wall` builds the model's
+    ``stiffness.Wall``. ``defaults`` holds the dotted keys that were not in the file and took their
+    default; ``warnings`` what the loader found doubtful but usable.
+    """
+
+    name: str
+    file: Path
+    label: str
+    shipped: str | None
+    note: str | None
+    synthetic: bool
+    wall_spec: WallSpec
+    material: MaterialSpec
+    measurements: Measurements
+    process: ProcessSpec
+    support: SupportSpec
+    defaults: frozenset = frozenset()
+    warnings: tuple[str, ...] = ()
+
+    def __repr__(self) -> str:
+        w = self.wall_spec
+        thickness = (f"{w.thickness_mm:g}" if w.thickness_mm is not None else f"mesh {w.geometry.name}")
+        extras = [f"{len(w.pockets)} pocket(s)"] if w.pockets else []
+        measured = [k for k in ("stiffness", "frf", "sle") if getattr(self.measurements, k) is not None]
+        measured += ["modes"] if self.measurements.modes else []
+        return (f"Part({self.name!r}: {w.length_mm:g} x {w.height_mm:g} x {thickness} mm, "
+                f"{self.material.name or f'E={self.material.E_MPa:g} MPa'}, clamped {'+'.join(w.clamped)}"
+                + (", " + ", ".join(extras) if extras else "")
+                + (f", measured {'/'.join(measured)}" if measured else "")
+                + (", SYNTHETIC" if self.synthetic else "") + ")")
+
+    # ------------------------------------------------------------------ adapters (one place each)
+
+    def wall(self):
+        """The ``stiffness.Wall`` of this part (size, material, clamped edges)."""
+        from thinwall.parts import adapters
+
+        return adapters.build_wall(self)
+
+    def thickness_field(self):
+        """The wall's ``stiffness.ThicknessField`` (uniform, pockets or from the mesh). [mm]"""
+        from thinwall.parts import adapters
+
+        return adapters.build_thickness(self)
+
+    def probe_points(self) -> pd.DataFrame:
+        """Measured probe stiffness: columns point, x_mm, y_mm, stiffness_N_per_mm (a copy)."""
+        return self._table("stiffness", "measurements.stiffness")
+
+    def measured_sle(self) -> pd.DataFrame:
+        """Measured form error: columns x_mm, y_mm, support_force_N, sle_mm (a copy). [mm, N]"""
+        return self._table("sle", "measurements.sle")
+
+    def frf_index(self) -> pd.DataFrame:
+        """Tapped points and their FRF files: columns x_mm, y_mm, file (absolute paths)."""
+        return self._table("frf", "measurements.frf")
+
+    def frf_measurements(self, **read_options) -> list:
+        """The measured FRFs (``stiffness.read_frf``) or the inline single modes (``ModalFRF``)."""
+        from thinwall.parts import adapters
+
+        return adapters.build_frfs(self, **read_options)
+
+    def calibration_inputs(self) -> dict:
+        """Keyword arguments for ``stiffness.calibrate_plate`` from the part's own points."""
+        from thinwall.parts import adapters
+
+        return adapters.calibration_inputs(self)
+
+    def scenario(self):
+        """The ``forcecoef`` scenario with the part's coefficients (JSON or inline) applied."""
+        from thinwall.parts import adapters
+
+        return adapters.build_scenario(self)
+
+    def position_error(self, entry) -> pd.DataFrame | str:
+        """A CSV position-error profile (x_mm, error_mm) or the name of a thesis case."""
+        if isinstance(entry, Path):
+            return self.measurements.tables[f"position_error:{entry}"].copy()
+        return entry
+
+    def _table(self, key: str, dotted: str) -> pd.DataFrame:
+        from thinwall_base.errors import InputFileError
+
+        if key not in self.measurements.tables:
+            raise InputFileError(f"{self.label}: {dotted}: not given in this part file")
+        return self.measurements.tables[key].copy()
+
+    # ------------------------------------------------------------------ description
+
+    def describe(self) -> dict:
+        """What every model will use: records of key, value, unit, source, used_by, note.
+
+        ``source`` is ``"file"`` (written in the part file, or looked up from a
+        name written there: see ``note``) or ``"default"``.
+        """
+        from thinwall.parts.describe import describe_part
+
+        return describe_part(self)
+

@@ -1,0 +1,81 @@
+"""The part-file schema: every key, its unit, its default and which models use it.
+
+One table drives the loader's unknown-key checks, ``Part.describe()`` and
+``thinwall part check``. A default of :data:`REQUIRED` means the key must be
+given (or, for the material, come from ``material.name``); ``None`` means the
+key is optional and nothing stands in for it.
+"""
+
+from __future__ import annotations
+
+__all__ = ["SCHEMA", "REQUIRED", "POCKET_KEYS", "MODE_KEYS", "COEFFICIENT_KEYS", "CLAMP_EDGES",
+           "USED_BY", "NOT_YET_USED"]
+
+REQUIRED = object()
+
+#: Edges that can be clamped, workpiece frame (bottom: Yw = -height; left: Xw = -length; right: Xw = 0).
+CLAMP_EDGES = ("bottom", "left", "right")
+
+#: Inline cutting coefficients of [process] (units as in calibration_data and `thinwall fit`).
+COEFFICIENT_KEYS = {"Ktc_N_per_mm2": "N/mm^2", "Krc_N_per_mm2": "N/mm^2", "Kac_N_per_mm2": "N/mm^2",
+                    "Kte_N_per_mm": "N/mm", "Kre_N_per_mm": "N/mm", "Kae_N_per_mm": "N/mm"}
+
+#: section -> {key: (unit, default, description)}; section "" is the top level.
+SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
+    "": {
+        "name": ("", REQUIRED, "name of the part (free text)"),
+        "note": ("", None, "free-text note (where the data come from)"),
+        "synthetic": ("", False, "true if the measurements are synthetic (made by a script)"),
+    },
+    "wall": {
+        "length_mm": ("mm", REQUIRED, "length along Xw (0 .. -length)"),
+        "height_mm": ("mm", REQUIRED, "height along Yw (0 = free top edge .. -height)"),
+        "thickness_mm": ("mm", None, "uniform thickness (or geometry)"),
+        "geometry": ("", None, "mesh file (STL, OBJ, PLY) of the wall; instead of thickness_mm"),
+        "scale": ("", 1.0, "factor from mesh units to mm (1000 for a mesh in metres)"),
+        "offset_mm": ("mm", [0.0, 0.0, 0.0], "translation placing the scaled mesh in the workpiece frame"),
+        "pockets": ("", [], "thickness reduced from the back face: [{x_mm, y_mm, floor_mm}]"),
+        "clamped": ("", ["bottom"], "clamped edges, any of bottom, left, right"),
+    },
+    "material": {
+        "name": ("", None, "a material of the shipped table (thesis Table 3.1)"),
+        "E_MPa": ("MPa", REQUIRED, "Young's modulus"),
+        "poisson": ("1", REQUIRED, "Poisson's ratio"),
+        "density_t_per_mm3": ("t/mm^3", REQUIRED, "density (2.70 g/cm^3 = 2.70e-9 t/mm^3)"),
+        "damping_ratio": ("1", 0.02, "modal damping ratio of the FE FRFs, every mode"),
+    },
+    "measurements": {
+        "stiffness": ("", None, "probe points CSV: x_mm,y_mm,stiffness_N_per_mm (or force_N,displacement_mm)"),
+        "frf": ("", None, "tap tests CSV: x_mm,y_mm,file (one FRF per point, UFF58 or CSV)"),
+        "modes": ("", None, "inline single modes: [{x_mm, y_mm, fn_Hz, damping_ratio, stiffness_N_per_mm}]"),
+        "sle": ("", None, "measured form error CSV: x_mm,support_force_N,sle_mm (optional y_mm)"),
+        "position_error": ("", None, "robot position error: CSV x_mm,error_mm or case0/case1/case2 (list allowed)"),
+    },
+    "process": {
+        "scenario": ("", None, "tool and cut: a shipped scenario name or a TOML file"),
+        "coefficients": ("", None, "coefficients JSON written by `thinwall fit --out`"),
+        "group": ("", None, "group of the coefficients JSON to use"),
+        **{k: (u, None, "inline cutting coefficient") for k, u in COEFFICIENT_KEYS.items()},
+        "probe_y_mm": ("mm", -6.0, "line (Yw) on which the form error is measured"),
+    },
+    "support": {
+        "force_limit_N": ("N", 350.0, "support-force limit (the thesis's ball caster: 350 N)"),
+        "paths": ("", ["straight"], "named paths or CSV polylines x_mm,y_mm"),
+        "contact_stiffness_N_per_mm": ("N/mm", None, "stiffness of the support contact"),
+    },
+}
+
+POCKET_KEYS = {"x_mm": "mm", "y_mm": "mm", "floor_mm": "mm"}
+MODE_KEYS = {"x_mm": "mm", "y_mm": "mm", "fn_Hz": "Hz", "damping_ratio": "1", "stiffness_N_per_mm": "N/mm"}
+
+#: Which commands use each section (issue 9 consumers); sections in NOT_YET_USED are validated only.
+USED_BY = {
+    "wall": "stiffness, frf, geometry",
+    "material": "stiffness, frf",
+    "material.density_t_per_mm3": "frf (FE modes)",
+    "material.damping_ratio": "frf (FE modes)",
+    "measurements.stiffness": "stiffness (calibrated, measured, separable)",
+    "measurements.frf": "frf --measured",
+    "measurements.modes": "frf (single modes)",
+}
+NOT_YET_USED = ("measurements.sle", "measurements.position_error", "process", "support")
