@@ -104,10 +104,10 @@ def _check_text(part, info, warnings) -> str:
     rows = [[r["key"], _value(r["value"]), r["unit"], r["source"], r["used_by"]]
             for r in info["records"]]
     lines = [f"{part.label}: OK - {part!r}"]
-    if part.synthetic:
-        lines.append("SYNTHETIC measurements" + (f": {part.note}" if part.note else ""))
-    elif part.note:
+    if part.note:
         lines.append(part.note)
+    if part.synthetic and "synthetic" not in (part.note or "").lower():
+        lines.append("SYNTHETIC measurements")
     lines += ["", _format_rows(["key", "value", "unit", "source", "used by"], rows)]
     notes = [f"{r['key']}: {r['note']}" for r in info["records"] if r["note"]]
     if notes:
