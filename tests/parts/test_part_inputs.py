@@ -94,3 +94,16 @@ def test_position_error_csv_and_path_csv(tmp_path):
     (tmp_path / "err.csv").write_text("x_mm,error_mm\n-100,-0.1\n-50,-0.12\n-60,-0.11\n")
     with pytest.raises(InputFileError, match=r"measurements.position_error\[0\] .*strictly monotonic"):
         load_part(path)
+
+
+def test_uff58_tap_test_is_accepted_and_read_by_stiffness(tmp_path):
+    (tmp_path / "tap.uff").write_text("    -1\n    58\nrest of the dataset\n    -1\n")
+    (tmp_path / "taps.csv").write_text("x_mm,y_mm,file\n-50,-6,tap.uff\n")
+    path = tmp_path / "part.toml"
+    path.write_text(f'name = "p"\n[wall]\nlength_mm = 100.0\nheight_mm = 50.0\nthickness_mm = 4.0\n{HEAD}'
+                    '[measurements]\nfrf = "taps.csv"\n')
+    part = load_part(path)
+    assert list(part.frf_index()["file"]) == [(tmp_path / "tap.uff").resolve()]
+    if not stiffness_supports()["read_frf"]:
+        with pytest.raises(FeatureUnavailableError, match="measurements.frf: needs the measured-FRF reader"):
+            part.frf_measurements()

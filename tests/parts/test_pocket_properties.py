@@ -1,4 +1,7 @@
-"""Property: a pocket is accepted exactly when it lies on the wall and is thinner than it."""
+"""Property: a pocket is accepted exactly when it lies on the wall and is thinner than it.
+
+(and is not a pocket given in metres: every coordinate within 1 mm of the corner is refused)
+"""
 
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ def test_pocket_accepted_iff_inside_and_thinner(tmp_path_factory, x, y, floor):
                     f'pockets = [ {{ x_mm = [{x[0]!r}, {x[1]!r}], y_mm = [{y[0]!r}, {y[1]!r}], '
                     f'floor_mm = {floor!r} }} ]\n[material]\nname = "Al 6082-T6"\n')
     valid = (x[0] < x[1] and y[0] < y[1] and x[0] >= -180 and x[1] <= 0 and y[0] >= -60 and y[1] <= 0
-             and floor < 5.0)
+             and floor < 5.0 and max(abs(v) for v in x + y) >= 1)   # all within 1 mm: metres
     try:
         part = load_part(path)
     except InputFileError as exc:

@@ -114,8 +114,9 @@ def _check_text(part, info, warnings) -> str:
         lines += ["", "notes:"] + [f"  {n}" for n in notes]
     if info["not_given"]:
         lines += ["", "not given: " + ", ".join(info["not_given"])]
-    lines += ["", "process, support, measurements.sle and measurements.position_error are checked "
-                  "but no model consumes them yet (issue 10)."]
+    lines += ["", "'used by' names the commands that read these values through --part; process, "
+                  "support, measurements.sle and measurements.position_error are checked but no "
+                  "model consumes them yet (issue 10)."]
     lines += [f"warning: {w}" for w in warnings]
     return "\n".join(lines)
 

@@ -17,7 +17,7 @@ import pandas as pd
 
 from thinwall.parts._keys import Problem
 
-__all__ = ["read_table", "stiffness_points", "frf_index", "check_frf_csv", "sle_table",
+__all__ = ["read_table", "stiffness_points", "frf_index", "check_frf_csv", "check_uff58", "sle_table",
            "position_error_table", "path_polyline", "check_on_wall", "FRF_UNITS"]
 
 #: Units allowed in the header of a measured-FRF CSV (receptance, mobility, accelerance).
@@ -72,6 +72,9 @@ def check_on_wall(x, y, where: str, problem: Problem, length_mm: float, height_m
     """Refuse points off the wall, saying how (sign, metres) where that is the likely cause."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
+    if x.size and np.all(np.abs(x) < 1) and np.all(np.abs(y) < 1) and min(length_mm, height_mm) > 10:
+        raise problem(where, f"every {what} lies within 1 mm of the top-right corner (x={x.flat[0]:g}, "
+                             f"y={y.flat[0]:g}, ...): the values look like metres, the part file takes mm")
     tol = 1e-9
     bad = (x > tol) | (x < -length_mm - tol) | (y > tol) | (y < -height_mm - tol)
     if not bad.any():
@@ -81,8 +84,6 @@ def check_on_wall(x, y, where: str, problem: Problem, length_mm: float, height_m
     hint = ""
     if xi > 0 or yi > 0:
         hint = "; workpiece coordinates are <= 0 (Xw 0 .. -length, Yw 0 = top edge .. -height)"
-    elif np.all(np.abs(x) < 1) and np.all(np.abs(y) < 1) and length_mm > 1:
-        hint = "; the values look like metres, the part file takes mm"
     raise problem(where, f"{what} {i + 1} (x={xi:g}, y={yi:g}) mm lies outside the wall "
                          f"(x in [{-length_mm:g}, 0], y in [{-height_mm:g}, 0] mm){hint}")
 
@@ -162,12 +163,28 @@ def frf_index(path: Path, key: str, problem: Problem, length_mm: float, height_m
         suffix = target.suffix.lower()
         if suffix == ".csv":
             check_frf_csv(target, row_key, problem)
-        elif suffix not in (".uff", ".unv"):
+        elif suffix in (".uff", ".unv"):
+            check_uff58(target, row_key, problem)
+        else:
             raise problem(row_key, f"file {target}: unknown FRF format {target.suffix!r}; "
                                    "use UFF dataset 58 (.uff, .unv) or CSV (.csv)")
         files.append(target)
     frame["file"] = files
     return frame[expected].reset_index(drop=True)
+
+
+def check_uff58(path: Path, key: str, problem: Problem) -> None:
+    """A UFF file starts with a ``-1`` delimiter line and the dataset number (58 or 58b).
+
+    Only the opening is checked here; ``stiffness.read_frf`` reads the data.
+    """
+    with open(path, "rb") as handle:
+        head = handle.read(200).decode("latin-1")
+    lines = [line.strip() for line in head.splitlines() if line.strip()]
+    if len(lines) < 2 or lines[0] != "-1":
+        raise problem(key, f"file {path}: not a UFF file (it does not start with a '-1' delimiter line)")
+    if lines[1].split()[0] not in ("58", "58b"):
+        raise problem(key, f"file {path}: UFF dataset {lines[1].split()[0]!r}, expected 58 (FRF)")
 
 
 _FRF_COLUMN = re.compile(r"^(re|im|mag)_(.+)$")

@@ -190,13 +190,17 @@ def _pockets(value, length: float, height: float, thickness: float | None, geome
             _need(entry, key, where, problem)
         x = pair(entry["x_mm"], f"{where}.x_mm", problem, "mm")
         y = pair(entry["y_mm"], f"{where}.y_mm", problem, "mm")
+        if max(abs(v) for v in x + y) < 1 and min(length, height) > 10:
+            raise problem(where, f"x_mm = {list(x)}, y_mm = {list(y)} look like metres; the part file "
+                                 "takes mm")
         for key, (lo, hi), extent in (("x_mm", x, length), ("y_mm", y, height)):
             if lo < -extent or hi > 0:
                 hint = (f"; workpiece coordinates are <= 0, did you mean [{-hi:g}, {-lo:g}]?"
                         if lo >= 0 else "")
                 raise problem(f"{where}.{key}", f"[{lo:g}, {hi:g}] mm lies outside the wall "
                                                 f"([{-extent:g}, 0] mm){hint}")
-        floor = positive(entry["floor_mm"], f"{where}.floor_mm", problem, "mm")
+        floor = positive(entry["floor_mm"], f"{where}.floor_mm", problem, "mm",
+                         metres_below=_THICKNESS_METRES_BELOW_MM)
         if floor >= thickness:
             raise problem(f"{where}.floor_mm", f"{floor:g} mm must be thinner than the wall "
                                                f"(thickness_mm = {thickness:g} mm)")
