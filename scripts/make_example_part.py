@@ -105,14 +105,16 @@ def frf_csv(freq_Hz, receptance_mm_per_N, coherence, column: str) -> str:
     Written here because no FRF writer exists in ``stiffness`` on this branch; use
     ``stiffness``'s writer instead once it has one.
     """
+    from thinwall_base.units import MM_PER_M
+
     omega = 2.0 * np.pi * np.asarray(freq_Hz)
     h = np.asarray(receptance_mm_per_N)
     if column == "re_mm_per_N":
         cols, data = ["re_mm_per_N", "im_mm_per_N"], [h.real, h.imag]
     elif column == "re_m_per_N":
-        cols, data = ["re_m_per_N", "im_m_per_N"], [h.real * 1e-3, h.imag * 1e-3]
+        cols, data = ["re_m_per_N", "im_m_per_N"], [h.real / MM_PER_M, h.imag / MM_PER_M]
     elif column == "mag_m_per_s2_per_N":
-        a = -(omega ** 2) * h * 1e-3          # accelerance (m/s^2)/N = -omega^2 * receptance [m/N]
+        a = -(omega ** 2) * h / MM_PER_M      # accelerance (m/s^2)/N = -omega^2 * receptance [m/N]
         cols, data = ["mag_m_per_s2_per_N", "phase_deg"], [np.abs(a), np.degrees(np.angle(a))]
     else:
         raise ValueError(column)
@@ -133,6 +135,7 @@ def two_mode_model(plate, x_mm: float, y_mm: float, damping_ratio: float):
 
 def make(out: Path, force: bool) -> None:
     from sle_models.static import static
+    from thinwall_base.units import UM_PER_MM
     from stiffness import plate_map
     from thinwall.parts import load_part, stiffness_supports
 
@@ -181,7 +184,7 @@ def make(out: Path, force: bool) -> None:
         sle = np.asarray(pred.sle_mm) + SLE_NOISE_MM * rng.standard_normal(SLE_X_MM.size)
         rows += [[float(xi), fs, float(si)] for xi, si in zip(SLE_X_MM, sle)]
     _write(out / "sle.csv", HEADER + "# static model (D.2 Eq 5) on the plate stiffness along y = "
-                                     f"{part.process.probe_y_mm:g} mm, noise {SLE_NOISE_MM * 1000:g} um\n"
+                                     f"{part.process.probe_y_mm:g} mm, noise {SLE_NOISE_MM * UM_PER_MM:g} um\n"
            + _csv(["x_mm", "support_force_N", "sle_mm"], rows), force)
     _write(out / "part.toml", part_toml(True), force)
 

@@ -12,6 +12,7 @@ import difflib
 import math
 
 from thinwall_base.errors import InputFileError
+from thinwall_base.units import MM_PER_M
 
 __all__ = ["Problem", "check_keys", "number", "positive", "string", "string_list", "pair",
            "table", "table_list"]
@@ -101,7 +102,7 @@ def positive(value, key: str, problem: Problem, unit: str = "", *, metres_below:
         raise problem(key, f"must be > 0 {unit}, got {value!r}")
     if metres_below is not None and x < metres_below:
         raise problem(key, f"{x:g} mm looks like metres; the part file takes mm "
-                           f"({x:g} m = {x * 1000:g} mm)")
+                           f"({x:g} m = {x * MM_PER_M:g} mm)")
     return x
 
 

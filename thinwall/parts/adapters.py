@@ -118,10 +118,19 @@ def _cached_mesh_field(path: Path, _mtime_ns: int, scale: float, offset_mm: tupl
     return thickness_field_from_mesh(mesh, wall, name=str(path), **extra)
 
 
-def build_frfs(part, **read_options) -> list[FRFMeasurement]:
+def build_frfs(part, *, fmin_Hz: float | None = None) -> list[FRFMeasurement]:
     """Measured FRFs (one per tapped point) or the inline single modes.
 
-    ``read_options`` go to ``stiffness.read_frf`` (e.g. ``fmin_Hz``).
+    Parameters
+    ----------
+    part : Part
+        The part. [-]
+    fmin_Hz : float or None
+        Lowest valid frequency of the measured FRFs, passed to ``stiffness.read_frf``. [Hz]
+
+    Returns
+    -------
+    list of FRFMeasurement
     """
     import stiffness
 
@@ -140,7 +149,7 @@ def build_frfs(part, **read_options) -> list[FRFMeasurement]:
     if reader is None:
         raise _unavailable(part, "measurements.frf", "measured-FRF reader (stiffness.read_frf)")
     index = part.frf_index()
-    return [FRFMeasurement(float(row.x_mm), float(row.y_mm), str(row.file), reader(row.file, **read_options))
+    return [FRFMeasurement(float(row.x_mm), float(row.y_mm), str(row.file), reader(row.file, fmin_Hz=fmin_Hz))
             for row in index.itertuples(index=False)]
 
 

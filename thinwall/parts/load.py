@@ -19,6 +19,7 @@ from thinwall.parts.part import (MaterialSpec, Measurements, ModeSpec, Part, Poc
                                  ProcessSpec, SupportSpec, WallSpec)
 from thinwall.parts.schema import CLAMP_EDGES, COEFFICIENT_KEYS, MODE_KEYS, POCKET_KEYS, SCHEMA
 from thinwall_base.errors import InputFileError, ThinwallError
+from thinwall_base.units import GPA_TO_MPA, KG_PER_M3_TO_T_PER_MM3
 
 __all__ = ["load_part", "material_table"]
 
@@ -26,6 +27,10 @@ __all__ = ["load_part", "material_table"]
 _METRES_BELOW_MM = 1.0
 #: A thickness below this is taken for metres (0.005 m = 5 mm) rather than a 20 um foil.
 _THICKNESS_METRES_BELOW_MM = 0.05
+#: A modulus below this is a value in GPa (the softest structural metals are ~40 GPa).
+_E_LOOKS_LIKE_GPA_BELOW_MPA = 1000.0
+#: 1 g/cm^3 = 1000 kg/m^3.
+_G_PER_CM3_TO_T_PER_MM3 = 1e3 * KG_PER_M3_TO_T_PER_MM3
 _MESH_SUFFIXES = (".stl", ".obj", ".ply", ".off", ".glb", ".gltf", ".3mf")
 
 
@@ -220,9 +225,9 @@ def material_table() -> dict[str, dict]:
     import calibration_data
 
     frame, meta = calibration_data.load_table("material_properties")
-    return {row.material: {"E_MPa": float(row.youngs_modulus_GPa) * 1000.0,
+    return {row.material: {"E_MPa": float(row.youngs_modulus_GPa) * GPA_TO_MPA,
                            "poisson": float(row.poisson_ratio),
-                           "density_t_per_mm3": float(row.density_g_per_cm3) * 1e-9,
+                           "density_t_per_mm3": float(row.density_g_per_cm3) * _G_PER_CM3_TO_T_PER_MM3,
                            "source": meta["source"]}
             for row in frame.itertuples(index=False)}
 
@@ -267,9 +272,9 @@ def _material(section: dict, problem: Problem, defaults: set) -> MaterialSpec:
             raise problem(f"material.{key}", "missing (or give material.name from the shipped table)")
     if values["E_MPa"] <= 0:
         raise problem("material.E_MPa", f"must be > 0 MPa, got {values['E_MPa']:g}")
-    if values["E_MPa"] < 1000:
+    if values["E_MPa"] < _E_LOOKS_LIKE_GPA_BELOW_MPA:
         raise problem("material.E_MPa", f"{values['E_MPa']:g} MPa looks like GPa "
-                                        f"({values['E_MPa']:g} GPa = {values['E_MPa'] * 1000:g} MPa)")
+                                        f"({values['E_MPa']:g} GPa = {values['E_MPa'] * GPA_TO_MPA:g} MPa)")
     if not -1 < values["poisson"] < 0.5:
         raise problem("material.poisson", f"must lie in (-1, 0.5), got {values['poisson']:g}")
     rho = values["density_t_per_mm3"]

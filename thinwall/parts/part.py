@@ -18,7 +18,7 @@ __all__ = ["Part", "WallSpec", "PocketSpec", "MaterialSpec", "ModeSpec", "Measur
            "ProcessSpec", "SupportSpec"]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class PocketSpec:
     """A rectangular pocket milled from the back face, workpiece frame. [mm]"""
 
@@ -27,7 +27,7 @@ class PocketSpec:
     floor_mm: float
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class WallSpec:
     """Wall size [mm], thickness (uniform, pockets or a mesh) and clamped edges."""
 
@@ -41,7 +41,7 @@ class WallSpec:
     pockets: tuple[PocketSpec, ...]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class MaterialSpec:
     """Elastic constants [MPa, -, t/mm^3] and modal damping ratio [-]; ``name`` if from the table."""
 
@@ -53,7 +53,7 @@ class MaterialSpec:
     from_table: tuple[str, ...] = ()
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class ModeSpec:
     """A single mode given inline: natural frequency [Hz], damping [-], modal stiffness [N/mm]."""
 
@@ -64,7 +64,7 @@ class ModeSpec:
     stiffness_N_per_mm: float
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
 class Measurements:
     """Files (absolute) and inline modes; ``tables`` holds the checked CSV contents."""
 
@@ -76,7 +76,7 @@ class Measurements:
     tables: dict = field(default_factory=dict, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class ProcessSpec:
     """Cutting scenario (shipped name or TOML path), coefficients and the probe line [mm]."""
 
@@ -87,7 +87,7 @@ class ProcessSpec:
     probe_y_mm: float
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class SupportSpec:
     """Support robot: force limit [N], paths (names or CSV paths), contact stiffness [N/mm]."""
 
@@ -96,7 +96,7 @@ class SupportSpec:
     contact_stiffness_N_per_mm: float | None
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
 class Part:
     """One workpiece: wall, material, measurements, process and support, all checked.
 
@@ -157,11 +157,14 @@ class Part:
         """Tapped points and their FRF files: columns x_mm, y_mm, file (absolute paths)."""
         return self._table("frf", "measurements.frf")
 
-    def frf_measurements(self, **read_options) -> list:
-        """The measured FRFs (``stiffness.read_frf``) or the inline single modes (``ModalFRF``)."""
+    def frf_measurements(self, *, fmin_Hz: float | None = None) -> list:
+        """The measured FRFs (``stiffness.read_frf``) or the inline single modes (``ModalFRF``).
+
+        ``fmin_Hz`` [Hz] goes to the reader: data below it are trimmed.
+        """
         from thinwall.parts import adapters
 
-        return adapters.build_frfs(self, **read_options)
+        return adapters.build_frfs(self, fmin_Hz=fmin_Hz)
 
     def calibration_inputs(self) -> dict:
         """Keyword arguments for ``stiffness.calibrate_plate`` from the part's own points."""
