@@ -73,6 +73,8 @@ CASES = [
     ("floor_mm = 2.0", "floor_mm = 2.0, depth_mm = 3.0", None, "wall.pockets[0].depth_mm", "unknown key"),
     ('clamped = ["bottom", "left"]', 'clamped = ["bottom", "lft"]', None, "wall.clamped[1]",
      "no edge 'lft'"),
+    ('clamped = ["bottom", "left"]', 'clamped = ["bottom", "top"]', None, "wall.clamped[1]",
+     "the top edge (Yw = 0) is the free edge"),
     ('clamped = ["bottom", "left"]', 'clamped = ["left"]', None, "wall.clamped", "bottom edge clamped"),
     ("thickness_mm = 5.0", 'thickness_mm = 5.0\ngeometry = "rib.stl"', None, "wall.geometry", "not both"),
     ("thickness_mm = 5.0", "", None, "wall.thickness_mm", "missing (give thickness_mm or geometry)"),

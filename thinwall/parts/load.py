@@ -167,8 +167,12 @@ def _clamps(value, problem: Problem) -> tuple[str, ...]:
 
     names = string_list(value, "wall.clamped", problem)
     for i, edge in enumerate(names):
+        if edge == "top":
+            raise problem(f"wall.clamped[{i}]", "the top edge (Yw = 0) is the free edge being cut; it "
+                                                f"cannot be clamped (edges: {', '.join(CLAMP_EDGES)})")
         if edge not in CLAMP_EDGES:
-            close = difflib.get_close_matches(edge.lower(), CLAMP_EDGES, n=1, cutoff=0.4)
+            unused = [e for e in CLAMP_EDGES if e not in names]
+            close = difflib.get_close_matches(edge.lower(), unused, n=1, cutoff=0.4)
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise problem(f"wall.clamped[{i}]", f"no edge {edge!r}; edges: {', '.join(CLAMP_EDGES)} "
                                                 f"(bottom: Yw = -height, left: Xw = -length, "
