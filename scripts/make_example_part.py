@@ -134,6 +134,7 @@ def two_mode_model(plate, x_mm: float, y_mm: float, damping_ratio: float):
 
 
 def make(out: Path, force: bool) -> None:
+    from sle_models.prediction import SLECase
     from sle_models.static import static
     from thinwall_base.units import UM_PER_MM
     from stiffness import plate_map
@@ -178,9 +179,9 @@ def make(out: Path, force: bool) -> None:
     scenario = part.scenario()
     rows = []
     for fs in SLE_FORCES_N:
-        pred = static(tool=scenario.tool, cut=scenario.cut, coefficients=scenario.coefficients,
-                      x_mm=SLE_X_MM, stiffness=plate, support_force_N=fs, y_mm=part.process.probe_y_mm,
-                      wall=wall)
+        case = SLECase(scenario=scenario, x_mm=SLE_X_MM, y_mm=part.process.probe_y_mm, stiffness=plate,
+                       wall=wall)
+        pred = static(case, fs)
         sle = np.asarray(pred.sle_mm) + SLE_NOISE_MM * rng.standard_normal(SLE_X_MM.size)
         rows += [[float(xi), fs, float(si)] for xi, si in zip(SLE_X_MM, sle)]
     _write(out / "sle.csv", HEADER + "# static model (D.2 Eq 5) on the plate stiffness along y = "
