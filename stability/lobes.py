@@ -1,0 +1,111 @@
+"""Stability lobes of one point of the wall by either method, as records.
+
+``stability_lobes(process, dynamics, rpm, method="zoa"|"sdm")`` returns the
+limiting axial depth over all lobes at each spindle speed, the kind of
+instability where the method knows it, and warnings that name what makes a
+result doubtful.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from stability import sdm, zoa
+from thinwall_base.errors import InvalidParameterError
+
+__all__ = ["METHODS", "StabilityLobes", "stability_lobes"]
+
+METHODS = ("zoa", "sdm")
+#: Default top of the sdm depth grid, as a multiple of the lowest zero-order limit. [-]
+DEPTH_MAX_FACTOR = 10.0
+
+
+@dataclass(frozen=True, slots=True)
+class StabilityLobes:
+    """Limiting depth against spindle speed.
+
+    Attributes: ``rpm`` [rpm], ``depth_limit_mm`` [mm] (inf: stable up to ``depth_max_mm``; nan: no
+    lobe), ``kind`` ('hopf', 'flip', 'fold', 'none'), ``method``, ``warnings``, ``curves`` (zoa: the
+    lobes as (rpm, depth) arrays), ``depth_max_mm`` (sdm grid top), ``steps`` (sdm).
+    """
+
+    rpm: np.ndarray
+    depth_limit_mm: np.ndarray
+    kind: np.ndarray
+    method: str
+    warnings: list = field(default_factory=list)
+    curves: list = field(default_factory=list)
+    depth_max_mm: float = math.inf
+    steps: int = 0
+
+    def records(self) -> list[dict]:
+        """One record per speed: rpm, depth_limit_mm (None where unbounded or undefined), kind."""
+        return [{"rpm": float(r), "depth_limit_mm": float(d) if np.isfinite(d) else None, "kind": str(k)}
+                for r, d, k in zip(self.rpm, self.depth_limit_mm, self.kind)]
+
+
+def _check_rpm(rpm) -> np.ndarray:
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    if rpm.ndim != 1 or rpm.size == 0 or np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
+        raise InvalidParameterError("spindle speeds must be a non-empty list of finite numbers > 0 rpm")
+    return rpm
+
+
+def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm: float | None = None,
+                    n_depths: int = 200, steps: int = sdm.DEFAULT_STEPS, bisections: int = 12) -> StabilityLobes:
+    """Limiting axial depth at each spindle speed.
+
+    Parameters
+    ----------
+    process : CuttingProcess
+        Flutes, engagement, Ktc, Krc. [-]
+    dynamics : WallDynamics
+        Modes at the cutting point, support included. [-]
+    rpm : array_like
+        Spindle speeds. [rpm]
+    method : {"zoa", "sdm"}
+        Zero-order analytical (Altintas–Budak) or discretization (Floquet) solution. [-]
+    depth_max_mm : float or None
+        sdm: top of the depth grid (default ``DEPTH_MAX_FACTOR`` x the lowest zero-order limit). [mm]
+    n_depths, steps, bisections : int
+        sdm: depth grid size, steps across the cut, bisections of the bracketing cell. [-]
+
+    Returns
+    -------
+    StabilityLobes
+    """
+    if method not in METHODS:
+        raise InvalidParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    rpm = _check_rpm(rpm)
+    warnings = []
+    if process.helix_deg != 0:
+        warnings.append(f"helix {process.helix_deg:g} deg taken as 0 (straight flutes), as both methods assume")
+    h0 = process.ktc_N_per_mm2 * process.directional_factor
+    if h0 <= 0:
+        warnings.append(f"the mean specific force is {h0:.3g} N/mm^2 (<= 0) for this immersion: the zero-order "
+                        "solution then needs the wall's FRF above resonance and is a poor guide")
+    zero = zoa.zoa_envelope(process, dynamics, rpm)
+    if method == "zoa":
+        depth = zero["depth_limit_mm"]
+        kind = np.where(np.isfinite(depth), "hopf", "none")
+        return StabilityLobes(rpm, depth, kind, method, warnings, zero["curves"])
+    if depth_max_mm is None:
+        lowest = np.nanmin(zero["depth_limit_mm"]) if np.any(np.isfinite(zero["depth_limit_mm"])) else math.nan
+        if not math.isfinite(lowest):
+            raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
+        depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
+    env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
+                           bisections=bisections)
+    open_top = int(np.sum(~np.isfinite(env["depth_limit_mm"])))
+    if open_top:
+        warnings.append(f"{open_top} speed(s) stable up to the top of the depth grid ({depth_max_mm:.4g} mm): "
+                        "their limit is above it (raise depth_max_mm)")
+    first_cell = env["depth_limit_mm"] < depth_max_mm / n_depths
+    if np.any(first_cell):
+        warnings.append(f"{int(first_cell.sum())} speed(s) unstable already in the first depth cell "
+                        f"({depth_max_mm / n_depths:.3g} mm): refine the depth grid")
+    return StabilityLobes(rpm, env["depth_limit_mm"], env["kind"], method, warnings,
+                          depth_max_mm=float(depth_max_mm), steps=int(steps))

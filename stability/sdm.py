@@ -1,0 +1,259 @@
+"""Discretization of the regenerative delay equation: Floquet multipliers and lobes.
+
+The milling equation of the wall (``stability.process``, ``stability.dynamics``)::
+
+    x' = A x + b F(t),   F(t) = -a h(t) (c.x(t) - c.x(t - tau)),   tau = 60 / (N n)
+
+is time-periodic with period tau. Over one tooth period the time is cut into
+steps; on each step the specific force is replaced by its exact mean over the
+step (as in the semi-discretization of Insperger and Stepan, 2004) and the
+regenerative force F is interpolated linearly between the step's nodes, both
+the present and the delayed displacement (as in the full discretization of
+Ding et al., 2010). The free vibration, x' = A x, is integrated exactly, so::
+
+    x_{k+1} = Phi0 x_k + (Phi1 - Phi2) b F_k + Phi2 b F_{k+1},
+    Phi0 = e^{A dt},  Phi1 = int_0^dt e^{A(dt - s)} ds,  Phi2 = int_0^dt e^{A(dt - s)} s/dt ds,
+
+(one augmented matrix exponential, Van Loan), solved for x_{k+1} in closed
+form (F_{k+1} depends on it through one scalar). The delay is exactly one
+tooth period, so the delayed displacement at a node is the displacement at
+the same node one period earlier: the steps need not be even. Where the
+flutes cut only part of the period (low radial immersion), all steps but one
+resolve the cut and one exact step spans the flight out of the cut — this is
+what makes 5-10 % immersion cheap and accurate.
+
+The state carried from one period to the next is [x_0 (2 n_modes), the
+displacement at the m nodes of the previous period]; the period map is the
+Floquet transition (monodromy) matrix, built for every (speed, depth) at once
+with numpy. The cut is stable when every multiplier lies in the unit circle;
+at the boundary the critical multiplier tells the kind: -1 (real, negative)
+a flip (period doubling), a complex pair a (secondary) Hopf, +1 a fold.
+
+The helix angle is taken as zero (two-dimensional, straight flutes), as in
+the cited formulations.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.linalg
+
+from thinwall_base.errors import InvalidParameterError
+
+__all__ = ["step_grid", "discrete_matrices", "monodromy", "spectral_radius", "sdm_envelope", "instability_kind",
+           "DEFAULT_STEPS"]
+
+#: Steps across the cut (or across the tooth period when the flutes always cut). [-]
+DEFAULT_STEPS = 30
+#: Monodromy matrices built per chunk: bounds memory to ~64 MB whatever the map size. [-]
+_CHUNK_BYTES = 64e6
+#: Relative imaginary part below which a critical multiplier is real. [-]
+_REAL_TOL = 1e-7
+
+
+def step_grid(process, steps: int = DEFAULT_STEPS) -> tuple[np.ndarray, np.ndarray]:
+    """Angular steps over one tooth period and the mean specific force on each.
+
+    Returns
+    -------
+    dphi_rad : ndarray (m,)
+        Rotation of each step. [rad]
+    h_bar : ndarray (m,)
+        Exact mean of h(t) over each step. [N/mm^2]
+    """
+    if not (isinstance(steps, (int, np.integer)) and steps >= 2):
+        raise InvalidParameterError(f"steps must be an integer >= 2, got {steps!r}")
+    start, exit_ = process.engagement_rad
+    tooth = process.tooth_angle_rad
+    if process.cuts_all_the_time:
+        nodes = start + tooth * np.arange(steps + 1) / steps
+    else:
+        nodes = np.concatenate([np.linspace(start, exit_, steps + 1), [start + tooth]])
+    return np.diff(nodes), process.mean_specific_force(nodes[:-1], nodes[1:])
+
+
+def discrete_matrices(A, b, dt_s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Phi0, (Phi1 - Phi2) b and Phi2 b for every step length in ``dt_s`` (any shape).
+
+    Returns arrays of shape dt.shape + (n, n), dt.shape + (n,), dt.shape + (n,).
+    """
+    dt = np.asarray(dt_s, dtype=float)
+    n = A.shape[0]
+    M = np.zeros(dt.shape + (n + 2, n + 2))
+    M[..., :n, :n] = A * dt[..., None, None]
+    M[..., :n, n] = b * dt[..., None]
+    M[..., n, n + 1] = 1.0  # the ramp s/dt, in units of dt
+    E = scipy.linalg.expm(M)
+    phi0, int_b, ramp_b = E[..., :n, :n], E[..., :n, n], E[..., :n, n + 1]
+    return phi0, int_b - ramp_b, ramp_b
+
+
+def _period_matrices(process, dynamics, rpm, steps):
+    """Per speed and step: Phi0, p, q, and per step h_bar and a node-type index."""
+    A, b, c = dynamics.state_space()
+    dphi, h_bar = step_grid(process, steps)
+    lengths, kind = np.unique(np.round(dphi, 14), return_inverse=True)
+    omega = 2.0 * math.pi * np.asarray(rpm, dtype=float) / 60.0
+    dt = lengths[None, :] / omega[:, None]  # (speeds, step types)
+    phi0, p, q = discrete_matrices(A, b, dt)
+    return phi0, p, q, h_bar, kind, c
+
+
+def monodromy(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS) -> np.ndarray:
+    """Floquet transition matrices for cases (rpm[i], depth_mm[i]) (equal-length 1-D arrays).
+
+    Returns
+    -------
+    ndarray (cases, 2 n_modes + m, 2 n_modes + m)
+    """
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    depth = np.broadcast_to(np.asarray(depth_mm, dtype=float), rpm.shape)
+    speeds, s_idx = np.unique(rpm, return_inverse=True)
+    return _monodromy(_period_matrices(process, dynamics, speeds, steps), s_idx, depth)
+
+
+def _monodromy(mats, s_idx, depth) -> np.ndarray:
+    """Core of :func:`monodromy`: ``mats`` per speed, ``s_idx`` the speed of each case."""
+    phi0, p, q, h_bar, kind, c = mats
+    n, m = c.size, h_bar.size
+    size = n + m
+    cases = s_idx.size
+    beta = -depth[:, None] * h_bar[None, :]  # (cases, m): F_k = beta_k * Delta_k
+    X = np.zeros((cases, n, size))
+    X[:, np.arange(n), np.arange(n)] = 1.0
+    first = np.zeros(size)
+    first[:n] = c  # c . x_0 as a row of the state
+    D = np.broadcast_to(first - np.eye(size)[n], (cases, size))
+    out = np.empty((cases, size, size))
+    # the step matrices of each case's speed, gathered once per step type
+    gathered = [(phi0[s_idx, t], p[s_idx, t], q[s_idx, t], p[s_idx, t] @ c, q[s_idx, t] @ c)
+                for t in range(phi0.shape[1])]
+    for k in range(m):  # the recursion runs along the steps; each step works on every case at once
+        Phi, pk, qk, cp, cq = gathered[kind[k]]
+        out[:, n + k, :] = c @ X
+        PX = Phi @ X
+        lag = np.eye(size)[n + k + 1] if k + 1 < m else first
+        bk = beta[:, k][:, None]
+        D_next = (c @ PX + bk * cp[:, None] * D - lag) / (1.0 - bk * cq[:, None])
+        X = PX + bk[:, :, None] * (pk[:, :, None] * D[:, None, :] + qk[:, :, None] * D_next[:, None, :])
+        D = D_next
+    out[:, :n, :] = X
+    return out
+
+
+def _critical(matrices):
+    mu = np.linalg.eigvals(matrices)
+    idx = np.argmax(np.abs(mu), axis=-1)
+    return np.take_along_axis(mu, idx[..., None], axis=-1)[..., 0]
+
+
+def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS,
+                    return_multiplier: bool = False):
+    """Largest Floquet multiplier modulus on the grid rpm x depth_mm.
+
+    Parameters
+    ----------
+    process : CuttingProcess
+    dynamics : WallDynamics
+    rpm : array_like (S,)
+        Spindle speeds. [rpm]
+    depth_mm : array_like (D,)
+        Axial depths. [mm]
+    steps : int
+        Steps across the cut. [-]
+    return_multiplier : bool
+        Also return the critical (largest) multiplier, complex. [-]
+
+    Returns
+    -------
+    ndarray (S, D)
+        max |mu|; the cut is stable where it is < 1. [-]
+    """
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
+    if np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
+        raise InvalidParameterError("spindle speeds must be finite and > 0 rpm")
+    if np.any(~np.isfinite(depth)) or np.any(depth < 0):
+        raise InvalidParameterError("axial depths must be finite and >= 0 mm")
+    mats = _period_matrices(process, dynamics, rpm, steps)
+    n, m = mats[5].size, mats[3].size
+    per_chunk = max(1, int(_CHUNK_BYTES // (8 * (n + m) ** 2 * 3)))
+    s_flat = np.repeat(np.arange(rpm.size), depth.size)
+    d_flat = np.tile(depth, rpm.size)
+    mu = np.empty(s_flat.size, dtype=complex)
+    for start in range(0, s_flat.size, per_chunk):
+        sl = slice(start, start + per_chunk)
+        mu[sl] = _critical(_monodromy(mats, s_flat[sl], d_flat[sl]))
+    mu = mu.reshape(rpm.size, depth.size)
+    radius = np.abs(mu)
+    return (radius, mu) if return_multiplier else radius
+
+
+def instability_kind(multiplier) -> np.ndarray:
+    """'flip' (real, < 0), 'fold' (real, > 0) or 'hopf' (complex) for critical multipliers. [-]"""
+    mu = np.asarray(multiplier, dtype=complex)
+    real = np.abs(mu.imag) <= _REAL_TOL * np.abs(mu)
+    return np.where(real, np.where(mu.real < 0, "flip", "fold"), "hopf")
+
+
+def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int = 200,
+                 steps: int = DEFAULT_STEPS, bisections: int = 12) -> dict:
+    """Limiting depth at each speed: the lowest unstable depth of a depth grid, refined by bisection.
+
+    Parameters
+    ----------
+    process : CuttingProcess
+    dynamics : WallDynamics
+    rpm : array_like (S,)
+        Spindle speeds. [rpm]
+    depth_max_mm : float
+        Top of the depth grid; speeds stable up to it get ``inf``. [mm]
+    n_depths : int
+        Depths in the grid (0, depth_max]. [-]
+    steps : int
+        Steps across the cut. [-]
+    bisections : int
+        Halvings of the bracketing grid cell (all speeds at once). [-]
+
+    Returns
+    -------
+    dict
+        ``depth_limit_mm`` (S,), ``kind`` (S,) of str ('flip', 'hopf', 'fold', 'none' if stable
+        up to depth_max), ``multiplier`` (S,) complex, ``radius_map`` (S, n_depths) and ``depth_grid_mm``.
+    """
+    if not (math.isfinite(depth_max_mm) and depth_max_mm > 0):
+        raise InvalidParameterError(f"depth_max_mm must be finite and > 0 mm, got {depth_max_mm!r}")
+    if not (isinstance(n_depths, (int, np.integer)) and n_depths >= 1):
+        raise InvalidParameterError(f"n_depths must be an integer >= 1, got {n_depths!r}")
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    grid = depth_max_mm * np.arange(1, n_depths + 1) / n_depths
+    radius = spectral_radius(process, dynamics, rpm, grid, steps=steps)
+    unstable = radius >= 1.0
+    found = unstable.any(axis=1)
+    first = np.argmax(unstable, axis=1)
+    hi = np.where(found, grid[first], depth_max_mm)
+    lo = np.where(found & (first > 0), grid[np.maximum(first - 1, 0)], 0.0)
+    todo = np.flatnonzero(found)
+    mu_hi = np.full(rpm.size, np.nan, dtype=complex)
+    for _ in range(bisections):
+        if todo.size == 0:
+            break
+        mid = 0.5 * (lo[todo] + hi[todo])
+        r, mu = _pointwise(process, dynamics, rpm[todo], mid, steps)
+        bad = r >= 1.0
+        hi[todo] = np.where(bad, mid, hi[todo])
+        lo[todo] = np.where(bad, lo[todo], mid)
+    if todo.size:
+        _, mu_hi[todo] = _pointwise(process, dynamics, rpm[todo], hi[todo], steps)
+    limit = np.where(found, 0.5 * (lo + hi), np.inf)
+    kind = np.where(found, instability_kind(np.where(found, mu_hi, 0)), "none")
+    return {"depth_limit_mm": limit, "kind": kind, "multiplier": mu_hi, "radius_map": radius,
+            "depth_grid_mm": grid}
+
+
+def _pointwise(process, dynamics, rpm, depth, steps):
+    """Spectral radius and critical multiplier for paired (rpm[i], depth[i])."""
+    mu = _critical(_monodromy(_period_matrices(process, dynamics, rpm, steps), np.arange(rpm.size), depth))
+    return np.abs(mu), mu
