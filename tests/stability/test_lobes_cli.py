@@ -1,0 +1,77 @@
+"""`thinwall lobes` end to end through thinwall.cli.main."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from stability import CuttingProcess, WallDynamics
+from stability.zoa import zoa_envelope
+from thinwall.cli import main
+
+
+def run(capsys, *argv):
+    code = main(["lobes", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_follows_the_convention_and_matches_the_library(capsys):
+    code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", "6000:9000:500", "--method", "zoa",
+                         "--radial-immersion", "0.5", "--json")
+    assert code == 0, err
+    payload = json.loads(out)
+    assert set(payload) == {"results", "warnings", "inputs"}
+    assert [r["rpm"] for r in payload["results"]] == [6000, 6500, 7000, 7500, 8000, 8500, 9000]
+    assert all(set(r) == {"rpm", "depth_limit_mm", "kind"} for r in payload["results"])
+    # scenario_peripheral: 2 flutes, Ktc 1168, Krc 632, down milling, helix 25 deg (taken as 0, said so)
+    p = CuttingProcess(flutes=2, ktc_N_per_mm2=1168, krc_N_per_mm2=632, radial_immersion=0.5)
+    expected = zoa_envelope(p, WallDynamics.from_modes([800], [0.02], [3000]), np.arange(6000, 9001, 500.0))
+    np.testing.assert_allclose([r["depth_limit_mm"] for r in payload["results"]], expected["depth_limit_mm"])
+    assert any("helix 25" in w for w in payload["warnings"])
+    assert payload["inputs"]["scenario"] == "scenario_peripheral"
+    assert payload["inputs"]["modes"] == [{"fn_Hz": 800.0, "zeta": 0.02, "k_N_per_mm": 3000.0}]
+
+
+def test_support_raises_the_limits_and_both_are_reported(capsys, tmp_path):
+    csv, png = tmp_path / "l.csv", tmp_path / "l.png"
+    code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", "8000:12000:1000", "--depths", "40",
+                         "--support-stiffness", "3000", "--support-damping", "0.2", "--json",
+                         "--csv", str(csv), "--png", str(png))
+    assert code == 0, err
+    rows = json.loads(out)["results"]
+    assert all(r["depth_limit_mm"] > 2 * r["depth_limit_unsupported_mm"] for r in rows)
+    assert csv.read_text().splitlines()[0] == "rpm,depth_limit_mm,kind,depth_limit_unsupported_mm,kind_unsupported"
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    # no overwrite without --force, and nothing written
+    code, _, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", "8000:9000:1000", "--csv", str(csv))
+    assert code == 2 and ("--force" in err or "exists" in err), err
+
+
+@pytest.mark.parametrize("argv,match", [
+    (["--rpm", "1000:500:10", "--mode", "800,0.02,3000"], "--rpm"),
+    (["--rpm", "1000:2000", "--mode", "800,0.02,3000"], "START:STOP:STEP"),
+    (["--rpm", "1000:2000:100"], "--mode"),
+    (["--rpm", "1000:2000:100", "--mode", "800,0.02"], "--mode"),
+    (["--rpm", "1000:2000:100", "--mode", "800,0.02,3000", "--x", "-10", "--y", "-6"], "either"),
+    (["--rpm", "1000:2000:100", "--mode", "800,0.02,3000", "--scenario", "nope.toml"], "nope.toml"),
+    (["--rpm", "1000:2000:100", "--mode", "800,0.02,3000", "--radial-immersion", "1.5"], "radial-immersion"),
+])
+def test_bad_options_are_one_line_errors(capsys, argv, match, tmp_path):
+    code, out, err = run(capsys, *argv, "--csv", str(tmp_path / "x.csv"))
+    assert code == 2
+    assert match in err and err.count("\n") == 1
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_fe_point_of_the_thesis_wall_with_a_support(capsys):
+    code, out, err = run(capsys, "--x", "-10", "--y", "-6", "--modes", "8", "--rpm", "9000:10000:500",
+                         "--method", "zoa", "--support-stiffness", "1e4", "--support-damping", "0.3", "--json")
+    assert code == 0, err
+    payload = json.loads(out)
+    assert payload["inputs"]["fe_model"] and payload["inputs"]["point"] == {"x_mm": -10.0, "y_mm": -6.0}
+    assert all(r["depth_limit_mm"] > 10 * r["depth_limit_unsupported_mm"] for r in payload["results"])
+    # the supported limits exceed the wall height: said, not hidden
+    assert any("wall height" in w for w in payload["warnings"])
