@@ -102,44 +102,54 @@ def _period_matrices(process, dynamics, rpm, steps):
 
 
 def monodromy(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS) -> np.ndarray:
-    """Floquet transition matrices for cases (rpm[i], depth_mm[i]) (equal-length 1-D arrays).
+    """Floquet transition matrices on the grid rpm (S,) x depth_mm (D,).
 
     Returns
     -------
-    ndarray (cases, 2 n_modes + m, 2 n_modes + m)
+    ndarray (S, D, 2 n_modes + m, 2 n_modes + m)
     """
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
-    depth = np.broadcast_to(np.asarray(depth_mm, dtype=float), rpm.shape)
-    speeds, s_idx = np.unique(rpm, return_inverse=True)
-    return _monodromy(_period_matrices(process, dynamics, speeds, steps), s_idx, depth)
+    depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
+    mats = _period_matrices(process, dynamics, rpm, steps)
+    return _monodromy(mats, np.broadcast_to(depth, (rpm.size, depth.size)))
 
 
-def _monodromy(mats, s_idx, depth) -> np.ndarray:
-    """Core of :func:`monodromy`: ``mats`` per speed, ``s_idx`` the speed of each case."""
+def _monodromy(mats, depth) -> np.ndarray:
+    """Core of :func:`monodromy`: ``mats`` per speed (S), ``depth`` (S, D) the depths at each speed.
+
+    The step matrices depend on the speed only, so each step is one matrix product per speed over
+    all its depths and state columns at once.
+    """
     phi0, p, q, h_bar, kind, c = mats
     n, m = c.size, h_bar.size
     size = n + m
-    cases = s_idx.size
-    beta = -depth[:, None] * h_bar[None, :]  # (cases, m): F_k = beta_k * Delta_k
-    X = np.zeros((cases, n, size))
-    X[:, np.arange(n), np.arange(n)] = 1.0
+    S, Dn = depth.shape
+    beta = -depth[..., None] * h_bar  # (S, D, m): F_k = beta_k * Delta_k
+    w0 = min(size, n + 1)
+    X = np.zeros((S, n, Dn, w0))
+    X[:, np.arange(n), :, np.arange(n)] = 1.0
     first = np.zeros(size)
     first[:n] = c  # c . x_0 as a row of the state
-    D = np.broadcast_to(first - np.eye(size)[n], (cases, size))
-    out = np.empty((cases, size, size))
-    # the step matrices of each case's speed, gathered once per step type
-    gathered = [(phi0[s_idx, t], p[s_idx, t], q[s_idx, t], p[s_idx, t] @ c, q[s_idx, t] @ c)
-                for t in range(phi0.shape[1])]
+    delta = np.broadcast_to((first - np.eye(size)[n])[:w0], (S, Dn, w0))
+    out = np.zeros((S, Dn, size, size))
+    cp, cq = p @ c, q @ c  # (S, step types)
     for k in range(m):  # the recursion runs along the steps; each step works on every case at once
-        Phi, pk, qk, cp, cq = gathered[kind[k]]
-        out[:, n + k, :] = c @ X
-        PX = Phi @ X
-        lag = np.eye(size)[n + k + 1] if k + 1 < m else first
-        bk = beta[:, k][:, None]
-        D_next = (c @ PX + bk * cp[:, None] * D - lag) / (1.0 - bk * cq[:, None])
-        X = PX + bk[:, :, None] * (pk[:, :, None] * D[:, None, :] + qk[:, :, None] * D_next[:, None, :])
-        D = D_next
-    out[:, :n, :] = X
+        t = kind[k]
+        # the delayed displacement of node j enters at step j - 1: columns beyond it are still zero
+        w = min(size, n + k + 2)
+        if X.shape[-1] < w:
+            X = np.concatenate([X, np.zeros(X.shape[:-1] + (w - X.shape[-1],))], axis=-1)
+        if delta.shape[-1] < w:
+            delta = np.concatenate([delta, np.zeros(delta.shape[:-1] + (w - delta.shape[-1],))], axis=-1)
+        out[:, :, n + k, :X.shape[-1]] = np.einsum("i,sidp->sdp", c, X)
+        PX = (phi0[:, t] @ X.reshape(S, n, -1)).reshape(X.shape)
+        lag = (np.eye(size)[n + k + 1] if k + 1 < m else first)[:w]
+        bk = beta[:, :, k, None]  # (S, D, 1)
+        d_next = (np.einsum("i,sidp->sdp", c, PX) + bk * cp[:, t, None, None] * delta - lag) \
+            / (1.0 - bk * cq[:, t, None, None])
+        X = PX + bk[:, None] * (p[:, t, :, None, None] * delta[:, None] + q[:, t, :, None, None] * d_next[:, None])
+        delta = d_next
+    out[:, :, :n, :X.shape[-1]] = X.transpose(0, 2, 1, 3)
     return out
 
 
@@ -179,14 +189,12 @@ def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_ST
         raise InvalidParameterError("axial depths must be finite and >= 0 mm")
     mats = _period_matrices(process, dynamics, rpm, steps)
     n, m = mats[5].size, mats[3].size
-    per_chunk = max(1, int(_CHUNK_BYTES // (8 * (n + m) ** 2 * 3)))
-    s_flat = np.repeat(np.arange(rpm.size), depth.size)
-    d_flat = np.tile(depth, rpm.size)
-    mu = np.empty(s_flat.size, dtype=complex)
-    for start in range(0, s_flat.size, per_chunk):
+    per_chunk = max(1, int(_CHUNK_BYTES // (8 * (n + m) ** 2 * 3 * depth.size)))  # speeds per chunk
+    mu = np.empty((rpm.size, depth.size), dtype=complex)
+    for start in range(0, rpm.size, per_chunk):
         sl = slice(start, start + per_chunk)
-        mu[sl] = _critical(_monodromy(mats, s_flat[sl], d_flat[sl]))
-    mu = mu.reshape(rpm.size, depth.size)
+        chunk = tuple(v[sl] for v in mats[:3]) + mats[3:]
+        mu[sl] = _critical(_monodromy(chunk, np.broadcast_to(depth, (chunk[0].shape[0], depth.size))))
     radius = np.abs(mu)
     return (radius, mu) if return_multiplier else radius
 
@@ -255,5 +263,5 @@ def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int =
 
 def _pointwise(process, dynamics, rpm, depth, steps):
     """Spectral radius and critical multiplier for paired (rpm[i], depth[i])."""
-    mu = _critical(_monodromy(_period_matrices(process, dynamics, rpm, steps), np.arange(rpm.size), depth))
+    mu = _critical(_monodromy(_period_matrices(process, dynamics, rpm, steps), depth[:, None]))[:, 0]
     return np.abs(mu), mu
