@@ -43,7 +43,9 @@ def register(subparsers) -> None:
     dyn.add_argument("--x", type=float, help="cutting point Xw on the thesis wall, FE model [mm]")
     dyn.add_argument("--y", type=float, help="cutting point Yw on the thesis wall, FE model [mm]")
     dyn.add_argument("--model", choices=FE_MODELS, default="plate", help="FE model for --x/--y")
-    dyn.add_argument("--modes", type=positive_int("--modes"), default=20, help="FE modes kept for --x/--y")
+    dyn.add_argument("--modes", type=positive_int("--modes"), default=6,
+                     help="lowest FE modes kept for --x/--y (sdm cost grows with their number; a warning says "
+                     "when the ones left out hold more than 5 %% of the static compliance)")
     sup = parser.add_argument_group("support robot")
     sup.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"), default=0.0,
                      help="contact stiffness of the support head [N/mm]")
@@ -164,7 +166,7 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None) -> LobesInputs:
             if support_point is not None:
                 raise InvalidParameterError("--support-point needs the FE model (--x/--y); with --mode the "
                                             "support acts at the cutting point")
-            base, warn, described = _dynamics_from_modes(args.mode)
+            base, _, described = _dynamics_from_modes(args.mode)
 
             def dynamics_at(k_s, c_s, base=base):
                 return (base.with_support(k_s, c_s) if k_s > 0 or c_s > 0 else base), []
@@ -267,7 +269,8 @@ def run(args, *, scenario=None, dynamics_at=None) -> int:
         j = int(np.nanargmax(np.where(finite, main.depth_limit_mm, np.nan)))
         lines.append(f"highest limiting depth {main.depth_limit_mm[j]:.4g} mm at {rpm[j]:g} rpm ({main.kind[j]})")
     if other is not None and np.any(np.isfinite(other.depth_limit_mm)):
-        lines.append(f"without the support: lowest {np.nanmin(np.where(np.isfinite(other.depth_limit_mm), other.depth_limit_mm, np.nan)):.4g} mm")
+        lowest = np.nanmin(np.where(np.isfinite(other.depth_limit_mm), other.depth_limit_mm, np.nan))
+        lines.append(f"without the support: lowest limiting depth {lowest:.4g} mm")
     n_flip = int(np.sum(main.kind == "flip"))
     if n_flip:
         lines.append(f"{n_flip} speed(s) limited by flip (period-doubling) lobes")
