@@ -80,3 +80,18 @@ def test_support_point_off_the_cut_uses_the_cross_frf(plate_point_1):
     p = [peak_receptance(d, 6000.0)[0] for d in (bare, near, far)]
     # a support 10 mm away holds the cutting point; one at the far end of the wall barely does
     assert p[1] < 0.3 * p[0] and p[2] > 0.5 * p[0]
+
+
+def test_a_modal_frf_plugs_in_and_a_large_static_correction_is_named():
+    from stiffness.frf import ModalFRF
+
+    frf = ModalFRF(natural_frequency_Hz=[800.0, 1150.0], damping_ratio=[0.02, 0.03],
+                   modal_compliance_mm_per_N=[1 / 3000.0, 1 / 4000.0], residual_mm_per_N=0.0)
+    wall, warnings = WallDynamics.from_modal_frf(frf)
+    f = np.linspace(100, 3000, 301)
+    np.testing.assert_allclose(wall.receptance_mm_per_N(f), frf.receptance_mm_per_N(f), rtol=1e-12)
+    assert warnings == []
+    lossy = ModalFRF(natural_frequency_Hz=[800.0], damping_ratio=[0.02], modal_compliance_mm_per_N=[1 / 3000.0],
+                     residual_mm_per_N=1 / 6000.0)
+    _, warnings = WallDynamics.from_modal_frf(lossy)
+    assert len(warnings) == 1 and "33 %" in warnings[0]
