@@ -9,8 +9,8 @@ from reports.figures import COLORS, new_figure, render_png, style_axes
 __all__ = ["lobes_figure", "lobes_png"]
 
 
-def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None):
-    """Lobe envelopes; flip (period-doubling) speeds marked.
+def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, sle=None):
+    """Lobe envelopes; flip (period-doubling) speeds marked; optionally the SLE lobes below.
 
     Parameters
     ----------
@@ -21,12 +21,16 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None):
         Axes title. [-]
     depth_top_mm : float or None
         Top of the depth axis (default: 1.2 x the highest finite limit). [mm]
+    sle : dict or None
+        ``rpm`` [rpm], ``sle_mm`` [mm] (nan where the cut is unstable), ``depth_mm`` [mm] (drawn as a
+        line on the lobes) and ``tolerance_mm`` [mm] or None: a second panel of SLE against speed.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = new_figure(width_in=7.0, height_in=3.8)
+    fig, axes = new_figure(2 if sle is not None else 1, 1, width_in=7.0, height_in=6.4 if sle is not None else 3.8,
+                           sharex=sle is not None)
     ax = axes[0, 0]
     top = 0.0
     for i, s in enumerate(series):
@@ -47,8 +51,21 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None):
     ax.set_xlabel("spindle speed [rpm]")
     ax.set_ylabel("limiting axial depth [mm]")
     ax.set_title(title or "stability lobes (stable below the curve)")
+    if sle is not None:
+        ax.axhline(sle["depth_mm"], color="k", lw=0.8, ls="--", label=f"SLE depth {sle['depth_mm']:g} mm")
     ax.legend(loc="upper left")
     style_axes(ax)
+    if sle is not None:
+        low = axes[1, 0]
+        low.plot(sle["rpm"], sle["sle_mm"], color="k", lw=1.0, label="SLE, stable speeds (frequency model)")
+        if sle.get("tolerance_mm"):
+            for level in (-sle["tolerance_mm"], sle["tolerance_mm"]):
+                low.axhline(level, color=COLORS[3], lw=0.8, ls=":")
+        low.set_xlabel("spindle speed [rpm]")
+        low.set_ylabel("SLE [mm] (> 0 undercut)")
+        low.legend(loc="upper left")
+        style_axes(low)
+        ax.set_xlabel("")
     return fig
 
 

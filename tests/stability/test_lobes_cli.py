@@ -75,3 +75,33 @@ def test_fe_point_of_the_thesis_wall_with_a_support(capsys):
     assert all(r["depth_limit_mm"] > 10 * r["depth_limit_unsupported_mm"] for r in payload["results"])
     # the supported limits exceed the wall height: said, not hidden
     assert any("wall height" in w for w in payload["warnings"])
+
+
+def test_sle_lobes_on_stable_speeds_and_windows_within_tolerance(capsys):
+    from forcecoef.model import Cut
+    from forcecoef.scenario import load_scenario
+    from sle_models.frequency import frequency
+    from stiffness.frf import ModalFRF
+
+    code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", "5000:20000:500", "--depths", "40",
+                         "--sle-depth", "0.8", "--sle-height", "-0.4", "--tolerance-mm", "0.008", "--json")
+    assert code == 0, err
+    payload = json.loads(out)
+    rows = payload["results"]
+    sc = load_scenario("scenario_peripheral")
+    frf = ModalFRF(natural_frequency_Hz=[800.0], damping_ratio=[0.02], modal_compliance_mm_per_N=[1 / 3000.0])
+    unstable = 0
+    for r in rows:
+        if r["depth_limit_mm"] is not None and r["depth_limit_mm"] <= 0.8:
+            assert r["sle_mm"] is None  # the SLE of a chattering cut is not given
+            unstable += 1
+            continue
+        cut = Cut(feed_mm_per_tooth=sc.cut.feed_mm_per_tooth, axial_depth_mm=0.8, radial_depth_mm=2.0,
+                  rpm=r["rpm"], milling="down")
+        expected = frequency(tool=sc.tool, cut=cut, coefficients=sc.coefficients, x_mm=[-125.0], frf=frf,
+                             y_mm=-0.4).sle_mm[0]
+        assert r["sle_mm"] == pytest.approx(expected, rel=1e-12)
+    assert 0 < unstable < len(rows)  # 0.8 mm crosses the lobes here: both kinds of speed are present
+    ok = {r["rpm"] for r in rows if r["sle_mm"] is not None and abs(r["sle_mm"]) <= 0.008}
+    listed = {r["rpm"] for r in rows if any(w["rpm_start"] <= r["rpm"] <= w["rpm_stop"] for w in payload["windows"])}
+    assert ok == listed and ok

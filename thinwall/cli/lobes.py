@@ -10,7 +10,7 @@ from thinwall.cli._common import add_common_options, emit, nonnegative_float, pa
     positive_int
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["register", "run", "LobesInputs", "resolve_inputs", "parse_rpm_range"]
+__all__ = ["register", "run", "LobesInputs", "resolve_inputs", "parse_rpm_range", "sle_lobes", "speed_windows"]
 
 #: Most spindle speeds one call evaluates. [-]
 MAX_SPEEDS = 20_000
@@ -59,6 +59,15 @@ def register(subparsers) -> None:
     sdm_group.add_argument("--depths", type=positive_int("--depths"), default=200, help="depths in the grid")
     sdm_group.add_argument("--steps", type=positive_int("--steps"), default=30,
                            help="discretization steps across the cut (>= 2)")
+    sle = parser.add_argument_group("form error on the same chart (frequency-domain SLE model, D.2 Eq 6-9)")
+    sle.add_argument("--sle-depth", type=positive_float("--sle-depth"),
+                     help="axial depth at which to predict the SLE at every speed (stable speeds only) [mm]")
+    sle.add_argument("--sle-height", type=float, default=-6.0,
+                     help="Yw of the line where the SLE is read, inside the cut [mm]")
+    sle.add_argument("--support-force", type=nonnegative_float("--support-force"), default=0.0,
+                     help="support force in the SLE model (its static term, through H(0)) [N]")
+    sle.add_argument("--tolerance-mm", type=positive_float("--tolerance-mm"),
+                     help="list the speed windows that are stable with |SLE| <= this [mm]")
     out = parser.add_argument_group("output")
     out.add_argument("--csv", metavar="FILE", help="write rpm,depth_limit_mm,kind (+ unsupported columns)")
     out.add_argument("--png", metavar="FILE", help="draw the lobes")
@@ -96,6 +105,9 @@ class LobesInputs:
     warnings: list = field(default_factory=list)
     plausible_depth_mm: float = math.inf
     plausible_reason: str = ""
+    scenario: object = None
+    frf: object = None  # the unsupported wall's ModalFRF at the point, for the SLE model
+    x_mm: float = -125.0
 
 
 def _dynamics_from_modes(texts):
@@ -106,7 +118,10 @@ def _dynamics_from_modes(texts):
         if fn <= 0 or zeta < 0 or k <= 0:
             raise InvalidParameterError(f"--mode {fn:g},{zeta:g},{k:g}: need FN_HZ > 0, ZETA >= 0, K_N_PER_MM > 0")
     f, z, k = zip(*rows)
-    return WallDynamics.from_modes(f, z, k), [], {"modes": [{"fn_Hz": a, "zeta": b, "k_N_per_mm": c}
+    from stiffness.frf import ModalFRF
+
+    frf = ModalFRF(natural_frequency_Hz=f, damping_ratio=z, modal_compliance_mm_per_N=[1.0 / v for v in k])
+    return WallDynamics.from_modes(f, z, k), frf, {"modes": [{"fn_Hz": a, "zeta": b, "k_N_per_mm": c}
                                                             for a, b, c in rows]}
 
 
@@ -126,19 +141,23 @@ def _fe_dynamics(args, support_point):
     from stiffness.modal import modal_analysis
 
     basis = modal_analysis(smap, args.modes)
+    from stiffness.modal import point_frf
+
+    frf = point_frf(smap, args.x, args.y, modes=basis)
 
     def at(k_s, c_s):
         return wall_dynamics_from_fe(smap, args.x, args.y, support_xy_mm=support_point, modes=basis,
                                      support_stiffness_N_per_mm=k_s, support_damping_Ns_per_mm=c_s)
-    return at, {"fe_model": smap.name, "point": {"x_mm": args.x, "y_mm": args.y}, "fe_modes": int(args.modes)}
+    return at, frf, {"fe_model": smap.name, "point": {"x_mm": args.x, "y_mm": args.y}, "fe_modes": int(args.modes)}
 
 
-def resolve_inputs(args, *, scenario=None, dynamics_at=None) -> LobesInputs:
+def resolve_inputs(args, *, scenario=None, dynamics_at=None, frf=None) -> LobesInputs:
     """The process and dynamics the options describe.
 
-    ``scenario`` (tool, cut, coefficients) and ``dynamics_at`` (a function (k_s, c_s) -> (WallDynamics,
-    warnings)) replace --scenario and --mode/--x/--y when a caller has them from elsewhere, e.g. a part
-    file's process and measured FRFs.
+    ``scenario`` (tool, cut, coefficients), ``dynamics_at`` (a function (k_s, c_s) -> (WallDynamics,
+    warnings)) and ``frf`` (the unsupported wall's ``stiffness.frf.ModalFRF`` at the point, for the SLE)
+    replace --scenario and --mode/--x/--y when a caller has them from elsewhere, e.g. a part file's
+    process and measured FRFs.
     """
     from forcecoef.scenario import load_scenario
     from stability import process_from_scenario
@@ -161,12 +180,12 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None) -> LobesInputs:
         if fe:
             if args.x is None or args.y is None:
                 raise InvalidParameterError("--x and --y go together")
-            dynamics_at, described = _fe_dynamics(args, support_point)
+            dynamics_at, frf, described = _fe_dynamics(args, support_point)
         else:
             if support_point is not None:
                 raise InvalidParameterError("--support-point needs the FE model (--x/--y); with --mode the "
                                             "support acts at the cutting point")
-            base, _, described = _dynamics_from_modes(args.mode)
+            base, frf, described = _dynamics_from_modes(args.mode)
 
             def dynamics_at(k_s, c_s, base=base):
                 return (base.with_support(k_s, c_s) if k_s > 0 or c_s > 0 else base), []
@@ -181,7 +200,8 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None) -> LobesInputs:
                              "point": ({"x_mm": support_point[0], "y_mm": support_point[1]} if support_point
                                        else "the cutting point")}
     inputs["process"] = process.as_dict()
-    got = LobesInputs(process, unsupported, supported, inputs, list(warnings))
+    got = LobesInputs(process, unsupported, supported, inputs, list(warnings), scenario=scenario, frf=frf,
+                      x_mm=args.x if args.x is not None else -125.0)
     if "fe_model" in inputs:
         from stiffness.maps import Wall
 
@@ -192,18 +212,54 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None) -> LobesInputs:
     return got
 
 
-def _csv(rpm, main, other) -> str:
+def sle_lobes(got, rpm, depth_mm: float, *, height_mm: float, support_force_N: float):
+    """Frequency-domain SLE at each speed for one axial depth (the unsupported wall's FRF). [mm]
+
+    The SLE model (``sle_models.frequency``, D.2 Eq 6-9) takes the support as its force, through
+    the FRF's static limit; the support's stiffness and damping are not in it.
+    """
+    import numpy as np
+
+    from forcecoef.model import Cut
+    from sle_models.frequency import frequency
+
+    if got.frf is None:
+        raise InvalidParameterError("--sle-depth needs the wall's FRF (--mode or --x/--y)")
+    sc = got.scenario
+    radial = got.process.radial_immersion * sc.tool.diameter_mm
+    out = np.empty(rpm.size)
+    for i, r in enumerate(rpm):  # one SLE prediction per speed (about 1 ms each)
+        cut = Cut(feed_mm_per_tooth=sc.cut.feed_mm_per_tooth, axial_depth_mm=depth_mm, radial_depth_mm=radial,
+                  rpm=float(r), milling=got.process.milling)
+        out[i] = frequency(tool=sc.tool, cut=cut, coefficients=sc.coefficients, x_mm=[got.x_mm], frf=got.frf,
+                           support_force_N=support_force_N, y_mm=height_mm).sle_mm[0]
+    return out
+
+
+def speed_windows(rpm, ok) -> list[dict]:
+    """Runs of consecutive speeds where ``ok`` holds, as {rpm_start, rpm_stop}. [rpm]"""
+    import numpy as np
+
+    edges = np.diff(np.concatenate([[0], ok.astype(int), [0]]))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    return [{"rpm_start": float(rpm[a]), "rpm_stop": float(rpm[b])} for a, b in zip(starts, stops)]
+
+
+def _csv(rpm, main, other, sle=None) -> str:
     head = "rpm,depth_limit_mm,kind" + (",depth_limit_unsupported_mm,kind_unsupported" if other else "")
+    head += ",sle_mm" if sle is not None else ""
     rows = [head]
     for i, r in enumerate(rpm):
         cells = [f"{r:.6g}", f"{main.depth_limit_mm[i]:.6g}", str(main.kind[i])]
         if other:
             cells += [f"{other.depth_limit_mm[i]:.6g}", str(other.kind[i])]
+        if sle is not None:
+            cells.append(f"{sle[i]:.6g}")
         rows.append(",".join(cells))
     return "\n".join(rows) + "\n"
 
 
-def run(args, *, scenario=None, dynamics_at=None) -> int:
+def run(args, *, scenario=None, dynamics_at=None, frf=None) -> int:
     import os
 
     import numpy as np
@@ -219,7 +275,7 @@ def run(args, *, scenario=None, dynamics_at=None) -> int:
     if args.steps < 2:
         raise InvalidParameterError(f"--steps must be >= 2, got {args.steps}")
     rpm = parse_rpm_range(args.rpm)
-    got = resolve_inputs(args, scenario=scenario, dynamics_at=dynamics_at)
+    got = resolve_inputs(args, scenario=scenario, dynamics_at=dynamics_at, frf=frf)
     kw = dict(method=args.method, depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps)
     bare = stability_lobes(got.process, got.unsupported, rpm, **kw)
     main, other = bare, None
@@ -244,12 +300,27 @@ def run(args, *, scenario=None, dynamics_at=None) -> int:
         for rec, o in zip(records, other.records()):
             rec["depth_limit_unsupported_mm"] = o["depth_limit_mm"]
             rec["kind_unsupported"] = o["kind"]
+    sle = None
+    extra = {}
+    if args.tolerance_mm is not None and args.sle_depth is None:
+        raise InvalidParameterError("--tolerance-mm needs --sle-depth")
+    if args.sle_depth is not None:
+        sle = sle_lobes(got, rpm, args.sle_depth, height_mm=args.sle_height, support_force_N=args.support_force)
+        stable = np.isinf(main.depth_limit_mm) | (main.depth_limit_mm > args.sle_depth)
+        sle = np.where(stable, sle, np.nan)  # the SLE of a chattering cut means nothing
+        for rec, value in zip(records, sle):
+            rec["sle_mm"] = float(value) if np.isfinite(value) else None
+        if args.tolerance_mm is not None:
+            extra["windows"] = speed_windows(rpm, np.isfinite(sle) & (np.abs(sle) <= args.tolerance_mm))
     inputs = got.inputs | {"rpm": args.rpm, "method": args.method}
     if args.method == "sdm":
         inputs["sdm"] = {"depth_max_mm": main.depth_max_mm, "depths": args.depths, "steps": args.steps}
-    payload = {"results": records, "warnings": warnings, "inputs": inputs}
+    if args.sle_depth is not None:
+        inputs["sle"] = {"model": "frequency", "depth_mm": args.sle_depth, "height_mm": args.sle_height,
+                         "support_force_N": args.support_force, "x_mm": got.x_mm, "tolerance_mm": args.tolerance_mm}
+    payload = {"results": records, "warnings": warnings, "inputs": inputs} | extra
     if args.csv:
-        atomic_write_text(args.csv, _csv(rpm, main, other), force=args.force)
+        atomic_write_text(args.csv, _csv(rpm, main, other, sle), force=args.force)
     if args.png:
         from reports.figures_stability import lobes_png
 
@@ -258,7 +329,10 @@ def run(args, *, scenario=None, dynamics_at=None) -> int:
         if other is not None:
             series.append({"label": "without support", "rpm": rpm, "depth_limit_mm": other.depth_limit_mm,
                            "kind": other.kind})
-        atomic_write_bytes(args.png, lobes_png(series, title=f"stability lobes ({args.method})"), force=args.force)
+        sle_panel = None if sle is None else {"rpm": rpm, "sle_mm": sle, "depth_mm": args.sle_depth,
+                                              "tolerance_mm": args.tolerance_mm}
+        atomic_write_bytes(args.png, lobes_png(series, title=f"stability lobes ({args.method})", sle=sle_panel),
+                           force=args.force)
     finite = np.isfinite(main.depth_limit_mm)
     lines = [f"{args.method} lobes, {rpm.size} speeds {rpm[0]:g}-{rpm[-1]:g} rpm, {got.process.flutes} flutes, "
              f"b/D = {got.process.radial_immersion:.3g} {got.process.milling} milling"]
@@ -274,6 +348,16 @@ def run(args, *, scenario=None, dynamics_at=None) -> int:
     n_flip = int(np.sum(main.kind == "flip"))
     if n_flip:
         lines.append(f"{n_flip} speed(s) limited by flip (period-doubling) lobes")
+    if sle is not None:
+        ok = np.isfinite(sle)
+        if np.any(ok):
+            lines.append(f"SLE at {args.sle_depth:g} mm depth (stable speeds): {np.nanmin(sle):.4g} .. "
+                         f"{np.nanmax(sle):.4g} mm")
+        else:
+            lines.append(f"no speed is stable at {args.sle_depth:g} mm depth: no SLE")
+        if "windows" in extra:
+            spans = ", ".join(f"{w['rpm_start']:g}-{w['rpm_stop']:g}" for w in extra["windows"]) or "none"
+            lines.append(f"stable with |SLE| <= {args.tolerance_mm:g} mm: {spans} rpm")
     lines += [f"warning: {w}" for w in warnings]
     lines += [f"wrote {p}" for p in outputs]
     emit(args, payload, "\n".join(lines))
