@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -81,6 +82,7 @@ def test_sle_lobes_on_stable_speeds_and_windows_within_tolerance(capsys):
     from forcecoef.model import Cut
     from forcecoef.scenario import load_scenario
     from sle_models.frequency import frequency
+    from sle_models.prediction import SLECase
     from stiffness.frf import ModalFRF
 
     code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", "5000:20000:500", "--depths", "40",
@@ -98,8 +100,8 @@ def test_sle_lobes_on_stable_speeds_and_windows_within_tolerance(capsys):
             continue
         cut = Cut(feed_mm_per_tooth=sc.cut.feed_mm_per_tooth, axial_depth_mm=0.8, radial_depth_mm=2.0,
                   rpm=r["rpm"], milling="down")
-        expected = frequency(tool=sc.tool, cut=cut, coefficients=sc.coefficients, x_mm=[-125.0], frf=frf,
-                             y_mm=-0.4).sle_mm[0]
+        case = SLECase(scenario=dataclasses.replace(sc, cut=cut), x_mm=[-125.0], frf=frf, y_mm=-0.4)
+        expected = frequency(case).sle_mm[0]
         assert r["sle_mm"] == pytest.approx(expected, rel=1e-12)
     assert 0 < unstable < len(rows)  # 0.8 mm crosses the lobes here: both kinds of speed are present
     ok = {r["rpm"] for r in rows if r["sle_mm"] is not None and abs(r["sle_mm"]) <= 0.008}

@@ -218,10 +218,13 @@ def sle_lobes(got, rpm, depth_mm: float, *, height_mm: float, support_force_N: f
     The SLE model (``sle_models.frequency``, D.2 Eq 6-9) takes the support as its force, through
     the FRF's static limit; the support's stiffness and damping are not in it.
     """
+    import dataclasses
+
     import numpy as np
 
     from forcecoef.model import Cut
     from sle_models.frequency import frequency
+    from sle_models.prediction import SLECase
 
     if got.frf is None:
         raise InvalidParameterError("--sle-depth needs the wall's FRF (--mode or --x/--y)")
@@ -231,8 +234,8 @@ def sle_lobes(got, rpm, depth_mm: float, *, height_mm: float, support_force_N: f
     for i, r in enumerate(rpm):  # one SLE prediction per speed (about 1 ms each)
         cut = Cut(feed_mm_per_tooth=sc.cut.feed_mm_per_tooth, axial_depth_mm=depth_mm, radial_depth_mm=radial,
                   rpm=float(r), milling=got.process.milling)
-        out[i] = frequency(tool=sc.tool, cut=cut, coefficients=sc.coefficients, x_mm=[got.x_mm], frf=got.frf,
-                           support_force_N=support_force_N, y_mm=height_mm).sle_mm[0]
+        case = SLECase(scenario=dataclasses.replace(sc, cut=cut), x_mm=[got.x_mm], frf=got.frf, y_mm=height_mm)
+        out[i] = frequency(case, support_force_N).sle_mm[0]
     return out
 
 
