@@ -13,23 +13,18 @@ from __future__ import annotations
 import importlib
 from typing import Callable
 
-from reports.content import SectionUnavailable
-
-__all__ = ["ReportContext", "require"]
+__all__ = ["ReportContext"]
 
 
 def require(module: str, *names: str):
-    """Import ``module`` and check it defines ``names``; else :class:`SectionUnavailable`.
+    """``import module`` / ``from module import names`` -- a plain import that fails loudly.
 
-    Returns the module, or a tuple (module attributes) when names are given.
+    Deprecated: the sections import their dependencies normally. Kept only for
+    ``reports/sections/coefficients.py`` until its rewrite (issue 8 §2) lands;
+    delete it then. A missing package or name raises ImportError/AttributeError
+    as Python would; it never becomes an "unavailable" section.
     """
-    try:
-        mod = importlib.import_module(module)
-    except ImportError as exc:
-        raise SectionUnavailable(f"package {module} is not importable yet ({exc})") from None
-    missing = [n for n in names if not hasattr(mod, n)]
-    if missing:
-        raise SectionUnavailable(f"{module} does not provide {', '.join(missing)} yet")
+    mod = importlib.import_module(module)
     if not names:
         return mod
     values = tuple(getattr(mod, n) for n in names)
@@ -76,10 +71,12 @@ class ReportContext:
 
     def scenario(self, name: str):
         """A shipped scenario (``forcecoef.scenario.load_scenario``)."""
-        load_scenario = require("forcecoef.scenario", "load_scenario")
+        from forcecoef.scenario import load_scenario
+
         return self.memo(f"scenario:{name}", lambda: load_scenario(name))
 
     def stiffness_map(self, name: str):
         """A stiffness map by model name (``stiffness.build_map``), default options."""
-        build_map = require("stiffness", "build_map")
+        from stiffness import build_map
+
         return self.memo(f"stiffness:{name}", lambda: build_map(name))

@@ -3,8 +3,10 @@
 Each builder takes a :class:`reports.context.ReportContext` and returns a
 :class:`reports.content.SectionResult`; it uses only the public APIs of the
 packages it reports on. A builder raises
-:class:`reports.content.SectionUnavailable` when a package it needs is not
+:class:`reports.content.SectionUnavailable` when the data it needs is not
 there; :func:`build_section` turns that into a visible "not available" note.
+A missing or broken package is an ImportError and fails the build: the
+sections import their dependencies normally.
 """
 
 from __future__ import annotations
@@ -52,7 +54,7 @@ def _lookup(key: str) -> _Section:
 
 
 def build_section(key: str, context) -> SectionResult:
-    """Build one section; a missing package gives a result with ``unavailable`` set."""
+    """Build one section; :class:`SectionUnavailable` gives a result with ``unavailable`` set."""
     section = _lookup(key)
     try:
         import matplotlib

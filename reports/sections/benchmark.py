@@ -18,7 +18,6 @@ from __future__ import annotations
 import numpy as np
 
 from reports.content import ReportFigure, ReportTable, SectionResult, slug
-from reports.context import require
 from reports.figures import COLORS, WALL_X_LABEL, new_figure
 from reports.sections import section_title
 from reports.thesis import reported_value, table_source
@@ -32,9 +31,9 @@ _THESIS_FIGURE = {"epm": "Fig 5.8", "npm": "Fig 5.13", "npm-m": "Fig 5.15"}
 
 def benchmark_study(context):
     """The benchmark case, result and NPM identification (memoised)."""
-    thesis_case = require("sle_models.thesis", "thesis_case")
-    bench = require("sle_models.benchmark")
-    npm_stiffness_table, frf_modes_frame = require("sle_models", "npm_stiffness_table", "frf_modes_frame")
+    import sle_models.benchmark as bench
+    from sle_models import frf_modes_frame, npm_stiffness_table
+    from sle_models.thesis import thesis_case
 
     def run():
         case = thesis_case()

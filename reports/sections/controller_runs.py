@@ -10,7 +10,6 @@ multiples, the immersion close-up) are run here through
 
 from __future__ import annotations
 
-from reports.context import require
 
 __all__ = ["study", "study_key", "run_one_study", "case_runs", "multiple_runs", "path_runs", "immersion_runs",
            "CASE_CONTROLLERS", "FIGURE_CASES", "PATHS", "PATH_LABELS", "LOCAL_STUDIES", "MULTIPLES", "IMMERSIONS_PCT",
@@ -35,11 +34,11 @@ FIRST_MM = 5.0
 
 
 def _api():
-    loop = require("controllers.loop")
-    position_error_case = require("controllers.position_error", "position_error_case")
-    face_process = require("controllers.process", "face_process")
-    stiffness_for = require("controllers.runs", "stiffness_for")
-    paths = require("stiffness.paths")
+    from controllers import loop
+    from controllers.position_error import position_error_case
+    from controllers.process import face_process
+    from controllers.runs import stiffness_for
+    from stiffness import paths
     return loop, position_error_case, face_process, stiffness_for, paths
 
 
@@ -50,13 +49,13 @@ def study_key(name: str) -> str:
 
 def run_one_study(name: str):
     """One study with default settings: the job a worker process runs (picklable result)."""
-    run_study = require("controllers.studies", "run_study")
+    from controllers.studies import run_study
     return run_study(name)
 
 
 def _local_study(name: str):
     """A study of :data:`LOCAL_STUDIES`, keeping the passes its figures draw (default settings)."""
-    studies = require("controllers.studies")
+    from controllers import studies
     if name == "cases":
         return studies.case_study(keep_passes=[(case, c) for case in FIGURE_CASES for c in CASE_CONTROLLERS])
     return studies.path_study(keep_passes=[(p, label) for p in PATHS for label in PATH_LABELS])

@@ -20,7 +20,6 @@ import numpy as np
 import pandas as pd
 
 from reports.content import ReportFigure, ReportTable, SectionResult
-from reports.context import require
 from reports.figures import COLORS, WALL_X_LABEL, new_figure
 from reports.sections import controller_runs as runs
 from reports.sections import section_title
@@ -66,7 +65,7 @@ def _force_limit_N() -> float:
 # --- figures ----------------------------------------------------------------------------------
 
 def _fig_4_13():
-    position_error_case = require("controllers.position_error", "position_error_case")
+    from controllers.position_error import position_error_case
     fig, axes = new_figure(width_in=7.0, height_in=3.0)
     ax = axes[0, 0]
     s = np.linspace(0.0, 250.0, 501)
@@ -249,12 +248,17 @@ def build(context) -> SectionResult:
     multiple_runs, path_runs = runs.multiple_runs(context), runs.path_runs(context, limit)
     immersion_runs = runs.immersion_runs(context)
     studies = {name: runs.study(context, name) for name in STUDY_NAMES}
-    planner_gain = require("controllers.studies", "planner_gain_over_tcm")(list(studies.values()))
-    critical = require("controllers.contact", "critical_radial_immersion_pct")
-    process = require("controllers.process", "face_process")()
+
+    from controllers.contact import critical_radial_immersion_pct as critical
+    from controllers.position_error import position_error_case
+    from controllers.process import face_process
+    from controllers.studies import planner_gain_over_tcm
+
+    planner_gain = planner_gain_over_tcm(list(studies.values()))
+    process = face_process()
     threshold = float(critical(process.tool, process.cut.axial_depth_mm))
     case2_bounds = _case2_bounds()
-    case1_error = float(require("controllers.position_error", "position_error_case")(1).at(0.0))
+    case1_error = float(position_error_case(1).at(0.0))
     src_face = f"scenario_face ({table_source('scenario_face')}); controllers.loop.simulate_pass"
     figures = (
         ReportFigure(name="fig_4_13_position_errors", figure=_fig_4_13(),

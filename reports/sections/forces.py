@@ -18,7 +18,6 @@ import numpy as np
 import pandas as pd
 
 from reports.content import ReportFigure, ReportTable, SectionResult
-from reports.context import require
 from reports.figures import COLORS, new_figure
 from reports.sections import section_title
 from reports.thesis import comparison_frame, reported_value, table_source
@@ -51,7 +50,7 @@ def _conditions(scenario) -> str:
 
 def force_history(context, scenario_name, feed=None):
     """Force history of a shipped scenario (optionally at another feed [mm]), memoised."""
-    simulate_forces = require("forcecoef.model", "simulate_forces")
+    from forcecoef.model import simulate_forces
     scenario = context.scenario(scenario_name)
     cut = scenario.cut if feed is None else dataclasses.replace(scenario.cut, feed_mm_per_tooth=feed)
     return context.memo(f"history:{scenario_name}:{feed}", lambda: simulate_forces(

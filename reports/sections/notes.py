@@ -18,7 +18,6 @@ import numpy as np
 import pandas as pd
 
 from reports.content import ReportFigure, ReportTable, SectionResult
-from reports.context import require
 from reports.figures import COLORS, WALL_X_LABEL, WALL_Y_LABEL, new_figure
 from reports.sections import section_title
 from reports.thesis import reported, reported_value, table_source
@@ -39,7 +38,7 @@ def _eq_5_10_example(context):
     """Table 6.5 vs Eq 5.10 at the point the SLE package's docstring quotes (280 N, X = -110 mm)."""
     import calibration_data
 
-    npm_stiffness_table, thesis = require("sle_models", "npm_stiffness_table"), require("sle_models.thesis")
+    from sle_models import npm_stiffness_table, thesis
     table = context.memo("notes:npm_table", lambda: npm_stiffness_table(thesis.measured_sle_table()))
     printed, _ = calibration_data.load_table("stiffness_analytical")
     fc = reported_value("table_6_5_cutting_force")
@@ -60,10 +59,10 @@ def _contradictions(context):
     paths, _ = calibration_data.load_parameters("paths")
     printed = paths["rectangle"]["corners_as_printed_mm"]
     used = paths["rectangle"]["corners_mm"]
-    force_history = require("reports.sections.forces", "force_history")
+    from reports.sections.forces import force_history
     rigid_0107 = float(np.max(force_history(context, "scenario_peripheral").Fy_N))
     rigid_01 = float(np.max(force_history(context, "scenario_peripheral", feed=0.1).Fy_N))
-    peripheral_study = require("reports.sections.peripheral", "peripheral_study")
+    from reports.sections.peripheral import peripheral_study
     epm0 = next(p for f, p in zip(peripheral_study(context)["sweep"].forces_N,
                                   peripheral_study(context)["sweep"].predictions) if f == 0.0)
     sim_err = reported("peripheral_force_simulation_error")

@@ -22,7 +22,6 @@ from __future__ import annotations
 import numpy as np
 
 from reports.content import ReportFigure, ReportTable, SectionResult
-from reports.context import require
 from reports.figures import COLORS, WALL_X_LABEL, new_figure
 from reports.sections import section_title
 from reports.thesis import reported_value, table_source
@@ -52,9 +51,9 @@ def peripheral_study(context):
     null-mean force and SLE-nulling profile, the same profile within the
     safe-mode limit, and the profile the measurements alone imply.
     """
-    reproduction = require("sle_models.reproduction")
-    sims = require("sle_models.simulations")
-    wall_positions_mm, measured_sle_table = require("sle_models.thesis", "wall_positions_mm", "measured_sle_table")
+    from sle_models import reproduction
+    import sle_models.simulations as sims
+    from sle_models.thesis import wall_positions_mm, measured_sle_table
     limit_N = _safe_limit_N()
 
     def run():
@@ -175,7 +174,7 @@ def build(context) -> SectionResult:
     limit_N = study["limited_profile"].force_limit_N
     by_force = _by_force(study["sweep"])
     p0 = by_force[0.0]
-    force_history = require("reports.sections.forces", "force_history")
+    from reports.sections.forces import force_history
     rigid_max_N = float(np.max(force_history(context, "scenario_peripheral").Fy_N))
     source = (f"scenario_peripheral ({table_source('scenario_peripheral')}); stiffness: parabola through "
               f"{table_source('stiffness_measured')}; model sle_models '{MODEL}' (thesis Eq 3.9-3.13)")

@@ -12,16 +12,16 @@ and circle paths is compared with Table 4.4 via
 
 from __future__ import annotations
 
+import matplotlib
 import numpy as np
 import pandas as pd
 
 from reports.content import ReportFigure, ReportTable, SectionResult, SectionUnavailable
-from reports.context import require
-from reports.figures import COLORS, WALL_X_LABEL, WALL_Y_LABEL, contour_map, mark_points, new_figure
+from reports.figures import COLORS, REPORT_RC, WALL_X_LABEL, WALL_Y_LABEL, contour_map, mark_points, new_figure
 from reports.sections import section_title
 from reports.thesis import reported, table_source
 
-__all__ = ["build", "GRID_X", "GRID_Y"]
+__all__ = ["build", "GRID_X", "GRID_Y", "stiffness_map_panel", "stiffness_map_figure"]
 
 KEY = "stiffness"
 #: Contour grid: 5 mm along the length, ~5 mm down the height. Enough for
@@ -37,7 +37,7 @@ MEASUREMENT_Y_MM = -6.0
 
 def _maps(context):
     """{name: map} for every model that builds; {name: reason} for those that do not."""
-    available_maps = require("stiffness", "available_maps")
+    from stiffness import available_maps
     maps, missing = {}, {}
     for name in available_maps():
         try:
@@ -48,7 +48,7 @@ def _maps(context):
 
 
 def _measured(context):
-    measured_points = require("stiffness", "measured_points")
+    from stiffness import measured_points
     return context.memo("stiffness:measured_points", measured_points)
 
 
@@ -94,7 +94,7 @@ def _fig_4_1(context, maps):
 
 
 def _fig_4_19(context, maps):
-    beam_height_profile, BeamModel = require("stiffness", "beam_height_profile", "BeamModel")
+    from stiffness import beam_height_profile, BeamModel
     y, k_beam = beam_height_profile(BeamModel())
     finite = np.isfinite(k_beam)
     fig, axes = new_figure(1, 2, width_in=7.5, height_in=3.6)
@@ -127,27 +127,81 @@ def _fig_4_19(context, maps):
 
 
 def _grid(m):
-    xs = np.linspace(-250.0, 0.0, GRID_X)
+    xs = np.linspace(-m.wall.length_mm, 0.0, GRID_X)
     ys = np.linspace(0.0, -m.wall.height_mm, GRID_Y)
     X, Y = np.meshgrid(xs, ys)
     return xs, ys, m.stiffness_N_per_mm(X, Y)
 
 
+#: Most query points drawn as markers on a single-map figure (more would hide the map). [points]
+MAX_MARKED_QUERY_POINTS = 500
+
+
+def stiffness_map_panel(ax, smap, *, measured=None, paths=(), query=None, title=None) -> None:
+    """One stiffness map over the wall face on ``ax``: log contour, measured points, paths, query points.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    smap : stiffness.StiffnessMap
+        The map, evaluated on a GRID_X x GRID_Y grid over its wall. [-]
+    measured : (x_mm, y_mm) or None
+        Measured points to mark (D.2 Table 1). [mm]
+    paths : sequence of (stiffness.ToolPath, matplotlib format string)
+        Tool paths to draw. [-]
+    query : (x_mm, y_mm) or None
+        Query points to mark with ``+`` (at most :data:`MAX_MARKED_QUERY_POINTS`). [mm]
+    title : str or None
+        Panel title (default: the map's name). [-]
+    """
+    xs, ys, k = _grid(smap)
+    contour_map(ax, xs, ys, k, label="stiffness [N/mm]", log=True)
+    if measured is not None:
+        mark_points(ax, *measured, label="measured points")
+    for path, style in paths:
+        ax.plot(path.x_mm, path.y_mm, style, linewidth=0.8, label=f"path {path.name}")
+    if query is not None and len(query[0]) <= MAX_MARKED_QUERY_POINTS:
+        ax.plot(query[0], query[1], "+", color="tab:red", markersize=6, linestyle="none", label="query points")
+    ax.set_title(smap.name if title is None else title, size=9)
+
+
+def stiffness_map_figure(smap, *, path=None, query=None):
+    """The report's stiffness-map panel as a figure of its own (``thinwall stiffness --png``).
+
+    Parameters
+    ----------
+    smap : stiffness.StiffnessMap
+    path : stiffness.ToolPath or None
+        A tool path to draw (``--path``). [-]
+    query : (x_mm, y_mm) or None
+        Query points to mark (``--points``, ``--grid``). [mm]
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from stiffness import measured_points
+
+    mx, my, _mk = measured_points()
+    with matplotlib.rc_context(REPORT_RC):
+        fig, axes = new_figure(1, 1, width_in=7.0, height_in=3.4)
+        stiffness_map_panel(axes[0, 0], smap, measured=(mx, my), paths=[(path, "w-")] if path is not None else (),
+                            query=None if path is not None else query,
+                            title=f"static stiffness, model {smap.name}")
+        axes[0, 0].legend(loc="lower left", fontsize=7)
+    return fig
+
+
 def _fig_maps(context, maps):
     x, y, _k = _measured(context)
-    path_by_name = require("stiffness", "path_by_name")
+    from stiffness import path_by_name
     names = list(maps)
     ncols = 2
     nrows = (len(names) + ncols - 1) // ncols
     fig, axes = new_figure(nrows, ncols, width_in=9.0, height_in=2.3 * nrows + 0.4)
+    paths = [(path_by_name(path_name, 1.0), style) for path_name, style in (("rectangle", "w-"), ("circle", "w--"))]
     for ax, name in zip(axes.flat, names):
-        xs, ys, k = _grid(maps[name])
-        contour_map(ax, xs, ys, k, label="stiffness [N/mm]", log=True)
-        mark_points(ax, x, y, label="measured points")
-        for path_name, style in (("rectangle", "w-"), ("circle", "w--")):
-            path = path_by_name(path_name, 1.0)
-            ax.plot(path.x_mm, path.y_mm, style, linewidth=0.8)
-        ax.set_title(f"{name}", size=9)
+        stiffness_map_panel(ax, maps[name], measured=(x, y), paths=paths, title=f"{name}")
     for ax in list(axes.flat)[len(names):]:
         ax.set_visible(False)
     return ReportFigure(
@@ -174,7 +228,7 @@ def _points_table(context, maps):
 
 
 def _path_table(maps):
-    path_means = require("stiffness", "path_means")
+    from stiffness import path_means
     rows = []
     for name, m in maps.items():
         for path, entry in path_means(m, spacing_mm=PATH_SPACING_MM).items():

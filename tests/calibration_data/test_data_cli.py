@@ -29,7 +29,7 @@ def test_list_prints_every_table(capsys):
 def test_list_json_is_a_list_of_metadata_records(capsys):
     code, out, _ = _run(capsys, "data", "list", "--json")
     assert code == 0
-    records = json.loads(out)
+    records = json.loads(out)["results"]
     assert [r["name"] for r in records] == cd.list_tables()
     assert records[0] == cd.table_metadata(records[0]["name"])
 
@@ -54,8 +54,9 @@ def test_show_json_table(capsys):
     code, out, _ = _run(capsys, "data", "show", "coefficients_peripheral", "--json")
     assert code == 0
     payload = json.loads(out)
-    assert set(payload) == {"name", "metadata", "rows"}
-    row = payload["rows"][0]
+    assert set(payload) == {"results", "warnings", "inputs", "metadata"}
+    assert payload["inputs"]["name"] == "coefficients_peripheral"
+    row = payload["results"][0]
     assert row["Ktc_N_per_mm2"] == 1168.0 and row["Kac_N_per_mm2"] is None   # NaN -> null
     assert payload["metadata"]["units"]["rpm"] == "rpm"
 
@@ -64,7 +65,8 @@ def test_show_json_parameters(capsys):
     code, out, _ = _run(capsys, "data", "show", "scenario_face", "--json")
     assert code == 0
     payload = json.loads(out)
-    assert set(payload) == {"name", "metadata", "parameters"}
+    assert set(payload) == {"results", "warnings", "inputs", "metadata", "parameters"}
+    assert {"key", "value", "unit"} == set(payload["results"][0])
     assert payload["parameters"] == cd.load_parameters("scenario_face")[0]
 
 

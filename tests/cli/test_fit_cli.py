@@ -149,7 +149,7 @@ def test_bad_recording_names_the_file(tmp_path, capsys):
     lines[100] = lines[100].replace(",", ",oops", 1)
     victim.write_text("\n".join(lines) + "\n")
     code, out, err = run(capsys, str(table), "--json")
-    assert code == 2 and out == ""
+    assert code == 2 and json.loads(out) == {"error": err.strip()}     # --json: the error as JSON too
     assert "slot_n1300_fz0.10.csv: line 101, column 'Fx': 'oops" in err and "is not a number" in err
 
 

@@ -23,17 +23,24 @@ def test_json_has_the_documented_shape(capsys):
     code, out, err = run(capsys, *PERIPHERAL, "--steps-per-rev", "3600", "--json")
     assert code == 0 and err == ""
     payload = json.loads(out)  # nothing but JSON on stdout
-    for axis in ("Fx_N", "Fy_N", "Fz_N"):
-        assert set(payload[axis]) == {"mean", "min", "max"}
-    assert payload["Fy_N"]["max"] == pytest.approx(430.0, rel=0.03)  # D.2: 430 N
+    assert [r["component"] for r in payload["results"]] == ["Fx", "Fy", "Fz"]
+    for record in payload["results"]:
+        assert set(record) == {"component", "mean_N", "min_N", "max_N", "closed_form_mean_N"}
+    assert _component(out, "Fy")["max_N"] == pytest.approx(430.0, rel=0.03)  # D.2: 430 N
+    assert payload["totals"]["samples"] == 3600 and payload["inputs"]["steps_per_rev"] == 3600
+
+
+def _component(out: str, name: str) -> dict:
+    """The --json record of force component ``name``."""
+    return next(r for r in json.loads(out)["results"] if r["component"] == name)
 
 
 def test_scenario_with_override(capsys):
     code, out, _ = run(capsys, "--scenario", "scenario_face", "--json")
-    base = json.loads(out)["Fz_N"]["mean"]
+    base = _component(out, "Fz")["mean_N"]
     code, out, _ = run(capsys, "--scenario", "scenario_face", "--helix", "35", "--json")
     assert code == 0
-    assert base > 0 > json.loads(out)["Fz_N"]["mean"]
+    assert base > 0 > _component(out, "Fz")["mean_N"]
 
 
 def test_csv_columns_and_no_overwrite(tmp_path, capsys):

@@ -17,7 +17,7 @@ def run_cli(capsys, *argv):
 def test_json_has_exactly_the_issue_keys_first(capsys):
     code, out, err = run_cli(capsys, "--controller", "fmm", "--case", "1", "--json")
     assert code == 0
-    payload = json.loads(out)
+    payload = json.loads(out)["results"][0]
     assert tuple(payload)[:len(JSON_KEYS)] == JSON_KEYS
     assert payload["controller"] == "fmm" and payload["case"] == 1
     assert 8.0 < payload["improvement_pct"] < 13.0
@@ -67,8 +67,8 @@ def test_sweep_prints_rows_and_rejects_unknown_studies(capsys, tmp_path):
     code, out, _err = run_cli(capsys, "sweep", "tuning", "--json")
     assert code == 0
     payload = json.loads(out)
-    assert payload["study"] == "tuning" and len(payload["rows"]) == 4
-    assert {"thesis_ki", "tuned_ki"} <= set(payload["rows"][0])
+    assert payload["study"] == "tuning" and len(payload["results"]) == 4
+    assert {"thesis_ki", "tuned_ki"} <= set(payload["results"][0])
     code, _out, err = run_cli(capsys, "sweep", "everything", "--csv", str(tmp_path / "x.csv"))
     assert code == 2 and "unknown study 'everything'; known studies: cases, stiffness" in err
     assert not (tmp_path / "x.csv").exists()

@@ -39,10 +39,35 @@ def test_broken_worker_falls_back_to_computing_here():
     assert context.memo("k", lambda: "here") == "here"
 
 
-def test_require_reports_missing_packages_and_names():
-    with pytest.raises(SectionUnavailable, match="not importable"):
+def test_a_real_import_error_fails_the_section_loudly(monkeypatch):
+    """A broken dependency is a bug, not an "unavailable" section (issue 8 §1)."""
+    import reports.sections.forces as forces
+    from reports.sections import build_section
+
+    def broken(context):
+        import no_such_package_xyz  # noqa: F401
+
+    monkeypatch.setattr(forces, "build", broken)
+    with pytest.raises(ImportError, match="no_such_package_xyz"):
+        build_section("forces", ReportContext())
+
+
+def test_the_sections_import_their_dependencies_by_name():
+    """No section loads a package from a string (the coefficients section is rewritten in issue 8 §2)."""
+    from pathlib import Path
+
+    import reports
+
+    folder = Path(reports.__file__).parent
+    offenders = [p.name for p in folder.rglob("*.py")
+                 if p.name not in ("context.py", "coefficients.py") and "require(" in p.read_text()]
+    assert offenders == []
+
+
+def test_require_is_a_plain_import():
+    with pytest.raises(ImportError):
         require("no_such_package_xyz")
-    with pytest.raises(SectionUnavailable, match="does not provide nothing_here"):
+    with pytest.raises(AttributeError):
         require("reports.content", "nothing_here")
     assert require("reports.content", "slug").__name__ == "slug"
 

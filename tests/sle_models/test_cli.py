@@ -17,7 +17,7 @@ def run(capsys, *argv):
 def test_models_lists_requirements(capsys):
     code, out, _ = run(capsys, "models", "--json")
     assert code == 0
-    rows = {r["model"]: r for r in json.loads(out)["models"]}
+    rows = {r["model"]: r for r in json.loads(out)["results"]}
     assert list(rows) == ["static", "frequency", "hybrid", "epm", "npm", "npm-m"]
     assert rows["hybrid"]["requires"] == ["stiffness", "frf"]
 
@@ -28,7 +28,7 @@ def test_predict_writes_a_csv_with_units_and_refuses_to_overwrite(capsys, tmp_pa
                        "--csv", str(target), "--json")
     assert code == 0
     payload = json.loads(out)
-    assert payload["model"] == "epm" and payload["converged"] is True and len(payload["points"]) == 2
+    assert payload["model"] == "epm" and payload["converged"] is True and len(payload["results"]) == 2
     frame = pd.read_csv(target)
     assert list(frame.columns) == ["x_mm", "y_mm", "support_force_N", "sle_mm", "cutting_force_N",
                                    "peak_cutting_force_N", "stiffness_N_per_mm", "cutting_deflection_mm",
@@ -57,7 +57,7 @@ def test_benchmark_json_shape(capsys, tmp_path):
     code, out, _ = run(capsys, "benchmark", "--models", "static,npm", "--json", "--csv", str(tmp_path / "p.csv"))
     assert code == 0
     payload = json.loads(out)
-    assert list(payload) == ["validation", "forces_N", "results"]
+    assert list(payload) == ["results", "warnings", "inputs", "validation", "forces_N"]
     assert {tuple(r) for r in payload["results"]} == {
         ("model", "validation", "support_force_N", "max_abs_mm", "max_signed_mm", "mean_mm", "rms_mm")}
     assert len(pd.read_csv(tmp_path / "p.csv")) == 2 * 2 * 5 * 12
@@ -79,4 +79,4 @@ def test_empty_positions_and_benchmark_height_are_refused(capsys):
 
 def test_negative_positions_need_no_equals_sign(capsys):
     code, out, _ = run(capsys, "predict", "--model", "static", "--x", "-10,-125", "--y", "-6", "--json")
-    assert code == 0 and [p["x_mm"] for p in json.loads(out)["points"]] == [-10.0, -125.0]
+    assert code == 0 and [p["x_mm"] for p in json.loads(out)["results"]] == [-10.0, -125.0]

@@ -18,22 +18,22 @@ def test_stiffness_json_shape(capsys):
     code, out, _ = run(capsys, "stiffness", "--model", "beam", "--points=-10,-6;-125,-50", "--json")
     assert code == 0
     data = json.loads(out)
-    assert set(data) == {"model", "points"} and data["model"] == "beam"
-    assert [set(p) for p in data["points"]] == [{"x_mm", "y_mm", "stiffness_N_per_mm"}] * 2
-    assert data["points"][1]["y_mm"] == -50.0 and data["points"][1]["stiffness_N_per_mm"] > 1e4
+    assert set(data) == {"results", "warnings", "inputs"} and data["inputs"]["model"] == "beam"
+    assert [set(p) for p in data["results"]] == [{"x_mm", "y_mm", "stiffness_N_per_mm"}] * 2
+    assert data["results"][1]["y_mm"] == -50.0 and data["results"][1]["stiffness_N_per_mm"] > 1e4
 
 
 @pytest.mark.parametrize("model", ["measured", "separable", "plate"])
 def test_stiffness_models_and_path(capsys, model):
     code, out, _ = run(capsys, "stiffness", "--model", model, "--path", "rectangle", "--path-spacing", "5", "--json")
     assert code == 0
-    pts = json.loads(out)["points"]
+    pts = json.loads(out)["results"]
     assert len(pts) >= 30 and all(p["stiffness_N_per_mm"] > 0 for p in pts)
 
 
 def test_clamp_point_is_null(capsys):
     code, out, _ = run(capsys, "stiffness", "--model", "plate", "--mesh-size", "10", "--points=-125,-101.6", "--json")
-    assert code == 0 and json.loads(out)["points"][0]["stiffness_N_per_mm"] is None
+    assert code == 0 and json.loads(out)["results"][0]["stiffness_N_per_mm"] is None
 
 
 def test_grid_csv_png_mesh_and_no_overwrite(capsys, tmp_path):
@@ -69,19 +69,19 @@ def test_stiffness_errors_write_nothing(capsys, tmp_path, argv, message):
 def test_geometry_tprofile_then_stiffness(capsys, tmp_path):
     stl = tmp_path / "tee.stl"
     code, out, _ = run(capsys, "geometry", "tprofile", "--out", str(stl), "--json")
-    assert code == 0 and json.loads(out)["watertight"] is True
+    assert code == 0 and json.loads(out)["results"][0]["watertight"] is True
     code, out, _ = run(capsys, "stiffness", "--model", "plate", "--mesh-size", "10", "--geometry", str(stl),
                        "--points=-125,-6", "--json")
     box = run(capsys, "stiffness", "--model", "plate", "--mesh-size", "10", "--points=-125,-6", "--json")[1]
-    assert json.loads(out)["points"][0]["stiffness_N_per_mm"] == pytest.approx(
-        json.loads(box)["points"][0]["stiffness_N_per_mm"], rel=1e-10)
+    assert json.loads(out)["results"][0]["stiffness_N_per_mm"] == pytest.approx(
+        json.loads(box)["results"][0]["stiffness_N_per_mm"], rel=1e-10)
 
 
 def test_geometry_pocket_and_thickness(capsys, tmp_path):
     stl, csv = tmp_path / "p.stl", tmp_path / "t.csv"
     assert run(capsys, "geometry", "pocket", "--pocket=-150,-100,-40,-10,4", "--out", str(stl))[0] == 0
     code, out, _ = run(capsys, "geometry", "thickness", str(stl), "--csv", str(csv), "--json")
-    assert code == 0 and json.loads(out)["thickness_mm_min"] == pytest.approx(5.5)
+    assert code == 0 and json.loads(out)["results"][0]["thickness_mm_min"] == pytest.approx(5.5)
     code, _, err = run(capsys, "geometry", "pocket", "--pocket=-150,-100,-40,-10,12", "--out", str(tmp_path / "q.stl"))
     assert code == 2 and "depth" in err and not (tmp_path / "q.stl").exists()
 
@@ -96,7 +96,7 @@ def test_frf_csv_static_limit(capsys, tmp_path):
     assert rows.shape == (101, 3) and rows[0, 0] == 0.0 and rows[-1, 0] == 2000.0
     data = json.loads(out)
     assert rows[0, 1] == pytest.approx(data["static_compliance_mm_per_N"], rel=1e-9)
-    assert data["natural_frequency_Hz"][-1] > 2 * 2000     # modes kept up to 2 x fmax
+    assert data["modes"][-1]["natural_frequency_Hz"] > 2 * 2000     # modes kept up to 2 x fmax
 
 
 def test_frf_errors(capsys, tmp_path):
@@ -109,7 +109,7 @@ def test_frf_errors(capsys, tmp_path):
 def test_negative_values_need_no_equals_sign(capsys):
     # argparse takes "-10,-6;..." as a value (thinwall.cli treats "-<digit>" as a number)
     code, out, _ = run(capsys, "stiffness", "--model", "beam", "--points", "-10,-6;-125,-50", "--json")
-    assert code == 0 and [p["x_mm"] for p in json.loads(out)["points"]] == [-10.0, -125.0]
+    assert code == 0 and [p["x_mm"] for p in json.loads(out)["results"]] == [-10.0, -125.0]
     code, out, _ = run(capsys, "frf", "--model", "beam", "--point", "-125,-6", "--fmax", "100", "--n-freq", "3",
                        "--json")
     assert code == 0 and json.loads(out)["point"] == {"x_mm": -125.0, "y_mm": -6.0}

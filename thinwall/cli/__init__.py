@@ -3,7 +3,13 @@
 Every module in this package that defines ``register(subparsers)`` adds one
 subcommand; ``main`` discovers them, so a new subcommand is one new module.
 Errors that are the user's (:class:`thinwall_base.errors.ThinwallError`) become a
-one-line message on stderr and exit status 2; nothing is written.
+one-line message on stderr and exit status 2; nothing is written. With ``--json``
+the error is also printed on stdout as ``{"error": "..."}``.
+
+Start-up stays cheap: the subcommand modules import only argparse and the
+ground package at module level; each imports its numerical packages inside
+its handler, so ``thinwall --help`` never loads numpy, scipy or
+python-control (``benchmarks/cli_startup.py``).
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ import re
 import sys
 
 from thinwall import __version__
+from thinwall.cli._common import emit_error
 from thinwall_base.errors import ThinwallError
 
 __all__ = ["main", "build_parser"]
@@ -44,7 +51,14 @@ class _OneLineParser(argparse.ArgumentParser):
         self._negative_number_matcher = re.compile(r"^-(\.?\d|[xyzXYZ],)")  # also -x,-y,-z (--dyno-axes)
 
     def error(self, message):  # noqa: D401 - argparse API
-        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+        line = f"{self.prog}: error: {' '.join(message.split())}"
+        if _JSON_REQUESTED[0]:
+            emit_error(line)
+        self.exit(2, line + "\n")
+
+
+#: Whether the command line being parsed asks for --json (a usage error is then JSON too).
+_JSON_REQUESTED = [False]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -65,18 +79,37 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _fail(line: str, json_requested: bool) -> int:
+    """One line on stderr (and ``{"error": line}`` on stdout with --json); exit status 2."""
+    if json_requested:
+        emit_error(line)
+    print(line, file=sys.stderr)
+    return 2
+
+
 def main(argv=None) -> int:
+    """Run the ``thinwall`` command with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
+    from thinwall._installation import InstallationError, check_installation
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    json_requested = "--json" in argv
+    try:
+        check_installation()
+    except InstallationError as exc:
+        return _fail(f"thinwall: error: {exc}", json_requested)
     parser = build_parser()
+    _JSON_REQUESTED[0] = json_requested
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version or a usage error already printed
         return int(exc.code or 0)
+    finally:
+        _JSON_REQUESTED[0] = False
     try:
         return int(args.func(args) or 0)
     except ThinwallError as exc:
         message = " ".join(str(exc).split())  # one line, whatever the message held
-        print(f"thinwall {args.command}: error: {message}", file=sys.stderr)
-        return 2
+        return _fail(f"thinwall {args.command}: error: {message}", json_requested and getattr(args, "json", False))
     except KeyboardInterrupt:
         print("thinwall: interrupted", file=sys.stderr)
         return 130

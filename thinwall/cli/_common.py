@@ -1,4 +1,15 @@
-"""Helpers shared by the subcommands: --json, --force, number lists, output."""
+"""Helpers shared by the subcommands: --json, --force, number lists, output.
+
+Every ``--json`` document has one shape (README, "JSON output")::
+
+    {"results": [record, ...],   # one record per point / row / run, units in the key names
+     "warnings": ["...", ...],   # what the text output warns about
+     "inputs": {...},            # the options used, file paths as given
+     ...}                        # extra top-level keys where a command needs them
+
+and an error with ``--json`` is ``{"error": "..."}`` on stdout (plus the one
+line on stderr, exit status 2).
+"""
 
 from __future__ import annotations
 
@@ -7,13 +18,13 @@ import json
 import math
 import sys
 
-import numpy as np
-
 from thinwall_base.errors import InvalidParameterError
-from thinwall_base.jsonable import to_jsonable
 
-__all__ = ["add_common_options", "emit", "to_jsonable", "parse_points", "parse_float_list",
-           "positive_float", "nonnegative_float", "positive_int"]
+__all__ = ["add_common_options", "emit", "emit_error", "inputs_of", "to_jsonable", "parse_points",
+           "parse_float_list", "positive_float", "nonnegative_float", "positive_int"]
+
+#: argparse attributes that are plumbing, not inputs (left out of ``inputs``).
+_NOT_INPUTS = frozenset({"func", "json", "force", "command"})
 
 
 def add_common_options(parser, *, force: bool = True) -> None:
@@ -25,13 +36,59 @@ def add_common_options(parser, *, force: bool = True) -> None:
                             help="overwrite existing output files")
 
 
-def emit(args, payload, text: str | None = None) -> None:
-    """Print ``payload`` as JSON with --json, else the human ``text``."""
+def to_jsonable(value):
+    """:func:`thinwall_base.jsonable.to_jsonable` (imported when used: it loads numpy)."""
+    from thinwall_base.jsonable import to_jsonable as convert
+
+    return convert(value)
+
+
+def inputs_of(args) -> dict:
+    """The options of one invocation as given (file paths unresolved), for the ``inputs`` key."""
+    return {key: value for key, value in vars(args).items()
+            if key not in _NOT_INPUTS and not key.endswith("_command") and not key.endswith("_action")
+            and key != "action"}
+
+
+def emit(args, results, text: str | None = None, *, warnings=(), inputs: dict | None = None, **extra) -> None:
+    """Print the JSON document with --json, else the human ``text``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options (``args.json`` selects the output; the rest become ``inputs``). [-]
+    results : iterable of dict, or dict
+        The records, units in the key names; or a whole document (a dict) that a
+        command built itself (``fit``), printed as it is, with ``warnings`` and
+        ``inputs`` added when it has ``results`` but lacks them. [-]
+    text : str or None
+        The human output. [-]
+    warnings : iterable of str
+        Warnings the text output also shows. [-]
+    inputs : dict or None
+        Inputs beyond the options (resolved names, defaults used), merged over the options. [-]
+    **extra
+        Further top-level keys (a command's nested details). [-]
+    """
     if getattr(args, "json", False):
+        if isinstance(results, dict):
+            payload = dict(results)
+            if "results" in payload:
+                payload.setdefault("warnings", [str(w) for w in warnings])
+                payload.setdefault("inputs", {**inputs_of(args), **(inputs or {})})
+        else:
+            payload = {"results": list(results), "warnings": [str(w) for w in warnings],
+                       "inputs": {**inputs_of(args), **(inputs or {})}, **extra}
         json.dump(to_jsonable(payload), sys.stdout, indent=2)
         sys.stdout.write("\n")
     elif text is not None:
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
+
+
+def emit_error(message: str) -> None:
+    """The ``--json`` form of an error: ``{"error": message}`` on stdout."""
+    json.dump({"error": message}, sys.stdout)
+    sys.stdout.write("\n")
 
 
 def parse_float_list(text: str, *, option: str, count: int | None = None) -> list[float]:
@@ -47,8 +104,10 @@ def parse_float_list(text: str, *, option: str, count: int | None = None) -> lis
     return values
 
 
-def parse_points(text: str, *, option: str = "--points") -> np.ndarray:
+def parse_points(text: str, *, option: str = "--points"):
     """Parse ``"x1,y1;x2,y2"`` into an (n, 2) array [mm]."""
+    import numpy as np
+
     rows = [part for part in text.split(";") if part.strip()]
     if not rows:
         raise InvalidParameterError(f"{option}: no points given")

@@ -46,9 +46,14 @@ def _add_numerics(parser) -> None:
                        help="spindle rotation between samples [deg]")
 
 
-def register(subparsers) -> None:
-    from controllers.registry import available_controllers
+#: The controller names offered by --controller; checked against ``controllers.available_controllers()``
+#: in tests/cli (not imported here: registering the subcommand must not load the controllers).
+CONTROLLERS = ("none", "fcm", "fmm", "tcm", "fmm-gs", "tcm-ff", "planner")
+#: The position-error cases offered by --case; checked against ``controllers.available_cases()`` in tests/cli.
+CASES = (0, 1, 2)
 
+
+def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "control", help="simulate support-robot controllers (FCM, FMM, TCM, ...) in closed loop",
         description="Closed loop of a support controller along a tool path: the wall deflects under the support "
@@ -57,10 +62,10 @@ def register(subparsers) -> None:
         "force, push and step-response times. 'thinwall control sweep NAME' regenerates a thesis study: "
         + _STUDY_HELP + ".",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("--controller", choices=available_controllers(), default="none",
+    parser.add_argument("--controller", choices=CONTROLLERS, default="none",
                         help="none, fcm (target force), fmm (Eq 4.1), tcm (Eq 4.2), fmm-gs (gain-scheduled), "
                              "tcm-ff (TCM + feedforward), planner (feedforward only)")
-    parser.add_argument("--case", type=int, choices=(0, 1, 2), default=0,
+    parser.add_argument("--case", type=int, choices=CASES, default=0,
                         help="robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile)")
     parser.add_argument("--path", default="straight", help="straight, rectangle or circle (§4.3.4.2)")
     parser.add_argument("--stiffness", metavar="MODEL",
@@ -182,7 +187,12 @@ def run(args) -> int:
     if args.csv:
         atomic_write_text(args.csv, run_result.result.frame().to_csv(index=False, float_format="%.9g"),
                           force=args.force)
-    emit(args, payload, _text(payload))
+    # one record of scalars (controllers.runs.JSON_KEYS first); the nested details beside it;
+    # the run's notes (a RECONSTRUCTED input, ...) are its warnings
+    nested = ("gains", "contact", "step", "notes")
+    record = {key: value for key, value in payload.items() if key not in nested}
+    emit(args, [record], _text(payload), warnings=payload["notes"],
+         **{key: payload[key] for key in nested if key != "notes"})
     return 0
 
 
@@ -211,6 +221,5 @@ def run_sweep(args) -> int:
             bar.close()
     if args.csv:
         atomic_write_text(args.csv, table.frame.to_csv(index=False, float_format="%.9g"), force=args.force)
-    payload = {"study": table.name, "title": table.title, "rows": table.rows(), "notes": list(table.notes)}
-    emit(args, payload, table.to_text())
+    emit(args, table.rows(), table.to_text(), study=table.name, title=table.title, notes=list(table.notes))
     return 0

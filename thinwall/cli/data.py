@@ -64,15 +64,17 @@ def _run_show(args) -> int:
         check_writable(args.csv, force=args.force)   # before any work
     if spec.kind == "table":
         frame, meta = load_table(args.name)
-        payload = {"name": args.name, "metadata": meta,
-                   "rows": frame.to_dict(orient="records")}
+        results = frame.to_dict(orient="records")
+        extra = {"metadata": meta}
         csv_text = frame.to_csv(index=False, lineterminator="\n")
         header = [f"{c} [{meta['units'][c]}]" for c in frame.columns]
         body = _format_rows(header, [[_fmt(v) for v in row]
                                      for row in frame.itertuples(index=False)])
     else:
         params, meta = load_parameters(args.name)
-        payload = {"name": args.name, "metadata": meta, "parameters": params}
+        # results: the flat rows the text shows; "parameters" keeps the nested set as loaded
+        # (lists and sections that the flat rows spell out key by key)
+        extra = {"metadata": meta, "parameters": params}
         if spec.entry_keys:
             # A set of entries (reported_values): one row per entry.
             header = ["entry", "value", "unit", "source", "note"]
@@ -96,7 +98,9 @@ def _run_show(args) -> int:
         atomic_write_text(args.csv, csv_text, force=args.force)
         if not args.json:
             text += f"\nwrote {args.csv}"
-    emit(args, to_jsonable(payload), text)
+    if spec.kind != "table":
+        results = [dict(zip(header, row)) for row in rows]
+    emit(args, results, text, **extra)
     return 0
 
 

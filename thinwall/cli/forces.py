@@ -113,27 +113,27 @@ def run(args) -> int:
                               revolutions=args.revolutions, n_discs=args.discs)
     summary = history.summary()
     closed = average_forces(tool, cut, coefficients)
-    payload = dict(summary)
-    payload["closed_form_mean_N"] = {"Fx_N": closed[0], "Fy_N": closed[1], "Fz_N": closed[2]}
-    payload["torque_Nmm"] = {"mean": float(history.torque_Nmm.mean()), "max": float(history.torque_Nmm.max())}
-    payload["power_W"] = {"mean": float(history.power_W.mean()), "max": float(history.power_W.max())}
-    payload["samples"] = int(history.time_s.size)
-    payload["discs"] = history.n_discs
-    payload["frame"] = "force on the tool, tool frame (X feed, Y normal, Z axis)"
+    # one record per force component; torque and power are one number each (top-level "totals")
+    results = [{"component": name[:2], "mean_N": summary[name]["mean"], "min_N": summary[name]["min"],
+                "max_N": summary[name]["max"], "closed_form_mean_N": float(closed[i])}
+               for i, name in enumerate(("Fx_N", "Fy_N", "Fz_N"))]
+    totals = {"torque_mean_Nmm": float(history.torque_Nmm.mean()), "torque_max_Nmm": float(history.torque_Nmm.max()),
+              "power_mean_W": float(history.power_W.mean()), "power_max_W": float(history.power_W.max()),
+              "samples": int(history.time_s.size), "discs": history.n_discs}
     if args.csv:
         atomic_write_text(args.csv, _history_csv(history), force=args.force)
-        payload["csv"] = str(args.csv)
-    lines = [f"Forces on the tool (tool frame), {payload['samples']} samples, {history.n_discs} discs, "
+    lines = [f"Forces on the tool (tool frame), {totals['samples']} samples, {history.n_discs} discs, "
              f"{args.revolutions:g} rev at {cut.rpm:g} rpm",
              f"{'':8}{'mean':>10}{'min':>10}{'max':>10}{'closed-form mean':>18}"]
     for i, name in enumerate(("Fx_N", "Fy_N", "Fz_N")):
         s = summary[name]
         lines.append(f"{name:8}{s['mean']:10.2f}{s['min']:10.2f}{s['max']:10.2f}{closed[i]:18.2f}")
-    lines.append(f"torque mean {payload['torque_Nmm']['mean']:.1f} N*mm, power mean "
-                 f"{payload['power_W']['mean']:.1f} W")
+    lines.append(f"torque mean {totals['torque_mean_Nmm']:.1f} N*mm, power mean "
+                 f"{totals['power_mean_W']:.1f} W")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, results, "\n".join(lines), totals=totals,
+         frame="force on the tool, tool frame (X feed, Y normal, Z axis)")
     return 0
 
 

@@ -95,13 +95,14 @@ def run(args) -> int:
     if args.csv:
         rows = ["freq_Hz,re_mm_per_N,im_mm_per_N"] + [f"{a:.8g},{b.real:.10g},{b.imag:.10g}" for a, b in zip(f, h)]
         atomic_write_text(args.csv, "\n".join(rows) + "\n", force=args.force)
-    payload = {"model": smap.name, "point": {"x_mm": x, "y_mm": y},
-               "natural_frequency_Hz": frf.natural_frequency_Hz, "damping_ratio": frf.damping_ratio,
-               "modal_compliance_mm_per_N": frf.modal_compliance_mm_per_N,
-               "residual_mm_per_N": frf.residual_mm_per_N,
-               "static_compliance_mm_per_N": frf.static_compliance_mm_per_N,
-               "frf": [{"freq_Hz": float(a), "re_mm_per_N": float(b.real), "im_mm_per_N": float(b.imag)}
-                       for a, b in zip(f, h)]}
+    results = [{"freq_Hz": float(a), "re_mm_per_N": float(b.real), "im_mm_per_N": float(b.imag)}
+               for a, b in zip(f, h)]
+    modes = [{"mode": i + 1, "natural_frequency_Hz": float(fr), "damping_ratio": float(z),
+              "modal_compliance_mm_per_N": float(a)} for i, (fr, z, a) in
+             enumerate(zip(frf.natural_frequency_Hz, frf.damping_ratio, frf.modal_compliance_mm_per_N))]
+    extra = {"model": smap.name, "point": {"x_mm": x, "y_mm": y}, "modes": modes,
+             "residual_mm_per_N": frf.residual_mm_per_N,
+             "static_compliance_mm_per_N": frf.static_compliance_mm_per_N}
     peak = int(np.argmax(np.abs(h)))
     lines = [f"model {smap.name} at (x={x:g}, y={y:g}) mm: {frf.natural_frequency_Hz.size} modes, "
              f"static compliance {frf.static_compliance_mm_per_N:.6g} mm/N "
@@ -112,5 +113,5 @@ def run(args) -> int:
     lines.append(f"largest |H| in [{args.fmin:g}, {args.fmax:g}] Hz: {abs(h[peak]):.4g} mm/N at {f[peak]:.1f} Hz")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, results, "\n".join(lines), **extra)
     return 0

@@ -65,9 +65,9 @@ def _write_mesh(args, mesh, extra: dict) -> int:
         raise InvalidParameterError(f"--out: {args.out}: format must be one of {', '.join(MESH_FORMATS)}")
     data = mesh_bytes(mesh, fmt)
     atomic_write_bytes(args.out, data, force=args.force)
-    payload = {"file": args.out, "watertight": bool(mesh.is_watertight), "volume_mm3": float(mesh.volume),
-               "faces": int(len(mesh.faces)), "bounds_mm": mesh.bounds.tolist(), **extra}
-    emit(args, payload, f"wrote {args.out}: {len(mesh.faces)} triangles, watertight {mesh.is_watertight}, "
+    record = {"file": args.out, "watertight": bool(mesh.is_watertight), "volume_mm3": float(mesh.volume),
+              "faces": int(len(mesh.faces)), "bounds_mm": mesh.bounds.tolist(), **extra}
+    emit(args, [record], f"wrote {args.out}: {len(mesh.faces)} triangles, watertight {mesh.is_watertight}, "
                         f"volume {mesh.volume:.6g} mm^3")
     return 0
 
@@ -117,6 +117,6 @@ def run_thickness(args) -> int:
         rows = ["x_mm,y_mm,thickness_mm"] + [f"{a:.6g},{b:.6g},{c:.6g}" for a, b, c in
                                               zip(X.reshape(-1), Y.reshape(-1), field.thickness_mm.reshape(-1))]
         atomic_write_text(args.csv, "\n".join(rows) + "\n", force=args.force)
-    emit(args, field.describe(), f"{args.mesh}: thickness {field.min_mm:.4g} .. {field.max_mm:.4g} mm on a "
+    emit(args, [field.describe()], f"{args.mesh}: thickness {field.min_mm:.4g} .. {field.max_mm:.4g} mm on a "
                                  f"{field.x_mm.size} x {field.y_mm.size} grid" + (f"; wrote {args.csv}" if args.csv else ""))
     return 0

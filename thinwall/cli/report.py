@@ -67,7 +67,11 @@ def run(args) -> int:
         lines.append(f"  {s.title}: {state} ({report.meta['section_time_s'][s.key]:.1f} s)")
     if missing:
         lines.append(f"sections not available: {', '.join(missing)}")
-    emit(args, summary, "\n".join(lines))
+    # one record per section; the report's meta (build times, versions) beside them
+    results = [{"section": key, **entry} for key, entry in summary["sections"].items()]
+    emit(args, results, "\n".join(lines), warnings=[f"section {s.key} not available: {s.unavailable}"
+                                                   for s in report.sections if not s.available],
+         report=summary["report"], folder=str(path))
     return 0
 
 

@@ -172,6 +172,9 @@ def _model_options(args, model: str) -> dict:
     return options
 
 
+_NOT_CONVERGED = "the self-consistent depth did not converge everywhere"
+
+
 def _frame_csv(frame) -> str:
     return frame.to_csv(index=False, float_format="%.10g")
 
@@ -182,7 +185,7 @@ def run_models(args) -> int:
     rows = [{"model": n, "requires": list(sle_model_spec(n).requires), "options": list(sle_model_spec(n).options),
              "summary": sle_model_spec(n).summary} for n in available_sle_models()]
     text = "\n".join(f"{r['model']:10} requires: {', '.join(r['requires']) or '-':22} {r['summary']}" for r in rows)
-    emit(args, {"models": rows}, text)
+    emit(args, rows, text)
     return 0
 
 
@@ -197,13 +200,12 @@ def run_predict(args) -> int:
     case = _case(args, _positions(args), need_frf="frf" in spec.requires)
     pred = predict_sle(spec.name, case, args.support_force, options=options)
     frame = pred.to_frame()[list(_PREDICT_COLUMNS)]
-    payload = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
-               "generating_force": pred.generating_force, "converged": pred.converged,
-               "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm,
-               "summary": pred.summary(), "points": frame.to_dict(orient="records")}
+    extra = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
+             "generating_force": pred.generating_force, "converged": pred.converged,
+             "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm, "summary": pred.summary()}
+    warnings = [] if pred.converged else [_NOT_CONVERGED]
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
-        payload["csv"] = str(args.csv)
     lines = [f"{pred.model}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N",
              f"generating force: {pred.generating_force}",
              f"{'x_mm':>8}{'sle_mm':>10}{'Fc_N':>9}{'Fpeak_N':>9}{'k_N/mm':>10}{'push_mm':>9}"]
@@ -211,10 +213,10 @@ def run_predict(args) -> int:
         lines.append(f"{r.x_mm:8.1f}{r.sle_mm:10.4f}{r.cutting_force_N:9.1f}{r.peak_cutting_force_N:9.1f}"
                      f"{r.stiffness_N_per_mm:10.0f}{r.support_deflection_mm:9.4f}")
     if not pred.converged:
-        lines.append("WARNING: the self-consistent depth did not converge everywhere")
+        lines.append(f"WARNING: {_NOT_CONVERGED}")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, frame.to_dict(orient="records"), "\n".join(lines), warnings=warnings, **extra)
     return 0
 
 
@@ -246,7 +248,7 @@ def run_sweep(args) -> int:
               for c in ("mean", "rms", "max_abs")}
     unlimited = support_force_profile(spec.name, case, options=options)
     limited = support_force_profile(spec.name, case, force_limit_N=limit, options=options)
-    payload = {"model": spec.name, "force_limit_N": limit, "summary": summary.to_dict(orient="records"),
+    extra = {"model": spec.name, "force_limit_N": limit,
                "optimal_constant": {c: {"support_force_N": o.support_force_N, "limited": o.limited,
                                         "max_abs_sle_mm": float(abs(o.prediction.sle_mm).max()),
                                         "mean_sle_mm": float(o.prediction.sle_mm.mean())}
@@ -257,7 +259,6 @@ def run_sweep(args) -> int:
                                    "sle_mm": limited.prediction.sle_mm, "limited": limited.limited}}
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(sweep.frame()), force=args.force)
-        payload["csv"] = str(args.csv)
     lines = [f"{spec.name}: support-force sweep over {case.x_mm.size} positions",
              f"{'Fs_N':>7}{'push_min':>10}{'push_max':>10}{'Fc_max_N':>10}{'SLE_mean':>10}{'SLE_min':>10}"
              f"{'SLE_max':>10}{'decr_%':>8}"]
@@ -273,7 +274,7 @@ def run_sweep(args) -> int:
                  f"max |SLE| {abs(limited.prediction.sle_mm).max():.4f} mm")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, summary.to_dict(orient="records"), "\n".join(lines), **extra)
     return 0
 
 
@@ -288,7 +289,7 @@ def run_benchmark(args) -> int:
     case = _case(args, None, need_frf=_needs_frf(models))
     options = {m: _model_options(args, m) for m in models}
     result = bench(case, models=models, options={m: o for m, o in options.items() if o})
-    payload = result.to_json_payload()
+    payload = result.to_json_payload()   # {"validation", "forces_N", "results"}
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(result.points), force=args.force)
     overall = result.overall()
@@ -312,7 +313,7 @@ def run_benchmark(args) -> int:
         lines.append(f"  [{r.validation}] {r.claim}: thesis {r.thesis}; ours {r.ours}")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, payload.pop("results"), "\n".join(lines), **payload)
     return 0
 
 
@@ -321,12 +322,11 @@ def run_reproduce(args) -> int:
 
     numbers, details = reproduce_peripheral_simulations(step_mm=args.step)
     configs = [c for c in numbers.columns if c not in ("quantity", "unit", "thesis")]
-    payload = {"configurations": {c: details[c]["description"] for c in configs},
-               "numbers": numbers.to_dict(orient="records")}
+    configurations = {c: details[c]["description"] for c in configs}
     lines = [f"{'quantity':44}{'unit':>5}{'thesis':>9}" + "".join(f"{c:>15}" for c in configs)]
     for _, r in numbers.iterrows():
         lines.append(f"{r.quantity:44}{r.unit:>5}{r.thesis:9.3f}" + "".join(f"{r[c]:15.4f}" for c in configs))
     for c in configs:
         lines.append(f"{c}: {details[c]['description']}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, numbers.to_dict(orient="records"), "\n".join(lines), configurations=configurations)
     return 0

@@ -27,7 +27,7 @@ def register(subparsers) -> None:
         "height), separable (measured k(x) times the beam's height ratio, §4.3.4.1), calibrated (plate with "
         "an effective modulus fitted to D.2 Table 1). The §4.3.4.2 rectangle is printed with the corner "
         "(-90, 0) twice; we use (-160,0) -> (-160,-5) -> (-90,-5) -> (-90,0) -> (-160,0). JSON: "
-        '{"model": ..., "points": [{"x_mm", "y_mm", "stiffness_N_per_mm"}, ...]}; a point on a rigid '
+        '{"results": [{"x_mm", "y_mm", "stiffness_N_per_mm"}, ...], "warnings": [...], "inputs": {...}}; a point on a rigid '
         "clamp has infinite stiffness, written as null.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--model", required=True, choices=MODELS, help="stiffness model")
@@ -146,7 +146,7 @@ def run(args) -> int:
     smap = build_map_from_args(args, wall)
     k = smap.stiffness_N_per_mm(x, y)
     # compute every output before writing the first one
-    csv_text = png_fig = mesh_data = None
+    csv_text = png_data = mesh_data = None
     if args.csv:
         lines = ["x_mm,y_mm,stiffness_N_per_mm"] + [f"{a:.6g},{b:.6g},{c:.8g}" for a, b, c in zip(x, y, k)]
         csv_text = "\n".join(lines) + "\n"
@@ -154,21 +154,24 @@ def run(args) -> int:
         from stiffness.geometry import map_mesh_bytes
         mesh_data = map_mesh_bytes(smap, args.mesh_out)
     if args.png:
-        png_fig = _contour_figure(smap, x, y, path)
+        from reports.figures import render_png
+        from reports.sections.stiffness import stiffness_map_figure
+
+        png_data = render_png(stiffness_map_figure(smap, path=path, query=(x, y)), dpi=120)
     if csv_text is not None:
         atomic_write_text(args.csv, csv_text, force=args.force)
     if mesh_data is not None:
         atomic_write_bytes(args.mesh_out, mesh_data, force=args.force)
-    if png_fig is not None:
-        from thinwall_base.outputs import atomic_savefig
-        import matplotlib.pyplot as plt
-        try:
-            atomic_savefig(png_fig, args.png, force=args.force, dpi=120)
-        finally:
-            plt.close(png_fig)
-    payload = {"model": smap.name, "points": [{"x_mm": float(a), "y_mm": float(b), "stiffness_N_per_mm": float(c)}
-                                              for a, b, c in zip(x, y, k)]}
-    emit(args, payload, _text(smap, x, y, k, path, outputs))
+    if png_data is not None:
+        atomic_write_bytes(args.png, png_data, force=args.force)
+    results = [{"x_mm": float(a), "y_mm": float(b), "stiffness_N_per_mm": float(c)} for a, b, c in zip(x, y, k)]
+    extra = {}
+    if path is not None:
+        from stiffness.separable import path_mean_stiffness
+
+        extra["path"] = {"name": path.name, "length_mm": path.length_mm,
+                         "mean_stiffness_N_per_mm": path_mean_stiffness(smap, path)}
+    emit(args, results, _text(smap, x, y, k, path, outputs), **extra)
     return 0
 
 
@@ -189,55 +192,3 @@ def _text(smap, x, y, k, path, outputs) -> str:
                      f"{path_mean_stiffness(smap, path):.6g} N/mm")
     lines += [f"wrote {p}" for p in outputs]
     return "\n".join(lines)
-
-
-def _contour_figure(smap, x, y, path):
-    """Filled log-stiffness contour over the wall, measured points and query points overlaid."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-    from matplotlib.colors import LogNorm
-
-    from stiffness.measured import measured_points
-
-    wall = smap.wall
-    gx = np.linspace(-wall.length_mm, 0.0, 126)
-    gy = np.linspace(-wall.height_mm, 0.0, 52)
-    X, Y = np.meshgrid(gx, gy)
-    K = smap.stiffness_N_per_mm(X, Y)
-    finite = np.isfinite(K)
-    K = np.where(finite, K, K[finite].max() if finite.any() else 1.0)
-    fig, ax = plt.subplots(figsize=(9, 4.2))
-    # the stiffness grows without bound toward a rigid clamp: cap the colour range at
-    # 1000 x the minimum so the upper part of the wall stays readable
-    lo = K.min()
-    hi = min(K.max(), 1000.0 * lo)
-    if hi > lo * 1.0001:
-        levels = np.geomspace(lo, hi, 31)
-        cs = ax.contourf(X, Y, np.clip(K, lo, hi), levels=levels, norm=LogNorm(lo, hi), cmap="viridis",
-                         extend="max" if K.max() > hi else "neither")
-        bar = fig.colorbar(cs, ax=ax, label="stiffness [N/mm]")
-        ticks = [t for t in (1e2, 2e2, 5e2, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6, 2e6, 5e6, 1e7)
-                 if lo <= t <= hi]
-        bar.set_ticks(ticks or [lo, hi])
-        bar.set_ticklabels([f"{t:g}" for t in (ticks or [lo, hi])])
-    else:
-        cs = ax.contourf(X, Y, K, cmap="viridis")
-        fig.colorbar(cs, ax=ax, label="stiffness [N/mm]")
-    mx, my, mk = measured_points()
-    ax.scatter(mx, my, c="white", edgecolors="black", s=40, zorder=3, label="measured (D.2 Table 1)")
-    for a, b, c in zip(mx, my, mk):
-        ax.annotate(f"{c:.0f}", (a, b), textcoords="offset points", xytext=(0, -12), ha="center",
-                    fontsize=7, color="white")
-    if path is not None:
-        ax.plot(path.x_mm, path.y_mm, color="red", lw=1.2, label=f"path {path.name}")
-    elif len(x) <= 500:
-        ax.plot(x, y, "r+", ms=6, label="query points")
-    ax.set_xlabel("Xw [mm]")
-    ax.set_ylabel("Yw [mm]")
-    ax.set_title(f"static stiffness, model {smap.name}")
-    ax.set_aspect("equal")
-    ax.legend(loc="lower left", fontsize=7)
-    fig.tight_layout()
-    return fig
