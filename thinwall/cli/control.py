@@ -165,7 +165,7 @@ def _text(payload: dict) -> str:
 
 
 def run(args) -> int:
-    from controllers.runs import RunSpec, run_controller
+    from thinwall.api import run_controller
     from thinwall_base.outputs import atomic_write_text, check_writable
 
     _check_names(args)
@@ -177,22 +177,17 @@ def run(args) -> int:
 
         params, _ = calibration_data.load_parameters("controller_gains")
         force_limit = float(params["safe_mode"]["force_limit_N"])
-    spec = RunSpec(controller=args.controller, case=args.case, path=args.path, stiffness_model=args.stiffness,
-                   stiffness_multiple=args.stiffness_multiple, force_limit_N=force_limit,
-                   radial_immersion_pct=args.radial_immersion, target_force_N=args.target_force,
-                   gains=_gains(args, args.controller), position_error_estimate=args.estimate,
-                   operation=args.operation)
-    run_result = run_controller(spec, _settings(args))
-    payload = run_result.payload()
+    result = run_controller(args.controller, args.case, settings=_settings(args), path=args.path,
+                            stiffness_model=args.stiffness, stiffness_multiple=args.stiffness_multiple,
+                            force_limit_N=force_limit, radial_immersion_pct=args.radial_immersion,
+                            target_force_N=args.target_force, gains=_gains(args, args.controller),
+                            position_error_estimate=args.estimate, operation=args.operation)
     if args.csv:
-        atomic_write_text(args.csv, run_result.result.frame().to_csv(index=False, float_format="%.9g"),
-                          force=args.force)
-    # one record of scalars (controllers.runs.JSON_KEYS first); the nested details beside it;
-    # the run's notes (a RECONSTRUCTED input, ...) are its warnings
-    nested = ("gains", "contact", "step", "notes")
-    record = {key: value for key, value in payload.items() if key not in nested}
-    emit(args, [record], _text(payload), warnings=payload["notes"],
-         **{key: payload[key] for key in nested if key != "notes"})
+        atomic_write_text(args.csv, result.to_frame().to_csv(index=False, float_format="%.9g"), force=args.force)
+    # one record of scalars (controllers.runs.JSON_KEYS first), the nested details beside it; the run's
+    # notes (a RECONSTRUCTED input, ...) are its warnings
+    text = _text({**result.results[0], **result.details, "notes": result.warnings})
+    emit(args, result.results, text, warnings=result.warnings, **result.details)
     return 0
 
 

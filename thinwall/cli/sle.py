@@ -139,15 +139,10 @@ def _positions(args):
 
 
 def _case(args, x_mm, *, need_frf: bool):
-    from forcecoef.scenario import load_scenario
-    from stiffness import build_map
+    from thinwall.api import sle_case
 
-    from sle_models.thesis import thesis_case
-
-    scenario = load_scenario(args.scenario)
-    stiffness = build_map(args.stiffness)
-    return thesis_case(x_mm, stiffness=stiffness, frf_source=args.frf_source if need_frf else None,
-                       frf_scaling=args.frf_scaling, y_mm=args.y_mm, scenario=scenario)
+    return sle_case(x_mm, stiffness=args.stiffness, scenario=args.scenario, frf_source=args.frf_source,
+                    frf_scaling=args.frf_scaling, y_mm=args.y_mm, need_frf=need_frf)
 
 
 def _needs_frf(models) -> bool:

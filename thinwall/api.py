@@ -1,0 +1,254 @@
+"""The public API a script needs: stiffness, SLE, a controller run, the report.
+
+Each function is the pipeline the matching ``thinwall`` subcommand runs (the
+CLI only parses options and formats the result), and each returns a small
+result object with a short ``repr``, ``to_frame()`` (a :class:`pandas.DataFrame`,
+units in the column names) and ``to_json()`` (the ``--json`` document of the
+command: ``{"results", "warnings", "inputs", ...}``).
+
+>>> import thinwall                                            # doctest: +SKIP
+>>> thinwall.stiffness_at("plate", [-10, -125], [-6, -6]).to_frame()   # doctest: +SKIP
+>>> thinwall.predict_sle("epm", 120.0).to_frame()              # doctest: +SKIP
+>>> thinwall.run_controller("tcm", case=1)                     # doctest: +SKIP
+
+The numerical packages are imported inside the functions, so ``import
+thinwall`` stays cheap.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+__all__ = ["Result", "StiffnessResult", "SLEResult", "ControllerResult", "stiffness_at", "sle_case", "predict_sle",
+           "run_controller"]
+
+#: Probing height of Table 6.3 (sle_models.MEASUREMENT_HEIGHT_MM; not imported here to keep imports cheap). [mm]
+MEASUREMENT_HEIGHT_MM = -6.0
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """Records (units in the key names), warnings and the inputs that produced them.
+
+    Attributes
+    ----------
+    results : list of dict
+        One record per point / position / run. [-]
+    warnings : list of str
+        What the matching CLI command warns about. [-]
+    inputs : dict
+        What was used (names, options). [-]
+    """
+
+    results: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+    inputs: dict = field(default_factory=dict)
+
+    def to_frame(self):
+        """The records as a :class:`pandas.DataFrame` (one row per record). [-]"""
+        import pandas as pd
+
+        return pd.DataFrame.from_records(self.results)
+
+    def to_json(self) -> dict:
+        """The ``--json`` document: ``{"results", "warnings", "inputs"}`` (plain JSON types). [-]"""
+        from thinwall_base.jsonable import to_jsonable
+
+        return to_jsonable({"results": self.results, "warnings": self.warnings, "inputs": self.inputs})
+
+    def _describe(self) -> str:
+        return f"{len(self.results)} record{'s' if len(self.results) != 1 else ''}"
+
+    def __repr__(self) -> str:
+        warned = f", {len(self.warnings)} warning{'s' if len(self.warnings) != 1 else ''}" if self.warnings else ""
+        return f"{type(self).__name__}({self._describe()}{warned})"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class StiffnessResult(Result):
+    """Static stiffness at points (:func:`stiffness_at`); ``stiffness_map`` is the map evaluated."""
+
+    stiffness_map: object = None
+
+    def _describe(self) -> str:
+        k = [r["stiffness_N_per_mm"] for r in self.results if math.isfinite(r["stiffness_N_per_mm"])]
+        span = f", {min(k):.6g}..{max(k):.6g} N/mm" if k else ""
+        return f"model {self.inputs.get('model')!r}, {len(self.results)} points{span}"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class SLEResult(Result):
+    """SLE along the wall (:func:`predict_sle`); ``prediction`` is the :class:`sle_models.SLEPrediction`."""
+
+    prediction: object = None
+
+    def to_frame(self):
+        """One row per position: x_mm, y_mm, support_force_N, sle_mm, forces, stiffness, deflections. [-]"""
+        return self.prediction.to_frame()
+
+    def _describe(self) -> str:
+        p = self.prediction
+        return (f"model {p.model!r}, {p.x_mm.size} positions at Yw = {p.y_mm:g} mm, mean SLE "
+                f"{float(p.sle_mm.mean()):.4g} mm")
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class ControllerResult(Result):
+    """One closed-loop pass and its unsupported baseline (:func:`run_controller`).
+
+    ``results`` holds one record of scalars (the ``thinwall control --json``
+    record); ``run`` is the :class:`controllers.runs.ControlRun`; ``to_frame()``
+    gives the per-sample series of the supported pass.
+    """
+
+    run: object = None
+    details: dict = field(default_factory=dict)
+
+    def to_frame(self):
+        """Per-sample series: time_s, s_mm, x_mm, y_mm, stiffness, position error, push, forces, depth, SLE. [-]"""
+        return self.run.result.frame()
+
+    def to_json(self) -> dict:
+        from thinwall_base.jsonable import to_jsonable
+
+        return {**super().to_json(), **to_jsonable(self.details)}
+
+    def _describe(self) -> str:
+        r = self.results[0]
+        return (f"controller {r['controller']!r}, case {r['case']}, path {r['path']!r}: mean SLE "
+                f"{r['mean_sle_mm']:.4g} mm, improvement {r['improvement_pct']:.1f} %")
+
+
+def stiffness_at(model, x_mm, y_mm, **options) -> StiffnessResult:
+    """Static stiffness normal to the wall at points.
+
+    Parameters
+    ----------
+    model : str or stiffness.StiffnessMap
+        A map name of :func:`stiffness.available_maps` (beam, calibrated, measured, plate,
+        separable), built with :func:`stiffness.build_map` and ``options``, or a map. [-]
+    x_mm, y_mm : array_like
+        Points in the workpiece frame (Xw 0..-250, Yw 0 (top edge)..-101.6). [mm]
+    **options
+        Options of :func:`stiffness.build_map` (``mesh_size_mm``, ``n_elements``, ...). [-]
+
+    Returns
+    -------
+    StiffnessResult
+        Records ``x_mm, y_mm, stiffness_N_per_mm`` (inf on a rigid clamp). [mm, N/mm]
+    """
+    import numpy as np
+
+    from stiffness import build_map
+
+    smap = build_map(model, **options) if isinstance(model, str) else model
+    x = np.asarray(x_mm, dtype=float).reshape(-1)
+    y = np.broadcast_to(np.asarray(y_mm, dtype=float).reshape(-1), x.shape)
+    smap.wall.check_points(x, y)
+    k = smap.stiffness_N_per_mm(x, y)
+    records = [{"x_mm": float(a), "y_mm": float(b), "stiffness_N_per_mm": float(c)} for a, b, c in zip(x, y, k)]
+    return StiffnessResult(results=records, inputs={"model": smap.name, **options}, stiffness_map=smap)
+
+
+def sle_case(x_mm=None, *, stiffness="measured", scenario="scenario_peripheral", frf_source="plate",
+             frf_scaling="measured", y_mm: float = MEASUREMENT_HEIGHT_MM, need_frf: bool = True):
+    """The inputs of an SLE prediction: the thesis's case with named scenario and stiffness map.
+
+    Parameters
+    ----------
+    x_mm : array_like or None
+        Positions along the wall; None = the 12 probing positions of Table 6.3. [mm]
+    stiffness : str
+        Stiffness map name (:func:`stiffness.build_map`). [-]
+    scenario : str
+        Shipped scenario name or TOML file (tool, cut, coefficients). [-]
+    frf_source : {"plate", "beam"}
+        FE model of the FRFs (frequency-domain and hybrid models). [-]
+    frf_scaling : {"measured", "fe"}
+        Scale each FRF's static limit to the stiffness map, or keep the FE one. [-]
+    y_mm : float
+        Height of the evaluated line. [mm]
+    need_frf : bool
+        Build the FRFs (only the frequency-domain and hybrid models need them). [-]
+
+    Returns
+    -------
+    sle_models.SLECase
+    """
+    from forcecoef.scenario import load_scenario
+    from sle_models.thesis import thesis_case
+    from stiffness import build_map
+
+    return thesis_case(x_mm, stiffness=build_map(stiffness), frf_source=frf_source if need_frf else None,
+                       frf_scaling=frf_scaling, y_mm=y_mm, scenario=load_scenario(scenario))
+
+
+def predict_sle(model: str, support_force_N: float = 0.0, *, x_mm=None, stiffness: str = "measured",
+                scenario: str = "scenario_peripheral", frf_source: str = "plate", frf_scaling: str = "measured",
+                y_mm: float = MEASUREMENT_HEIGHT_MM, options: dict | None = None) -> SLEResult:
+    """SLE (form error, > 0 undercut) along the wall for one model and a constant support force.
+
+    Parameters
+    ----------
+    model : str
+        A model of :func:`sle_models.available_sle_models` (static, frequency, hybrid, epm, npm, npm-m). [-]
+    support_force_N : float
+        Constant support force. [N]
+    x_mm, stiffness, scenario, frf_source, frf_scaling, y_mm
+        The inputs, as :func:`sle_case`. [mm, -]
+    options : dict or None
+        Model options (``n_discs``, ``generating_force``, ``cutting_force``). [-]
+
+    Returns
+    -------
+    SLEResult
+        One record per position (x_mm, sle_mm, cutting_force_N, stiffness_N_per_mm, ...). [mm, N, N/mm]
+    """
+    from sle_models import predict_sle as predict
+    from sle_models import sle_model_spec
+
+    spec = sle_model_spec(model)
+    case = sle_case(x_mm, stiffness=stiffness, scenario=scenario, frf_source=frf_source, frf_scaling=frf_scaling,
+                    y_mm=y_mm, need_frf="frf" in spec.requires)
+    prediction = predict(spec.name, case, support_force_N, options=options or {})
+    warnings = [] if prediction.converged else ["the self-consistent depth did not converge everywhere"]
+    inputs = {"model": spec.name, "support_force_N": support_force_N, "stiffness": stiffness, "scenario": scenario,
+              "frf_source": frf_source, "frf_scaling": frf_scaling, "y_mm": y_mm, "options": dict(options or {})}
+    return SLEResult(results=prediction.to_frame().to_dict(orient="records"), warnings=warnings, inputs=inputs,
+                     prediction=prediction)
+
+
+def run_controller(controller: str = "none", case: int = 0, *, settings=None, **spec) -> ControllerResult:
+    """One closed-loop face-milling pass of a support controller, and its unsupported baseline.
+
+    Parameters
+    ----------
+    controller : str
+        none, fcm, fmm, tcm, fmm-gs, tcm-ff or planner (:func:`controllers.available_controllers`). [-]
+    case : int
+        Robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile). [-]
+    settings : controllers.SimulationSettings or None
+        Loop numerics (period, integrator, delay, angle step); None = the thesis's. [-]
+    **spec
+        Further fields of :class:`controllers.runs.RunSpec`: ``path``, ``stiffness_model``,
+        ``stiffness_multiple``, ``force_limit_N``, ``radial_immersion_pct``, ``target_force_N``,
+        ``gains``, ``position_error_estimate``, ``operation``. [-]
+
+    Returns
+    -------
+    ControllerResult
+        One record (mean SLE [mm], improvement [%], support force [N], push [mm], step times [s], ...).
+    """
+    from controllers.loop import SimulationSettings
+    from controllers.runs import RunSpec
+    from controllers.runs import run_controller as run
+
+    run_spec = RunSpec(controller=controller, case=case, **spec)
+    control_run = run(run_spec, settings if settings is not None else SimulationSettings())
+    payload = control_run.payload()
+    nested = ("gains", "contact", "step", "notes")
+    record = {key: value for key, value in payload.items() if key not in nested}
+    inputs = {"controller": controller, "case": case, **spec}
+    return ControllerResult(results=[record], warnings=list(payload["notes"]), inputs=inputs, run=control_run,
+                            details={key: payload[key] for key in nested if key != "notes"})
