@@ -20,7 +20,8 @@ def test_list_prints_every_table(capsys):
     code, out, err = _run(capsys, "data", "list")
     assert code == 0 and err == ""
     lines = out.splitlines()
-    assert lines[0].split() == ["name", "kind", "source", "description"]
+    assert lines[0].split() == ["name", "kind", "source"]          # the description on a line of its own
+    assert max(len(line) for line in lines) <= 100
     for name in cd.list_tables():
         assert any(line.startswith(name + " ") for line in lines), name
     assert "Table 6.3" in out and "synthetic" in out

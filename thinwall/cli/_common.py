@@ -150,3 +150,68 @@ def positive_int(option: str):
         return value
     convert.__name__ = option
     return convert
+
+
+#: Width every text table of the CLI fits (issue 8: a 100-column terminal). [characters]
+TEXT_WIDTH = 100
+#: How a missing number (NaN, None) prints in a text table.
+MISSING = "–"
+
+
+def format_cell(value, float_format: str = ".4g") -> str:
+    """Text of one table cell: numbers with ``float_format``, NaN/None as :data:`MISSING`."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return MISSING
+    if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "dtype"):
+        return str(value)
+    if hasattr(value, "item"):  # numpy scalar
+        return format_cell(value.item(), float_format)
+    return format(value, float_format) if isinstance(value, float) else str(value)
+
+
+def format_table(records: list[dict], *, keys: int = 0, float_format: str = ".4g",
+                 width: int = TEXT_WIDTH) -> str:
+    """Right-aligned text table of ``records`` that fits ``width`` columns.
+
+    Parameters
+    ----------
+    records : list of dict
+        The rows (every dict has the same keys, in column order). [-]
+    keys : int
+        The first ``keys`` columns identify a row; when the table is wider than
+        ``width`` it is split into blocks of columns, each repeating them. [-]
+    float_format : str
+        Format of float cells (NaN prints as :data:`MISSING`). [-]
+    width : int
+        Line width. [characters]
+    """
+    if not records:
+        return ""
+    columns = list(records[0])
+    cells = {c: [format_cell(r[c], float_format) for r in records] for c in columns}
+    widths = {c: max(len(c), *(len(v) for v in cells[c])) for c in columns}
+
+    def block(cols):
+        lines = [" ".join(c.rjust(widths[c]) for c in cols)]
+        lines += [" ".join(cells[c][i].rjust(widths[c]) for c in cols) for i in range(len(records))]
+        return "\n".join(line.rstrip() for line in lines)
+
+    head, rest = columns[:keys], columns[keys:]
+    used = sum(widths[c] + 1 for c in head)
+    blocks, current = [], []
+    for c in rest:
+        if current and used + sum(widths[k] + 1 for k in current) + widths[c] > width:
+            blocks.append(current)
+            current = []
+        current.append(c)
+    blocks.append(current)
+    return "\n\n".join(block(head + cols) for cols in blocks)
+
+
+def wrap(text: str, *, indent: str = "", subsequent: str | None = None, width: int = TEXT_WIDTH) -> str:
+    """``text`` wrapped to ``width`` columns (continuation lines indented by ``subsequent``)."""
+    import textwrap
+
+    return textwrap.fill(text, width=width, initial_indent=indent,
+                         subsequent_indent=indent + "  " if subsequent is None else subsequent,
+                         break_long_words=False, break_on_hyphens=False)

@@ -11,7 +11,8 @@ import argparse
 import math
 import sys
 
-from thinwall.cli._common import _finite_float, add_common_options, emit, nonnegative_float, positive_float
+from thinwall.cli._common import (MISSING, _finite_float, add_common_options, emit, format_table, nonnegative_float,
+                                  positive_float, wrap)
 
 _STUDY_HELP = ("cases (Table 4.3), stiffness (Fig 4.20/4.21), paths (Table 4.4), immersion (Table 4.5), "
                "peripheral (§4.2.2), tuning (Eq 4.1/4.2)")
@@ -155,13 +156,33 @@ def _text(payload: dict) -> str:
              f"  RMS / max |SLE|     {payload['rms_sle_mm']:.4e} / {payload['max_abs_sle_mm']:.4e} mm",
              f"  support force       mean {payload['mean_support_force_N']:.1f} N, max {payload['max_support_force_N']:.1f} N",
              f"  push                mean {payload['mean_push_mm'] * 1e3:.2f} um",
-             f"  step response       rise {payload['rise_time_s']:.3g} s, settling {payload['settling_time_s']:.3g} s",
+             _step_line(payload),
              f"  contact lost        {payload['contact_lost']}"]
     for event in payload["contact"]["events"]:
         lines.append(f"    {event['kind']}: first at t = {event['first_time_s']:.4f} s, X = {event['first_x_mm']:.2f} mm, "
                      f"Y = {event['first_y_mm']:.2f} mm ({event['detected_by']}; {event['description']})")
     lines += [f"  note: {n}" for n in payload["notes"]]
     return "\n".join(lines)
+
+
+def _step_line(payload: dict) -> str:
+    """The step-response line; a pass without a feedback loop has no step response."""
+    rise, settling = payload["rise_time_s"], payload["settling_time_s"]
+    if math.isnan(rise) and math.isnan(settling):
+        return f"  step response       {MISSING} (controller {payload['controller']} has no feedback loop)"
+    return f"  step response       rise {rise:.3g} s, settling {settling:.3g} s"
+
+
+def _study_text(table) -> str:
+    """A study's table in blocks of columns that fit 100 characters (the row labels repeated), notes below."""
+    rows = table.rows()
+    keys = 0
+    for column in rows[0] if rows else ():  # the leading text and integer columns label a row
+        if not all(isinstance(r[column], (str, int)) and not isinstance(r[column], bool) for r in rows):
+            break
+        keys += 1
+    notes = [wrap(n, indent="  - ", subsequent="    ") for n in table.notes]
+    return f"{table.title}\n{format_table(rows, keys=keys)}\n" + ("notes:\n" + "\n".join(notes) + "\n" if notes else "")
 
 
 def run(args) -> int:
@@ -216,5 +237,5 @@ def run_sweep(args) -> int:
             bar.close()
     if args.csv:
         atomic_write_text(args.csv, table.frame.to_csv(index=False, float_format="%.9g"), force=args.force)
-    emit(args, table.rows(), table.to_text(), study=table.name, title=table.title, notes=list(table.notes))
+    emit(args, table.rows(), _study_text(table), study=table.name, title=table.title, notes=list(table.notes))
     return 0

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 
-from thinwall.cli._common import add_common_options, emit, to_jsonable
+from thinwall.cli._common import TEXT_WIDTH, add_common_options, emit, to_jsonable
 
 __all__ = ["register"]
 
@@ -48,10 +48,18 @@ def _run_list(args) -> int:
     names = list_tables()
     records = [table_metadata(name) for name in names]
     rows = [[name, table_spec(name).kind + (" (synthetic)" if table_spec(name).synthetic else ""),
-             _clip(table_spec(name).short_source(), _SOURCE_WIDTH),
-             _clip(table_spec(name).description, _DESCRIPTION_WIDTH)]
-            for name in names]
-    emit(args, records, _format_rows(["name", "kind", "source", "description"], rows))
+             table_spec(name).short_source()] for name in names]
+    header = ["name", "kind", "source"]
+    # the source takes what the name and kind columns leave of the line; the description gets a
+    # line of its own under each entry (the full texts are in `data show` and --json)
+    used = sum(max(len(h), *(len(r[i]) for r in rows)) + 2 for i, h in enumerate(header[:2]))
+    for row in rows:
+        row[2] = _clip(row[2], TEXT_WIDTH - used)
+    lines = _format_rows(header, rows).splitlines()
+    text = lines[:2]
+    for line, name in zip(lines[2:], names):
+        text += [line, _clip("    " + table_spec(name).description, TEXT_WIDTH)]
+    emit(args, records, "\n".join(text))
     return 0
 
 
@@ -102,11 +110,6 @@ def _run_show(args) -> int:
         results = [dict(zip(header, row)) for row in rows]
     emit(args, results, text, **extra)
     return 0
-
-
-#: Width of the source column in ``data list`` (the full source is in ``show`` and ``--json``).
-_SOURCE_WIDTH = 48
-_DESCRIPTION_WIDTH = 64  # the full texts are in --json and `data show`
 
 
 def _clip(text: str, width: int) -> str:

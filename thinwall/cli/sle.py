@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 
 from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
-                                  positive_int)
+                                  positive_int, wrap)
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["register"]
@@ -305,7 +305,8 @@ def run_benchmark(args) -> int:
             lines.append(f"  {r.model:10}{r.support_force_N:5.0f} N  D.2 {r.d2_max_error_mm:+.3f}  "
                          f"ours {r.max_signed_mm:+.4f} mm")
     for _, r in thesis_claims(result).iterrows():
-        lines.append(f"  [{r.validation}] {r.claim}: thesis {r.thesis}; ours {r.ours}")
+        lines.append(wrap(f"[{r.validation}] {r.claim}: thesis {r.thesis}; ours {r.ours}", indent="  ",
+                          subsequent="      "))
     if args.csv:
         lines.append(f"wrote {args.csv}")
     emit(args, payload.pop("results"), "\n".join(lines), **payload)
