@@ -161,7 +161,7 @@ def _text(payload: dict) -> str:
     for event in payload["contact"]["events"]:
         lines.append(f"    {event['kind']}: first at t = {event['first_time_s']:.4f} s, X = {event['first_x_mm']:.2f} mm, "
                      f"Y = {event['first_y_mm']:.2f} mm ({event['detected_by']}; {event['description']})")
-    lines += [f"  note: {n}" for n in payload["notes"]]
+    lines += [wrap(n, indent="  note: ", subsequent="        ") for n in payload["notes"]]
     return "\n".join(lines)
 
 
@@ -173,14 +173,17 @@ def _step_line(payload: dict) -> str:
     return f"  step response       rise {rise:.3g} s, settling {settling:.3g} s"
 
 
+#: A study's row labels are among its first this many columns. [-]
+_LABEL_COLUMNS = 3
+
+
 def _study_text(table) -> str:
     """A study's table in blocks of columns that fit 100 characters (the row labels repeated), notes below."""
     rows = table.rows()
-    keys = 0
-    for column in rows[0] if rows else ():  # the leading text and integer columns label a row
-        if not all(isinstance(r[column], (str, int)) and not isinstance(r[column], bool) for r in rows):
-            break
-        keys += 1
+    # the row labels: the first columns up to the last text column among them (case, path, controller)
+    columns = list(rows[0]) if rows else []
+    text = [i for i, c in enumerate(columns[:_LABEL_COLUMNS]) if all(isinstance(r[c], str) for r in rows)]
+    keys = text[-1] + 1 if text else 0
     notes = [wrap(n, indent="  - ", subsequent="    ") for n in table.notes]
     return f"{table.title}\n{format_table(rows, keys=keys)}\n" + ("notes:\n" + "\n".join(notes) + "\n" if notes else "")
 

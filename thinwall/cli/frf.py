@@ -12,6 +12,8 @@ MODELS = ("beam", "calibrated", "plate")
 #: Modes are added until the highest exceeds this multiple of --fmax (the rest is static correction).
 MODE_MARGIN = 2.0
 MAX_MODES = 400
+#: Modal compliances below this fraction of the largest are round-off (a node at the point). [-]
+ROUND_OFF = 1e-15
 #: Most frequencies one call evaluates (the JSON lists every one). [-]
 MAX_FREQUENCIES = 200_000
 
@@ -108,8 +110,12 @@ def run(args) -> int:
              f"static compliance {frf.static_compliance_mm_per_N:.6g} mm/N "
              f"(stiffness {1 / frf.static_compliance_mm_per_N:.6g} N/mm), residual {frf.residual_mm_per_N:.3g} mm/N",
              f"{'mode':>4} {'f_Hz':>12} {'zeta':>8} {'A_mm_per_N':>12}"]
-    lines += [f"{i + 1:4d} {fr:12.2f} {z:8.4f} {a:12.4g}" for i, (fr, z, a) in
-              enumerate(zip(frf.natural_frequency_Hz, frf.damping_ratio, frf.modal_compliance_mm_per_N)) if i < 12]
+    # a mode with a node at the point has a modal compliance of round-off size (1e-27 of the largest):
+    # print it as 0, not as digits that change with the BLAS (--json keeps the computed value)
+    amplitude = np.asarray(frf.modal_compliance_mm_per_N)
+    floor = ROUND_OFF * float(np.max(np.abs(amplitude))) if amplitude.size else 0.0
+    lines += [f"{i + 1:4d} {fr:12.2f} {z:8.4f} {a if abs(a) > floor else 0.0:12.4g}" for i, (fr, z, a) in
+              enumerate(zip(frf.natural_frequency_Hz, frf.damping_ratio, amplitude)) if i < 12]
     lines.append(f"largest |H| in [{args.fmin:g}, {args.fmax:g}] Hz: {abs(h[peak]):.4g} mm/N at {f[peak]:.1f} Hz")
     if args.csv:
         lines.append(f"wrote {args.csv}")

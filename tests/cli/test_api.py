@@ -1,0 +1,72 @@
+"""The public API (``import thinwall``): cheap to import, documented, and the README's example runs."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import thinwall
+
+README = Path(__file__).resolve().parents[2] / "README.md"
+API = ["fit_trial_table", "build_map", "stiffness_at", "sle_case", "predict_sle", "run_controller", "build_report",
+       "write_report", "check_installation"]
+
+
+def _python_api_example() -> str:
+    """The first ```python block of the README's "Python API" section."""
+    text = README.read_text(encoding="utf-8")
+    section = text.split("## Python API", 1)[1].split("\n## ", 1)[0]
+    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+
+
+def test_import_thinwall_loads_no_numerical_package():
+    code = ("import sys, thinwall, thinwall.cli; heavy = [m for m in ('numpy', 'pandas', 'scipy', 'matplotlib', "
+            "'control', 'forcecoef', 'stiffness', 'sle_models', 'controllers', 'reports') if m in sys.modules]; "
+            "print(heavy)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
+    assert result.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("name", [n for n in API if n != "fit_trial_table"])
+def test_every_api_name_resolves_and_is_documented(name):
+    value = getattr(thinwall, name)
+    assert callable(value) and value.__doc__ and len(value.__doc__.strip()) > 40
+    assert name in thinwall.__all__ and name in dir(thinwall) and name in thinwall.__doc__
+
+
+@pytest.mark.xfail(reason="forcecoef.fit_trial_table comes with the fit rewrite (issue 8 §2)", strict=True,
+                   raises=AttributeError)
+def test_fit_trial_table_is_forcecoefs():
+    import forcecoef
+
+    assert thinwall.fit_trial_table is forcecoef.fit_trial_table
+
+
+def test_an_unknown_name_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="no attribute 'fit_trial_tabel'"):
+        thinwall.fit_trial_tabel   # noqa: B018
+
+
+def test_results_have_a_short_repr_and_a_frame():
+    result = thinwall.stiffness_at("measured", [-10.0, -125.0], -6.0)
+    assert repr(result) == "StiffnessResult(model 'measured', 2 points, 2380.91..4285.49 N/mm)"
+    frame = result.to_frame()
+    assert list(frame.columns) == ["x_mm", "y_mm", "stiffness_N_per_mm"] and len(frame) == 2
+    assert result.to_json()["results"] == result.results
+
+
+def test_python_m_thinwall_is_the_command():
+    result = subprocess.run([sys.executable, "-m", "thinwall", "--version"], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0 and result.stdout.strip() == f"thinwall {thinwall.__version__}"
+
+
+def test_the_readme_python_example_runs(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    exec(compile(_python_api_example(), "README.md (Python API)", "exec"), {"__name__": "readme_example"})
+    out = capsys.readouterr().out
+    assert "StiffnessResult(" in out and "SLEResult(" in out and "ControllerResult(" in out
