@@ -15,6 +15,16 @@ import pytest
 from reports import ReportContext, build_section, section_keys, write_report
 from reports.build import report_from_sections, start_prefetch
 
+#: The fixtures that build every section (about a minute): a test that uses one is slow, so the default
+#: run stays short and `.ci/run` builds the whole report once in its `-m slow` run.
+WHOLE_REPORT_FIXTURES = {"report_context", "section_results", "built_report", "report_dir"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if WHOLE_REPORT_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.slow)
+
 
 @pytest.fixture(scope="session")
 def report_context():

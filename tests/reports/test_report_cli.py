@@ -26,8 +26,9 @@ def test_json_prints_the_summary_only(tmp_path, capsys):
     assert main(["report", "--out", str(out), "--sections", "forces", "--json"]) == 0
     captured = capsys.readouterr()
     summary = json.loads(captured.out)
-    assert list(summary["sections"]) == ["forces"]
-    assert summary["sections"]["forces"]["numbers"]["peripheral_max_Fy_rigid_N"] > 0
+    assert [record["section"] for record in summary["results"]] == ["forces"]
+    assert summary["results"][0]["numbers"]["peripheral_max_Fy_rigid_N"] > 0
+    assert summary["warnings"] == [] and summary["folder"] == str(out) and "build_time_s" in summary["report"]
     assert "thinwall report" in captured.err  # the tqdm bar goes to stderr
     assert (out / "index.html").is_file()
     # --force replaces it
