@@ -16,67 +16,15 @@ fit and loop rewrites land; paste the new output).
 
 from __future__ import annotations
 
-import re
-import shlex
-from pathlib import Path
-
 import pytest
 
+from readme_transcripts import README, readme_examples, transcript_mismatch
 from thinwall.cli import main
-
-README = Path(__file__).resolve().parents[2] / "README.md"
-#: Commands that take more than a few seconds (studies, the whole report): marked slow.
-SLOW_PREFIXES = (("control", "sweep"), ("sle", "benchmark"), ("sle", "reproduce"), ("report",))
-
-
-def readme_examples(text: str) -> list[tuple[int, list[str], list[str]]]:
-    """``(line number, argv, expected stdout lines)`` of every ``$ thinwall`` line in a transcript block."""
-    examples = []
-    blocks = re.finditer(r"^```[^\n]*\n(.*?)^```", text, re.S | re.M)
-    for block in blocks:
-        lines = block.group(1).splitlines()
-        if not lines or not lines[0].startswith("$ thinwall "):
-            continue
-        first = text.count("\n", 0, block.start()) + 2
-        current = None
-        for offset, line in enumerate(lines):
-            if line.startswith("$ thinwall "):
-                current = (first + offset, shlex.split(line[len("$ thinwall "):]), [])
-                examples.append(current)
-            elif current is not None:
-                current[2].append(line)
-    for _, _, expected in examples:       # a blank line separates two commands of one block
-        while expected and not expected[-1].strip():
-            expected.pop()
-    return examples
-
-
-def _line_matches(expected: str, actual: str) -> bool:
-    pattern = ".*".join(re.escape(part) for part in expected.rstrip().split("…"))
-    return re.fullmatch(pattern, actual.rstrip()) is not None
-
-
-def transcript_mismatch(expected: list[str], actual: list[str]) -> str | None:
-    """None if ``actual`` matches the README lines ``expected``, else a description of the first difference."""
-    i = j = 0
-    while i < len(expected):
-        if expected[i].strip() == "...":
-            if i + 1 == len(expected):
-                return None
-            while j < len(actual) and not _line_matches(expected[i + 1], actual[j]):
-                j += 1
-            if j == len(actual):
-                return f"README line {expected[i + 1]!r} not found after '...'"
-            i += 1
-            continue
-        if j >= len(actual):
-            return f"output ends before README line {expected[i]!r}"
-        if not _line_matches(expected[i], actual[j]):
-            return f"README: {expected[i]!r}\n  output: {actual[j]!r}"
-        i, j = i + 1, j + 1
-    if j < len(actual):
-        return f"output goes on after the README's last line: {actual[j]!r}"
-    return None
+#: Commands that take more than a few seconds (the studies): marked slow.
+SLOW_PREFIXES = (("control", "sweep"), ("sle", "benchmark"), ("sle", "reproduce"))
+#: ``thinwall report`` is compared in tests/reports/test_build.py, on the report the slow run builds
+#: once for every report test (``thinwall.cli.report.summary_lines`` of that report), not built again here.
+ELSEWHERE = ("report",)
 
 
 EXAMPLES = readme_examples(README.read_text(encoding="utf-8"))
@@ -85,6 +33,8 @@ EXAMPLES = readme_examples(README.read_text(encoding="utf-8"))
 def _params():
     params = []
     for line, argv, expected in EXAMPLES:
+        if argv[0] in ELSEWHERE:
+            continue
         slow = any(tuple(argv[:len(p)]) == p for p in SLOW_PREFIXES)
         params.append(pytest.param(argv, expected, id=f"README:{line}:{' '.join(argv[:3])}",
                                    marks=[pytest.mark.slow] if slow else []))

@@ -104,6 +104,18 @@ def test_full_report_has_every_section_available(built_report):
     assert not missing, f"sections not available: {missing}"
 
 
+def test_readme_report_transcript_is_what_the_command_prints_for_the_built_report(built_report):
+    """README "What the main job prints" (tests/cli/readme_transcripts.py): the lines ``thinwall report``
+    prints, for the report built once for these tests (build times are ``…`` in the README)."""
+    from readme_transcripts import README, readme_examples, transcript_mismatch
+    from thinwall.cli.report import summary_lines
+
+    (example,) = [e for e in readme_examples(README.read_text(encoding="utf-8")) if e[1][0] == "report"]
+    _, argv, expected = example
+    assert argv == ["report", "--out", "thinwall-report", "--force"]
+    assert transcript_mismatch(expected, summary_lines(built_report, "thinwall-report")) is None
+
+
 def test_html_is_self_contained(report_dir):
     html = (report_dir / "index.html").read_text(encoding="utf-8")
     # no external resources of any kind: no http(s) URLs, no linked CSS or scripts

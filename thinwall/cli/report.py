@@ -41,6 +41,20 @@ def _sections(text):
     return keys
 
 
+def summary_lines(report, path) -> list[str]:
+    """What ``thinwall report`` prints for ``report`` written to ``path``: totals, then one line per section."""
+    missing = [s.key for s in report.sections if not s.available]
+    lines = [f"wrote {path}/index.html ({len(report.images)} figures, "
+             f"{sum(len(s.tables) for s in report.sections)} tables) in "
+             f"{report.meta['build_time_s']:.1f} s"]
+    for s in report.sections:
+        state = "ok" if s.available else f"not available: {s.unavailable}"
+        lines.append(f"  {s.title}: {state} ({report.meta['section_time_s'][s.key]:.1f} s)")
+    if missing:
+        lines.append(f"sections not available: {', '.join(missing)}")
+    return lines
+
+
 def run(args) -> int:
     from pathlib import Path
 
@@ -58,15 +72,7 @@ def run(args) -> int:
     report = build_report(keys, progress=not args.no_progress, parallel=not args.serial)
     path = write_report(report, out, force=args.force)
     summary = summary_of(report)
-    missing = [s.key for s in report.sections if not s.available]
-    lines = [f"wrote {path}/index.html ({len(report.images)} figures, "
-             f"{sum(len(s.tables) for s in report.sections)} tables) in "
-             f"{report.meta['build_time_s']:.1f} s"]
-    for s in report.sections:
-        state = "ok" if s.available else f"not available: {s.unavailable}"
-        lines.append(f"  {s.title}: {state} ({report.meta['section_time_s'][s.key]:.1f} s)")
-    if missing:
-        lines.append(f"sections not available: {', '.join(missing)}")
+    lines = summary_lines(report, path)
     # one record per section; the report's meta (build times, versions) beside them
     results = [{"section": key, **entry} for key, entry in summary["sections"].items()]
     emit(args, results, "\n".join(lines), warnings=[f"section {s.key} not available: {s.unavailable}"
@@ -75,4 +81,4 @@ def run(args) -> int:
     return 0
 
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "summary_lines"]
