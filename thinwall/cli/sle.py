@@ -167,9 +167,6 @@ def _model_options(args, model: str) -> dict:
     return options
 
 
-_NOT_CONVERGED = "the self-consistent depth did not converge everywhere"
-
-
 def _frame_csv(frame) -> str:
     return frame.to_csv(index=False, float_format="%.10g")
 
@@ -185,20 +182,22 @@ def run_models(args) -> int:
 
 
 def run_predict(args) -> int:
-    from sle_models import predict_sle, sle_model_spec
+    from sle_models import sle_model_spec
+    from thinwall.api import predict_sle
     from thinwall_base.outputs import atomic_write_text, check_writable
 
     spec = sle_model_spec(args.model)
     options = _model_options(args, spec.name)
     if args.csv:
         check_writable(args.csv, force=args.force)
-    case = _case(args, _positions(args), need_frf="frf" in spec.requires)
-    pred = predict_sle(spec.name, case, args.support_force, options=options)
+    result = predict_sle(spec.name, args.support_force, x_mm=_positions(args), stiffness=args.stiffness,
+                         scenario=args.scenario, frf_source=args.frf_source, frf_scaling=args.frf_scaling,
+                         y_mm=args.y_mm, options=options)
+    pred = result.prediction
     frame = pred.to_frame()[list(_PREDICT_COLUMNS)]
     extra = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
              "generating_force": pred.generating_force, "converged": pred.converged,
              "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm, "summary": pred.summary()}
-    warnings = [] if pred.converged else [_NOT_CONVERGED]
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
     lines = [f"{pred.model}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N",
@@ -207,11 +206,10 @@ def run_predict(args) -> int:
     for _, r in frame.iterrows():
         lines.append(f"{r.x_mm:8.1f}{r.sle_mm:10.4f}{r.cutting_force_N:9.1f}{r.peak_cutting_force_N:9.1f}"
                      f"{r.stiffness_N_per_mm:10.0f}{r.support_deflection_mm:9.4f}")
-    if not pred.converged:
-        lines.append(f"WARNING: {_NOT_CONVERGED}")
+    lines += [f"WARNING: {w}" for w in result.warnings]
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, frame.to_dict(orient="records"), "\n".join(lines), warnings=warnings, **extra)
+    emit(args, frame.to_dict(orient="records"), "\n".join(lines), warnings=result.warnings, **extra)
     return 0
 
 
