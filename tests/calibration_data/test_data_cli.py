@@ -20,7 +20,8 @@ def test_list_prints_every_table(capsys):
     code, out, err = _run(capsys, "data", "list")
     assert code == 0 and err == ""
     lines = out.splitlines()
-    assert lines[0].split() == ["name", "kind", "source", "description"]
+    assert lines[0].split() == ["name", "kind", "source"]          # the description on a line of its own
+    assert max(len(line) for line in lines) <= 100
     for name in cd.list_tables():
         assert any(line.startswith(name + " ") for line in lines), name
     assert "Table 6.3" in out and "synthetic" in out
@@ -29,7 +30,7 @@ def test_list_prints_every_table(capsys):
 def test_list_json_is_a_list_of_metadata_records(capsys):
     code, out, _ = _run(capsys, "data", "list", "--json")
     assert code == 0
-    records = json.loads(out)
+    records = json.loads(out)["results"]
     assert [r["name"] for r in records] == cd.list_tables()
     assert records[0] == cd.table_metadata(records[0]["name"])
 
@@ -54,8 +55,9 @@ def test_show_json_table(capsys):
     code, out, _ = _run(capsys, "data", "show", "coefficients_peripheral", "--json")
     assert code == 0
     payload = json.loads(out)
-    assert set(payload) == {"name", "metadata", "rows"}
-    row = payload["rows"][0]
+    assert set(payload) == {"results", "warnings", "inputs", "metadata"}
+    assert payload["inputs"]["name"] == "coefficients_peripheral"
+    row = payload["results"][0]
     assert row["Ktc_N_per_mm2"] == 1168.0 and row["Kac_N_per_mm2"] is None   # NaN -> null
     assert payload["metadata"]["units"]["rpm"] == "rpm"
 
@@ -64,7 +66,8 @@ def test_show_json_parameters(capsys):
     code, out, _ = _run(capsys, "data", "show", "scenario_face", "--json")
     assert code == 0
     payload = json.loads(out)
-    assert set(payload) == {"name", "metadata", "parameters"}
+    assert set(payload) == {"results", "warnings", "inputs", "metadata", "parameters"}
+    assert {"key", "value", "unit"} == set(payload["results"][0])
     assert payload["parameters"] == cd.load_parameters("scenario_face")[0]
 
 

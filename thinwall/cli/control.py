@@ -11,7 +11,8 @@ import argparse
 import math
 import sys
 
-from thinwall.cli._common import _finite_float, add_common_options, emit, nonnegative_float, positive_float
+from thinwall.cli._common import (MISSING, _finite_float, add_common_options, emit, format_table, nonnegative_float,
+                                  positive_float, wrap)
 
 _STUDY_HELP = ("cases (Table 4.3), stiffness (Fig 4.20/4.21), paths (Table 4.4), immersion (Table 4.5), "
                "peripheral (§4.2.2), tuning (Eq 4.1/4.2)")
@@ -46,10 +47,14 @@ def _add_numerics(parser) -> None:
                        help="spindle rotation between samples [deg]")
 
 
-def register(subparsers) -> None:
-    from controllers.position_error import available_cases
-    from controllers.registry import available_controllers
+#: The controller names offered by --controller; checked against ``controllers.available_controllers()``
+#: in tests/cli (not imported here: registering the subcommand must not load the controllers).
+CONTROLLERS = ("none", "fcm", "fmm", "tcm", "fmm-gs", "tcm-ff", "planner")
+#: The position-error cases offered by --case; checked against ``controllers.available_cases()`` in tests/cli.
+CASES = (0, 1, 2)
 
+
+def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "control", help="simulate support-robot controllers (FCM, FMM, TCM, ...) in closed loop",
         description="Closed loop of a support controller along a tool path: the wall deflects under the support "
@@ -58,10 +63,10 @@ def register(subparsers) -> None:
         "force, push and step-response times. 'thinwall control sweep NAME' regenerates a thesis study: "
         + _STUDY_HELP + ".",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("--controller", choices=available_controllers(), default="none",
+    parser.add_argument("--controller", choices=CONTROLLERS, default="none",
                         help="none, fcm (target force), fmm (Eq 4.1), tcm (Eq 4.2), fmm-gs (gain-scheduled), "
                              "tcm-ff (TCM + feedforward), planner (feedforward only)")
-    parser.add_argument("--case", type=int, choices=available_cases(), default=0,
+    parser.add_argument("--case", type=int, choices=CASES, default=0,
                         help="robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile)")
     parser.add_argument("--path", default="straight", help="straight, rectangle or circle (§4.3.4.2)")
     parser.add_argument("--stiffness", metavar="MODEL",
@@ -151,17 +156,40 @@ def _text(payload: dict) -> str:
              f"  RMS / max |SLE|     {payload['rms_sle_mm']:.4e} / {payload['max_abs_sle_mm']:.4e} mm",
              f"  support force       mean {payload['mean_support_force_N']:.1f} N, max {payload['max_support_force_N']:.1f} N",
              f"  push                mean {payload['mean_push_mm'] * 1e3:.2f} um",
-             f"  step response       rise {payload['rise_time_s']:.3g} s, settling {payload['settling_time_s']:.3g} s",
+             _step_line(payload),
              f"  contact lost        {payload['contact_lost']}"]
     for event in payload["contact"]["events"]:
         lines.append(f"    {event['kind']}: first at t = {event['first_time_s']:.4f} s, X = {event['first_x_mm']:.2f} mm, "
                      f"Y = {event['first_y_mm']:.2f} mm ({event['detected_by']}; {event['description']})")
-    lines += [f"  note: {n}" for n in payload["notes"]]
+    lines += [wrap(n, indent="  note: ", subsequent="        ") for n in payload["notes"]]
     return "\n".join(lines)
 
 
+def _step_line(payload: dict) -> str:
+    """The step-response line; a pass without a feedback loop has no step response."""
+    rise, settling = payload["rise_time_s"], payload["settling_time_s"]
+    if math.isnan(rise) and math.isnan(settling):
+        return f"  step response       {MISSING} (controller {payload['controller']} has no feedback loop)"
+    return f"  step response       rise {rise:.3g} s, settling {settling:.3g} s"
+
+
+#: A study's row labels are among its first this many columns. [-]
+_LABEL_COLUMNS = 3
+
+
+def _study_text(table) -> str:
+    """A study's table in blocks of columns that fit 100 characters (the row labels repeated), notes below."""
+    rows = table.rows()
+    # the row labels: the first columns up to the last text column among them (case, path, controller)
+    columns = list(rows[0]) if rows else []
+    text = [i for i, c in enumerate(columns[:_LABEL_COLUMNS]) if all(isinstance(r[c], str) for r in rows)]
+    keys = text[-1] + 1 if text else 0
+    notes = [wrap(n, indent="  - ", subsequent="    ") for n in table.notes]
+    return f"{table.title}\n{format_table(rows, keys=keys)}\n" + ("notes:\n" + "\n".join(notes) + "\n" if notes else "")
+
+
 def run(args) -> int:
-    from controllers.runs import RunSpec, run_controller
+    from thinwall.api import run_controller
     from thinwall_base.outputs import atomic_write_text, check_writable
 
     _check_names(args)
@@ -173,17 +201,17 @@ def run(args) -> int:
 
         params, _ = calibration_data.load_parameters("controller_gains")
         force_limit = float(params["safe_mode"]["force_limit_N"])
-    spec = RunSpec(controller=args.controller, case=args.case, path=args.path, stiffness_model=args.stiffness,
-                   stiffness_multiple=args.stiffness_multiple, force_limit_N=force_limit,
-                   radial_immersion_pct=args.radial_immersion, target_force_N=args.target_force,
-                   gains=_gains(args, args.controller), position_error_estimate=args.estimate,
-                   operation=args.operation)
-    run_result = run_controller(spec, _settings(args))
-    payload = run_result.payload()
+    result = run_controller(args.controller, args.case, settings=_settings(args), path=args.path,
+                            stiffness_model=args.stiffness, stiffness_multiple=args.stiffness_multiple,
+                            force_limit_N=force_limit, radial_immersion_pct=args.radial_immersion,
+                            target_force_N=args.target_force, gains=_gains(args, args.controller),
+                            position_error_estimate=args.estimate, operation=args.operation)
     if args.csv:
-        atomic_write_text(args.csv, run_result.result.frame().to_csv(index=False, float_format="%.9g"),
-                          force=args.force)
-    emit(args, payload, _text(payload))
+        atomic_write_text(args.csv, result.to_frame().to_csv(index=False, float_format="%.9g"), force=args.force)
+    # one record of scalars (controllers.runs.JSON_KEYS first), the nested details beside it; the run's
+    # notes (a RECONSTRUCTED input, ...) are its warnings
+    text = _text({**result.results[0], **result.details, "notes": result.warnings})
+    emit(args, result.results, text, warnings=result.warnings, **result.details)
     return 0
 
 
@@ -212,6 +240,5 @@ def run_sweep(args) -> int:
             bar.close()
     if args.csv:
         atomic_write_text(args.csv, table.frame.to_csv(index=False, float_format="%.9g"), force=args.force)
-    payload = {"study": table.name, "title": table.title, "rows": table.rows(), "notes": list(table.notes)}
-    emit(args, payload, table.to_text())
+    emit(args, table.rows(), _study_text(table), study=table.name, title=table.title, notes=list(table.notes))
     return 0

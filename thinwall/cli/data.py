@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 
-from thinwall.cli._common import add_common_options, emit, to_jsonable
+from thinwall.cli._common import TEXT_WIDTH, add_common_options, emit, to_jsonable
 
 __all__ = ["register"]
 
@@ -48,10 +48,18 @@ def _run_list(args) -> int:
     names = list_tables()
     records = [table_metadata(name) for name in names]
     rows = [[name, table_spec(name).kind + (" (synthetic)" if table_spec(name).synthetic else ""),
-             _clip(table_spec(name).short_source(), _SOURCE_WIDTH),
-             _clip(table_spec(name).description, _DESCRIPTION_WIDTH)]
-            for name in names]
-    emit(args, records, _format_rows(["name", "kind", "source", "description"], rows))
+             table_spec(name).short_source()] for name in names]
+    header = ["name", "kind", "source"]
+    # the source takes what the name and kind columns leave of the line; the description gets a
+    # line of its own under each entry (the full texts are in `data show` and --json)
+    used = sum(max(len(h), *(len(r[i]) for r in rows)) + 2 for i, h in enumerate(header[:2]))
+    for row in rows:
+        row[2] = _clip(row[2], TEXT_WIDTH - used)
+    lines = _format_rows(header, rows).splitlines()
+    text = lines[:2]
+    for line, name in zip(lines[2:], names):
+        text += [line, _clip("    " + table_spec(name).description, TEXT_WIDTH)]
+    emit(args, records, "\n".join(text))
     return 0
 
 
@@ -64,15 +72,17 @@ def _run_show(args) -> int:
         check_writable(args.csv, force=args.force)   # before any work
     if spec.kind == "table":
         frame, meta = load_table(args.name)
-        payload = {"name": args.name, "metadata": meta,
-                   "rows": frame.to_dict(orient="records")}
+        results = frame.to_dict(orient="records")
+        extra = {"metadata": meta}
         csv_text = frame.to_csv(index=False, lineterminator="\n")
         header = [f"{c} [{meta['units'][c]}]" for c in frame.columns]
         body = _format_rows(header, [[_fmt(v) for v in row]
                                      for row in frame.itertuples(index=False)])
     else:
         params, meta = load_parameters(args.name)
-        payload = {"name": args.name, "metadata": meta, "parameters": params}
+        # results: the flat rows the text shows; "parameters" keeps the nested set as loaded
+        # (lists and sections that the flat rows spell out key by key)
+        extra = {"metadata": meta, "parameters": params}
         if spec.entry_keys:
             # A set of entries (reported_values): one row per entry.
             header = ["entry", "value", "unit", "source", "note"]
@@ -96,13 +106,10 @@ def _run_show(args) -> int:
         atomic_write_text(args.csv, csv_text, force=args.force)
         if not args.json:
             text += f"\nwrote {args.csv}"
-    emit(args, to_jsonable(payload), text)
+    if spec.kind != "table":
+        results = [dict(zip(header, row)) for row in rows]
+    emit(args, results, text, **extra)
     return 0
-
-
-#: Width of the source column in ``data list`` (the full source is in ``show`` and ``--json``).
-_SOURCE_WIDTH = 48
-_DESCRIPTION_WIDTH = 64  # the full texts are in --json and `data show`
 
 
 def _clip(text: str, width: int) -> str:

@@ -17,7 +17,7 @@ import argparse
 
 from calibration_data.geometry import PROBING_LINE_Y_MM
 from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
-                                  positive_int)
+                                  positive_int, wrap)
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["register"]
@@ -138,15 +138,10 @@ def _positions(args):
 
 
 def _case(args, x_mm, *, need_frf: bool):
-    from forcecoef.scenario import load_scenario
-    from stiffness import build_map
+    from thinwall.api import sle_case
 
-    from sle_models.thesis import thesis_case
-
-    scenario = load_scenario(args.scenario)
-    stiffness = build_map(args.stiffness)
-    return thesis_case(x_mm, stiffness=stiffness, frf_source=args.frf_source if need_frf else None,
-                       frf_scaling=args.frf_scaling, y_mm=args.y_mm, scenario=scenario)
+    return sle_case(x_mm, stiffness=args.stiffness, scenario=args.scenario, frf_source=args.frf_source,
+                    frf_scaling=args.frf_scaling, y_mm=args.y_mm, need_frf=need_frf)
 
 
 def _needs_frf(models) -> bool:
@@ -181,39 +176,39 @@ def run_models(args) -> int:
     rows = [{"model": n, "requires": list(sle_model_spec(n).requires), "options": list(sle_model_spec(n).options),
              "summary": sle_model_spec(n).summary} for n in available_sle_models()]
     text = "\n".join(f"{r['model']:10} requires: {', '.join(r['requires']) or '-':22} {r['summary']}" for r in rows)
-    emit(args, {"models": rows}, text)
+    emit(args, rows, text)
     return 0
 
 
 def run_predict(args) -> int:
-    from sle_models import predict_sle, sle_model_spec
+    from sle_models import sle_model_spec
+    from thinwall.api import predict_sle
     from thinwall_base.outputs import atomic_write_text, check_writable
 
     spec = sle_model_spec(args.model)
     options = _model_options(args, spec.name)
     if args.csv:
         check_writable(args.csv, force=args.force)
-    case = _case(args, _positions(args), need_frf="frf" in spec.requires)
-    pred = predict_sle(spec.name, case, args.support_force, options=options)
+    result = predict_sle(spec.name, args.support_force, x_mm=_positions(args), stiffness=args.stiffness,
+                         scenario=args.scenario, frf_source=args.frf_source, frf_scaling=args.frf_scaling,
+                         y_mm=args.y_mm, options=options)
+    pred = result.prediction
     frame = pred.to_frame()[list(_PREDICT_COLUMNS)]
-    payload = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
-               "generating_force": pred.generating_force, "converged": pred.converged,
-               "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm,
-               "summary": pred.summary(), "points": frame.to_dict(orient="records")}
+    extra = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
+             "generating_force": pred.generating_force, "converged": pred.converged,
+             "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm, "summary": pred.summary()}
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
-        payload["csv"] = str(args.csv)
     lines = [f"{pred.model}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N",
              f"generating force: {pred.generating_force}",
              f"{'x_mm':>8}{'sle_mm':>10}{'Fc_N':>9}{'Fpeak_N':>9}{'k_N/mm':>10}{'push_mm':>9}"]
     for _, r in frame.iterrows():
         lines.append(f"{r.x_mm:8.1f}{r.sle_mm:10.4f}{r.cutting_force_N:9.1f}{r.peak_cutting_force_N:9.1f}"
                      f"{r.stiffness_N_per_mm:10.0f}{r.support_deflection_mm:9.4f}")
-    if not pred.converged:
-        lines.append("WARNING: the self-consistent depth did not converge everywhere")
+    lines += [f"WARNING: {w}" for w in result.warnings]
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, frame.to_dict(orient="records"), "\n".join(lines), warnings=result.warnings, **extra)
     return 0
 
 
@@ -245,7 +240,7 @@ def run_sweep(args) -> int:
               for c in ("mean", "rms", "max_abs")}
     unlimited = support_force_profile(spec.name, case, options=options)
     limited = support_force_profile(spec.name, case, force_limit_N=limit, options=options)
-    payload = {"model": spec.name, "force_limit_N": limit, "summary": summary.to_dict(orient="records"),
+    extra = {"model": spec.name, "force_limit_N": limit,
                "optimal_constant": {c: {"support_force_N": o.support_force_N, "limited": o.limited,
                                         "max_abs_sle_mm": float(abs(o.prediction.sle_mm).max()),
                                         "mean_sle_mm": float(o.prediction.sle_mm.mean())}
@@ -256,7 +251,6 @@ def run_sweep(args) -> int:
                                    "sle_mm": limited.prediction.sle_mm, "limited": limited.limited}}
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(sweep.frame()), force=args.force)
-        payload["csv"] = str(args.csv)
     lines = [f"{spec.name}: support-force sweep over {case.x_mm.size} positions",
              f"{'Fs_N':>7}{'push_min':>10}{'push_max':>10}{'Fc_max_N':>10}{'SLE_mean':>10}{'SLE_min':>10}"
              f"{'SLE_max':>10}{'decr_%':>8}"]
@@ -272,7 +266,7 @@ def run_sweep(args) -> int:
                  f"max |SLE| {abs(limited.prediction.sle_mm).max():.4f} mm")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, summary.to_dict(orient="records"), "\n".join(lines), **extra)
     return 0
 
 
@@ -287,7 +281,7 @@ def run_benchmark(args) -> int:
     case = _case(args, None, need_frf=_needs_frf(models))
     options = {m: _model_options(args, m) for m in models}
     result = bench(case, models=models, options={m: o for m, o in options.items() if o})
-    payload = result.to_json_payload()
+    payload = result.to_json_payload()   # {"validation", "forces_N", "results"}
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(result.points), force=args.force)
     overall = result.overall()
@@ -308,10 +302,11 @@ def run_benchmark(args) -> int:
             lines.append(f"  {r.model:10}{r.support_force_N:5.0f} N  D.2 {r.d2_max_error_mm:+.3f}  "
                          f"ours {r.max_signed_mm:+.4f} mm")
     for _, r in thesis_claims(result).iterrows():
-        lines.append(f"  [{r.validation}] {r.claim}: thesis {r.thesis}; ours {r.ours}")
+        lines.append(wrap(f"[{r.validation}] {r.claim}: thesis {r.thesis}; ours {r.ours}", indent="  ",
+                          subsequent="      "))
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, payload.pop("results"), "\n".join(lines), **payload)
     return 0
 
 
@@ -320,12 +315,11 @@ def run_reproduce(args) -> int:
 
     numbers, details = reproduce_peripheral_simulations(step_mm=args.step)
     configs = [c for c in numbers.columns if c not in ("quantity", "unit", "thesis")]
-    payload = {"configurations": {c: details[c]["description"] for c in configs},
-               "numbers": numbers.to_dict(orient="records")}
+    configurations = {c: details[c]["description"] for c in configs}
     lines = [f"{'quantity':44}{'unit':>5}{'thesis':>9}" + "".join(f"{c:>15}" for c in configs)]
     for _, r in numbers.iterrows():
         lines.append(f"{r.quantity:44}{r.unit:>5}{r.thesis:9.3f}" + "".join(f"{r[c]:15.4f}" for c in configs))
     for c in configs:
         lines.append(f"{c}: {details[c]['description']}")
-    emit(args, payload, "\n".join(lines))
+    emit(args, numbers.to_dict(orient="records"), "\n".join(lines), configurations=configurations)
     return 0
