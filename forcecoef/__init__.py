@@ -8,6 +8,7 @@ from forcecoef.averaging import (Baseline, SteadyWindow, TrialAverage, average_t
                                  revolution_average)
 from forcecoef.axes import DEFAULT_DYNO_AXES, DynoAxes, parse_dyno_axes
 from forcecoef.fit import CoefficientFit, FitDiagnostics, fit, fit_group
+from forcecoef.campaign import TrialTableFit, fit_trial_table
 from forcecoef.io import (Recording, read_csv_recording, read_dynoware, read_recording,
                           read_tdms)
 from forcecoef.synthetic import simulate_recording
@@ -24,4 +25,6 @@ __all__ += [
     "detect_steady_window", "given_window", "revolution_average", "average_trial",
     # coefficient fitting (forcecoef.fit) and synthetic recordings (forcecoef.synthetic)
     "CoefficientFit", "FitDiagnostics", "fit", "fit_group", "simulate_recording",
+    # the whole pipeline of a trial table (forcecoef.campaign)
+    "TrialTableFit", "fit_trial_table",
 ]

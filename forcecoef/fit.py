@@ -44,10 +44,16 @@ from forcecoef.model import CuttingCoefficients, average_force_matrices
 from thinwall_base.errors import FitError
 
 __all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "AXES", "COEFFICIENT_NAMES",
-           "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]
+           "COEFFICIENT_UNITS", "COEFFICIENT_KEY_UNITS", "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]
 
 AXES = ("Fx", "Fy", "Fz")
 COEFFICIENT_NAMES = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
+#: Unit of each coefficient as printed: cutting N/mm^2, edge N/mm.
+COEFFICIENT_UNITS = {"Ktc": "N/mm^2", "Krc": "N/mm^2", "Kac": "N/mm^2", "Kte": "N/mm",
+                     "Kre": "N/mm", "Kae": "N/mm"}
+#: ...and as written in keys and column names (``Ktc_N_per_mm2``).
+COEFFICIENT_KEY_UNITS = {name: {"N/mm^2": "N_per_mm2", "N/mm": "N_per_mm"}[unit]
+                         for name, unit in COEFFICIENT_UNITS.items()}
 #: R^2 below this flags an axis as not linear in feed.
 R2_WARNING = 0.95
 #: Significance of the quadratic term that flags curvature.
@@ -255,9 +261,25 @@ def _common_matrices(items, group):
     return A, B
 
 
-def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
-    from scipy import stats   # lazily: keeps `import forcecoef` light
+# Student's t from scipy.special, not scipy.stats: importing scipy.stats costs
+# about 1 s, most of a `thinwall fit` run (benchmarks/fit_process.py). These are
+# the functions scipy.stats.t.ppf and .sf evaluate, so the numbers are the same.
 
+def _student_t_quantile(q, dof):
+    """Quantile of Student's t with ``dof`` degrees of freedom at probability ``q``. [-]"""
+    from scipy.special import stdtrit
+
+    return stdtrit(dof, q)
+
+
+def _student_t_sf(t, dof):
+    """Upper tail probability P(T > t) of Student's t with ``dof`` degrees of freedom. [-]"""
+    from scipy.special import stdtr
+
+    return stdtr(dof, -np.asarray(t, dtype=float))
+
+
+def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
     nan6 = np.full((6, 6), np.nan)
     if dof < 1:
         ci = {name: (np.nan, np.nan) for name in COEFFICIENT_NAMES}
@@ -269,7 +291,7 @@ def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
     maps = (A_inv, B_inv)
     for (i, j), v in blocks.items():
         T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ (v * S) @ maps[j].T
-    t = stats.t.ppf(0.975, dof)
+    t = _student_t_quantile(0.975, dof)
     half = t * np.sqrt(np.clip(np.diag(T), 0.0, None))
     ci = {name: (float(v - h), float(v + h)) for name, v, h in zip(COEFFICIENT_NAMES, values, half)}
     return T, ci
@@ -287,8 +309,6 @@ def _r2(forces, residuals):
 
 
 def _curvature(feeds, forces, n_distinct):
-    from scipy import stats
-
     n = feeds.size
     p = np.full(3, np.nan)
     fraction = np.full(3, np.nan)
@@ -309,7 +329,7 @@ def _curvature(feeds, forces, n_distinct):
     with np.errstate(divide="ignore", invalid="ignore"):
         tstat = np.where(s2 > 0, beta[2] / np.sqrt(s2 * v22), np.inf * np.sign(beta[2]))
         fraction = np.where(scale > 0, departure / scale, np.nan)
-    p = 2.0 * stats.t.sf(np.abs(tstat), dof)
+    p = 2.0 * _student_t_sf(np.abs(tstat), dof)
     p = np.where(departure == 0, 1.0, p)
     return p, fraction
 

@@ -17,7 +17,7 @@ matplotlib.use("Agg")  # headless; set before anything imports pyplot
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-__all__ = ["new_figure", "render_png", "DPI", "REPORT_RC", "WALL_X_LABEL", "WALL_Y_LABEL", "contour_map",
+__all__ = ["new_figure", "render", "render_png", "DPI", "REPORT_RC", "WALL_X_LABEL", "WALL_Y_LABEL", "contour_map",
            "mark_points", "style_axes", "COLORS"]
 
 #: Resolution of the PNGs: enough to read a 7-inch figure, small enough to keep the
@@ -63,11 +63,16 @@ def style_axes(ax) -> None:
     ax.grid(True, alpha=0.3, linewidth=0.6)
 
 
+def render(fig, *, fmt: str = "png", dpi: int = DPI) -> bytes:
+    """``fig`` encoded as ``fmt`` (png, pdf, svg; the figure is left intact). [-]"""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=fmt, dpi=dpi)
+    return buffer.getvalue()
+
+
 def render_png(fig, dpi: int = DPI) -> bytes:
     """PNG bytes of ``fig`` (the figure is left intact; the caller drops it). [-]"""
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi)
-    return buffer.getvalue()
+    return render(fig, fmt="png", dpi=dpi)
 
 
 def contour_map(ax, x_mm, y_mm, values, *, label: str, levels: int = 14, log: bool = False):

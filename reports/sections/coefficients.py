@@ -16,107 +16,65 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from reports.coefficient_figure import coefficient_fit_figure
 from reports.content import ReportFigure, ReportTable, SectionResult
 from reports.context import require
-from reports.figures import COLORS, new_figure
 from reports.sections import section_title
 from reports.thesis import table_source
 
 __all__ = ["build", "fit_shipped_recordings"]
 
 KEY = "coefficients"
-_NAMES = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
 _TRUTH_COLUMNS = {"Ktc": "Ktc_N_per_mm2", "Krc": "Krc_N_per_mm2", "Kac": "Kac_N_per_mm2",
                   "Kte": "Kte_N_per_mm", "Kre": "Kre_N_per_mm", "Kae": "Kae_N_per_mm"}
-_UNITS = {"Ktc": "N/mm^2", "Krc": "N/mm^2", "Kac": "N/mm^2", "Kte": "N/mm", "Kre": "N/mm", "Kae": "N/mm"}
 
 
 def fit_shipped_recordings(context):
-    """Fits of the shipped trial table: (fits, averages), the pipeline of ``thinwall fit --example``."""
+    """The fit of the shipped trial table (a ``forcecoef.TrialTableFit``), as ``thinwall fit --example``."""
     import calibration_data
 
-    read_trial_table, read_recording, average_trial, fit = require(
-        "forcecoef", "read_trial_table", "read_recording", "average_trial", "fit")
-
-    def run():
-        table = calibration_data.recordings_path() / "trials.csv"
-        trials = read_trial_table(table)
-        averages = [average_trial(trial, read_recording(trial.file)[0]) for trial in trials]
-        return fit(averages), averages
-
-    return context.memo("coefficients:fit", run)
+    fit_trial_table = require("forcecoef", "fit_trial_table")
+    return context.memo("coefficients:fit", lambda: fit_trial_table(
+        calibration_data.recordings_path() / "trials.csv"))
 
 
-def _figure(fits):
-    n = len(fits)
-    ncols = 2 if n > 1 else 1
-    nrows = (n + ncols - 1) // ncols
-    fig, axes = new_figure(nrows, ncols, width_in=8.0, height_in=2.9 * nrows, sharex=True)
-    for ax, result in zip(axes.flat, fits):
-        d = result.diagnostics
-        feeds = np.asarray(d.feeds_mm_per_tooth)
-        line_c = np.linspace(0.0, feeds.max() * 1.05, 50)
-        for i, (axis, color) in enumerate(zip(("Fx", "Fy", "Fz"), COLORS)):
-            ax.plot(feeds, d.mean_forces_N[:, i], "o", color=color, markersize=4)
-            ax.plot(line_c, d.intercept_N[i] + d.slope_N_per_mm[i] * line_c, "-", color=color,
-                    linewidth=1.0)
-        ax.axhline(0.0, color="black", linewidth=0.5)
-        ax.set_title(f"{result.rpm:g} rpm (group {result.group})")
-        ax.set_xlabel("feed per tooth c [mm]")
-        ax.set_ylabel("mean force on the tool [N]")
-    for ax in list(axes.flat)[n:]:
-        ax.set_visible(False)
-    from matplotlib.lines import Line2D
-
-    handles = [Line2D([], [], color=c, marker="o", markersize=4, label=f"{axis}: recording means (o), fitted line")
-               for axis, c in zip(("Fx", "Fy", "Fz"), COLORS)]
-    fig.legend(handles=handles, loc="outside upper center", ncol=3)
-    return fig
+def _coefficient_table(result, truth):
+    frame = result.to_frame().rename(columns={"value": "fitted"}).drop(columns="group")
+    true = []
+    for rpm, name in zip(frame["rpm"], frame["coefficient"]):
+        match = truth[truth["rpm"] == rpm] if rpm is not None else truth.iloc[0:0]
+        true.append(float(match[_TRUTH_COLUMNS[name]].iloc[0]) if len(match) else float("nan"))
+    true = np.array(true)
+    frame["table_3_3"] = true
+    frame["error"] = frame["fitted"] - true
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frame["error_pct"] = np.where(true != 0, 100.0 * frame["error"] / np.abs(true), np.nan)
+    frame["truth_in_ci95"] = [bool(lo <= t <= hi) if np.isfinite(t) else None
+                              for lo, hi, t in zip(frame["ci95_low"], frame["ci95_high"], true)]
+    return frame
 
 
-def _coefficient_table(fits, truth):
-    rows = []
-    for result in fits:
-        coeffs = result.coefficients.as_dict()
-        ci = result.diagnostics.ci95
-        match = truth[truth["rpm"] == result.rpm] if result.rpm is not None else truth.iloc[0:0]
-        for name in _NAMES:
-            true = float(match[_TRUTH_COLUMNS[name]].iloc[0]) if len(match) else float("nan")
-            value = float(coeffs[name])
-            low, high = ci.get(name, (float("nan"), float("nan")))
-            rows.append({"rpm": result.rpm, "coefficient": name, "unit": _UNITS[name], "fitted": value,
-                         "ci95_low": low, "ci95_high": high, "table_3_3": true,
-                         "error": value - true,
-                         "error_pct": 100.0 * (value - true) / abs(true) if true else float("nan"),
-                         "truth_in_ci95": bool(low <= true <= high) if np.isfinite(true) else None})
-    return pd.DataFrame(rows)
-
-
-def _trial_table(fits):
-    rows = []
-    for result in fits:
-        d = result.diagnostics
-        for k, file in enumerate(d.files):
-            window = d.windows_s[k]
-            rows.append({"rpm": result.rpm, "file": file.rsplit("/", 1)[-1],
-                         "feed_mm_per_tooth": d.feeds_mm_per_tooth[k],
-                         "Fx_mean_N": d.mean_forces_N[k, 0], "Fy_mean_N": d.mean_forces_N[k, 1],
-                         "Fz_mean_N": d.mean_forces_N[k, 2], "Fx_residual_N": d.residuals_N[k, 0],
-                         "Fy_residual_N": d.residuals_N[k, 1], "Fz_residual_N": d.residuals_N[k, 2],
-                         "window_start_s": window[0], "window_end_s": window[1],
-                         "revolutions": d.revolutions[k]})
-    return pd.DataFrame(rows)
+def _trial_table(result):
+    frame = result.trials_frame()
+    frame["file"] = [f.rsplit("/", 1)[-1] for f in frame["file"]]
+    axes = ("Fx", "Fy", "Fz")
+    frame = frame.rename(columns={f"{kind}_{a}_N": f"{a}_{kind}_N" for a in axes
+                                  for kind in ("mean", "residual")})
+    return frame[["rpm", "file", "feed_mm_per_tooth"] + [f"{a}_mean_N" for a in axes]
+                 + [f"{a}_residual_N" for a in axes]
+                 + ["window_start_s", "window_end_s", "revolutions"]]
 
 
 def build(context) -> SectionResult:
     """Fit the shipped recordings, plot Fig 3.3, compare with Table 3.3."""
     import calibration_data
 
-    fits, _averages = fit_shipped_recordings(context)
+    result = fit_shipped_recordings(context)
+    fits = result.fits
     meta = calibration_data.table_metadata("example_recordings")
     truth, _ = calibration_data.load_table("coefficients_face")
-    coefficients = _coefficient_table(fits, truth)
-    warnings = [w for result in fits for w in result.warnings]
+    coefficients = _coefficient_table(result, truth)
+    warnings = list(result.warnings)
     label = "SYNTHETIC recordings" if meta["synthetic"] else "recordings"
     source = (f"{label} calibration_data/recordings/trials.csv ({meta['source']}); "
               f"truth {table_source('coefficients_face')}")
@@ -130,7 +88,7 @@ def build(context) -> SectionResult:
         ReportTable(name="fit_quality", frame=r2, digits=7,
                     caption="Linearity of the mean forces in feed per spindle speed (R^2 per axis) and "
                             "the fit's warnings", source=source),
-        ReportTable(name="trial_averages", frame=_trial_table(fits),
+        ReportTable(name="trial_averages", frame=_trial_table(result),
                     caption="Whole-revolution mean force on the tool of every trial, its residual from "
                             "the fitted line and the averaging window", source=source),
     )
@@ -156,7 +114,7 @@ def build(context) -> SectionResult:
         "warnings": warnings,
     }
     figure = ReportFigure(
-        name="fig_3_3_coefficient_fits", figure=_figure(fits), source=source,
+        name="fig_3_3_coefficient_fits", figure=coefficient_fit_figure(fits), source=source,
         caption="Whole-revolution mean forces on the tool against feed per tooth, one panel per spindle "
                 "speed, with the least-squares lines whose slopes and intercepts give Kc and Ke (like "
                 "thesis Fig 3.3, which shows 1300 rpm)")

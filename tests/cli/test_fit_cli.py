@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 from pathlib import Path
 
@@ -15,8 +16,10 @@ from thinwall.cli import main
 
 matplotlib.use("Agg")
 
-# the shared data sit beside the checkout (../shared), as in CI
-REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
+# the shared data sit beside the checkout (../shared), as in CI; THINWALL_SHARED names
+# another place (a worktree of the checkout)
+REAL = Path(os.environ.get("THINWALL_SHARED", Path(__file__).resolve().parents[3] / "shared")) \
+    / "data" / "dynoware-slot-6000rpm"
 COEFFICIENTS = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
 HEADER = ("file,rpm,feed_mm_per_tooth,axial_depth_mm,radial_depth_mm,milling,flutes,diameter_mm,"
           "helix_deg")
@@ -42,23 +45,31 @@ def example_json():
 
 
 def test_example_json_has_the_documented_shape(example_json):
-    assert set(example_json) == {"groups"}
-    groups = example_json["groups"]
+    assert set(example_json) == {"results", "trials", "warnings", "inputs"}
+    groups = example_json["results"]
     assert [g["group"] for g in groups] == ["1300", "2300", "3300", "4300"]
+    assert example_json["warnings"] == []
+    assert example_json["inputs"]["example"] is True
+    assert example_json["inputs"]["trials"].endswith("trials.csv")
     frame, _ = calibration_data.load_table("coefficients_face")
     for group, row in zip(groups, frame.itertuples(index=False)):
         assert group["rpm"] == row.rpm
-        assert set(COEFFICIENTS) <= set(group) and set(group["r2"]) == {"Fx", "Fy", "Fz"}
-        assert set(group["ci95"]) == set(COEFFICIENTS)
-        assert group["Ktc"] == pytest.approx(row.Ktc_N_per_mm2, rel=0.01)   # the 1 % target
-        assert group["Krc"] == pytest.approx(row.Krc_N_per_mm2, rel=0.01)
-        assert group["Kac"] == pytest.approx(row.Kac_N_per_mm2, rel=0.01)
-        assert group["warnings"] == []
-        assert len(group["trials"]) == 4
-        trial = group["trials"][0]
+        for name in COEFFICIENTS:
+            unit = "N_per_mm2" if name.endswith("c") else "N_per_mm"
+            low, high = group[f"{name}_ci95_{unit}"]
+            assert low <= group[f"{name}_{unit}"] <= high
+        assert {f"r2_{axis}" for axis in ("Fx", "Fy", "Fz")} <= set(group)
+        assert group["Ktc_N_per_mm2"] == pytest.approx(row.Ktc_N_per_mm2, rel=0.01)   # the 1 % target
+        assert group["Krc_N_per_mm2"] == pytest.approx(row.Krc_N_per_mm2, rel=0.01)
+        assert group["Kac_N_per_mm2"] == pytest.approx(row.Kac_N_per_mm2, rel=0.01)
+        assert group["n_trials"] == 4
+        trials = [t for t in example_json["trials"] if t["group"] == group["group"]]
+        assert len(trials) == 4
+        trial = trials[0]
         assert trial["file"].startswith("slot_n") and trial["window"] == "auto"
         assert trial["baseline"] == "air before and after" and trial["dyno_axes"] == "+y,-x,-z"
         assert trial["revolutions"] >= 16
+        assert trial["window_end_s"] > trial["window_start_s"]
 
 
 def test_example_text_is_a_coefficient_table(capsys):
@@ -99,7 +110,7 @@ def test_bad_options(capsys, options, message):
 def test_out_folder_and_plot_are_written_and_never_overwritten(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, out, _ = run(capsys, "--example", "--out", "res", "--plot", "fit.png", "--json")
-    assert code == 0 and json.loads(out)["groups"]
+    assert code == 0 and json.loads(out)["results"]
     assert sorted(p.name for p in (tmp_path / "res").iterdir()) == [
         "coefficients.csv", "coefficients.json", "fit.png"]
     assert (tmp_path / "fit.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -170,10 +181,11 @@ def test_group_and_window_columns(tmp_path, capsys):
     table = copy_example(tmp_path, rows=rows, header=header)
     code, out, _ = run(capsys, str(table), "--json")
     assert code == 0
-    (group,) = json.loads(out)["groups"]
+    payload = json.loads(out)
+    (group,) = payload["results"]
     assert group["group"] == "slow" and group["rpm"] == 1300
-    assert all(t["window"] == "given" and t["revolutions"] == 12 for t in group["trials"])
-    assert group["Ktc"] == pytest.approx(834.0, rel=0.01)   # Table 3.3, 1300 rpm
+    assert all(t["window"] == "given" and t["revolutions"] == 12 for t in payload["trials"])
+    assert group["Ktc_N_per_mm2"] == pytest.approx(834.0, rel=0.01)   # Table 3.3, 1300 rpm
 
 
 def test_dyno_axes_option_is_the_default_for_rows_without_one(tmp_path, capsys):
@@ -183,14 +195,14 @@ def test_dyno_axes_option_is_the_default_for_rows_without_one(tmp_path, capsys):
     table = copy_example(tmp_path, rows=rows)
     code, out, _ = run(capsys, str(table), "--json")
     assert code == 0
-    wrong = json.loads(out)["groups"][0]
+    wrong = json.loads(out)["results"][0]
     # the default -x,-y,-z swaps feed and normal force on this turned dynamometer: the
     # "Ktc" is the true Krc and the "Krc" a negative (unphysical) -Ktc
-    assert wrong["Ktc"] == pytest.approx(103.67, rel=0.02) and wrong["Krc"] < -800
+    assert wrong["Ktc_N_per_mm2"] == pytest.approx(103.67, rel=0.02) and wrong["Krc_N_per_mm2"] < -800
     code, out, _ = run(capsys, str(table), "--json", "--dyno-axes", "-x,-y,-z")
-    assert json.loads(out)["groups"][0] == wrong          # the default, spelled out
+    assert json.loads(out)["results"][0] == wrong          # the default, spelled out
     code, out, _ = run(capsys, str(table), "--json", "--dyno-axes", "+y,-x,-z")
-    assert json.loads(out)["groups"][0]["Ktc"] == pytest.approx(834.0, rel=0.01)
+    assert json.loads(out)["results"][0]["Ktc_N_per_mm2"] == pytest.approx(834.0, rel=0.01)
 
 
 @pytest.mark.skipif(not REAL.is_dir(), reason="shared real DynoWare exports absent")
@@ -202,34 +214,27 @@ def test_real_data_warnings_reach_text_json_and_plot(tmp_path, capsys):
     code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z")
     assert code == 0 and "warnings:\n  - group 6000: Fx: R^2 = 0.8" in out
     code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z", "--json")
-    (group,) = json.loads(out)["groups"]
-    assert group["r2"]["Fx"] < 0.95 and group["r2"]["Fz"] < 0.95 and group["r2"]["Fy"] > 0.99
-    assert len(group["warnings"]) >= 2
-    assert [t["revolutions"] for t in group["trials"]] == [96] * 5
-    assert [t["window_s"][0] for t in group["trials"]] == pytest.approx([8.02, 5.02, 3.02, 2.02, 2.02])
+    payload = json.loads(out)
+    (group,) = payload["results"]
+    assert group["r2_Fx"] < 0.95 and group["r2_Fz"] < 0.95 and group["r2_Fy"] > 0.99
+    assert len(payload["warnings"]) >= 2
+    assert [t["revolutions"] for t in payload["trials"]] == [96] * 5
+    assert [t["window_start_s"] for t in payload["trials"]] == pytest.approx(
+        [8.02, 5.02, 3.02, 2.02, 2.02])
 
-    from forcecoef.averaging import average_trial
-    from forcecoef.fit import fit
-    from forcecoef.io import read_recording
-    from forcecoef.trials import read_trial_table
-    from thinwall.cli.fit import plot_figure
+    # --plot draws the report's coefficient figure, warnings included
+    from forcecoef import fit_trial_table
+    from reports.coefficient_figure import coefficient_fit_figure
 
-    trials = read_trial_table(table, dyno_axes="+y,+x,-z")
-    results = fit([average_trial(t, read_recording(t.file)[0]) for t in trials])
-    fig = plot_figure(results)
-    try:
-        title = fig._suptitle.get_text()
-        assert "WARNING: group 6000: Fx: R^2" in title and "WARNING: group 6000: Fz: R^2" in title
-        assert [ax.get_xlabel() for ax in fig.axes] == ["feed per tooth c [mm]"] * 3
-        assert [ax.get_ylabel() for ax in fig.axes] == ["mean Fx [N]", "mean Fy [N]", "mean Fz [N]"]
-        legend = fig.axes[2].get_legend().get_texts()[0].get_text()
-        assert legend.startswith("6000: R$^2$ = 0.7")
-        xs, ys = fig.axes[1].lines[0].get_data()
-        np.testing.assert_allclose(xs, [0.025, 0.05, 0.075, 0.1, 0.125])
-    finally:
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
+    fig = coefficient_fit_figure(fit_trial_table(table, dyno_axes="+y,+x,-z"))
+    title = fig._suptitle.get_text()
+    assert "WARNING: group 6000: Fx: R^2" in title and "WARNING: group 6000: Fz: R^2" in title
+    (ax,) = [a for a in fig.axes if a.get_visible()]
+    assert ax.get_xlabel() == "feed per tooth c [mm]" and ax.get_ylabel().endswith("[N]")
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend[2].startswith("Fz: R$^2$ = 0.7")
+    xs, ys = ax.lines[2].get_data()                     # Fy means
+    np.testing.assert_allclose(xs, [0.025, 0.05, 0.075, 0.1, 0.125])
 
 
 def test_rate_option_for_csv_without_time(tmp_path, capsys):
@@ -255,5 +260,6 @@ def test_rate_option_for_csv_without_time(tmp_path, capsys):
     assert code == 2 and "no time column" in err and "--rate" in err
     code, out, _ = run(capsys, str(table), "--json", "--channels", "AFx,AFy,AFz", "--rate", "5000")
     assert code == 0
-    group = json.loads(out)["groups"][0]
-    assert group["Ktc"] == pytest.approx(834.0, rel=1e-3) and group["Kte"] == pytest.approx(21.78, rel=1e-2)
+    group = json.loads(out)["results"][0]
+    assert group["Ktc_N_per_mm2"] == pytest.approx(834.0, rel=1e-3)
+    assert group["Kte_N_per_mm"] == pytest.approx(21.78, rel=1e-2)

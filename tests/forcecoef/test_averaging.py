@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,9 @@ from forcecoef.trials import Trial
 from thinwall_base.errors import InputFileError
 
 # the shared data sit beside the checkout (../shared), as in CI
-REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
+# THINWALL_SHARED names another place of the shared data (a worktree of the checkout)
+REAL = Path(os.environ.get("THINWALL_SHARED", Path(__file__).resolve().parents[3] / "shared")) \
+    / "data" / "dynoware-slot-6000rpm"
 
 # Thesis Table 3.3, 1300 rpm row, and the cut of its trials (3-flute D12, helix 35, 2 mm slot);
 # hard-coded so these tests do not depend on calibration_data.

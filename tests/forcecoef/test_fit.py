@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 from dataclasses import replace
 from pathlib import Path
 
@@ -24,7 +25,9 @@ from thinwall_base.errors import FitError
 
 ROOT = Path(__file__).resolve().parents[2]
 # the shared data sit beside the checkout (../shared), as in CI
-REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
+# THINWALL_SHARED names another place of the shared data (a worktree of the checkout)
+REAL = Path(os.environ.get("THINWALL_SHARED", Path(__file__).resolve().parents[3] / "shared")) \
+    / "data" / "dynoware-slot-6000rpm"
 FEEDS = (0.05, 0.10, 0.15, 0.20)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -16,8 +17,10 @@ from forcecoef.io import (CLIP_MIN_RUN, Recording, detect_format, format_dynowar
 from forcecoef.trials import read_trial_table
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-# the shared data sit beside the checkout (../shared), as in CI
-REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
+# the shared data sit beside the checkout (../shared), as in CI; THINWALL_SHARED names
+# another place (a worktree of the checkout)
+REAL = Path(os.environ.get("THINWALL_SHARED", Path(__file__).resolve().parents[3] / "shared")) \
+    / "data" / "dynoware-slot-6000rpm"
 REAL_FILES = {300: 8.0, 600: 5.0, 900: 3.0, 1200: 2.0, 1500: 2.0}   # feed speed -> start [s]
 needs_real = pytest.mark.skipif(not REAL.is_dir(), reason="shared real DynoWare exports absent")
 

@@ -20,13 +20,10 @@ import sys
 from pathlib import Path
 
 from thinwall.cli._common import add_common_options, emit, to_jsonable
-from thinwall_base.errors import FitError, InvalidParameterError, OutputExistsError
+from thinwall_base.errors import InvalidParameterError, OutputExistsError
 
-__all__ = ["register", "run", "build_payload", "format_table", "coefficients_csv", "plot_figure",
-           "render_plot"]
+__all__ = ["register", "run", "build_payload", "format_table", "coefficients_csv"]
 
-_UNITS = {"Ktc": "N/mm^2", "Krc": "N/mm^2", "Kac": "N/mm^2", "Kte": "N/mm", "Kre": "N/mm",
-          "Kae": "N/mm"}
 _PLOT_FORMATS = (".png", ".pdf", ".svg")
 
 
@@ -111,42 +108,51 @@ def _check_outputs(args):
     return plot, out
 
 
-def run(args) -> int:
+def _progress():
+    """A tqdm bar over the recordings on a terminal; nothing (and no tqdm import) otherwise."""
+    if not sys.stderr.isatty():
+        return None
     from tqdm import tqdm
 
-    from forcecoef.averaging import average_trial
+    return lambda trials: tqdm(trials, desc="thinwall fit: reading", unit="file", file=sys.stderr,
+                               leave=False)
+
+
+def run(args) -> int:
     from forcecoef.axes import parse_dyno_axes
-    from forcecoef.fit import fit
-    from forcecoef.io import parse_channels, read_recording
-    from forcecoef.trials import read_trial_table
+    from forcecoef.campaign import fit_trial_table
+    from forcecoef.io import parse_channels
 
     table = _trials_path(args)
     axes = parse_dyno_axes(args.dyno_axes) if args.dyno_axes is not None else None
     channels = parse_channels(args.channels)
     rate = _rate(args.rate)
     plot, out = _check_outputs(args)
-    trials = read_trial_table(table, dyno_axes=axes)
-    averages = []
-    for trial in tqdm(trials, desc="thinwall fit: reading", unit="file", file=sys.stderr,
-                      disable=None, leave=False):
-        recording, _ = read_recording(trial.file, channels=channels, rate_Hz=rate)
-        averages.append(average_trial(trial, recording))
-    try:
-        results = fit(averages)
-    except FitError as exc:   # name the trial table: the group errors cannot
-        raise FitError(f"{table}: {exc}") from None
-    payload = build_payload(results, table)
-    text = format_table(results, len(trials), table)
-    figure = {}
-    if plot is not None:
-        figure[plot] = render_plot(results, fmt=plot.suffix.lower().lstrip("."))
-    png = render_plot(results, fmt="png") if out is not None else None
-    _write(args, plot, out, figure, png, payload, results)
+    result = fit_trial_table(table, dyno_axes=axes, channels=channels, rate_Hz=rate,
+                             progress=_progress())
+    payload = build_payload(result, inputs=_inputs(args, table, channels, rate))
+    text = format_table(result)
+    figure, png = {}, None
+    if plot is not None or out is not None:
+        # the report's own figure (reports is below thinwall on the ladder); matplotlib
+        # is imported only when a figure is asked for
+        from reports.coefficient_figure import render_coefficient_fit_figure
+
+        if plot is not None:
+            figure[plot] = render_coefficient_fit_figure(result, fmt=plot.suffix.lower().lstrip("."))
+        if out is not None:
+            png = render_coefficient_fit_figure(result, fmt="png")
+    _write(args, plot, out, figure, png, payload, result)
     emit(args, payload, text)
     return 0
 
 
-def _write(args, plot, out, figure, png, payload, results):
+def _inputs(args, table, channels, rate) -> dict:
+    return {"trials": str(args.trials) if args.trials else str(table), "example": bool(args.example),
+            "dyno_axes": args.dyno_axes, "channels": channels, "rate_Hz": rate}
+
+
+def _write(args, plot, out, figure, png, payload, result):
     from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, new_output_dir
 
     if out is not None:
@@ -154,7 +160,7 @@ def _write(args, plot, out, figure, png, payload, results):
         try:
             atomic_write_text(tmp / "coefficients.json",
                               json.dumps(to_jsonable(payload), indent=2) + "\n")
-            atomic_write_text(tmp / "coefficients.csv", coefficients_csv(results))
+            atomic_write_text(tmp / "coefficients.csv", coefficients_csv(result))
             atomic_write_bytes(tmp / "fit.png", png)
             publish()
         except BaseException:
@@ -173,38 +179,18 @@ def _relative(file, table: Path) -> str:
         return str(file)
 
 
-def build_payload(results, table: Path) -> dict:
-    """The ``--json`` document: ``{"groups": [...]}``, coefficients in N/mm^2 and N/mm."""
-    from forcecoef.fit import AXES
+def build_payload(result, *, inputs: dict) -> dict:
+    """The ``--json`` document: ``{"results", "trials", "warnings", "inputs"}``.
 
-    groups = []
-    for result in results:
-        c, d = result
-        entry = {"group": result.group, "rpm": d.rpm}
-        entry.update(c.as_dict())
-        entry["r2"] = dict(zip(AXES, d.r2))
-        entry["ci95"] = {name: list(bounds) for name, bounds in d.ci95.items()}
-        entry["warnings"] = list(d.warnings)
-        entry["units"] = dict(_UNITS)
-        entry["slope_N_per_mm"] = dict(zip(AXES, d.slope_N_per_mm))
-        entry["intercept_N"] = dict(zip(AXES, d.intercept_N))
-        entry["curvature_p"] = dict(zip(AXES, d.curvature_p))
-        trials = []
-        for k, (file, average) in enumerate(zip(d.files, d.trials)):
-            trials.append({
-                "file": _relative(file, table),
-                "feed_mm_per_tooth": d.feeds_mm_per_tooth[k],
-                "mean_force_N": dict(zip(AXES, d.mean_forces_N[k])),
-                "residual_N": dict(zip(AXES, d.residuals_N[k])),
-                "window_s": list(d.windows_s[k]),
-                "revolutions": d.revolutions[k],
-                "window": average.window.method,
-                "baseline": average.baseline.kind,
-                "dyno_axes": average.dyno_axes,
-            })
-        entry["trials"] = trials
-        groups.append(entry)
-    return {"groups": groups}
+    ``results`` holds one record per group with the units in the keys
+    (``Ktc_N_per_mm2``, ``Ktc_ci95_N_per_mm2`` = [low, high], ``r2_Fx``, ...);
+    ``trials`` one record per recording (file relative to the trial table).
+    """
+    trials = result.trial_records()
+    for record in trials:
+        record["file"] = _relative(record["file"], result.table)
+    return {"results": result.group_records(), "trials": trials,
+            "warnings": list(result.warnings), "inputs": inputs}
 
 
 def _cell(value, low, high) -> str:
@@ -216,20 +202,22 @@ def _cell(value, low, high) -> str:
     return f"{value:.{decimals}f} +- {half:.{decimals}f}"
 
 
-def format_table(results, n_trials: int, table: Path) -> str:
+def format_table(result) -> str:
     """Human output: coefficients (rows) by group (columns) with 95 % half-widths, R^2, warnings."""
-    from forcecoef.fit import AXES, COEFFICIENT_NAMES
+    from forcecoef.fit import AXES, COEFFICIENT_NAMES, COEFFICIENT_UNITS
 
-    head = [f"thinwall fit: {n_trials} trials in {len(results)} group(s) from {table}",
+    results = result.fits
+    head = [f"thinwall fit: {len(result.trials)} trials in {len(results)} group(s) from "
+            f"{result.table}",
             "Mean force on the tool (tool frame) over whole revolutions, regressed on feed per "
             "group: Kc from the slopes, Ke from the intercepts; +- is the 95 % interval "
             "half-width.", ""]
-    labels = [f"{name} [{_UNITS[name]}]" for name in COEFFICIENT_NAMES]
+    labels = [f"{name} [{COEFFICIENT_UNITS[name]}]" for name in COEFFICIENT_NAMES]
     labels += [f"R^2 {axis}" for axis in AXES] + ["trials", "feeds [mm/tooth]",
                                                   "revolutions averaged"]
     columns = []
-    for result in results:
-        c, d = result
+    for group in results:
+        c, d = group
         values = c.as_dict()
         cells = [_cell(values[n], *d.ci95[n]) for n in COEFFICIENT_NAMES]
         cells += [f"{v:.5f}" if math.isfinite(v) else "n/a" for v in d.r2]
@@ -238,100 +226,36 @@ def format_table(results, n_trials: int, table: Path) -> str:
                   f"{d.feeds_mm_per_tooth.min():g}-{d.feeds_mm_per_tooth.max():g}",
                   f"{min(d.revolutions)}-{max(d.revolutions)} ({'/'.join(methods)})"]
         title = f"{d.rpm:g} rpm" if d.rpm is not None else "mixed rpm"
-        title = title if result.group == f"{d.rpm:g}" else f"{result.group} ({title})"
+        title = title if group.group == f"{d.rpm:g}" else f"{group.group} ({title})"
         columns.append([title] + cells)
     width0 = max(len(s) for s in labels + ["group"])
     widths = [max(len(s) for s in col) for col in columns]
     lines = ["  ".join(["group".ljust(width0)] + [col[0].rjust(w) for col, w in zip(columns, widths)])]
     for i, label in enumerate(labels, start=1):
         lines.append("  ".join([label.ljust(width0)] + [col[i].rjust(w) for col, w in zip(columns, widths)]))
-    warnings = [w for r in results for w in r.warnings]
+    warnings = result.warnings
     tail = ["", "warnings:" if warnings else "warnings: none"] + [f"  - {w}" for w in warnings]
     return "\n".join(head + lines + tail)
 
 
-def coefficients_csv(results) -> str:
+def coefficients_csv(result) -> str:
     """One row per group: coefficients, 95 % bounds, R^2, warnings."""
-    from forcecoef.fit import AXES, COEFFICIENT_NAMES
+    from forcecoef.fit import AXES, COEFFICIENT_KEY_UNITS, COEFFICIENT_NAMES
 
-    suffix = {"N/mm^2": "N_per_mm2", "N/mm": "N_per_mm"}
     header = ["group", "rpm"]
     for name in COEFFICIENT_NAMES:
-        unit = suffix[_UNITS[name]]
+        unit = COEFFICIENT_KEY_UNITS[name]
         header += [f"{name}_{unit}", f"{name}_ci95_low_{unit}", f"{name}_ci95_high_{unit}"]
     header += [f"r2_{axis}" for axis in AXES] + ["n_trials", "warnings"]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
-    for result in results:
-        c, d = result
+    for group in result.fits:
+        c, d = group
         values = c.as_dict()
-        row = [result.group, "" if d.rpm is None else f"{d.rpm:g}"]
+        row = [group.group, "" if d.rpm is None else f"{d.rpm:g}"]
         for name in COEFFICIENT_NAMES:
             row += [repr(float(values[name])), repr(d.ci95[name][0]), repr(d.ci95[name][1])]
         row += [repr(float(v)) for v in d.r2] + [len(d.files), "; ".join(d.warnings)]
         writer.writerow(row)
     return buffer.getvalue()
-
-
-# ----------------------------------------------------------------------------- plot
-
-def render_plot(results, *, fmt: str = "png") -> bytes:
-    """The figure of :func:`plot_figure`, encoded (png, pdf or svg)."""
-    import matplotlib.pyplot as plt
-
-    fig = plot_figure(results)
-    try:
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format=fmt, dpi=110)
-        return buffer.getvalue()
-    finally:
-        plt.close(fig)
-
-
-def plot_figure(results):
-    """Mean force vs feed per tool-frame axis with the fitted lines (thesis Fig 3.3).
-
-    One panel per axis, one colour per group, R^2 in the legends; the
-    warnings are printed under the title. Returns the matplotlib figure.
-    """
-    import textwrap
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    from forcecoef.fit import AXES
-
-    warnings = [w for r in results for w in r.warnings]
-    fig, panels = plt.subplots(1, 3, figsize=(13.0, 4.6 + 0.22 * len(warnings)), sharex=True)
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, result in enumerate(results):
-        _, d = result
-        colour = colours[k % len(colours)]
-        feeds = d.feeds_mm_per_tooth
-        line = np.linspace(0.0, feeds.max() * 1.05, 50)
-        for axis, panel in enumerate(panels):
-            panel.plot(feeds, d.mean_forces_N[:, axis], "o", color=colour)
-            label = f"{result.group}: R$^2$ = {d.r2[axis]:.4f}" if np.isfinite(d.r2[axis]) \
-                else f"{result.group}"
-            panel.plot(line, d.intercept_N[axis] + d.slope_N_per_mm[axis] * line, "-",
-                       color=colour, label=label)
-    for axis, panel in enumerate(panels):
-        panel.set_title(f"{AXES[axis]} on the tool (tool frame)")
-        panel.set_xlabel("feed per tooth c [mm]")
-        panel.set_ylabel(f"mean {AXES[axis]} [N]")
-        panel.axhline(0.0, color="0.6", linewidth=0.6)
-        panel.grid(True, alpha=0.3)
-        panel.legend(fontsize=7)
-    title = "Whole-revolution mean force vs feed with least-squares lines (cf. thesis Fig 3.3)"
-    if warnings:
-        wrapped = [textwrap.shorten(w, 150) for w in warnings]
-        fig.suptitle(title + "\nWARNING: " + "\nWARNING: ".join(wrapped), fontsize=9,
-                     color="darkred", ha="left", x=0.01)
-    else:
-        fig.suptitle(title + "\nlinearity check passed: no warnings", fontsize=9)
-    fig.tight_layout()
-    return fig
