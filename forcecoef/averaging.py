@@ -78,6 +78,10 @@ __all__ = [
     "PLATEAU_SEARCH_FRACTION",
     "AIR_BAND_FRACTION",
     "AIR_LEVEL_FRACTION",
+    "MIN_SAMPLES_PER_TOOTH",
+    "WARN_SAMPLES_PER_TOOTH",
+    "check_sampling",
+    "air_window_baseline",
 ]
 
 #: Tolerances in units of the noise of one-revolution means.
@@ -91,6 +95,14 @@ AIR_BAND_FRACTION = 0.002
 AIR_LEVEL_FRACTION = 0.10
 #: First, generous pass of the plateau search (relative to the plateau level).
 PLATEAU_SEARCH_FRACTION = 0.05
+#: Fewest samples per tooth period accepted: below two the tooth-passing frequency
+#: lies above the Nyquist frequency and aliases to a slow oscillation, which a whole
+#: number of revolutions no longer cancels (the averages then depend on where the
+#: samples fall, not on the force).
+MIN_SAMPLES_PER_TOOTH = 2.0
+#: Below this many samples per tooth period a warning: the tooth-passing harmonics up
+#: to the fifth alias (a cutting force has many; a slot's is a train of pulses).
+WARN_SAMPLES_PER_TOOTH = 10.0
 #: Grid points per revolution of the moving mean.
 _GRID_PER_REV = 16
 _TWO_PI = 2.0 * np.pi
@@ -160,7 +172,8 @@ class Baseline:
     Parameters
     ----------
     kind : str
-        ``"air before and after"``, ``"air before"``, ``"air after"`` or ``"none"``.
+        ``"air before and after"``, ``"air before"``, ``"air after"`` (detected),
+        ``"given air window"``, ``"given offsets"`` (trial table) or ``"none"``.
     level_N : ndarray, shape (3,)
         Offset at ``reference_s``. [N]
     slope_N_per_s : ndarray, shape (3,)
@@ -225,7 +238,7 @@ class TrialAverage:
     tool : Tool
     cut : Cut
     dyno_axes : str
-        Mapping used, e.g. ``"+y,+x,-z"``.
+        Mapping used, e.g. ``"+y,+x,+z"``.
     window : SteadyWindow
     baseline : Baseline
         Offset/drift removed (dynamometer frame).
@@ -233,6 +246,8 @@ class TrialAverage:
         Mean Fx, Fy, Fz on the tool over the window. [N]
     revolution_means_N : ndarray, shape (revolutions, 3)
         Mean of each revolution, on the tool. [N]
+    warnings : tuple of str
+        Data-quality warnings of this recording (e.g. a low sampling rate).
     """
 
     file: str
@@ -244,6 +259,7 @@ class TrialAverage:
     baseline: Baseline
     mean_force_N: np.ndarray
     revolution_means_N: np.ndarray
+    warnings: tuple[str, ...] = ()
 
     def __post_init__(self):
         for name in ("mean_force_N", "revolution_means_N"):
@@ -469,19 +485,87 @@ def revolution_average(recording: Recording, window: SteadyWindow,
     return per_rev.mean(axis=0), per_rev
 
 
+def check_sampling(recording: Recording, *, rpm: float, flutes: int) -> tuple[str, ...]:
+    """Refuse a recording sampled too slowly for whole-revolution averages; warn near it.
+
+    Returns
+    -------
+    tuple of str
+        A warning when the rate gives fewer than :data:`WARN_SAMPLES_PER_TOOTH`
+        samples per tooth period (empty otherwise).
+
+    Raises
+    ------
+    InputFileError
+        Fewer than :data:`MIN_SAMPLES_PER_TOOTH` samples per tooth period.
+    """
+    tooth_Hz = rpm / 60.0 * flutes
+    per_tooth = recording.sample_rate_Hz / tooth_Hz
+    where = (f"{recording.source}: {recording.sample_rate_Hz:.6g} Hz sampling gives "
+             f"{per_tooth:.3g} samples per tooth period ({flutes} flutes at {rpm:g} rpm: "
+             f"{tooth_Hz:.6g} Hz tooth passing)")
+    if per_tooth < MIN_SAMPLES_PER_TOOTH:
+        raise InputFileError(
+            f"{where}; whole-revolution averages need at least {MIN_SAMPLES_PER_TOOTH:g} "
+            f"(at least {MIN_SAMPLES_PER_TOOTH * tooth_Hz:.6g} Hz): below it the tooth-passing "
+            f"force aliases to a slow oscillation that whole revolutions do not cancel")
+    if per_tooth < WARN_SAMPLES_PER_TOOTH:
+        return (f"{where}, fewer than {WARN_SAMPLES_PER_TOOTH:g}: the tooth-passing harmonics "
+                f"alias and the mean may depend on where the samples fall; record at "
+                f"{WARN_SAMPLES_PER_TOOTH * tooth_Hz:.6g} Hz or more",)
+    return ()
+
+
+def air_window_baseline(recording: Recording, *, start_s: float, end_s: float) -> Baseline:
+    """Zero offset from a given stretch of air cutting (no drift). [N]
+
+    Raises
+    ------
+    InputFileError
+        The stretch reaches outside the recording or holds fewer than two samples.
+    """
+    t0, t1 = float(recording.time_s[0]), float(recording.time_s[-1])
+    slack = 0.5 * recording.sample_interval_s
+    if not (t0 - slack <= start_s < end_s <= t1 + slack) or \
+            end_s - start_s < recording.sample_interval_s:
+        raise InputFileError(
+            f"{recording.source}: air window {start_s:.6g}-{end_s:.6g} s is not a stretch of "
+            f"the recording ({t0:.6g}-{t1:.6g} s) of at least two samples")
+    start, end = max(start_s, t0), min(end_s, t1)
+    level = interval_means(recording.time_s, recording.forces_N, [start], [end])[0]
+    return Baseline(kind="given air window", level_N=level, reference_s=0.5 * (start + end),
+                    segments_s=((float(start), float(end)),))
+
+
+def _baseline(trial, recording: Recording) -> Baseline:
+    """The trial table's offsets or air window, else the air cutting detected."""
+    if trial.offset_N is not None:
+        return Baseline(kind="given offsets", level_N=trial.offset_N)
+    if trial.air_s is not None:
+        return air_window_baseline(recording, start_s=trial.air_s[0], end_s=trial.air_s[1])
+    return estimate_baseline(recording, rpm=trial.cut.rpm)
+
+
 def average_trial(trial, recording: Recording) -> TrialAverage:
     """Whole-revolution mean force on the tool (tool frame) of one trial.
 
     Parameters
     ----------
     trial : forcecoef.trials.Trial
-        Tool, cut, window (or None for automatic), axis mapping, group.
+        Tool, cut, window (or None for automatic), axis mapping, group, and
+        optionally the zero offsets or an air window of the recording.
     recording : Recording
         The trial's recording.
+
+    Raises
+    ------
+    InputFileError
+        Too short, sampled too slowly (:func:`check_sampling`), no steady window.
     """
     rpm = trial.cut.rpm
     _check_length(recording, rpm, 1.0, "one spindle revolution")
-    baseline = estimate_baseline(recording, rpm=rpm)
+    warnings = check_sampling(recording, rpm=rpm, flutes=trial.tool.flutes)
+    baseline = _baseline(trial, recording)
     if trial.start_s is None and trial.end_s is None:
         window = detect_steady_window(recording, rpm=rpm, baseline=baseline)
     else:
@@ -490,4 +574,5 @@ def average_trial(trial, recording: Recording) -> TrialAverage:
     per_rev_tool = trial.dyno_axes.to_tool(per_rev)
     return TrialAverage(file=str(trial.file), group=trial.group, tool=trial.tool, cut=trial.cut,
                         dyno_axes=str(trial.dyno_axes), window=window, baseline=baseline,
-                        mean_force_N=per_rev_tool.mean(axis=0), revolution_means_N=per_rev_tool)
+                        mean_force_N=per_rev_tool.mean(axis=0), revolution_means_N=per_rev_tool,
+                        warnings=warnings)

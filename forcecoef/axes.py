@@ -9,14 +9,24 @@ measures it::
     "-x,-y,-z"   dynamometer axes coincide with the tool frame; it measures
                  the force on the workpiece, the negative of the force on the
                  tool (the default)
-    "+y,+x,-z"   dynamometer X measures the normal (tool Y) force and Y the
+    "+y,+x,+z"   dynamometer X measures the normal (tool Y) force and Y the
                  feed (tool X) force, e.g. the real DynoWare exports in
                  ``shared/data/dynoware-slot-6000rpm``
+
+Handedness: the dynamometer frame and the tool frame are both right-handed,
+and the force on the tool is minus the force on the workpiece, so a mapping
+of a real set-up is minus a proper rotation: its signed permutation matrix
+has determinant -1 (``-x,-y,-z``, ``+y,+x,+z``, ``-y,-x,+z``, ``+y,-x,-z``,
+...). A mapping with determinant +1 (``+y,+x,-z``, ``x,y,z``) is a
+reflection that no right-handed dynamometer produces: one axis sign is
+probably wrong, and a wrong Z sign flips Kac and Kae.
+:func:`handedness_warning` says so; the fit reports it unless the channels
+were inverted on purpose (``allow_reflected_axes``).
 
 Each entry is an optional sign (``+`` when omitted) and one of ``x``, ``y``,
 ``z`` (case-insensitive); the three letters must be a permutation of x, y, z.
 Entries may be separated by commas, semicolons or spaces, or not at all
-(``+y+x-z``), which keeps a ``dyno_axes`` cell of a CSV table unquoted.
+(``+y+x+z``), which keeps a ``dyno_axes`` cell of a CSV table unquoted.
 """
 
 from __future__ import annotations
@@ -28,7 +38,7 @@ import numpy as np
 
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["DynoAxes", "DEFAULT_DYNO_AXES", "parse_dyno_axes"]
+__all__ = ["DynoAxes", "DEFAULT_DYNO_AXES", "parse_dyno_axes", "handedness_warning"]
 
 _LETTERS = ("x", "y", "z")
 
@@ -68,6 +78,16 @@ class DynoAxes:
         matrix[np.arange(3), list(self.channel)] = self.sign
         return matrix
 
+    @property
+    def determinant(self) -> float:
+        """Determinant of :attr:`matrix`: -1 for a real (right-handed) set-up, +1 for a reflection. [-]"""
+        return float(round(np.linalg.det(self.matrix)))
+
+    @property
+    def is_reflection(self) -> bool:
+        """True when no right-handed dynamometer gives this mapping (determinant +1)."""
+        return self.determinant > 0
+
     def to_tool(self, forces_N) -> np.ndarray:
         """Force on the tool in the tool frame from dynamometer channels.
 
@@ -96,7 +116,10 @@ class DynoAxes:
 
 
 def parse_dyno_axes(text: str, *, option: str = "--dyno-axes") -> DynoAxes:
-    """Parse ``"+y,+x,-z"`` into :class:`DynoAxes`; errors name ``option``.
+    """Parse ``"+y,+x,+z"`` into :class:`DynoAxes`; errors name ``option``.
+
+    A reflection (determinant +1) is parsed (a dynamometer's channels may be
+    inverted on purpose); :func:`handedness_warning` names it.
 
     Parameters
     ----------
@@ -131,3 +154,13 @@ def parse_dyno_axes(text: str, *, option: str = "--dyno-axes") -> DynoAxes:
 
 #: Dynamometer aligned with the tool frame, measuring the force on the workpiece.
 DEFAULT_DYNO_AXES = parse_dyno_axes("-x,-y,-z")
+
+
+def handedness_warning(axes: DynoAxes) -> str | None:
+    """The warning for a reflected mapping (module docstring), or None for a valid one."""
+    if not axes.is_reflection:
+        return None
+    return (f"dyno_axes {axes}: a reflection (determinant +1), which no right-handed dynamometer "
+            f"gives: one axis sign is probably wrong; it flips Kac and Kae (a valid mapping has "
+            f"determinant -1, e.g. -x,-y,-z or +y,+x,+z); pass --allow-reflected-axes if the "
+            f"channels were inverted on purpose")

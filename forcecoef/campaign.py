@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
 from forcecoef.averaging import TrialAverage, average_trial
-from forcecoef.axes import DynoAxes
+from forcecoef.axes import DynoAxes, handedness_warning, parse_dyno_axes
 from forcecoef.fit import (AXES, COEFFICIENT_KEY_UNITS, COEFFICIENT_NAMES, COEFFICIENT_UNITS,
                            CoefficientFit, fit)
 from forcecoef.io import parse_channels, read_recording
@@ -41,12 +41,15 @@ class TrialTableFit:
     fits : tuple of CoefficientFit
         One per group (sorted by spindle speed, then name): coefficients,
         95 % intervals, R^2, residuals, windows and the group's warnings.
+    table_warnings : tuple of str
+        Warnings about the table as a whole (e.g. a reflected axis mapping).
     """
 
     table: Path
     trials: tuple[Trial, ...]
     averages: tuple[TrialAverage, ...]
     fits: tuple[CoefficientFit, ...]
+    table_warnings: tuple[str, ...] = ()
 
     def __iter__(self) -> Iterator[CoefficientFit]:
         return iter(self.fits)
@@ -56,8 +59,8 @@ class TrialTableFit:
 
     @property
     def warnings(self) -> tuple[str, ...]:
-        """Every group's warnings, in group order (empty when none)."""
-        return tuple(w for result in self.fits for w in result.warnings)
+        """The table's warnings, then every group's, in group order (empty when none)."""
+        return self.table_warnings + tuple(w for result in self.fits for w in result.warnings)
 
     def __repr__(self) -> str:
         groups = ", ".join(
@@ -146,7 +149,7 @@ class TrialTableFit:
 
 
 def fit_trial_table(path, *, dyno_axes: DynoAxes | str | None = None, channels=None,
-                    rate_Hz: float | None = None,
+                    rate_Hz: float | None = None, allow_reflected_axes: bool = False,
                     progress: Callable[[Iterable[Trial]], Iterable[Trial]] | None = None
                     ) -> TrialTableFit:
     """Fit the cutting-force coefficients of every group of a trial table.
@@ -161,6 +164,9 @@ def fit_trial_table(path, *, dyno_axes: DynoAxes | str | None = None, channels=N
         Names of the force channels in the recordings (default Fx, Fy, Fz).
     rate_Hz : float, optional
         Sampling rate of recordings without a time axis. [Hz]
+    allow_reflected_axes : bool
+        Accept a reflected mapping (determinant +1, :mod:`forcecoef.axes`)
+        without a warning: for channels inverted on purpose.
     progress : callable, optional
         Wraps the iterable of trials while they are read (e.g. ``tqdm``).
 
@@ -186,4 +192,15 @@ def fit_trial_table(path, *, dyno_axes: DynoAxes | str | None = None, channels=N
         fits = fit(averages)
     except FitError as exc:   # name the trial table: the group errors cannot
         raise FitError(f"{table}: {exc}") from None
-    return TrialTableFit(table=table, trials=trials, averages=tuple(averages), fits=fits)
+    return TrialTableFit(table=table, trials=trials, averages=tuple(averages), fits=fits,
+                         table_warnings=() if allow_reflected_axes else _handedness(trials))
+
+
+def _handedness(trials) -> tuple[str, ...]:
+    """One warning per reflected mapping, naming the rows that use it."""
+    rows: dict[str, list[str]] = {}
+    for trial in trials:
+        if handedness_warning(trial.dyno_axes) is not None:
+            rows.setdefault(str(trial.dyno_axes), []).append(str(trial.line))
+    return tuple(f"{handedness_warning(parse_dyno_axes(axes))} (trial-table line(s) "
+                 f"{', '.join(lines)})" for axes, lines in rows.items())

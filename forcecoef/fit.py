@@ -41,6 +41,7 @@ import numpy as np
 
 from forcecoef.averaging import TrialAverage
 from forcecoef.model import CuttingCoefficients, average_force_matrices
+from forcecoef.plausibility import coefficient_warnings, dimension_warnings
 from thinwall_base.errors import FitError
 
 __all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "AXES", "COEFFICIENT_NAMES",
@@ -234,6 +235,7 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
     r2 = _r2(forces, residuals)
     curvature_p, curvature_fraction = _curvature(feeds, forces, distinct.size)
     warnings = _warnings(group, r2, curvature_p, curvature_fraction, distinct.size, items)
+    warnings += _quality_warnings(group, items, B_inv, coefficients, ci95)
     rpms = {a.cut.rpm for a in items}
     diagnostics = FitDiagnostics(
         group=group, rpm=rpms.pop() if len(rpms) == 1 else None,
@@ -332,6 +334,34 @@ def _curvature(feeds, forces, n_distinct):
     p = 2.0 * _student_t_sf(np.abs(tstat), dof)
     p = np.where(departure == 0, 1.0, p)
     return p, fraction
+
+
+def _quality_warnings(group, items, B_inv, coefficients, ci95):
+    """Recording, baseline and plausibility warnings of a group (forcecoef.plausibility)."""
+    from pathlib import Path
+
+    out = []
+    for a in items:
+        out += [f"group {group}: {w}" for w in a.warnings]
+    bare = [Path(a.file).name for a in items if a.baseline.kind == "none"]
+    if bare:
+        # an offset adds a constant to every trial's mean: the intercepts move, the
+        # slopes do not, so Kc is unbiased and Ke moves by B^-1 @ offset
+        bias = np.abs(B_inv).max(axis=1)
+        out.append(f"group {group}: no zero offset removed in {', '.join(bare)} (no air cutting "
+                   f"found; give air_start_s/air_end_s or offset_x_N/offset_y_N/offset_z_N in "
+                   f"the trial table): Ke is biased by any dynamometer offset, a 1 N offset "
+                   f"moves Kte, Kre, Kae by up to {bias[0]:.3g}, {bias[1]:.3g}, {bias[2]:.3g} "
+                   f"N/mm (Kc is not affected)")
+    dims = []
+    for a in items:
+        dims += [w for w in dimension_warnings(
+            diameter_mm=a.tool.diameter_mm, axial_depth_mm=a.cut.axial_depth_mm,
+            radial_depth_mm=a.cut.radial_depth_mm, feed_mm_per_tooth=a.cut.feed_mm_per_tooth)
+            if w not in dims]
+    out += [f"group {group}: {w}" for w in dims]
+    out += coefficient_warnings(group, coefficients.as_dict(), ci95)
+    return tuple(out)
 
 
 def _warnings(group, r2, curvature_p, curvature_fraction, n_distinct, items):

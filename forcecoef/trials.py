@@ -18,9 +18,18 @@ start_s, end_s      s         optional steady window (absolute recording time);
                               empty: detected automatically
 group                         optional; trials fitted together (default: rpm)
 dyno_axes                     optional signed dynamometer axes behind tool X, Y,
-                              Z (``+y,+x,-z``); default ``--dyno-axes``
+                              Z (``+y,+x,+z``); default ``--dyno-axes``
 corner_radius_mm    mm        optional corner radius (default 0)
+air_start_s,        s         optional air-cutting stretch (absolute recording
+air_end_s                     time) whose mean is the zero offset removed
+offset_x_N,         N         optional measured zero offsets of dynamometer
+offset_y_N,                   channels X, Y, Z (all three), removed from the
+offset_z_N                    recording
 ==================  ========  ==================================================
+
+Without an air window or offsets the offset is estimated from air cutting
+detected at the start and/or end of the recording; without air cutting it
+is not removed, and the fit warns how much a 1 N offset moves Ke.
 
 Cut and tool values are checked by :class:`forcecoef.model.Tool` and
 :class:`forcecoef.model.Cut`; every error names the table, the line and the
@@ -42,8 +51,10 @@ __all__ = ["Trial", "read_trial_table", "TRIAL_COLUMNS", "REQUIRED_TRIAL_COLUMNS
 
 REQUIRED_TRIAL_COLUMNS = ("file", "rpm", "feed_mm_per_tooth", "axial_depth_mm", "radial_depth_mm",
                           "milling", "flutes", "diameter_mm", "helix_deg")
+OFFSET_COLUMNS = ("offset_x_N", "offset_y_N", "offset_z_N")
 TRIAL_COLUMNS = REQUIRED_TRIAL_COLUMNS + ("start_s", "end_s", "group", "dyno_axes",
-                                          "corner_radius_mm")
+                                          "corner_radius_mm", "air_start_s", "air_end_s") \
+    + OFFSET_COLUMNS
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -66,6 +77,10 @@ class Trial:
         Dynamometer channel behind each tool-frame axis.
     start_s, end_s : float or None
         Steady window in absolute recording time; None: detect it. [s]
+    air_s : (float, float) or None
+        Air-cutting stretch whose mean is the zero offset; None: detect. [s]
+    offset_N : (float, float, float) or None
+        Measured zero offsets of dynamometer channels X, Y, Z. [N]
     """
 
     file: Path
@@ -76,6 +91,8 @@ class Trial:
     dyno_axes: DynoAxes = DEFAULT_DYNO_AXES
     start_s: float | None = None
     end_s: float | None = None
+    air_s: tuple[float, float] | None = None
+    offset_N: tuple[float, float, float] | None = None
 
     def __post_init__(self):
         if self.start_s is not None and self.end_s is not None and not self.end_s > self.start_s:
@@ -198,4 +215,28 @@ def _trial(cells, path, line, default_axes) -> Trial:
         raise InputFileError(f"{where}, column 'file': {name} not found (looked for {file})")
     group = cells.get("group", "") or f"{cut.rpm:g}"
     return Trial(file=file, line=line, tool=tool, cut=cut, group=group, dyno_axes=axes,
-                 start_s=start, end_s=end)
+                 start_s=start, end_s=end, air_s=_air(cells, path, line),
+                 offset_N=_offsets(cells, path, line))
+
+
+def _air(cells, path, line):
+    start = _number(cells, "air_start_s", path, line, optional=True)
+    end = _number(cells, "air_end_s", path, line, optional=True)
+    if start is None and end is None:
+        return None
+    if start is None or end is None or not end > start:
+        raise InputFileError(f"{path}: line {line}: air_start_s and air_end_s must both be "
+                             f"given, air_end_s after air_start_s")
+    return (start, end)
+
+
+def _offsets(cells, path, line):
+    values = [_number(cells, c, path, line, optional=True) for c in OFFSET_COLUMNS]
+    if all(v is None for v in values):
+        return None
+    if any(v is None for v in values):
+        raise InputFileError(f"{path}: line {line}: give all three of {', '.join(OFFSET_COLUMNS)} "
+                             f"or none")
+    if cells.get("air_start_s", "") or cells.get("air_end_s", ""):
+        raise InputFileError(f"{path}: line {line}: give offsets or an air window, not both")
+    return tuple(values)

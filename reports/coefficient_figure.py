@@ -22,20 +22,27 @@ _AXES = ("Fx", "Fy", "Fz")
 _TITLE = "Whole-revolution mean force vs feed with least-squares lines (cf. thesis Fig 3.3)"
 
 
-def coefficient_fit_figure(fits):
+def coefficient_fit_figure(fits, *, warnings=None):
     """The figure of the fitted groups.
 
     Parameters
     ----------
     fits : iterable of forcecoef.fit.CoefficientFit
         The groups (a :class:`forcecoef.campaign.TrialTableFit` iterates as them).
+    warnings : sequence of str, optional
+        Shown under the title; default: the ``warnings`` of ``fits`` if it has
+        them (a TrialTableFit: table and group warnings), else the groups'.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    if warnings is None:
+        warnings = getattr(fits, "warnings", None)
     fits = tuple(fits)
-    warnings = [w for result in fits for w in result.warnings]
+    if warnings is None:
+        warnings = [w for result in fits for w in result.warnings]
+    warnings = list(warnings)
     n = len(fits)
     ncols = 2 if n > 1 else 1
     nrows = (n + ncols - 1) // ncols
@@ -71,9 +78,9 @@ def coefficient_fit_figure(fits):
     return fig
 
 
-def render_coefficient_fit_figure(fits, *, fmt: str = "png", dpi: int = DPI) -> bytes:
+def render_coefficient_fit_figure(fits, *, warnings=None, fmt: str = "png", dpi: int = DPI) -> bytes:
     """:func:`coefficient_fit_figure` encoded as png, pdf or svg, in the report's fonts."""
     import matplotlib
 
     with matplotlib.rc_context(REPORT_RC):
-        return render(coefficient_fit_figure(fits), fmt=fmt, dpi=dpi)
+        return render(coefficient_fit_figure(fits, warnings=warnings), fmt=fmt, dpi=dpi)

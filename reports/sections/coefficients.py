@@ -114,7 +114,7 @@ def build(context) -> SectionResult:
         "warnings": warnings,
     }
     figure = ReportFigure(
-        name="fig_3_3_coefficient_fits", figure=coefficient_fit_figure(fits), source=source,
+        name="fig_3_3_coefficient_fits", figure=coefficient_fit_figure(result), source=source,
         caption="Whole-revolution mean forces on the tool against feed per tooth, one panel per spindle "
                 "speed, with the least-squares lines whose slopes and intercepts give Kc and Ke (like "
                 "thesis Fig 3.3, which shows 1300 rpm)")

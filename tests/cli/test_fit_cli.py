@@ -211,13 +211,19 @@ def test_real_data_warnings_reach_text_json_and_plot(tmp_path, capsys):
             for v in (300, 600, 900, 1200, 1500)]
     table = tmp_path / "real.csv"
     table.write_text(HEADER + "\n" + "\n".join(rows) + "\n")
-    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z")
+    # +y,+x,+z: the dynamometer X measures the normal force (a valid mapping, issue 11)
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,+z")
     assert code == 0 and "warnings:\n  - group 6000: Fx: R^2 = 0.8" in out
-    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z", "--json")
+    assert "reflection" not in out and "no zero offset removed" in out   # no air in these files
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z")
+    assert code == 0 and "warnings:\n  - dyno_axes +y,+x,-z: a reflection" in out
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,-z", "--allow-reflected-axes")
+    assert code == 0 and "reflection" not in out
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,+z", "--json")
     payload = json.loads(out)
     (group,) = payload["results"]
     assert group["r2_Fx"] < 0.95 and group["r2_Fz"] < 0.95 and group["r2_Fy"] > 0.99
-    assert len(payload["warnings"]) >= 2
+    assert len(payload["warnings"]) >= 3 and payload["inputs"]["dyno_axes"] == "+y,+x,+z"
     assert [t["revolutions"] for t in payload["trials"]] == [96] * 5
     assert [t["window_start_s"] for t in payload["trials"]] == pytest.approx(
         [8.02, 5.02, 3.02, 2.02, 2.02])
@@ -226,7 +232,7 @@ def test_real_data_warnings_reach_text_json_and_plot(tmp_path, capsys):
     from forcecoef import fit_trial_table
     from reports.coefficient_figure import coefficient_fit_figure
 
-    fig = coefficient_fit_figure(fit_trial_table(table, dyno_axes="+y,+x,-z"))
+    fig = coefficient_fit_figure(fit_trial_table(table, dyno_axes="+y,+x,+z"))
     title = fig._suptitle.get_text()
     assert "WARNING: group 6000: Fx: R^2" in title and "WARNING: group 6000: Fz: R^2" in title
     (ax,) = [a for a in fig.axes if a.get_visible()]

@@ -63,3 +63,15 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, argv, messag
     assert code == 2 and out == ""
     assert message in err and err.count("\n") == 1
     assert not target.exists()
+
+
+def test_a_diameter_in_metres_is_named(capsys):
+    code, out, _ = run(capsys, "--flutes", "3", "--diameter", "0.02", "--helix", "30", "--feed", "0.1",
+                       "--rpm", "4300", "--axial-depth", "2", "--radial-depth", "0.01", "--ktc", "800",
+                       "--krc", "300")
+    assert code == 0
+    assert out.splitlines()[-1] == ("warning: diameter 0.02 mm is below 0.5 mm: it looks like metres; "
+                                    "give millimetres unless this is micro-milling (0.02 m = 20 mm)")
+    code, out, _ = run(capsys, "--scenario", "scenario_peripheral")
+    assert code == 0 and "warning" not in out
+

@@ -196,7 +196,7 @@ def real_fit():
         cut = Cut(feed_mm_per_tooth=feed_speed / 6000 / 2, axial_depth_mm=3.0, radial_depth_mm=25.0,
                   rpm=6000.0)
         trial = Trial(file=REAL / f"6-n6000f{feed_speed}ap3ae25.csv", line=2, tool=tool, cut=cut,
-                      group="6000", dyno_axes=parse_dyno_axes("+y,+x,-z"))
+                      group="6000", dyno_axes=parse_dyno_axes("+y,+x,+z"))
         averages.append(average_trial(trial, read_recording(trial.file)[0]))
     return averages
 
@@ -207,7 +207,8 @@ def test_real_dynoware_fit_reports_its_poor_linearity(real_fit):
     assert d.r2[0] < R2_WARNING and d.r2[2] < R2_WARNING and d.r2[1] > 0.99
     assert any(w.startswith("group 6000: Fx: R^2 = 0.8") for w in d.warnings)
     assert any(w.startswith("group 6000: Fz: R^2 = 0.7") for w in d.warnings)
-    # +y,+x,-z: dynamometer X is the normal (tool Y) force; it gives positive Ktc and Krc
+    # +y,+x,+z: dynamometer X is the normal (tool Y) force, Y the feed force, Z the axis (a
+    # valid, determinant -1 mapping; issue 11); it gives positive Ktc and Krc
     # (tangential force opposing the rotation, radial force pushing the tool out), which
     # the default -x,-y,-z would make negative
     assert 850 < c.ktc < 1070 and c.krc > 0 and c.kte > 0 and c.kre > 0

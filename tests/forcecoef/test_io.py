@@ -464,7 +464,8 @@ def test_recording_is_frozen_and_read_only():
 
 @pytest.mark.parametrize("text, matrix", [
     ("-x,-y,-z", [[-1, 0, 0], [0, -1, 0], [0, 0, -1]]),
-    ("+y,+x,-z", [[0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+    ("+y,+x,+z", [[0, 1, 0], [1, 0, 0], [0, 0, 1]]),
+    ("+y,+x,-z", [[0, 1, 0], [1, 0, 0], [0, 0, -1]]),   # a reflection: parsed, the fit warns
     ("+y -x -z", [[0, 1, 0], [-1, 0, 0], [0, 0, -1]]),
     ("Z;x;-Y", [[0, 0, 1], [1, 0, 0], [0, -1, 0]]),
 ])
@@ -508,12 +509,12 @@ def trial_table(tmp_path, rows, header=TRIAL_HEADER, files=("a.csv", "b.csv")):
 def test_trial_table_reads_rows_groups_and_axes(tmp_path):
     path = trial_table(tmp_path, [
         "a.csv,1300,0.05,2,12,down,3,12,35,,,,",
-        "b.csv,1300,0.1,2,12,Down,3,12,-35,,,slow,\"+y,+x,-z\"",
+        "b.csv,1300,0.1,2,12,Down,3,12,-35,,,slow,\"+y,+x,+z\"",
     ], header=TRIAL_HEADER + ",start_s,end_s,group,dyno_axes")
     first, second = read_trial_table(path, dyno_axes="+y -x -z")
     assert first.file == tmp_path / "a.csv" and first.line == 2
     assert first.group == "1300" and str(first.dyno_axes) == "+y,-x,-z"   # default from the option
-    assert second.group == "slow" and str(second.dyno_axes) == "+y,+x,-z"  # the row overrides it
+    assert second.group == "slow" and str(second.dyno_axes) == "+y,+x,+z"  # the row overrides it
     assert second.cut.milling == "down" and second.tool.helix_deg == -35
     assert first.start_s is None and first.end_s is None
 

@@ -48,6 +48,10 @@ def register(subparsers) -> None:
                         "force on the tool (default -x,-y,-z: dynamometer aligned with the tool "
                         "frame, measuring the force on the workpiece); a trial-table dyno_axes "
                         "value overrides it")
+    parser.add_argument("--allow-reflected-axes", action="store_true",
+                        help="accept a --dyno-axes/dyno_axes mapping that is a reflection "
+                        "(determinant +1, e.g. +y,+x,-z) without a warning: only for channels "
+                        "inverted on purpose")
     parser.add_argument("--channels", metavar="CX,CY,CZ",
                         help="names of the force channels (dynamometer X, Y, Z) in the "
                         "recordings, e.g. AFx,AFy,AFz (default Fx, Fy, Fz in any usual spelling)")
@@ -129,7 +133,7 @@ def run(args) -> int:
     rate = _rate(args.rate)
     plot, out = _check_outputs(args)
     result = fit_trial_table(table, dyno_axes=axes, channels=channels, rate_Hz=rate,
-                             progress=_progress())
+                             allow_reflected_axes=args.allow_reflected_axes, progress=_progress())
     payload = build_payload(result, inputs=_inputs(args, table, channels, rate))
     text = format_table(result)
     figure, png = {}, None
@@ -149,7 +153,8 @@ def run(args) -> int:
 
 def _inputs(args, table, channels, rate) -> dict:
     return {"trials": str(args.trials) if args.trials else str(table), "example": bool(args.example),
-            "dyno_axes": args.dyno_axes, "channels": channels, "rate_Hz": rate}
+            "dyno_axes": args.dyno_axes, "allow_reflected_axes": args.allow_reflected_axes,
+            "channels": channels, "rate_Hz": rate}
 
 
 def _write(args, plot, out, figure, png, payload, result):

@@ -104,6 +104,7 @@ def _history_csv(history) -> str:
 
 def run(args) -> int:
     from forcecoef.model import average_forces, simulate_forces
+    from forcecoef.plausibility import dimension_warnings
     from thinwall_base.outputs import atomic_write_text, check_writable
 
     tool, cut, coefficients = build_inputs(args)
@@ -133,6 +134,13 @@ def run(args) -> int:
                  f"{payload['power_W']['mean']:.1f} W")
     if args.csv:
         lines.append(f"wrote {args.csv}")
+    # a diameter of 0.02 "mm" is a 20 mm tool given in metres: say so (issue 11)
+    warnings = dimension_warnings(diameter_mm=tool.diameter_mm, axial_depth_mm=cut.axial_depth_mm,
+                                  radial_depth_mm=cut.radial_depth_mm,
+                                  feed_mm_per_tooth=cut.feed_mm_per_tooth)
+    if warnings:
+        payload["warnings"] = list(warnings)
+        lines += [f"warning: {w}" for w in warnings]
     emit(args, payload, "\n".join(lines))
     return 0
 
