@@ -141,6 +141,25 @@ class TrialTableFit:
                 records.append(record)
         return records
 
+    def feed_models(self) -> list[dict]:
+        """Linear vs Kienzle (AIC) and quadratic (F-test) per group and axis (:mod:`forcecoef.curved`).
+
+        One dict per group and axis: ``group``, ``axis``, ``aic_linear``,
+        ``aic_kienzle``, ``kienzle_m``, ``kienzle_a``, ``quadratic_F``,
+        ``quadratic_p``, ``preferred``. Reports only: the coefficients stay linear.
+        """
+        from forcecoef.curved import compare_feed_models
+
+        records = []
+        for result in self.fits:
+            for c in compare_feed_models(result.diagnostics):
+                records.append({"group": result.group, "axis": c.axis, "n_trials": c.n,
+                                "aic_linear": c.aic_linear, "aic_kienzle": c.aic_kienzle,
+                                "kienzle_m": c.kienzle_m, "kienzle_a": c.kienzle_a,
+                                "quadratic_F": c.quadratic_F, "quadratic_p": c.quadratic_p,
+                                "preferred": c.preferred})
+        return records
+
     def trials_frame(self):
         """:meth:`trial_records` as a pandas DataFrame."""
         import pandas as pd

@@ -269,3 +269,19 @@ def test_rate_option_for_csv_without_time(tmp_path, capsys):
     group = json.loads(out)["results"][0]
     assert group["Ktc_N_per_mm2"] == pytest.approx(834.0, rel=1e-3)
     assert group["Kte_N_per_mm"] == pytest.approx(21.78, rel=1e-2)
+
+
+@pytest.mark.skipif(not REAL.is_dir(), reason="shared real DynoWare exports absent")
+def test_curved_option_reports_the_models_of_the_real_set(tmp_path, capsys):
+    rows = [f"{REAL / f'6-n6000f{v}ap3ae25.csv'},6000,{v / 12000},3,25,down,2,25,30"
+            for v in (300, 600, 900, 1200, 1500)]
+    table = tmp_path / "real.csv"
+    table.write_text(HEADER + "\n" + "\n".join(rows) + "\n")
+    code, out, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,+z", "--curved", "--json")
+    assert code == 0
+    models = {m["axis"]: m for m in json.loads(out)["feed_models"]}
+    # the Fz curvature (quadratic p = 0.006) is what a Kienzle exponent explains better (AIC)
+    assert models["Fz"]["preferred"] == "kienzle" and models["Fz"]["quadratic_p"] < 0.01
+    assert models["Fy"]["preferred"] == "either"
+    code, text, _ = run(capsys, str(table), "--dyno-axes", "+y,+x,+z", "--curved")
+    assert "group 6000 Fz: AIC linear" in text and "the coefficients above stay linear" in text

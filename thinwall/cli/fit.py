@@ -52,6 +52,9 @@ def register(subparsers) -> None:
                         help="accept a --dyno-axes/dyno_axes mapping that is a reflection "
                         "(determinant +1, e.g. +y,+x,-z) without a warning: only for channels "
                         "inverted on purpose")
+    parser.add_argument("--curved", action="store_true",
+                        help="also compare, per group and axis, the linear model with Kienzle "
+                        "coefficients K(h) = K1 h^-m (AIC) and a quadratic (F-test); reports only")
     parser.add_argument("--channels", metavar="CX,CY,CZ",
                         help="names of the force channels (dynamometer X, Y, Z) in the "
                         "recordings, e.g. AFx,AFy,AFz (default Fx, Fy, Fz in any usual spelling)")
@@ -136,6 +139,9 @@ def run(args) -> int:
                              allow_reflected_axes=args.allow_reflected_axes, progress=_progress())
     payload = build_payload(result, inputs=_inputs(args, table, channels, rate))
     text = format_table(result)
+    if args.curved:
+        payload["feed_models"] = result.feed_models()
+        text += "\n" + _format_feed_models(payload["feed_models"])
     figure, png = {}, None
     if plot is not None or out is not None:
         # the report's own figure (reports is below thinwall on the ladder); matplotlib
@@ -154,7 +160,7 @@ def run(args) -> int:
 def _inputs(args, table, channels, rate) -> dict:
     return {"trials": str(args.trials) if args.trials else str(table), "example": bool(args.example),
             "dyno_axes": args.dyno_axes, "allow_reflected_axes": args.allow_reflected_axes,
-            "channels": channels, "rate_Hz": rate}
+            "channels": channels, "rate_Hz": rate, "curved": args.curved}
 
 
 def _write(args, plot, out, figure, png, payload, result):
@@ -241,6 +247,17 @@ def format_table(result) -> str:
     warnings = result.warnings
     tail = ["", "warnings:" if warnings else "warnings: none"] + [f"  - {w}" for w in warnings]
     return "\n".join(head + lines + tail)
+
+
+def _format_feed_models(records) -> str:
+    lines = ["", "curved in feed? linear F = b0 + b1 c against Kienzle F = a c^(1-m) (AIC, smaller "
+             "wins, |difference| < 2: either) and a quadratic term (F-test); the coefficients "
+             "above stay linear:"]
+    for r in records:
+        lines.append(f"  group {r['group']} {r['axis']}: AIC linear {r['aic_linear']:.2f}, Kienzle "
+                     f"{r['aic_kienzle']:.2f} (m = {r['kienzle_m']:.3f}) -> {r['preferred']}; "
+                     f"quadratic p = {r['quadratic_p']:.2g}")
+    return "\n".join(lines)
 
 
 def coefficients_csv(result) -> str:
