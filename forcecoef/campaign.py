@@ -19,7 +19,7 @@ from forcecoef.axes import DynoAxes, handedness_warning, parse_dyno_axes
 from forcecoef.fit import (AXES, COEFFICIENT_KEY_UNITS, COEFFICIENT_NAMES, COEFFICIENT_UNITS,
                            CoefficientFit, fit)
 from forcecoef.io import parse_channels, read_recording
-from forcecoef.trials import Trial, read_trial_table
+from forcecoef.trials import Trial, read_trial_table, unused_columns
 from thinwall_base.errors import FitError
 
 __all__ = ["TrialTableFit", "fit_trial_table"]
@@ -205,14 +205,19 @@ def fit_trial_table(path, *, dyno_axes: DynoAxes | str | None = None, channels=N
     trials = read_trial_table(table, dyno_axes=dyno_axes)
     averages = []
     for trial in (progress(trials) if progress is not None else trials):
-        recording, _ = read_recording(trial.file, channels=channels, rate_Hz=rate_Hz)
+        recording, _ = read_recording(trial.file, channels=trial.channels or channels,
+                                      rate_Hz=rate_Hz)
         averages.append(average_trial(trial, recording))
     try:
         fits = fit(averages)
     except FitError as exc:   # name the trial table: the group errors cannot
         raise FitError(f"{table}: {exc}") from None
+    notes = () if allow_reflected_axes else _handedness(trials)
+    extra = unused_columns(trials)
+    if extra:
+        notes += (f"{table}: columns {list(extra)} are not trial-table columns: kept, not used",)
     return TrialTableFit(table=table, trials=trials, averages=tuple(averages), fits=fits,
-                         table_warnings=() if allow_reflected_axes else _handedness(trials))
+                         table_warnings=notes)
 
 
 def _handedness(trials) -> tuple[str, ...]:

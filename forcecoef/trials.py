@@ -31,6 +31,14 @@ Without an air window or offsets the offset is estimated from air cutting
 detected at the start and/or end of the recording; without air cutting it
 is not removed, and the fit warns how much a 1 N offset moves Ke.
 
+Read the way recordings are read: the delimiter (comma, semicolon or tab)
+comes from the header row, and with a semicolon or tab a decimal comma is
+accepted; header names are case-insensitive (``RPM``, ``Feed_mm_per_tooth``).
+Columns the table does not know are kept in :attr:`Trial.extra` and named by
+:func:`unused_columns` (the fit reports them), not refused. An optional
+``channels`` column (``AFx AFy AFz``) names the force channels of that row's
+recording (default ``--channels``).
+
 Cut and tool values are checked by :class:`forcecoef.model.Tool` and
 :class:`forcecoef.model.Cut`; every error names the table, the line and the
 column.
@@ -40,21 +48,24 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from forcecoef.axes import DEFAULT_DYNO_AXES, DynoAxes, parse_dyno_axes
+from forcecoef.io._common import _sniff_delimiter, parse_channels
 from forcecoef.model import Cut, Tool
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-__all__ = ["Trial", "read_trial_table", "TRIAL_COLUMNS", "REQUIRED_TRIAL_COLUMNS"]
+__all__ = ["Trial", "read_trial_table", "unused_columns", "TRIAL_COLUMNS", "REQUIRED_TRIAL_COLUMNS"]
 
 REQUIRED_TRIAL_COLUMNS = ("file", "rpm", "feed_mm_per_tooth", "axial_depth_mm", "radial_depth_mm",
                           "milling", "flutes", "diameter_mm", "helix_deg")
 OFFSET_COLUMNS = ("offset_x_N", "offset_y_N", "offset_z_N")
 TRIAL_COLUMNS = REQUIRED_TRIAL_COLUMNS + ("start_s", "end_s", "group", "dyno_axes",
-                                          "corner_radius_mm", "air_start_s", "air_end_s") \
-    + OFFSET_COLUMNS
+                                          "corner_radius_mm", "air_start_s", "air_end_s",
+                                          "channels") + OFFSET_COLUMNS
+_CANONICAL = {name.lower(): name for name in TRIAL_COLUMNS}
+_NUMERIC = set(TRIAL_COLUMNS) - {"file", "milling", "group", "dyno_axes", "channels"}
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -81,6 +92,10 @@ class Trial:
         Air-cutting stretch whose mean is the zero offset; None: detect. [s]
     offset_N : (float, float, float) or None
         Measured zero offsets of dynamometer channels X, Y, Z. [N]
+    channels : tuple of 3 str or None
+        Force channels of this recording (None: the caller's default).
+    extra : dict
+        Cells of columns the table does not know, by column name (kept, unused).
     """
 
     file: Path
@@ -93,6 +108,8 @@ class Trial:
     end_s: float | None = None
     air_s: tuple[float, float] | None = None
     offset_N: tuple[float, float, float] | None = None
+    channels: tuple[str, str, str] | None = None
+    extra: dict = field(default_factory=dict)
 
     def __post_init__(self):
         if self.start_s is not None and self.end_s is not None and not self.end_s > self.start_s:
@@ -118,7 +135,7 @@ def read_trial_table(path, *, dyno_axes: DynoAxes | str | None = None) -> tuple[
     Raises
     ------
     InputFileError
-        Missing/unknown/duplicate columns, bad cells, impossible cuts or
+        Missing/duplicate columns, bad cells, impossible cuts or
         missing recordings; the message names the table, line and column.
     """
     path = Path(path)
@@ -135,8 +152,10 @@ def read_trial_table(path, *, dyno_axes: DynoAxes | str | None = None) -> tuple[
                 if line.strip() and not line.lstrip().startswith("#")]
     if not numbered:
         raise InputFileError(f"{path}: empty trial table (no header row)")
-    rows = list(csv.reader(line for _, line in numbered))
+    delimiter = _sniff_delimiter(numbered[0][1])
+    rows = list(csv.reader((line for _, line in numbered), delimiter=delimiter))
     header = [name.strip() for name in rows[0]]
+    header = [_CANONICAL.get(name.lower(), name) for name in header]
     _check_header(header, path, numbered[0][0])
     if len(rows) == 1:
         raise InputFileError(f"{path}: the trial table has no trials")
@@ -146,8 +165,19 @@ def read_trial_table(path, *, dyno_axes: DynoAxes | str | None = None) -> tuple[
             raise InputFileError(f"{path}: line {line} has {len(row)} fields, expected "
                                  f"{len(header)}")
         cells = {name: cell.strip() for name, cell in zip(header, row)}
+        if delimiter != ",":      # a decimal comma is unambiguous with ; or tab
+            cells = {name: cell.replace(",", ".") if name in _NUMERIC else cell
+                     for name, cell in cells.items()}
         trials.append(_trial(cells, path, line, default_axes))
     return tuple(trials)
+
+
+def unused_columns(trials) -> tuple[str, ...]:
+    """Names of the columns kept in :attr:`Trial.extra` (not trial-table columns), table order."""
+    names: dict[str, None] = {}
+    for trial in trials:
+        names.update(dict.fromkeys(trial.extra))
+    return tuple(names)
 
 
 def _check_header(header, path, line):
@@ -157,10 +187,6 @@ def _check_header(header, path, line):
     missing = [n for n in REQUIRED_TRIAL_COLUMNS if n not in header]
     if missing:
         raise InputFileError(f"{path}: line {line}: missing columns {missing}")
-    unknown = [n for n in header if n not in TRIAL_COLUMNS]
-    if unknown:
-        raise InputFileError(f"{path}: line {line}: unknown columns {unknown} (known: "
-                             f"{', '.join(TRIAL_COLUMNS)})")
 
 
 def _number(cells, column, path, line, *, optional=False):
@@ -214,9 +240,16 @@ def _trial(cells, path, line, default_axes) -> Trial:
     if not file.is_file():
         raise InputFileError(f"{where}, column 'file': {name} not found (looked for {file})")
     group = cells.get("group", "") or f"{cut.rpm:g}"
+    channels = None
+    if cells.get("channels", ""):
+        try:
+            channels = tuple(parse_channels(cells["channels"].replace(" ", ",").replace(";", ",")))
+        except InvalidParameterError as exc:
+            raise InputFileError(f"{where}, column 'channels': {exc}") from None
     return Trial(file=file, line=line, tool=tool, cut=cut, group=group, dyno_axes=axes,
                  start_s=start, end_s=end, air_s=_air(cells, path, line),
-                 offset_N=_offsets(cells, path, line))
+                 offset_N=_offsets(cells, path, line), channels=channels,
+                 extra={k: v for k, v in cells.items() if k not in TRIAL_COLUMNS})
 
 
 def _air(cells, path, line):

@@ -544,7 +544,6 @@ def test_trial_table_bad_rows(tmp_path, row, message):
 @pytest.mark.parametrize("header, row, message", [
     (TRIAL_HEADER.replace(",helix_deg", ""), "a.csv,1300,0.05,2,12,down,3,12",
      r"line 1: missing columns \['helix_deg'\]"),
-    (TRIAL_HEADER + ",start", "a.csv,1300,0.05,2,12,down,3,12,35,1", r"line 1: unknown columns \['start'\]"),
     (TRIAL_HEADER + ",rpm", "a.csv,1300,0.05,2,12,down,3,12,35,1", r"line 1: duplicate columns \['rpm'\]"),
     (TRIAL_HEADER + ",start_s,end_s", "a.csv,1300,0.05,2,12,down,3,12,35,2,1",
      r"line 2: end_s \(1 s\) must be after start_s \(2 s\)"),

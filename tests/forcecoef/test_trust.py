@@ -205,3 +205,26 @@ def test_implausible_magnitude_is_named():
     # a slightly negative edge coefficient whose interval spans zero is noise, not a sign error
     noisy = dict(ok, Kte=-0.2)
     assert coefficient_warnings("g", noisy, dict(ci, Kte=(-0.5, 0.1))) == ()
+
+
+# ----------------------------------------------------------------------------- (7) trial tables
+
+def test_trial_table_read_like_a_recording(tmp_path):
+    """Semicolons and decimal commas, any-case headers, extra columns kept, per-row channels."""
+    plain = fit_trial_table(campaign(tmp_path))
+    rows = []
+    for k, feed in enumerate(FEEDS):
+        name = f"rec_{feed}.csv"
+        if k == 0:   # this recording names its channels differently
+            text = (tmp_path / name).read_text().replace("Time,Fx,Fy,Fz", "Time,AFx,AFy,AFz")
+            (tmp_path / name).write_text(text)
+        channels = "AFx AFy AFz" if k == 0 else ""
+        rows.append(f"{name};3000;{str(feed).replace('.', ',')};2;12;down;3;12;35;{channels};op {k}")
+    table = tmp_path / "semicolons.csv"
+    table.write_text("FILE;RPM;Feed_mm_per_tooth;axial_depth_mm;radial_depth_mm;Milling;flutes;"
+                     "diameter_mm;helix_deg;Channels;operator\n" + "\n".join(rows) + "\n")
+    result = fit_trial_table(table)
+    assert result.trials[0].channels == ("AFx", "AFy", "AFz") and result.trials[1].channels is None
+    assert [t.extra for t in result.trials[:2]] == [{"operator": "op 0"}, {"operator": "op 1"}]
+    assert f"{table}: columns ['operator'] are not trial-table columns: kept, not used" in result.warnings
+    assert result.fits[0].coefficients.as_dict() == plain.fits[0].coefficients.as_dict()
