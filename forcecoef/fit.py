@@ -12,6 +12,10 @@ share A and B, each tool-frame axis is regressed on feed by least squares,
 ``F = intercept + slope * c``; then ``Kc = A^-1 slope`` and ``Ke = B^-1
 intercept``.
 
+A group whose trials differ in axial depth or radial immersion is fitted
+jointly instead (:func:`fit_joint`): all trials' equations at once, with
+shared coefficients.
+
 Uncertainty: the three axes share one design, so the slope and intercept
 vectors have covariance ``V[1,1] S``, ``V[0,0] S`` (cross ``V[0,1] S``), with
 ``V = (X'X)^-1`` and ``S`` the 3x3 residual covariance (``n - 2`` degrees of
@@ -44,7 +48,7 @@ from forcecoef.model import CuttingCoefficients, average_force_matrices
 from forcecoef.plausibility import coefficient_warnings, dimension_warnings
 from thinwall_base.errors import FitError
 
-__all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "AXES", "COEFFICIENT_NAMES",
+__all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "fit_joint", "AXES", "COEFFICIENT_NAMES",
            "COEFFICIENT_UNITS", "COEFFICIENT_KEY_UNITS", "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]
 
 AXES = ("Fx", "Fy", "Fz")
@@ -180,7 +184,8 @@ def fit(averages: Sequence[TrialAverage]) -> tuple[CoefficientFit, ...]:
     ------
     FitError
         No trials, a group with fewer than two distinct feeds, or a group
-        whose trials do not share tool and immersion (different A, B).
+        of several depths/immersions that does not fix all six coefficients
+        (:func:`fit_joint`).
     """
     if len(averages) == 0:
         raise FitError("no trials to fit")
@@ -203,6 +208,9 @@ def fit(averages: Sequence[TrialAverage]) -> tuple[CoefficientFit, ...]:
 def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, FitDiagnostics]:
     """Coefficients of one group of trials that differ only in feed (module docstring).
 
+    A group whose trials differ in depth or immersion is fitted jointly with
+    shared coefficients instead (:func:`fit_joint`).
+
     Returns
     -------
     (CuttingCoefficients, FitDiagnostics)
@@ -211,7 +219,10 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
     if not items:
         raise FitError("no trials to fit")
     group = items[0].group
-    A, B = _common_matrices(items, group)
+    common = _common_matrices(items, group)
+    if common is None:            # several depths or immersions: one joint fit
+        return fit_joint(items)
+    A, B = common
     feeds = np.array([a.cut.feed_mm_per_tooth for a in items])
     distinct = np.unique(feeds)
     if distinct.size < 2:
@@ -250,17 +261,75 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
 
 
 def _common_matrices(items, group):
+    """The shared (A, B) of the group, or None when its trials differ in tool or immersion."""
     A, B = average_force_matrices(items[0].tool, items[0].cut)
     scale = max(np.abs(A).max(), np.abs(B).max())
     for other in items[1:]:
         A2, B2 = average_force_matrices(other.tool, other.cut)
         if not (np.allclose(A, A2, rtol=1e-9, atol=1e-12 * scale)
                 and np.allclose(B, B2, rtol=1e-9, atol=1e-12 * scale)):
-            raise FitError(
-                f"group {group!r}: {other.file} and {items[0].file} differ in tool or immersion "
-                f"(flutes, axial/radial depth, milling, helix sign or corner radius), so their "
-                f"averages are not one line in feed; give them different groups")
+            return None
     return A, B
+
+
+def fit_joint(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, FitDiagnostics]:
+    """Shared coefficients of trials at different depths or immersions (one tool material).
+
+    Every trial's mean force is ``F_i = c_i A_i Kc + B_i Ke`` (closed-form
+    matrices of its own cut); the 3n equations are solved for the six
+    coefficients by least squares. The covariance is ``s^2 (M'M)^-1`` with the
+    pooled residual variance of all axes (``3n - 6`` degrees of freedom), an
+    approximation where the axes' noise differs. Trials at one feed whose
+    designs are proportional (a depth series of one immersion) fix only
+    ``a (Kc c + Ke)``: refused with that said; vary the feed too.
+
+    The diagnostics' ``slope_N_per_mm``, ``intercept_N`` and curvature are
+    NaN (there is no one line per axis); ``A``, ``B`` are those of the first
+    trial (sorted by feed), used only for the offset-bias warning.
+    """
+    items = sorted(averages, key=lambda a: (a.cut.feed_mm_per_tooth, a.file))
+    group = items[0].group
+    matrices = [average_force_matrices(a.tool, a.cut) for a in items]
+    feeds = np.array([a.cut.feed_mm_per_tooth for a in items])
+    M = np.vstack([np.hstack([c * A, B]) for c, (A, B) in zip(feeds, matrices)])   # (3n, 6)
+    forces = np.vstack([a.mean_force_N for a in items])
+    y = forces.reshape(-1)
+    rank = int(np.linalg.matrix_rank(M))
+    if rank < 6:
+        raise FitError(
+            f"group {group!r}: its trials differ in depth or immersion but fix only {rank} of the "
+            f"6 coefficients: at one feed a depth series gives only the combination "
+            f"a (Kc c + Ke); add trials at other feeds, or give the cuts different groups")
+    k, *_ = np.linalg.lstsq(M, y, rcond=None)
+    fitted = (M @ k).reshape(-1, 3)
+    residuals = forces - fitted
+    dof = y.size - 6
+    if dof >= 1:
+        s2 = float(np.sum(residuals**2)) / dof
+        covariance = s2 * np.linalg.inv(M.T @ M)
+        half = _student_t_quantile(0.975, dof) * np.sqrt(np.clip(np.diag(covariance), 0, None))
+    else:
+        covariance, half = np.full((6, 6), np.nan), np.full(6, np.nan)
+    ci95 = {n: (float(v - h), float(v + h)) for n, v, h in zip(COEFFICIENT_NAMES, k, half)}
+    coefficients = CuttingCoefficients(ktc=k[0], krc=k[1], kac=k[2], kte=k[3], kre=k[4], kae=k[5])
+    A, B = matrices[0]
+    designs = len({(a.cut.axial_depth_mm, a.cut.radial_depth_mm, a.cut.milling) for a in items})
+    warnings = (f"group {group}: joint fit of {len(items)} trials over {designs} depth/immersion "
+                f"designs with shared coefficients; no per-axis line in feed, so no linearity "
+                f"check",)
+    warnings += _quality_warnings(group, items, np.linalg.inv(B), coefficients, ci95)
+    rpms = {a.cut.rpm for a in items}
+    nan3 = np.full(3, np.nan)
+    diagnostics = FitDiagnostics(
+        group=group, rpm=rpms.pop() if len(rpms) == 1 else None,
+        files=tuple(a.file for a in items), feeds_mm_per_tooth=feeds, mean_forces_N=forces,
+        fitted_N=fitted, residuals_N=residuals, slope_N_per_mm=nan3, intercept_N=nan3,
+        r2=_r2(forces, residuals), curvature_p=nan3, curvature_fraction=nan3, ci95=ci95,
+        covariance=covariance, dof=dof, A=A, B=B,
+        windows_s=tuple((a.window.start_s, a.window.end_s) for a in items),
+        revolutions=tuple(a.window.revolutions for a in items), warnings=warnings,
+        trials=tuple(items))
+    return coefficients, diagnostics
 
 
 # Student's t from scipy.special, not scipy.stats: importing scipy.stats costs

@@ -405,14 +405,44 @@ def test_fewer_than_two_feeds_is_refused():
         fit([])
 
 
-def test_a_group_mixing_cuts_is_refused():
-    cut = Cut(feed_mm_per_tooth=0.1, axial_depth_mm=2.0, radial_depth_mm=12.0, rpm=1300.0)
-    a = fabricated([[1, 2, 3], [2, 3, 4]], (0.05, 0.1), cut=cut)
-    b = fabricated([[3, 4, 5]], (0.15,), cut=replace(cut, axial_depth_mm=3.0))
-    b = [replace(x, file="deeper.csv") for x in b]
-    with pytest.raises(FitError, match=r"group 'g': deeper.csv and g_0.csv differ in tool or "
-                                       r"immersion .* give them different groups"):
-        fit(a + b)
+def joint_trials(k, designs, feeds, noise_N=0.0, seed=0):
+    """Closed-form mean forces (plus noise) of every (axial depth, radial depth) x feed, one group."""
+    rng = np.random.default_rng(seed)
+    tool = Tool(flutes=3, diameter_mm=12.0, helix_deg=35.0)
+    out = []
+    for j, (depth, width) in enumerate(designs):
+        cut = Cut(feed_mm_per_tooth=0.1, axial_depth_mm=depth, radial_depth_mm=width, rpm=1300.0)
+        forces = [average_forces(tool, replace(cut, feed_mm_per_tooth=f), k) + rng.normal(0, noise_N, 3)
+                  for f in feeds]
+        out += [replace(t, file=f"d{j}_{t.file}") for t in fabricated(forces, feeds, tool, cut)]
+    return out
+
+
+def test_a_group_over_depths_and_immersions_is_one_joint_fit():
+    k = table_3_3()[1300]
+    trials = joint_trials(k, [(2.0, 12.0), (3.0, 12.0), (2.0, 4.0)], (0.05, 0.1, 0.15))
+    ((c, d),) = fit(trials)
+    # noise-free closed-form averages: the shared coefficients come back to rounding
+    for name, value in k.as_dict().items():
+        assert c.as_dict()[name] == pytest.approx(value, rel=1e-9, abs=1e-9)
+    assert d.warnings[0].startswith("group g: joint fit of 9 trials over 3 depth/immersion designs")
+    assert np.all(np.isnan(d.slope_N_per_mm)) and d.dof == 27 - 6
+    noisy = joint_trials(k, [(2.0, 12.0), (3.0, 12.0), (2.0, 4.0)], (0.05, 0.1, 0.15), noise_N=0.5,
+                         seed=1)
+    ((c, d),) = fit(noisy)
+    for name, value in k.as_dict().items():
+        low, high = d.ci95[name]
+        assert low < c.as_dict()[name] < high
+    assert c.ktc == pytest.approx(k.ktc, rel=0.01)
+
+
+def test_a_depth_series_at_one_feed_is_refused_with_the_reason():
+    k = table_3_3()[1300]
+    trials = joint_trials(k, [(1.0, 12.0), (2.0, 12.0), (3.0, 12.0)], (0.1,))
+    with pytest.raises(FitError, match=r"group 'g': its trials differ in depth or immersion but fix "
+                                       r"only 3 of the 6 coefficients: at one feed a depth series "
+                                       r"gives only the combination a \(Kc c \+ Ke\)"):
+        fit(trials)
 
 
 def test_results_are_frozen_and_unpack():
