@@ -15,7 +15,7 @@ truncated TDMS files. See ``shared/FORMATS.md`` for the layouts.
 
 Metadata keys
 -------------
-format : {"csv", "dynoware", "tdms"}
+format : {"csv", "dynoware", "tdms", "mat"}
 source : str -- the file
 sample_rate_Hz, sample_interval_s : float -- from the time axis
 n_samples : int; start_s, end_s : float -- absolute times of the first/last sample
@@ -27,7 +27,7 @@ header : dict -- header fields (DynoWare), comment lines (CSV), properties (TDMS
 notes : list of str -- assumptions made (e.g. a missing unit taken as N)
 
 Modules (one per format, as pvlib's ``iotools``): :mod:`forcecoef.io.csv`,
-:mod:`forcecoef.io.dynoware`, :mod:`forcecoef.io.tdms`, the writer
+:mod:`forcecoef.io.dynoware`, :mod:`forcecoef.io.tdms`, :mod:`forcecoef.io.mat`, the writer
 :mod:`forcecoef.io.writer`, the format detection :mod:`forcecoef.io.detect`
 and the shared pieces :mod:`forcecoef.io._common`.
 """
@@ -37,6 +37,7 @@ from forcecoef.io._common import (CLIP_MIN_RUN, UNIFORM_SAMPLING_TOLERANCE, Reco
 from forcecoef.io.csv import read_csv_recording
 from forcecoef.io.detect import detect_format, read_recording
 from forcecoef.io.dynoware import read_dynoware
+from forcecoef.io.mat import read_mat
 from forcecoef.io.tdms import read_tdms
 from forcecoef.io.writer import format_dynoware
 
@@ -46,6 +47,7 @@ __all__ = [
     "read_csv_recording",
     "read_dynoware",
     "read_tdms",
+    "read_mat",
     "detect_format",
     "parse_channels",
     "format_dynoware",

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from forcecoef.io.csv import read_csv_recording
 from forcecoef.io.dynoware import read_dynoware
+from forcecoef.io.mat import read_mat
 from forcecoef.io.tdms import read_tdms
 from thinwall_base.errors import InputFileError
 
@@ -13,7 +14,7 @@ __all__ = ["detect_format", "read_recording"]
 
 
 def detect_format(path) -> str:
-    """``"tdms"``, ``"dynoware"`` or ``"csv"`` from the file's first bytes (not its name)."""
+    """``"tdms"``, ``"mat"``, ``"dynoware"`` or ``"csv"`` from the file's first bytes (not its name)."""
     path = Path(path)
     try:
         with open(path, "rb") as handle:
@@ -26,6 +27,8 @@ def detect_format(path) -> str:
         return "tdms"
     if head.startswith(b"TDSh"):
         raise InputFileError(f"{path}: a TDMS index file (.tdms_index); read the .tdms file")
+    if head.startswith(b"MATLAB") and b"MAT-file" in head:
+        return "mat"
     text = head.lstrip(b"\xef\xbb\xbf").lstrip()
     if text[:8].lower() == b"dynoware":
         return "dynoware"
@@ -40,7 +43,7 @@ def read_recording(path, *, channels=None, rate_Hz: float | None = None):
     Parameters
     ----------
     path : str or Path
-        CSV, DynoWare ASCII export or TDMS file.
+        CSV, DynoWare ASCII export, TDMS or MATLAB .mat file.
     channels : sequence of 3 str, optional
         File names of the channels that hold dynamometer X, Y, Z (e.g.
         ``("AFx", "AFy", "AFz")``); default: the channels named Fx, Fy, Fz
@@ -59,4 +62,6 @@ def read_recording(path, *, channels=None, rate_Hz: float | None = None):
         return read_tdms(path, channels=channels, rate_Hz=rate_Hz)
     if fmt == "dynoware":
         return read_dynoware(path, channels=channels, rate_Hz=rate_Hz)
+    if fmt == "mat":
+        return read_mat(path, channels=channels, rate_Hz=rate_Hz)
     return read_csv_recording(path, channels=channels, rate_Hz=rate_Hz)

@@ -228,3 +228,33 @@ def test_trial_table_read_like_a_recording(tmp_path):
     assert [t.extra for t in result.trials[:2]] == [{"operator": "op 0"}, {"operator": "op 1"}]
     assert f"{table}: columns ['operator'] are not trial-table columns: kept, not used" in result.warnings
     assert result.fits[0].coefficients.as_dict() == plain.fits[0].coefficients.as_dict()
+
+
+def test_mat_recordings_are_read_like_the_others(tmp_path):
+    from scipy.io import savemat
+
+    from forcecoef.io import detect_format, read_recording
+
+    text = fit_trial_table(campaign(tmp_path))
+    for feed in FEEDS:   # the same recordings as .mat files, channels named AFx.., time in ms
+        rec, _ = read_recording(tmp_path / f"rec_{feed}.csv")
+        exact_s = rec.time_s[0] + np.arange(rec.n_samples) / 6000.0   # the text prints 5 decimals
+        savemat(tmp_path / f"rec_{feed}.mat", {"time_ms": exact_s * 1e3, "AFx": rec.forces_N[:, 0],
+                                               "AFy": rec.forces_N[:, 1], "AFz": rec.forces_N[:, 2],
+                                               "note": "bench 2"})
+    assert detect_format(tmp_path / "rec_0.05.mat") == "mat"
+    table = tmp_path / "mat.csv"
+    table.write_text((tmp_path / "trials.csv").read_text().replace(".csv,", ".mat,"))
+    with pytest.raises(InputFileError, match=r"rec_0.05.mat: no channel 'Fx' .*--channels"):
+        fit_trial_table(table)
+    mat = fit_trial_table(table, channels="AFx,AFy,AFz")
+    for a, b in zip(mat.fits[0].coefficients.as_dict().values(),
+                    text.fits[0].coefficients.as_dict().values()):
+        assert a == pytest.approx(b, rel=1e-4)     # the text's times are rounded to 10 us
+    wiggle = np.sin(np.arange(10.0))
+    savemat(tmp_path / "no_time.mat", {"Fx": wiggle, "Fy": 2 * wiggle, "Fz": -wiggle})
+    with pytest.raises(InputFileError, match=r"no_time.mat: no time vector .* give the sampling "
+                                             r"rate with --rate"):
+        read_recording(tmp_path / "no_time.mat")
+    rec, meta = read_recording(tmp_path / "no_time.mat", rate_Hz=100.0)
+    assert meta["format"] == "mat" and rec.sample_rate_Hz == pytest.approx(100.0)

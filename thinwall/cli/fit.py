@@ -34,7 +34,8 @@ def register(subparsers) -> None:
         "coefficients of the linear edge-force model to dynamometer recordings listed in a "
         "trial table (CSV: file, rpm, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, "
         "milling, flutes, diameter_mm, helix_deg; optional start_s, end_s, group, dyno_axes, "
-        "corner_radius_mm). Recordings: CSV, Kistler DynoWare ASCII export or NI TDMS, "
+        "corner_radius_mm, air_start_s, air_end_s, offset_x_N, offset_y_N, offset_z_N, channels). "
+        "Recordings: CSV, Kistler DynoWare ASCII export, NI TDMS or MATLAB .mat, "
         "detected from their content. Each is averaged over whole revolutions of steady "
         "cutting (detected, or start_s/end_s) and the averages are regressed on feed per group "
         "(default: per rpm).")
