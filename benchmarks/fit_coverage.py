@@ -12,6 +12,13 @@ makes them -- 3 um runout, white noise, a random zero offset (+-3 N) and drift
 then averaged (automatic window) and fitted. Prints, per coefficient and in
 all, the fraction of seeds whose 95 % interval holds the true value. The
 target of the issue is at least 90 % of all; this measures, it does not assert.
+
+Measured (2026-12-15, branch h1): 1300 rpm, 100 seeds: 77.7 % at 0.3 N noise,
+89.0 % at 3 N; 4300 rpm: 85.8 % and 90.3 %. Without runout (``--runout-mm 0``,
+40 seeds, 0.3 N) 95 %: the misses at low noise come from the runout bias (the
+averages of a slot with runout are not linear in feed, module docstring of
+``forcecoef.averaging``), which the intervals, built from the scatter about
+the line, do not include.
 """
 
 from __future__ import annotations
@@ -72,8 +79,12 @@ def main(argv=None) -> int:
     parser.add_argument("--rpm", type=int, default=1300, choices=(1300, 2300, 3300, 4300))
     parser.add_argument("--noise", type=float, default=None, help="sensor noise [N] (default: "
                         "the example's)")
+    parser.add_argument("--runout-mm", type=float, default=None, help="radial runout [mm] "
+                        "(default: the example's 0.003)")
     args = parser.parse_args(argv)
     ex = _example()
+    if args.runout_mm is not None:
+        ex.RUNOUT_MM = args.runout_mm
     coefficients = ex._coefficients()[0][args.rpm]
     noise = ex.NOISE_N if args.noise is None else args.noise
     inside = np.array([one_seed(ex, coefficients, args.rpm, seed, noise)
