@@ -12,6 +12,10 @@ share A and B, each tool-frame axis is regressed on feed by least squares,
 ``F = intercept + slope * c``; then ``Kc = A^-1 slope`` and ``Ke = B^-1
 intercept``.
 
+A group whose trials differ in axial depth or radial immersion is fitted
+jointly instead (:func:`fit_joint`): all trials' equations at once, with
+shared coefficients.
+
 Uncertainty: the three axes share one design, so the slope and intercept
 vectors have covariance ``V[1,1] S``, ``V[0,0] S`` (cross ``V[0,1] S``), with
 ``V = (X'X)^-1`` and ``S`` the 3x3 residual covariance (``n - 2`` degrees of
@@ -41,13 +45,20 @@ import numpy as np
 
 from forcecoef.averaging import TrialAverage
 from forcecoef.model import CuttingCoefficients, average_force_matrices
+from forcecoef.plausibility import coefficient_warnings, dimension_warnings
 from thinwall_base.errors import FitError
 
-__all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "AXES", "COEFFICIENT_NAMES",
-           "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]
+__all__ = ["FitDiagnostics", "CoefficientFit", "fit", "fit_group", "fit_joint", "AXES", "COEFFICIENT_NAMES",
+           "COEFFICIENT_UNITS", "COEFFICIENT_KEY_UNITS", "R2_WARNING", "CURVATURE_P_VALUE", "CURVATURE_FRACTION"]
 
 AXES = ("Fx", "Fy", "Fz")
 COEFFICIENT_NAMES = ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")
+#: Unit of each coefficient as printed: cutting N/mm^2, edge N/mm.
+COEFFICIENT_UNITS = {"Ktc": "N/mm^2", "Krc": "N/mm^2", "Kac": "N/mm^2", "Kte": "N/mm",
+                     "Kre": "N/mm", "Kae": "N/mm"}
+#: ...and as written in keys and column names (``Ktc_N_per_mm2``).
+COEFFICIENT_KEY_UNITS = {name: {"N/mm^2": "N_per_mm2", "N/mm": "N_per_mm"}[unit]
+                         for name, unit in COEFFICIENT_UNITS.items()}
 #: R^2 below this flags an axis as not linear in feed.
 R2_WARNING = 0.95
 #: Significance of the quadratic term that flags curvature.
@@ -173,7 +184,8 @@ def fit(averages: Sequence[TrialAverage]) -> tuple[CoefficientFit, ...]:
     ------
     FitError
         No trials, a group with fewer than two distinct feeds, or a group
-        whose trials do not share tool and immersion (different A, B).
+        of several depths/immersions that does not fix all six coefficients
+        (:func:`fit_joint`).
     """
     if len(averages) == 0:
         raise FitError("no trials to fit")
@@ -196,6 +208,9 @@ def fit(averages: Sequence[TrialAverage]) -> tuple[CoefficientFit, ...]:
 def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, FitDiagnostics]:
     """Coefficients of one group of trials that differ only in feed (module docstring).
 
+    A group whose trials differ in depth or immersion is fitted jointly with
+    shared coefficients instead (:func:`fit_joint`).
+
     Returns
     -------
     (CuttingCoefficients, FitDiagnostics)
@@ -204,7 +219,10 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
     if not items:
         raise FitError("no trials to fit")
     group = items[0].group
-    A, B = _common_matrices(items, group)
+    common = _common_matrices(items, group)
+    if common is None:            # several depths or immersions: one joint fit
+        return fit_joint(items)
+    A, B = common
     feeds = np.array([a.cut.feed_mm_per_tooth for a in items])
     distinct = np.unique(feeds)
     if distinct.size < 2:
@@ -228,6 +246,7 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
     r2 = _r2(forces, residuals)
     curvature_p, curvature_fraction = _curvature(feeds, forces, distinct.size)
     warnings = _warnings(group, r2, curvature_p, curvature_fraction, distinct.size, items)
+    warnings += _quality_warnings(group, items, B_inv, coefficients, ci95)
     rpms = {a.cut.rpm for a in items}
     diagnostics = FitDiagnostics(
         group=group, rpm=rpms.pop() if len(rpms) == 1 else None,
@@ -242,22 +261,96 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
 
 
 def _common_matrices(items, group):
+    """The shared (A, B) of the group, or None when its trials differ in tool or immersion."""
     A, B = average_force_matrices(items[0].tool, items[0].cut)
     scale = max(np.abs(A).max(), np.abs(B).max())
     for other in items[1:]:
         A2, B2 = average_force_matrices(other.tool, other.cut)
         if not (np.allclose(A, A2, rtol=1e-9, atol=1e-12 * scale)
                 and np.allclose(B, B2, rtol=1e-9, atol=1e-12 * scale)):
-            raise FitError(
-                f"group {group!r}: {other.file} and {items[0].file} differ in tool or immersion "
-                f"(flutes, axial/radial depth, milling, helix sign or corner radius), so their "
-                f"averages are not one line in feed; give them different groups")
+            return None
     return A, B
 
 
-def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
-    from scipy import stats   # lazily: keeps `import forcecoef` light
+def fit_joint(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, FitDiagnostics]:
+    """Shared coefficients of trials at different depths or immersions (one tool material).
 
+    Every trial's mean force is ``F_i = c_i A_i Kc + B_i Ke`` (closed-form
+    matrices of its own cut); the 3n equations are solved for the six
+    coefficients by least squares. The covariance is ``s^2 (M'M)^-1`` with the
+    pooled residual variance of all axes (``3n - 6`` degrees of freedom), an
+    approximation where the axes' noise differs. Trials at one feed whose
+    designs are proportional (a depth series of one immersion) fix only
+    ``a (Kc c + Ke)``: refused with that said; vary the feed too.
+
+    The diagnostics' ``slope_N_per_mm``, ``intercept_N`` and curvature are
+    NaN (there is no one line per axis); ``A``, ``B`` are those of the first
+    trial (sorted by feed), used only for the offset-bias warning.
+    """
+    items = sorted(averages, key=lambda a: (a.cut.feed_mm_per_tooth, a.file))
+    group = items[0].group
+    matrices = [average_force_matrices(a.tool, a.cut) for a in items]
+    feeds = np.array([a.cut.feed_mm_per_tooth for a in items])
+    M = np.vstack([np.hstack([c * A, B]) for c, (A, B) in zip(feeds, matrices)])   # (3n, 6)
+    forces = np.vstack([a.mean_force_N for a in items])
+    y = forces.reshape(-1)
+    rank = int(np.linalg.matrix_rank(M))
+    if rank < 6:
+        raise FitError(
+            f"group {group!r}: its trials differ in depth or immersion but fix only {rank} of the "
+            f"6 coefficients: at one feed a depth series gives only the combination "
+            f"a (Kc c + Ke); add trials at other feeds, or give the cuts different groups")
+    k, *_ = np.linalg.lstsq(M, y, rcond=None)
+    fitted = (M @ k).reshape(-1, 3)
+    residuals = forces - fitted
+    dof = y.size - 6
+    if dof >= 1:
+        s2 = float(np.sum(residuals**2)) / dof
+        covariance = s2 * np.linalg.inv(M.T @ M)
+        half = _student_t_quantile(0.975, dof) * np.sqrt(np.clip(np.diag(covariance), 0, None))
+    else:
+        covariance, half = np.full((6, 6), np.nan), np.full(6, np.nan)
+    ci95 = {n: (float(v - h), float(v + h)) for n, v, h in zip(COEFFICIENT_NAMES, k, half)}
+    coefficients = CuttingCoefficients(ktc=k[0], krc=k[1], kac=k[2], kte=k[3], kre=k[4], kae=k[5])
+    A, B = matrices[0]
+    designs = len({(a.cut.axial_depth_mm, a.cut.radial_depth_mm, a.cut.milling) for a in items})
+    warnings = (f"group {group}: joint fit of {len(items)} trials over {designs} depth/immersion "
+                f"designs with shared coefficients; no per-axis line in feed, so no linearity "
+                f"check",)
+    warnings += _quality_warnings(group, items, np.linalg.inv(B), coefficients, ci95)
+    rpms = {a.cut.rpm for a in items}
+    nan3 = np.full(3, np.nan)
+    diagnostics = FitDiagnostics(
+        group=group, rpm=rpms.pop() if len(rpms) == 1 else None,
+        files=tuple(a.file for a in items), feeds_mm_per_tooth=feeds, mean_forces_N=forces,
+        fitted_N=fitted, residuals_N=residuals, slope_N_per_mm=nan3, intercept_N=nan3,
+        r2=_r2(forces, residuals), curvature_p=nan3, curvature_fraction=nan3, ci95=ci95,
+        covariance=covariance, dof=dof, A=A, B=B,
+        windows_s=tuple((a.window.start_s, a.window.end_s) for a in items),
+        revolutions=tuple(a.window.revolutions for a in items), warnings=warnings,
+        trials=tuple(items))
+    return coefficients, diagnostics
+
+
+# Student's t from scipy.special, not scipy.stats: importing scipy.stats costs
+# about 1 s, most of a `thinwall fit` run (benchmarks/fit_process.py). These are
+# the functions scipy.stats.t.ppf and .sf evaluate, so the numbers are the same.
+
+def _student_t_quantile(q, dof):
+    """Quantile of Student's t with ``dof`` degrees of freedom at probability ``q``. [-]"""
+    from scipy.special import stdtrit
+
+    return stdtrit(dof, q)
+
+
+def _student_t_sf(t, dof):
+    """Upper tail probability P(T > t) of Student's t with ``dof`` degrees of freedom. [-]"""
+    from scipy.special import stdtr
+
+    return stdtr(dof, -np.asarray(t, dtype=float))
+
+
+def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
     nan6 = np.full((6, 6), np.nan)
     if dof < 1:
         ci = {name: (np.nan, np.nan) for name in COEFFICIENT_NAMES}
@@ -269,7 +362,7 @@ def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
     maps = (A_inv, B_inv)
     for (i, j), v in blocks.items():
         T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ (v * S) @ maps[j].T
-    t = stats.t.ppf(0.975, dof)
+    t = _student_t_quantile(0.975, dof)
     half = t * np.sqrt(np.clip(np.diag(T), 0.0, None))
     ci = {name: (float(v - h), float(v + h)) for name, v, h in zip(COEFFICIENT_NAMES, values, half)}
     return T, ci
@@ -287,8 +380,6 @@ def _r2(forces, residuals):
 
 
 def _curvature(feeds, forces, n_distinct):
-    from scipy import stats
-
     n = feeds.size
     p = np.full(3, np.nan)
     fraction = np.full(3, np.nan)
@@ -309,9 +400,37 @@ def _curvature(feeds, forces, n_distinct):
     with np.errstate(divide="ignore", invalid="ignore"):
         tstat = np.where(s2 > 0, beta[2] / np.sqrt(s2 * v22), np.inf * np.sign(beta[2]))
         fraction = np.where(scale > 0, departure / scale, np.nan)
-    p = 2.0 * stats.t.sf(np.abs(tstat), dof)
+    p = 2.0 * _student_t_sf(np.abs(tstat), dof)
     p = np.where(departure == 0, 1.0, p)
     return p, fraction
+
+
+def _quality_warnings(group, items, B_inv, coefficients, ci95):
+    """Recording, baseline and plausibility warnings of a group (forcecoef.plausibility)."""
+    from pathlib import Path
+
+    out = []
+    for a in items:
+        out += [f"group {group}: {w}" for w in a.warnings]
+    bare = [Path(a.file).name for a in items if a.baseline.kind == "none"]
+    if bare:
+        # an offset adds a constant to every trial's mean: the intercepts move, the
+        # slopes do not, so Kc is unbiased and Ke moves by B^-1 @ offset
+        bias = np.abs(B_inv).max(axis=1)
+        out.append(f"group {group}: no zero offset removed in {', '.join(bare)} (no air cutting "
+                   f"found; give air_start_s/air_end_s or offset_x_N/offset_y_N/offset_z_N in "
+                   f"the trial table): Ke is biased by any dynamometer offset, a 1 N offset "
+                   f"moves Kte, Kre, Kae by up to {bias[0]:.3g}, {bias[1]:.3g}, {bias[2]:.3g} "
+                   f"N/mm (Kc is not affected)")
+    dims = []
+    for a in items:
+        dims += [w for w in dimension_warnings(
+            diameter_mm=a.tool.diameter_mm, axial_depth_mm=a.cut.axial_depth_mm,
+            radial_depth_mm=a.cut.radial_depth_mm, feed_mm_per_tooth=a.cut.feed_mm_per_tooth)
+            if w not in dims]
+    out += [f"group {group}: {w}" for w in dims]
+    out += coefficient_warnings(group, coefficients.as_dict(), ci95)
+    return tuple(out)
 
 
 def _warnings(group, r2, curvature_p, curvature_fraction, n_distinct, items):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 from dataclasses import replace
 from pathlib import Path
 
@@ -24,7 +25,9 @@ from thinwall_base.errors import FitError
 
 ROOT = Path(__file__).resolve().parents[2]
 # the shared data sit beside the checkout (../shared), as in CI
-REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
+# THINWALL_SHARED names another place of the shared data (a worktree of the checkout)
+REAL = Path(os.environ.get("THINWALL_SHARED", Path(__file__).resolve().parents[3] / "shared")) \
+    / "data" / "dynoware-slot-6000rpm"
 FEEDS = (0.05, 0.10, 0.15, 0.20)
 
 
@@ -193,7 +196,7 @@ def real_fit():
         cut = Cut(feed_mm_per_tooth=feed_speed / 6000 / 2, axial_depth_mm=3.0, radial_depth_mm=25.0,
                   rpm=6000.0)
         trial = Trial(file=REAL / f"6-n6000f{feed_speed}ap3ae25.csv", line=2, tool=tool, cut=cut,
-                      group="6000", dyno_axes=parse_dyno_axes("+y,+x,-z"))
+                      group="6000", dyno_axes=parse_dyno_axes("+y,+x,+z"))
         averages.append(average_trial(trial, read_recording(trial.file)[0]))
     return averages
 
@@ -204,7 +207,8 @@ def test_real_dynoware_fit_reports_its_poor_linearity(real_fit):
     assert d.r2[0] < R2_WARNING and d.r2[2] < R2_WARNING and d.r2[1] > 0.99
     assert any(w.startswith("group 6000: Fx: R^2 = 0.8") for w in d.warnings)
     assert any(w.startswith("group 6000: Fz: R^2 = 0.7") for w in d.warnings)
-    # +y,+x,-z: dynamometer X is the normal (tool Y) force; it gives positive Ktc and Krc
+    # +y,+x,+z: dynamometer X is the normal (tool Y) force, Y the feed force, Z the axis (a
+    # valid, determinant -1 mapping; issue 11); it gives positive Ktc and Krc
     # (tangential force opposing the rotation, radial force pushing the tool out), which
     # the default -x,-y,-z would make negative
     assert 850 < c.ktc < 1070 and c.krc > 0 and c.kte > 0 and c.kre > 0
@@ -401,14 +405,44 @@ def test_fewer_than_two_feeds_is_refused():
         fit([])
 
 
-def test_a_group_mixing_cuts_is_refused():
-    cut = Cut(feed_mm_per_tooth=0.1, axial_depth_mm=2.0, radial_depth_mm=12.0, rpm=1300.0)
-    a = fabricated([[1, 2, 3], [2, 3, 4]], (0.05, 0.1), cut=cut)
-    b = fabricated([[3, 4, 5]], (0.15,), cut=replace(cut, axial_depth_mm=3.0))
-    b = [replace(x, file="deeper.csv") for x in b]
-    with pytest.raises(FitError, match=r"group 'g': deeper.csv and g_0.csv differ in tool or "
-                                       r"immersion .* give them different groups"):
-        fit(a + b)
+def joint_trials(k, designs, feeds, noise_N=0.0, seed=0):
+    """Closed-form mean forces (plus noise) of every (axial depth, radial depth) x feed, one group."""
+    rng = np.random.default_rng(seed)
+    tool = Tool(flutes=3, diameter_mm=12.0, helix_deg=35.0)
+    out = []
+    for j, (depth, width) in enumerate(designs):
+        cut = Cut(feed_mm_per_tooth=0.1, axial_depth_mm=depth, radial_depth_mm=width, rpm=1300.0)
+        forces = [average_forces(tool, replace(cut, feed_mm_per_tooth=f), k) + rng.normal(0, noise_N, 3)
+                  for f in feeds]
+        out += [replace(t, file=f"d{j}_{t.file}") for t in fabricated(forces, feeds, tool, cut)]
+    return out
+
+
+def test_a_group_over_depths_and_immersions_is_one_joint_fit():
+    k = table_3_3()[1300]
+    trials = joint_trials(k, [(2.0, 12.0), (3.0, 12.0), (2.0, 4.0)], (0.05, 0.1, 0.15))
+    ((c, d),) = fit(trials)
+    # noise-free closed-form averages: the shared coefficients come back to rounding
+    for name, value in k.as_dict().items():
+        assert c.as_dict()[name] == pytest.approx(value, rel=1e-9, abs=1e-9)
+    assert d.warnings[0].startswith("group g: joint fit of 9 trials over 3 depth/immersion designs")
+    assert np.all(np.isnan(d.slope_N_per_mm)) and d.dof == 27 - 6
+    noisy = joint_trials(k, [(2.0, 12.0), (3.0, 12.0), (2.0, 4.0)], (0.05, 0.1, 0.15), noise_N=0.5,
+                         seed=1)
+    ((c, d),) = fit(noisy)
+    for name, value in k.as_dict().items():
+        low, high = d.ci95[name]
+        assert low < c.as_dict()[name] < high
+    assert c.ktc == pytest.approx(k.ktc, rel=0.01)
+
+
+def test_a_depth_series_at_one_feed_is_refused_with_the_reason():
+    k = table_3_3()[1300]
+    trials = joint_trials(k, [(1.0, 12.0), (2.0, 12.0), (3.0, 12.0)], (0.1,))
+    with pytest.raises(FitError, match=r"group 'g': its trials differ in depth or immersion but fix "
+                                       r"only 3 of the 6 coefficients: at one feed a depth series "
+                                       r"gives only the combination a \(Kc c \+ Ke\)"):
+        fit(trials)
 
 
 def test_results_are_frozen_and_unpack():

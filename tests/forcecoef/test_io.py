@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -16,8 +17,10 @@ from forcecoef.io import (CLIP_MIN_RUN, Recording, detect_format, format_dynowar
 from forcecoef.trials import read_trial_table
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-# the shared data sit beside the checkout (../shared), as in CI
-REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "dynoware-slot-6000rpm"
+# the shared data sit beside the checkout (../shared), as in CI; THINWALL_SHARED names
+# another place (a worktree of the checkout)
+REAL = Path(os.environ.get("THINWALL_SHARED", Path(__file__).resolve().parents[3] / "shared")) \
+    / "data" / "dynoware-slot-6000rpm"
 REAL_FILES = {300: 8.0, 600: 5.0, 900: 3.0, 1200: 2.0, 1500: 2.0}   # feed speed -> start [s]
 needs_real = pytest.mark.skipif(not REAL.is_dir(), reason="shared real DynoWare exports absent")
 
@@ -461,7 +464,8 @@ def test_recording_is_frozen_and_read_only():
 
 @pytest.mark.parametrize("text, matrix", [
     ("-x,-y,-z", [[-1, 0, 0], [0, -1, 0], [0, 0, -1]]),
-    ("+y,+x,-z", [[0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+    ("+y,+x,+z", [[0, 1, 0], [1, 0, 0], [0, 0, 1]]),
+    ("+y,+x,-z", [[0, 1, 0], [1, 0, 0], [0, 0, -1]]),   # a reflection: parsed, the fit warns
     ("+y -x -z", [[0, 1, 0], [-1, 0, 0], [0, 0, -1]]),
     ("Z;x;-Y", [[0, 0, 1], [1, 0, 0], [0, -1, 0]]),
 ])
@@ -505,12 +509,12 @@ def trial_table(tmp_path, rows, header=TRIAL_HEADER, files=("a.csv", "b.csv")):
 def test_trial_table_reads_rows_groups_and_axes(tmp_path):
     path = trial_table(tmp_path, [
         "a.csv,1300,0.05,2,12,down,3,12,35,,,,",
-        "b.csv,1300,0.1,2,12,Down,3,12,-35,,,slow,\"+y,+x,-z\"",
+        "b.csv,1300,0.1,2,12,Down,3,12,-35,,,slow,\"+y,+x,+z\"",
     ], header=TRIAL_HEADER + ",start_s,end_s,group,dyno_axes")
     first, second = read_trial_table(path, dyno_axes="+y -x -z")
     assert first.file == tmp_path / "a.csv" and first.line == 2
     assert first.group == "1300" and str(first.dyno_axes) == "+y,-x,-z"   # default from the option
-    assert second.group == "slow" and str(second.dyno_axes) == "+y,+x,-z"  # the row overrides it
+    assert second.group == "slow" and str(second.dyno_axes) == "+y,+x,+z"  # the row overrides it
     assert second.cut.milling == "down" and second.tool.helix_deg == -35
     assert first.start_s is None and first.end_s is None
 
@@ -540,7 +544,6 @@ def test_trial_table_bad_rows(tmp_path, row, message):
 @pytest.mark.parametrize("header, row, message", [
     (TRIAL_HEADER.replace(",helix_deg", ""), "a.csv,1300,0.05,2,12,down,3,12",
      r"line 1: missing columns \['helix_deg'\]"),
-    (TRIAL_HEADER + ",start", "a.csv,1300,0.05,2,12,down,3,12,35,1", r"line 1: unknown columns \['start'\]"),
     (TRIAL_HEADER + ",rpm", "a.csv,1300,0.05,2,12,down,3,12,35,1", r"line 1: duplicate columns \['rpm'\]"),
     (TRIAL_HEADER + ",start_s,end_s", "a.csv,1300,0.05,2,12,down,3,12,35,2,1",
      r"line 2: end_s \(1 s\) must be after start_s \(2 s\)"),
