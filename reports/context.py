@@ -10,25 +10,9 @@ the other packages' public APIs.
 
 from __future__ import annotations
 
-import importlib
 from typing import Callable
 
 __all__ = ["ReportContext"]
-
-
-def require(module: str, *names: str):
-    """``import module`` / ``from module import names`` -- a plain import that fails loudly.
-
-    Deprecated: the sections import their dependencies normally. Kept only for
-    ``reports/sections/coefficients.py`` until its rewrite (issue 8 §2) lands;
-    delete it then. A missing package or name raises ImportError/AttributeError
-    as Python would; it never becomes an "unavailable" section.
-    """
-    mod = importlib.import_module(module)
-    if not names:
-        return mod
-    values = tuple(getattr(mod, n) for n in names)
-    return values[0] if len(values) == 1 else values
 
 
 class ReportContext:

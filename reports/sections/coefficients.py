@@ -18,7 +18,6 @@ import pandas as pd
 
 from reports.coefficient_figure import coefficient_fit_figure
 from reports.content import ReportFigure, ReportTable, SectionResult
-from reports.context import require
 from reports.sections import section_title
 from reports.thesis import table_source
 
@@ -32,8 +31,8 @@ _TRUTH_COLUMNS = {"Ktc": "Ktc_N_per_mm2", "Krc": "Krc_N_per_mm2", "Kac": "Kac_N_
 def fit_shipped_recordings(context):
     """The fit of the shipped trial table (a ``forcecoef.TrialTableFit``), as ``thinwall fit --example``."""
     import calibration_data
+    from forcecoef import fit_trial_table
 
-    fit_trial_table = require("forcecoef", "fit_trial_table")
     return context.memo("coefficients:fit", lambda: fit_trial_table(
         calibration_data.recordings_path() / "trials.csv"))
 

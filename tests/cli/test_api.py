@@ -38,8 +38,6 @@ def test_every_api_name_resolves_and_is_documented(name):
     assert name in thinwall.__all__ and name in dir(thinwall) and name in thinwall.__doc__
 
 
-@pytest.mark.xfail(reason="forcecoef.fit_trial_table comes with the fit rewrite (issue 8 §2)", strict=True,
-                   raises=AttributeError)
 def test_fit_trial_table_is_forcecoefs():
     import forcecoef
 

@@ -40,7 +40,7 @@ SLOW = {
 }
 #: fit.py and its JSON belong to the fit rewrite (issue 8 §2, forcecoef.fit_trial_table); until it lands
 #: the fit document is the old {"groups": ...}. Strict: this fails as soon as fit follows the convention.
-PENDING = {"fit": "the fit JSON is converted with forcecoef.fit_trial_table (issue 8 §2)"}
+PENDING: dict[str, str] = {}  # subcommands whose JSON is not converted yet (none)
 
 
 def _params(commands, *marks):

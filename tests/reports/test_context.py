@@ -6,7 +6,7 @@ from concurrent.futures.process import BrokenProcessPool
 import pytest
 
 from reports.content import SectionUnavailable
-from reports.context import ReportContext, require
+from reports.context import ReportContext
 
 
 def test_memo_calls_the_factory_once():
@@ -52,24 +52,18 @@ def test_a_real_import_error_fails_the_section_loudly(monkeypatch):
         build_section("forces", ReportContext())
 
 
-def test_the_sections_import_their_dependencies_by_name():
-    """No section loads a package from a string (the coefficients section is rewritten in issue 8 §2)."""
+def test_no_report_module_loads_a_package_from_a_string():
+    """Dependencies are imported by name, so a real ImportError fails the build (issue 8 §1)."""
     from pathlib import Path
 
     import reports
 
     folder = Path(reports.__file__).parent
+    # sections/__init__.py loads the report's own section modules by name (its registry), nothing else
     offenders = [p.name for p in folder.rglob("*.py")
-                 if p.name not in ("context.py", "coefficients.py") and "require(" in p.read_text()]
+                 if "require(" in p.read_text()
+                 or ("import_module(" in p.read_text() and p.relative_to(folder).as_posix() != "sections/__init__.py")]
     assert offenders == []
-
-
-def test_require_is_a_plain_import():
-    with pytest.raises(ImportError):
-        require("no_such_package_xyz")
-    with pytest.raises(AttributeError):
-        require("reports.content", "nothing_here")
-    assert require("reports.content", "slug").__name__ == "slug"
 
 
 def test_unavailable_section_is_a_visible_note(monkeypatch):
