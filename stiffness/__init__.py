@@ -16,31 +16,70 @@ pockets through :func:`pocketed_thickness`; every map refuses points off the wal
 in metres and reports points in the near-clamp band with ``warnings_for``.
 """
 
-from stiffness.beam import (BeamModel, BeamStiffnessMap, beam_height_profile, beam_map,
-                            beam_static_compliance)
-from stiffness.calibrated import (CalibratedStiffnessMap, CalibrationResult, calibrate_plate,
-                                  calibrated_map)
-from stiffness.frf import ModalFRF
-from stiffness.frf_measured import MeasuredFRF, read_frf, read_frf_points, write_frf_csv, write_frf_uff
-from stiffness.maps import CLAMP_EDGES, ScaledStiffnessMap, StiffnessMap, Wall
-from stiffness.measured import MeasuredStiffnessMap, measured_map, measured_points
-from stiffness.modal import ModalBasis, modal_analysis, point_frf
-from stiffness.modal_fit import ModalFit, fit_modal
-from stiffness.modal_interp import interpolate_modal
-from stiffness.paths import ToolPath, available_paths, path_by_name
-from stiffness.plate import PlateModel, PlateStiffnessMap, edge_line_stiffness, plate_map, top_edge_line_stiffness
-from stiffness.registry import available_maps, build_map
-from stiffness.separable import (SeparableStiffnessMap, path_mean_stiffness, path_means,
-                                 separable_map)
-from stiffness.thickness import Pocket, ThicknessField, pocketed_thickness, uniform_thickness
+# Names are imported from their modules on first use (PEP 562): ``import stiffness.paths`` or a
+# CLI command that needs one map must not pay for scipy.optimize, the beam and the FRF readers.
+_EXPORTS = {
+    "BeamModel": "stiffness.beam",
+    "BeamStiffnessMap": "stiffness.beam",
+    "beam_height_profile": "stiffness.beam",
+    "beam_map": "stiffness.beam",
+    "beam_static_compliance": "stiffness.beam",
+    "CalibratedStiffnessMap": "stiffness.calibrated",
+    "CalibrationResult": "stiffness.calibrated",
+    "calibrate_plate": "stiffness.calibrated",
+    "calibrated_map": "stiffness.calibrated",
+    "ModalFRF": "stiffness.frf",
+    "MeasuredFRF": "stiffness.frf_measured",
+    "read_frf": "stiffness.frf_measured",
+    "read_frf_points": "stiffness.frf_measured",
+    "write_frf_csv": "stiffness.frf_measured",
+    "write_frf_uff": "stiffness.frf_measured",
+    "CLAMP_EDGES": "stiffness.maps",
+    "ScaledStiffnessMap": "stiffness.maps",
+    "StiffnessMap": "stiffness.maps",
+    "Wall": "stiffness.maps",
+    "MeasuredStiffnessMap": "stiffness.measured",
+    "measured_map": "stiffness.measured",
+    "measured_points": "stiffness.measured",
+    "ModalBasis": "stiffness.modal",
+    "modal_analysis": "stiffness.modal",
+    "point_frf": "stiffness.modal",
+    "ModalFit": "stiffness.modal_fit",
+    "fit_modal": "stiffness.modal_fit",
+    "interpolate_modal": "stiffness.modal_interp",
+    "ToolPath": "stiffness.paths",
+    "available_paths": "stiffness.paths",
+    "path_by_name": "stiffness.paths",
+    "PlateModel": "stiffness.plate",
+    "PlateStiffnessMap": "stiffness.plate",
+    "edge_line_stiffness": "stiffness.plate",
+    "plate_map": "stiffness.plate",
+    "top_edge_line_stiffness": "stiffness.plate",
+    "available_maps": "stiffness.registry",
+    "build_map": "stiffness.registry",
+    "SeparableStiffnessMap": "stiffness.separable",
+    "path_mean_stiffness": "stiffness.separable",
+    "path_means": "stiffness.separable",
+    "separable_map": "stiffness.separable",
+    "Pocket": "stiffness.thickness",
+    "ThicknessField": "stiffness.thickness",
+    "pocketed_thickness": "stiffness.thickness",
+    "uniform_thickness": "stiffness.thickness",
+}
 
-__all__ = ["Wall", "CLAMP_EDGES", "Pocket", "pocketed_thickness", "edge_line_stiffness", "StiffnessMap", "ScaledStiffnessMap", "ModalFRF", "ToolPath", "path_by_name",
-           "available_paths", "build_map", "available_maps",
-           "MeasuredStiffnessMap", "measured_map", "measured_points",
-           "BeamModel", "BeamStiffnessMap", "beam_map", "beam_static_compliance", "beam_height_profile",
-           "SeparableStiffnessMap", "separable_map", "path_mean_stiffness", "path_means",
-           "PlateModel", "PlateStiffnessMap", "plate_map", "top_edge_line_stiffness",
-           "CalibratedStiffnessMap", "CalibrationResult", "calibrate_plate", "calibrated_map",
-           "ModalBasis", "modal_analysis", "point_frf", "ThicknessField", "uniform_thickness",
-           "MeasuredFRF", "read_frf", "read_frf_points", "write_frf_csv", "write_frf_uff", "ModalFit", "fit_modal",
-           "interpolate_modal"]
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'stiffness' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -158,10 +158,9 @@ def test_missing_file_message_gives_resolved_path(tmp_path):
 
 
 def test_coefficients_json_needs_a_group_when_it_holds_several(tmp_path):
-    fit = {"groups": [{"group": "6000", "Ktc": 800.0, "Krc": 300.0, "Kac": 0.0, "Kte": 10.0, "Kre": 8.0,
-                       "Kae": 0.0},
-                      {"group": "9000", "Ktc": 700.0, "Krc": 250.0, "Kac": 0.0, "Kte": 9.0, "Kre": 7.0,
-                       "Kae": 0.0}]}
+    keys = ("Ktc_N_per_mm2", "Krc_N_per_mm2", "Kac_N_per_mm2", "Kte_N_per_mm", "Kre_N_per_mm", "Kae_N_per_mm")
+    fit = {"results": [{"group": "6000", **dict(zip(keys, (800.0, 300.0, 0.0, 10.0, 8.0, 0.0)))},
+                       {"group": "9000", **dict(zip(keys, (700.0, 250.0, 0.0, 9.0, 7.0, 0.0)))}]}
     (tmp_path / "coefficients.json").write_text(json.dumps(fit))
     body = BASE.replace('scenario = "scenario_peripheral"',
                         'scenario = "scenario_peripheral"\ncoefficients = "coefficients.json"')

@@ -63,7 +63,7 @@ def test_coefficients_from_thinwall_fit_out_need_no_retyping(tmp_path, capsys):
     assert main(["fit", str(recordings_path() / "trials.csv"), "--out", str(tmp_path / "fit")]) == 0
     capsys.readouterr()
     fit = json.loads((tmp_path / "fit" / "coefficients.json").read_text())
-    wanted = next(g for g in fit["groups"] if g["group"] == "2300")
+    wanted = next(g for g in fit["results"] if g["group"] == "2300")
     path = tmp_path / "part.toml"
     path.write_text(f'name = "fit"\n[wall]\nlength_mm = 100.0\nheight_mm = 50.0\nthickness_mm = 4.0\n{HEAD}'
                     '[process]\nscenario = "scenario_face"\ncoefficients = "fit/coefficients.json"\n'
@@ -71,7 +71,8 @@ def test_coefficients_from_thinwall_fit_out_need_no_retyping(tmp_path, capsys):
     part = load_part(path)
     c = part.scenario().coefficients
     assert (c.ktc, c.krc, c.kac, c.kte, c.kre, c.kae) == tuple(
-        wanted[k] for k in ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae"))
+        wanted[k] for k in ("Ktc_N_per_mm2", "Krc_N_per_mm2", "Kac_N_per_mm2", "Kte_N_per_mm", "Kre_N_per_mm",
+                            "Kae_N_per_mm"))
     assert part.process.group == "2300"
 
 

@@ -350,10 +350,10 @@ def _fit_json(path: Path, group: str | None, problem: Problem) -> tuple[str, dic
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise problem(where, f"not valid JSON: {exc}") from None
-    groups = doc.get("groups") if isinstance(doc, dict) else None
+    groups = doc.get("results") if isinstance(doc, dict) else None
     if not isinstance(groups, list) or not groups or not all(isinstance(g, dict) for g in groups):
         raise problem(where, "expected the coefficients.json of `thinwall fit --out` "
-                             "({\"groups\": [{\"group\": ..., \"Ktc\": ...}]})")
+                             "({\"results\": [{\"group\": ..., \"Ktc_N_per_mm2\": ...}]})")
     names = [str(g.get("group")) for g in groups]
     if group is None:
         if len(groups) > 1:
@@ -367,7 +367,7 @@ def _fit_json(path: Path, group: str | None, problem: Problem) -> tuple[str, dic
     values = {}
     for key, unit in COEFFICIENT_KEYS.items():
         short = key.split("_")[0]
-        value = chosen.get(short)
+        value = chosen.get(key)
         if value is None and short in ("Kac", "Kae", "Kte", "Kre"):
             value = 0.0
         values[key] = number(value, f"process.coefficients ({path}) group {names[groups.index(chosen)]} {short}",
