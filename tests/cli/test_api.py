@@ -17,10 +17,12 @@ API = ["fit_trial_table", "build_map", "stiffness_at", "sle_case", "predict_sle"
 
 
 def _python_api_example() -> str:
-    """The first ```python block of the README's "Python API" section."""
+    """Every ```python block of the README's "Python API" section, in order."""
     text = README.read_text(encoding="utf-8")
     section = text.split("## Python API", 1)[1].split("\n## ", 1)[0]
-    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    assert blocks, "the README's Python API section has no python example"
+    return "\n".join(blocks)
 
 
 def test_import_thinwall_loads_no_numerical_package():
