@@ -197,3 +197,50 @@ def test_thesis_part_gives_todays_numbers():
     for key in ("mean_sle_mm", "mean_support_force_N", "max_support_force_N", "settling_time_s", "improvement_pct"):
         assert part[key] == today[key]
     assert part["operation"] == "face" and part["stiffness_model"] == "measured"
+
+
+def test_sweep_controllers_by_paths(rib, csvs):
+    from thinwall.pipelines.control import sweep_for_part
+
+    other = csvs["folder"] / "other.csv"
+    other.write_text("x_mm,y_mm\n-50,-10\n-35,-20\n")
+    seen = []
+    sweep = sweep_for_part(rib, ("none", "fcm", "tcm"), [csvs["segment"], other], position_error=csvs["error"],
+                           progress=seen.append)
+    records = sweep.records()
+    assert [(r["controller"], r["path"]) for r in records] == [
+        (c, p) for p in ("segment", "other") for c in ("none", "fcm", "tcm")]
+    assert len(seen) == 6
+    # one baseline per path: every run on a path reports the same unsupported SLE, that of "none"
+    for path in ("segment", "other"):
+        rows = [r for r in records if r["path"] == path]
+        assert {r["unsupported_mean_sle_mm"] for r in rows} == {rows[0]["mean_sle_mm"]}
+    payload = sweep.payload()
+    assert set(payload) == {"results", "warnings", "inputs"} and payload["inputs"]["paths"] == ["segment", "other"]
+    text = sweep.to_text()
+    assert "segment" in text and "other" in text
+    # a refusal on any path comes before any run
+    with pytest.raises(InvalidParameterError, match="leaves the wall"):
+        sweep_for_part(rib, ("none",), [csvs["segment"], "circle"])
+
+
+def test_run_text_and_json_convention(rib, csvs):
+    run = run_controller_for_part(rib, "fmm", path=csvs["segment"], position_error=csvs["error"], safe=True)
+    payload = run.payload()
+    assert set(payload) == {"results", "warnings", "inputs"}
+    record = payload["results"][0]
+    assert record["force_limit_N"] == 350.0 and record["contact_lost"] is True
+    # FMM balances the cutting force, which is 0 between the teeth in peripheral milling (thesis §4.3.4.3)
+    assert any("cutting_force_zero" in w for w in payload["warnings"])
+    assert payload["inputs"]["position_error_given"] == str(csvs["error"])
+    assert "contact needs >=" in run.to_text()
+
+
+def test_tuned_gains_run_on_the_part(rib, csvs):
+    run = run_controller_for_part(rib, "tcm", path=csvs["segment"], position_error=csvs["error"], gains="tuned")
+    record = run.record()
+    assert record["gains_source"] == "tuned"
+    assert record["gains"]["ki"] == pytest.approx(run.tuning.gains.ki)
+    assert record["settling_time_s"] <= 0.1 + 1e-9
+    with pytest.raises(InvalidParameterError, match="'tuned'"):
+        run_controller_for_part(rib, "tcm", path=csvs["segment"], gains="fast")

@@ -417,11 +417,39 @@ class PartControlRun:
         """``{"results": [record], "warnings": [...], "inputs": {...}}`` (the --json convention)."""
         return {"results": [self.record()], "warnings": _warnings([self]), "inputs": dict(self.prepared.inputs)}
 
+    def to_text(self) -> str:
+        """What ``thinwall control --part`` prints."""
+        r = self.record()
+        p = self.prepared
+        limit = f", force limit {r['force_limit_N']:g} N" if r["force_limit_N"] else ""
+        settle = (f"rise {r['rise_time_s']:.3g} s, settling {r['settling_time_s']:.3g} s"
+                  if math.isfinite(r["settling_time_s"]) else "no feedback")
+        lines = [f"part {p.inputs['part']}: controller {r['controller']} ({r['operation']} milling), path "
+                 f"{r['path']} ({r['path_length_mm']:.1f} mm), position error {r['position_error']}{limit}",
+                 f"  stiffness           {r['stiffness_model']}: {r['min_stiffness_N_per_mm']:.0f}.."
+                 f"{r['max_stiffness_N_per_mm']:.0f} N/mm along the path",
+                 f"  mean SLE            {r['mean_sle_mm']:.4e} mm (unsupported {r['unsupported_mean_sle_mm']:.4e} mm, "
+                 f"improvement {r['improvement_pct']:.1f} %)",
+                 f"  RMS / max |SLE|     {r['rms_sle_mm']:.4e} / {r['max_abs_sle_mm']:.4e} mm",
+                 f"  support force       mean {r['mean_support_force_N']:.1f} N, max {r['max_support_force_N']:.1f} N "
+                 f"(contact needs >= {r['contact_force_needed_N']:.1f} N)",
+                 f"  step response       {settle}" + (f" (gains {r['gains_source']})" if r["gains_source"] else ""),
+                 f"  contact lost        {r['contact_lost']}"]
+        lines += [f"  warning: {w}" for w in _warnings([self])]
+        lines += [f"  note: {n}" for n in r["notes"]]
+        return "\n".join(lines)
+
 
 def _warnings(runs) -> list[str]:
     out = []
     for run in runs:
-        for event in run.result.contact.events:
+        # what ends the contact this controller relies on (the contact report's rule: the peripheral
+        # force is 0 between teeth for every controller, but only FMM depends on it), and the tool
+        # leaving the cut
+        contact = run.result.contact
+        counted = {"support_force_zero", "tool_out_of_cut"} | (
+            {"cutting_force_zero"} if contact.relies_on_cutting_force else set())
+        for event in (e for e in contact.events if contact.supported and e.kind in counted):
             line = (f"{run.result.controller} on {run.prepared.path.name}: {event.kind} first at "
                     f"x = {event.first_x_mm:.1f} mm, y = {event.first_y_mm:.1f} mm ({event.description})")
             if line not in out:
@@ -607,6 +635,22 @@ class PartTuning:
 
     def payload(self) -> dict:
         return {"results": [self.record()], "warnings": [], "inputs": dict(self.inputs)}
+
+    def to_text(self) -> str:
+        """What ``thinwall control tune --part`` prints."""
+        lo, hi = self.stiffness_range_N_per_mm
+        g = self.gains
+        lines = [f"part {self.inputs['part']}: {self.controller} PI for a {self.settling_target_s:g} s settling time "
+                 f"over k = {lo:.0f}..{hi:.0f} N/mm along path {self.inputs['path']}",
+                 f"  gains               Kp = {g.kp:.6g} {g.output_unit}/{g.input_unit}, Ki = {g.ki:.6g} "
+                 f"{g.output_unit}/({g.input_unit} s), Kd = {g.kd:g}"
+                 + (f", k_ref = {self.reference_stiffness_N_per_mm:.0f} N/mm" if self.reference_stiffness_N_per_mm
+                    else ""),
+                 f"  {'k [N/mm]':>10} {'plant gain':>12} {'rise [s]':>9} {'settling [s]':>12} {'overshoot [%]':>13}"]
+        for c in self.checks:
+            lines.append(f"  {c['stiffness_N_per_mm']:>10.0f} {c['plant_gain']:>12.5g} {c['rise_time_s']:>9.3g} "
+                         f"{c['settling_time_s']:>12.3g} {c['overshoot_pct']:>13.1f}")
+        return "\n".join(lines)
 
 
 def _plant_gains(spec, k: np.ndarray, slope: float, reference: float | None) -> np.ndarray:
