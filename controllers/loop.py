@@ -74,7 +74,7 @@ from sle_models.coupling import solve_deflected_depth
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
 __all__ = ["ControllerConfig", "SimulationSettings", "PassResult", "simulate_pass", "pass_step_info",
-           "thesis_tuning_stiffness", "force_operating_point",
+           "thesis_tuning_stiffness", "force_operating_point", "pass_forces", "design_force_slope",
            "POSITION_ERROR_ESTIMATES", "MEASUREMENTS", "FORCE_EVALUATIONS"]
 
 #: The first force table spans the nominal depth -/+ a quarter of it beyond the position error's
@@ -255,6 +255,29 @@ def pass_step_info(period_time_s, measured, *, unpushed: float, setpoint: float,
     return series_step_info(t, y, initial=unpushed, final=setpoint)
 
 
+def pass_forces(process: Process, position_error_mm, settings: SimulationSettings, *,
+                force_table=None) -> DeflectingForce:
+    """The force model a pass starts from: a table over d0 -/+ a quarter of d0 beyond the
+    position error's extremes (``position_error_mm``: delta_pe along the pass [mm])."""
+    d0 = process.nominal_depth_mm
+    delta = np.asarray(position_error_mm, dtype=float)
+    margin = _INITIAL_RANGE_FRACTION * d0
+    return DeflectingForce(process, (max(0.0, d0 + min(float(delta.min()), 0.0) - margin),
+                                     d0 + max(float(delta.max()), 0.0) + margin),
+                           evaluation=settings.force_evaluation, table_angle_step_deg=settings.table_angle_step_deg,
+                           disc_height_mm=settings.disc_height_mm, table=force_table)
+
+
+def design_force_slope(forces: DeflectingForce, signal: str) -> float:
+    """dFc/d(depth) at the nominal depth that the design step response of ``signal`` uses. [N/mm]
+
+    The slope at the peak force of the period for the surface signal (SLE) in peripheral
+    milling, where the surface is cut at the peak; the period mean otherwise.
+    """
+    at_peak = forces.process.operation == "peripheral" and signal in _SURFACE_SIGNALS
+    return forces.operating_point(forces.process.nominal_depth_mm, at_peak=at_peak)[1]
+
+
 def simulate_pass(process: Process, stiffness_map, path, *, position_error: PositionErrorProfile | None = None,
                   controller: ControllerConfig = ControllerConfig(),
                   settings: SimulationSettings = SimulationSettings(),
@@ -299,11 +322,7 @@ def simulate_pass(process: Process, stiffness_map, path, *, position_error: Posi
                           period_s=settings.period_s)
     d0 = process.nominal_depth_mm
     k, delta = samples.k, samples.delta
-    margin = _INITIAL_RANGE_FRACTION * d0
-    forces = DeflectingForce(process, (max(0.0, d0 + min(float(delta.min()), 0.0) - margin),
-                                       d0 + max(float(delta.max()), 0.0) + margin),
-                             evaluation=settings.force_evaluation, table_angle_step_deg=settings.table_angle_step_deg,
-                             disc_height_mm=settings.disc_height_mm, table=force_table)
+    forces = pass_forces(process, delta, settings, force_table=force_table)
     plant = _Plant(samples, forces, d0)
     lower, upper = _push_limits(samples, controller)
     peripheral = process.operation == "peripheral"

@@ -661,9 +661,9 @@ def _plant_gains(spec, k: np.ndarray, slope: float, reference: float | None) -> 
 
 
 def _tune(prepared: PartPass, controller: str, settling_s: float, settings) -> PartTuning:
-    from controllers.forces import force_operating_point
+    from controllers.loop import design_force_slope, pass_forces
     from controllers.metrics import step_metrics
-    from controllers.pid import DiscretePID
+    from controllers.pid import DiscretePID, PIDGains
     from controllers.registry import SIGNALS, controller_spec
     from controllers.tuning import tune_pi
 
@@ -671,10 +671,11 @@ def _tune(prepared: PartPass, controller: str, settling_s: float, settings) -> P
     if not spec.has_feedback:
         raise InvalidParameterError(f"tune: controller {controller!r} has no feedback loop to tune")
     k_lo, k_hi = prepared.stiffness_range_N_per_mm
-    peripheral = prepared.operation == "peripheral"
-    # the loop's own linearisation: the peak-force slope for surface signals in peripheral milling
-    _, slope = force_operating_point(prepared.process, prepared.process.nominal_depth_mm,
-                                     at_peak=peripheral and spec.signal == "thickness_error", settings=settings)
+    # the loop's own linearisation (its force table over this pass's position error, the peak-force
+    # slope for the SLE in peripheral milling): the design the run reports is the one tuned here
+    error = prepared.position_error
+    delta = np.zeros(1) if error is None else error.at(prepared.path.s_mm)
+    slope = design_force_slope(pass_forces(prepared.process, delta, settings), spec.signal)
     reference = k_lo if spec.scheduled else None
     k = np.geomspace(k_lo, k_hi, _RANGE_CHECK_POINTS) if k_hi > k_lo else np.array([k_lo])
     gains_at = _plant_gains(spec, k, slope, reference)
@@ -682,7 +683,13 @@ def _tune(prepared: PartPass, controller: str, settling_s: float, settings) -> P
     unit = SIGNALS[spec.signal][0]
     tuned = tune_pi(float(slowest), settling_time_s=settling_s, period_s=settings.period_s,
                     integrator=settings.integrator, delay_periods=settings.feedback_delay_periods, input_unit=unit)
-    pid = DiscretePID(gains=tuned.gains, period_s=settings.period_s, integrator=settings.integrator)
+    # the middle of the band of gains that settle in the target at the slow end, not its lower edge:
+    # at the edge a change of the force slope in the 6th digit (another force-table range) flips the
+    # quantised settling time by a period
+    lo_band, hi_band = sorted(abs(v) for v in tuned.ki_band)
+    ki = math.copysign(math.sqrt(lo_band * hi_band), tuned.gains.ki)
+    gains = PIDGains(kp=tuned.kp_ratio * ki * settings.period_s, ki=ki, input_unit=unit, output_unit="mm")
+    pid = DiscretePID(gains=gains, period_s=settings.period_s, integrator=settings.integrator)
     checks = []
     for ki, gi in zip(k, gains_at):
         m = step_metrics(pid, float(gi), delay_periods=settings.feedback_delay_periods)
@@ -698,22 +705,24 @@ def _tune(prepared: PartPass, controller: str, settling_s: float, settings) -> P
             f"{prepared.part.label}: no fixed {controller} PI gain settles within {settling_s:g} s over the "
             f"stiffness {k_lo:.0f}..{k_hi:.0f} N/mm along path {prepared.path.name!r} (plant gain "
             f"{abs(gains_at).min():.4g}..{abs(gains_at).max():.4g}): the gain tuned at the slowest end "
-            f"(Ki = {tuned.gains.ki:.4g}) {what} at k = {c['stiffness_N_per_mm']:.0f} N/mm{hint}")
+            f"(Ki = {gains.ki:.4g}) {what} at k = {c['stiffness_N_per_mm']:.0f} N/mm{hint}")
     inputs = {**prepared.inputs, "settling_target_s": settling_s, "period_s": settings.period_s,
               "integrator": settings.integrator, "kp_ratio": tuned.kp_ratio}
-    return PartTuning(controller=controller, gains=tuned.gains, tuning=tuned, settling_target_s=settling_s,
+    return PartTuning(controller=controller, gains=gains, tuning=tuned, settling_target_s=settling_s,
                       stiffness_range_N_per_mm=(k_lo, k_hi), force_slope_N_per_mm=float(slope),
                       reference_stiffness_N_per_mm=reference, checks=tuple(checks), inputs=inputs)
 
 
-def tune_for_part(part, controller: str, settling_s: float = 0.1, *, path=None, operation: str | None = None,
-                  settings=None) -> PartTuning:
+def tune_for_part(part, controller: str, settling_s: float = 0.1, *, path=None, position_error=None,
+                  operation: str | None = None, settings=None) -> PartTuning:
     """Tune a PI loop for a 2 % settling time over the part's stiffness range along a path.
 
     Reuses :func:`controllers.tuning.tune_pi` (Kp = Ki T / 2, the design rule of Eq 4.1/4.2):
-    tunes at the end of the range where the loop is slowest (smallest |plant gain|), then
-    checks the design step response at stiffnesses spanning min..max of the map along the
+    tunes at the end of the range where the loop is slowest (smallest |plant gain|), takes the
+    geometric middle of the band of Ki that settle in the target there, then checks the design step response at stiffnesses spanning min..max of the map along the
     path. For a gain-scheduled controller the reference stiffness is the range's minimum.
+    ``path``, ``position_error``, ``operation`` as :func:`run_controller_for_part` (the error
+    sets the force table the loop linearises on).
 
     Raises
     ------
@@ -727,5 +736,5 @@ def tune_for_part(part, controller: str, settling_s: float = 0.1, *, path=None, 
     settings = SimulationSettings() if settings is None else settings
     if not (isinstance(settling_s, (int, float)) and math.isfinite(settling_s) and settling_s > 0):
         raise InvalidParameterError(f"settling time must be > 0 s, got {settling_s!r}")
-    prepared = prepare_pass(part, path=path, operation=operation, settings=settings)
+    prepared = prepare_pass(part, path=path, position_error=position_error, operation=operation, settings=settings)
     return _tune(prepared, controller, float(settling_s), settings)
