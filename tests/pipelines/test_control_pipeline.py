@@ -197,6 +197,11 @@ def test_thesis_part_gives_todays_numbers():
     for key in ("mean_sle_mm", "mean_support_force_N", "max_support_force_N", "settling_time_s", "improvement_pct"):
         assert part[key] == today[key]
     assert part["operation"] == "face" and part["stiffness_model"] == "measured"
+    # safe mode on the circle, Case 2 (the baseline's `control --controller tcm --path circle --case 2 --safe`)
+    today = run_controller(RunSpec(controller="tcm", case=2, path="circle", force_limit_N=350.0)).payload()
+    part = run_controller_for_part(resolve_part("thesis"), "tcm", path="circle", position_error=2, safe=True).record()
+    for key in ("mean_sle_mm", "mean_support_force_N", "max_support_force_N", "improvement_pct"):
+        assert part[key] == today[key]
 
 
 def test_sweep_controllers_by_paths(rib, csvs):
