@@ -249,3 +249,18 @@ def test_tuned_gains_run_on_the_part(rib, csvs):
     assert record["settling_time_s"] <= 0.1 + 1e-9
     with pytest.raises(InvalidParameterError, match="'tuned'"):
         run_controller_for_part(rib, "tcm", path=csvs["segment"], gains="fast")
+
+
+def test_bad_csv_inputs_name_the_file(rib, csvs):
+    from thinwall_base.errors import InputFileError
+
+    cols = csvs["folder"] / "cols.csv"
+    cols.write_text("x,y\n-20,-6\n-10,-6\n")
+    with pytest.raises(InputFileError, match=r"cols.csv: missing column\(s\) x_mm, y_mm"):
+        prepare_pass(rib, path=cols)
+    text = csvs["folder"] / "text.csv"
+    text.write_text("x_mm,error_mm\n-70,abc\n-50,-0.1\n")
+    with pytest.raises(InputFileError, match=r"text.csv: row 1: x_mm,error_mm must be finite numbers"):
+        prepare_pass(rib, path=csvs["segment"], position_error=text)
+    with pytest.raises(InputFileError, match="no such file"):
+        prepare_pass(rib, path=csvs["folder"] / "absent.csv")

@@ -135,8 +135,9 @@ def _read_csv(file, columns: tuple[str, ...], what: str):
     if missing:
         raise InputFileError(f"{what} {file}: missing column(s) {', '.join(missing)} (needs {','.join(columns)})")
     values = frame[list(columns)].apply(pd.to_numeric, errors="coerce")
-    if values.isna().any().any() or not np.all(np.isfinite(values.to_numpy())):
-        row = int(np.flatnonzero(values.isna().any(axis=1).to_numpy() | ~np.isfinite(values.to_numpy()).all(axis=1))[0])
+    bad = ~np.isfinite(values.to_numpy(dtype=float)).all(axis=1)     # text -> NaN, and inf
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
         raise InputFileError(f"{what} {file}: row {row + 1}: {','.join(columns)} must be finite numbers")
     return values
 
