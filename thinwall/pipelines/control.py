@@ -721,7 +721,8 @@ def tune_for_part(part, controller: str, settling_s: float = 0.1, *, path=None, 
     Reuses :func:`controllers.tuning.tune_pi` (Kp = Ki T / 2, the design rule of Eq 4.1/4.2):
     tunes at the end of the range where the loop is slowest (smallest |plant gain|), takes the
     geometric middle of the band of Ki that settle in the target there, then checks the design
-    step response at stiffnesses spanning min..max of the map along the path. For a gain-scheduled controller the reference stiffness is the range's minimum.
+    step response at stiffnesses spanning min..max of the map along the path. For a
+    gain-scheduled controller the reference stiffness is the range's minimum.
     ``path``, ``position_error``, ``operation`` as :func:`run_controller_for_part` (the error
     sets the force table the loop linearises on).
 
