@@ -66,9 +66,20 @@ def register(subparsers) -> None:
     parser.add_argument("--controller", choices=CONTROLLERS, default="none",
                         help="none, fcm (target force), fmm (Eq 4.1), tcm (Eq 4.2), fmm-gs (gain-scheduled), "
                              "tcm-ff (TCM + feedforward), planner (feedforward only)")
-    parser.add_argument("--case", type=int, choices=CASES, default=0,
-                        help="robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile)")
-    parser.add_argument("--path", default="straight", help="straight, rectangle or circle (§4.3.4.2)")
+    parser.add_argument("--part", metavar="NAME|FILE",
+                        help="run on a part (`thinwall part list` or a part file): its calibrated map, cut, "
+                             "paths, position error and force limit; without it, the thesis studies' setup")
+    parser.add_argument("--case", type=int, choices=CASES, default=None,
+                        help="robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile); default 0")
+    parser.add_argument("--position-error", metavar="CSV|CASE",
+                        help="with --part: a CSV x_mm,error_mm or a thesis case (case0, case1, case2); "
+                             "default the part's first")
+    parser.add_argument("--path", default=None,
+                        help="straight, rectangle or circle (§4.3.4.2); with --part also a CSV polyline "
+                             "x_mm,y_mm; default straight (with --part: the part's first)")
+    parser.add_argument("--gains", choices=("thesis", "tuned"), default="thesis",
+                        help="with --part: the thesis's Eq 4.1/4.2 gains, or PI gains tuned for a 0.1 s settling "
+                             "time on the part's stiffness range")
     parser.add_argument("--stiffness", metavar="MODEL",
                         help="stiffness map (thinwall stiffness models); default measured for straight, "
                              "separable for rectangle/circle")
@@ -93,16 +104,40 @@ def register(subparsers) -> None:
     add_common_options(parser)
     parser.set_defaults(func=run)
 
-    actions = parser.add_subparsers(dest="action", metavar="[sweep NAME]")
-    sweep = actions.add_parser("sweep", help="regenerate a thesis study's table",
+    actions = parser.add_subparsers(dest="action", metavar="[sweep NAME | sweep --part P | tune --part P]")
+    sweep = actions.add_parser("sweep", help="regenerate a thesis study's table, or controllers x paths on a part",
                                description="Regenerate a study: " + _STUDY_HELP + ". Prints our numbers with "
-                               "the thesis's beside them; --json gives the rows.",
+                               "the thesis's beside them; --json gives the rows. With --part (and no NAME): "
+                               "every controller on every path of the part.",
                                formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    sweep.add_argument("name", metavar="NAME", help="cases, stiffness, paths, immersion, peripheral or tuning")
+    sweep.add_argument("name", metavar="NAME", nargs="?",
+                       help="cases, stiffness, paths, immersion, peripheral or tuning (not with --part)")
+    sweep.add_argument("--part", metavar="NAME|FILE", help="controllers x paths on this part")
+    sweep.add_argument("--controllers", default="none,fcm,fmm,tcm",
+                       help="with --part: comma-separated controller names")
+    sweep.add_argument("--paths", help="with --part: comma-separated paths (names or CSV); default the part's")
+    sweep.add_argument("--position-error", metavar="CSV|CASE", help="with --part: as for thinwall control")
+    sweep.add_argument("--safe", action="store_true", help="with --part: cap the support force at the part's limit")
     _add_numerics(sweep)
     sweep.add_argument("--csv", metavar="FILE", help="write the study's table")
     add_common_options(sweep)
     sweep.set_defaults(func=run_sweep)
+
+    tune = actions.add_parser("tune", help="tune a PI loop for a settling time on a part's stiffness range",
+                              description="PI gains (Kp = Ki T / 2, the design rule of Eq 4.1/4.2) that settle "
+                              "within --settling at the slowest end of the part's stiffness range along the path, "
+                              "checked at 9 stiffnesses from its minimum to its maximum.",
+                              formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    tune.add_argument("--part", metavar="NAME|FILE", required=True, help="the part (`thinwall part list` or a file)")
+    tune.add_argument("--controller", choices=[c for c in CONTROLLERS if c not in ("none", "planner")],
+                      default="tcm", help="the feedback controller to tune")
+    tune.add_argument("--settling", type=positive_float("--settling"), default=0.1,
+                      help="2 %% settling-time target (thesis design: 0.1 s) [s]")
+    tune.add_argument("--path", help="a named path or a CSV polyline; default the part's first")
+    tune.add_argument("--position-error", metavar="CSV|CASE", help="as for thinwall control")
+    _add_numerics(tune)
+    add_common_options(tune, force=False)
+    tune.set_defaults(func=run_tune)
 
 
 def _settings(args):
@@ -188,10 +223,62 @@ def _study_text(table) -> str:
     return f"{table.title}\n{format_table(rows, keys=keys)}\n" + ("notes:\n" + "\n".join(notes) + "\n" if notes else "")
 
 
+def _position_error(text):
+    """--position-error: a thesis case name or number stays a case; anything else is a CSV path."""
+    if text is None:
+        return None
+    if text.isdigit():
+        return int(text)
+    return text
+
+
+def run_part(args) -> int:
+    """``thinwall control --part P``: one controller on the part (thinwall.pipelines.control)."""
+    from thinwall.parts import resolve_part
+    from thinwall.pipelines.control import run_controller_for_part
+    from thinwall_base.errors import InvalidParameterError
+    from thinwall_base.outputs import atomic_write_text, check_writable
+
+    for option, value in (("--case", args.case), ("--stiffness", args.stiffness)):
+        if value is not None:
+            raise InvalidParameterError(f"{option}: not with --part (use --position-error; the part's "
+                                        "calibrated map is used)")
+    if args.stiffness_multiple != 1.0 or args.radial_immersion != 100.0 or args.operation != "face":
+        raise InvalidParameterError("--stiffness-multiple/--radial-immersion/--operation: not with --part "
+                                    "(the part's map and cut are used)")
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    part = resolve_part(args.part)
+    run = run_controller_for_part(part, args.controller, path=args.path,
+                                  position_error=_position_error(args.position_error),
+                                  safe=args.safe, force_limit_N=args.force_limit,
+                                  gains="tuned" if args.gains == "tuned" else _gains(args, args.controller),
+                                  target_force_N=args.target_force, position_error_estimate=args.estimate,
+                                  settings=_settings(args))
+    if args.csv:
+        atomic_write_text(args.csv, run.result.frame().to_csv(index=False, float_format="%.9g"), force=args.force)
+    payload = run.payload()
+    emit(args, payload["results"], run.to_text(), warnings=payload["warnings"],
+         inputs={"part": args.part, **payload.get("inputs", {})})
+    return 0
+
+
 def run(args) -> int:
     from thinwall.api import run_controller
     from thinwall_base.outputs import atomic_write_text, check_writable
 
+    if args.part is not None:
+        return run_part(args)
+    if args.gains != "thesis":
+        from thinwall_base.errors import InvalidParameterError
+
+        raise InvalidParameterError("--gains tuned: needs --part (tuning runs on a part's stiffness range)")
+    if args.position_error is not None:
+        from thinwall_base.errors import InvalidParameterError
+
+        raise InvalidParameterError("--position-error: needs --part (without it, use --case)")
+    args.case = 0 if args.case is None else args.case
+    args.path = "straight" if args.path is None else args.path
     _check_names(args)
     if args.csv:
         check_writable(args.csv, force=args.force)
@@ -215,29 +302,87 @@ def run(args) -> int:
     return 0
 
 
-def run_sweep(args) -> int:
-    from controllers.studies import run_study
+def _progress_bar(description: str):
+    """A tqdm bar on a terminal; in a log (stderr not a TTY), one line per step. Returns (callback, close)."""
+    from tqdm import tqdm
+
+    if not sys.stderr.isatty():
+        def line(label):
+            print(f"{description}: {label}", file=sys.stderr, flush=True)
+        return line, lambda: None
+    bar = tqdm(desc=description, unit="run", file=sys.stderr)
+
+    def progress(label):
+        bar.set_postfix_str(label)
+        bar.update(1)
+    return progress, bar.close
+
+
+def run_sweep_part(args) -> int:
+    """``thinwall control sweep --part P``: controllers x paths on the part."""
+    from thinwall.parts import resolve_part
+    from thinwall.pipelines.control import sweep_for_part
+    from thinwall_base.errors import InvalidParameterError
     from thinwall_base.outputs import atomic_write_text, check_writable
 
+    if args.name is not None:
+        raise InvalidParameterError(f"control sweep: give a study NAME or --part, not both (got {args.name!r})")
     if args.csv:
         check_writable(args.csv, force=args.force)
-    progress = None
-    bar = None
+    part = resolve_part(args.part)
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    unknown = [c for c in controllers if c not in CONTROLLERS]
+    if unknown:
+        raise InvalidParameterError(f"--controllers: unknown controller(s) {', '.join(unknown)}; known: "
+                                    f"{', '.join(CONTROLLERS)}")
+    paths = None if args.paths is None else [p.strip() for p in args.paths.split(",") if p.strip()]
+    progress, close = _progress_bar(f"control sweep --part {args.part}")
     try:
-        from tqdm import tqdm
+        sweep = sweep_for_part(part, controllers, paths, position_error=_position_error(args.position_error),
+                               safe=args.safe, settings=_settings(args), progress=progress)
+    finally:
+        close()
+    payload = sweep.payload()
+    if args.csv:
+        import pandas as pd
 
-        bar = tqdm(desc=f"control sweep {args.name}", unit="run", file=sys.stderr, disable=not sys.stderr.isatty())
+        atomic_write_text(args.csv, pd.DataFrame(payload["results"]).to_csv(index=False, float_format="%.9g"),
+                          force=args.force)
+    emit(args, payload["results"], sweep.to_text(), warnings=payload["warnings"],
+         inputs={"part": args.part, **payload.get("inputs", {})})
+    return 0
 
-        def progress(label):
-            bar.set_postfix_str(label)
-            bar.update(1)
-    except ImportError:  # pragma: no cover - tqdm is a dependency
-        bar = None
+
+def run_tune(args) -> int:
+    """``thinwall control tune --part P``: PI gains for a settling time on the part's stiffness range."""
+    from thinwall.parts import resolve_part
+    from thinwall.pipelines.control import tune_for_part
+
+    part = resolve_part(args.part)
+    tuning = tune_for_part(part, args.controller, settling_s=args.settling, path=args.path,
+                           position_error=_position_error(args.position_error), settings=_settings(args))
+    payload = tuning.payload()
+    emit(args, payload["results"], tuning.to_text(), warnings=payload["warnings"],
+         inputs={"part": args.part, **payload.get("inputs", {})})
+    return 0
+
+
+def run_sweep(args) -> int:
+    from controllers.studies import run_study
+    from thinwall_base.errors import InvalidParameterError
+    from thinwall_base.outputs import atomic_write_text, check_writable
+
+    if args.part is not None:
+        return run_sweep_part(args)
+    if args.name is None:
+        raise InvalidParameterError("control sweep: give a study NAME (" + _STUDY_HELP + ") or --part")
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    progress, close = _progress_bar(f"control sweep {args.name}")
     try:
         table = run_study(args.name, _settings(args), progress=progress)
     finally:
-        if bar is not None:
-            bar.close()
+        close()
     if args.csv:
         atomic_write_text(args.csv, table.frame.to_csv(index=False, float_format="%.9g"), force=args.force)
     emit(args, table.rows(), _study_text(table), study=table.name, title=table.title, notes=list(table.notes))

@@ -1,0 +1,68 @@
+"""``thinwall control --part``, ``control sweep --part`` and ``control tune --part`` (issue 10 §3)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from thinwall.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_control_on_a_part_is_the_pipeline_run(capsys):
+    from thinwall.parts import resolve_part
+    from thinwall.pipelines.control import run_controller_for_part
+
+    code, out, err = run(capsys, "control", "--part", "pocketed_rib", "--controller", "tcm", "--json")
+    assert code == 0, err
+    doc = json.loads(out)
+    assert set(doc) >= {"results", "warnings", "inputs"} and doc["inputs"]["part"].startswith("pocketed_rib")
+    expected = run_controller_for_part(resolve_part("pocketed_rib"), "tcm").record()
+    assert doc["results"][0]["mean_sle_mm"] == pytest.approx(expected["mean_sle_mm"], rel=1e-12)
+    # TCM drives the thickness error to (near) zero: at least 95 % better than the unsupported pass
+    assert doc["results"][0]["improvement_pct"] > 95.0
+
+
+def test_control_text_names_the_part_and_the_contact_force(capsys):
+    code, out, _ = run(capsys, "control", "--part", "pocketed_rib", "--controller", "fcm")
+    assert code == 0
+    assert out.startswith("part pocketed_rib") and "contact needs >=" in out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (("control", "--part", "pocketed_rib", "--path", "circle"), "leaves the wall"),
+    (("control", "--part", "pocketed_rib", "--case", "1"), "--case: not with --part"),
+    (("control", "--position-error", "x.csv"), "--position-error: needs --part"),
+    (("control", "--gains", "tuned"), "--gains tuned: needs --part"),
+    (("control", "--part", "no_such_part"), "no_such_part"),
+    (("control", "sweep"), "give a study NAME"),
+    (("control", "sweep", "cases", "--part", "pocketed_rib"), "not both"),
+])
+def test_what_the_loop_cannot_do_is_one_line_and_exit_2(capsys, argv, message):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_tune_meets_the_settling_target_over_the_part_range(capsys):
+    code, out, err = run(capsys, "control", "tune", "--part", "pocketed_rib", "--controller", "tcm",
+                         "--settling", "0.1", "--json")
+    assert code == 0, err
+    record = json.loads(out)["results"][0]
+    assert record["worst_settling_time_s"] <= 0.1 + 1e-9
+
+
+def test_sweep_on_a_part_runs_every_controller_on_every_path(capsys):
+    code, out, err = run(capsys, "control", "sweep", "--part", "pocketed_rib", "--controllers", "none,tcm",
+                         "--json")
+    assert code == 0, err
+    rows = json.loads(out)["results"]
+    assert {r["controller"] for r in rows} == {"none", "tcm"}
+    by = {r["controller"]: r for r in rows}
+    assert abs(by["tcm"]["mean_sle_mm"]) < abs(by["none"]["mean_sle_mm"])
