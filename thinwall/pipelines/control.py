@@ -554,15 +554,16 @@ class PartSweep:
         return {"results": self.records(), "warnings": _warnings(self.runs), "inputs": dict(self.inputs)}
 
     def to_text(self) -> str:
-        head = (f"{'controller':<10} {'path':<12} {'mean SLE [mm]':>14} {'unsup. [mm]':>12} {'impr. [%]':>9} "
-                f"{'mean Fs [N]':>11} {'max Fs [N]':>10} {'settle [s]':>10} {'contact lost':>12}")
+        # fits a 100-column terminal; "-" where a value does not exist (no feedback: no settling time)
+        head = (f"{'controller':<10} {'path':<12} {'SLE [mm]':>10} {'unsup.[mm]':>10} {'impr.[%]':>8} "
+                f"{'Fs mean[N]':>10} {'Fs max[N]':>9} {'settle[s]':>9} {'contact':>8}")
         lines = [head, "-" * len(head)]
         for r in self.records():
             settle = "-" if not math.isfinite(r["settling_time_s"]) else f"{r['settling_time_s']:.3g}"
-            lines.append(f"{r['controller']:<10} {r['path']:<12} {r['mean_sle_mm']:>14.4e} "
-                         f"{r['unsupported_mean_sle_mm']:>12.4e} {r['improvement_pct']:>9.1f} "
-                         f"{r['mean_support_force_N']:>11.1f} {r['max_support_force_N']:>10.1f} {settle:>10} "
-                         f"{str(r['contact_lost']):>12}")
+            lines.append(f"{r['controller']:<10} {r['path'][:12]:<12} {r['mean_sle_mm']:>10.3e} "
+                         f"{r['unsupported_mean_sle_mm']:>10.3e} {r['improvement_pct']:>8.1f} "
+                         f"{r['mean_support_force_N']:>10.1f} {r['max_support_force_N']:>9.1f} {settle:>9} "
+                         f"{'lost' if r['contact_lost'] else 'kept':>8}")
         return "\n".join(lines)
 
 
