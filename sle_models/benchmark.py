@@ -36,12 +36,14 @@ from sle_models._registry import available_sle_models, predict_sle, sle_model_sp
 from sle_models.prediction import SLECase
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["VALIDATIONS", "BenchmarkResult", "run_benchmark", "training_case", "score_errors", "compare_with_d2",
+__all__ = ["VALIDATIONS", "MIN_FORCES_LEAVE_ONE_OUT", "leave_one_out_impossible", "BenchmarkResult", "run_benchmark", "training_case", "score_errors", "compare_with_d2",
            "thesis_claims", "THESIS_BAR_FORCES_N"]
 
 VALIDATIONS = ("in-sample", "leave-one-out")
 #: Support forces of the thesis's and D.2's bar charts (Fig 5.9, 5.14, 5.16; D.2 Table 2). [N]
 THESIS_BAR_FORCES_N = (0.0, 120.0, 280.0)
+#: Fewest measured support forces for leave-one-support-force-out. [-]
+MIN_FORCES_LEAVE_ONE_OUT = 3
 SCORE_COLUMNS = ["model", "validation", "support_force_N", "max_abs_mm", "max_signed_mm", "mean_mm", "rms_mm"]
 
 
@@ -75,6 +77,12 @@ class BenchmarkResult:
         Models identified from the measurements. [-]
     settings : Mapping
         Inputs used (scenario, stiffness map, FRF modal parameters, options). [-]
+    warnings : tuple of str
+        What could not be scored and why (e.g. leave-one-out with < 3 forces). [-]
+    interval_points : DataFrame or None
+        With ``intervals=True``: per measured point the interval (sle_low_mm,
+        sle_high_mm), whether the measurement is ``inside`` and how the
+        interval was obtained. [mm]
     """
 
     forces_N: tuple[float, ...]
@@ -83,6 +91,34 @@ class BenchmarkResult:
     points: pd.DataFrame
     identified_models: tuple[str, ...]
     settings: Mapping
+    warnings: tuple[str, ...] = ()
+    interval_points: pd.DataFrame | None = None
+
+    def coverage(self) -> pd.DataFrame:
+        """Per (model, validation): fraction of measurements inside their 95 % interval, beside the errors.
+
+        Columns model, validation, n_points, n_with_interval, coverage (NaN
+        without intervals), mean_halfwidth_mm, rms_mm, max_abs_mm.
+
+        Raises
+        ------
+        InvalidParameterError
+            The benchmark ran without ``intervals=True``.
+        """
+        if self.interval_points is None:
+            raise InvalidParameterError("coverage: run the benchmark with intervals=True")
+        overall = self.overall().set_index(["model", "validation"])
+        rows = []
+        for (model, validation), pts in self.interval_points.groupby(["model", "validation"], sort=False):
+            known = np.isfinite(pts.sle_low_mm.to_numpy()) & np.isfinite(pts.sle_high_mm.to_numpy())
+            rows.append({"model": model, "validation": validation, "n_points": int(len(pts)),
+                         "n_with_interval": int(known.sum()),
+                         "coverage": float(pts.inside[known].mean()) if known.any() else float("nan"),
+                         "mean_halfwidth_mm": float(np.mean((pts.sle_high_mm - pts.sle_low_mm)[known]) / 2)
+                         if known.any() else float("nan"),
+                         "rms_mm": float(overall.loc[(model, validation), "rms_mm"]),
+                         "max_abs_mm": float(overall.loc[(model, validation), "max_abs_mm"])})
+        return pd.DataFrame(rows)
 
     def overall(self) -> pd.DataFrame:
         """Per (model, validation) over all forces: largest |error|, mean of the per-force maxima, RMS."""
@@ -104,10 +140,20 @@ class BenchmarkResult:
             raise InvalidParameterError(f"no results for validation {validation!r}")
         return str(table.sort_values(metric).iloc[0].model)
 
-    def to_json_payload(self) -> dict:
-        """The ``thinwall sle benchmark --json`` document (issue 4)."""
-        return {"validation": list(self.validations), "forces_N": [float(f) for f in self.forces_N],
-                "results": self.scores[SCORE_COLUMNS].to_dict(orient="records")}
+    def to_json_payload(self, *, coverage: bool = False) -> dict:
+        """The ``thinwall sle benchmark --json`` document (issue 4).
+
+        ``coverage=True`` (needs ``intervals=True``) adds the top-level keys
+        ``coverage`` (records of :meth:`coverage`) and ``warnings``; without
+        it the document is today's (the Table 6.3 baseline).
+        """
+        payload = {"validation": list(self.validations), "forces_N": [float(f) for f in self.forces_N],
+                   "results": self.scores[SCORE_COLUMNS].to_dict(orient="records")}
+        if coverage:
+            payload["coverage"] = self.coverage().to_dict(orient="records")
+        if coverage or self.warnings:
+            payload["warnings"] = list(self.warnings)
+        return payload
 
 
 def training_case(case: SLECase, force_N: float, validation: str, identified: bool) -> SLECase:
@@ -127,28 +173,37 @@ def training_case(case: SLECase, force_N: float, validation: str, identified: bo
 def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
                   validations: Sequence[str] = VALIDATIONS,
                   options: Mapping[str, Mapping[str, object]] | None = None,
-                  forces_N: Sequence[float] | None = None) -> BenchmarkResult:
-    """Score models against ``case.measured_sle`` (Table 6.3 in the thesis benchmark).
+                  forces_N: Sequence[float] | None = None, intervals: bool = False,
+                  uncertainty=None) -> BenchmarkResult:
+    """Score models against ``case.measured_sle`` (Table 6.3, or any part's measured table).
 
     Parameters
     ----------
     case : SLECase
-        Inputs with ``measured_sle`` set and ``x_mm`` equal to the measured
-        positions (every support force must have been probed there). [-]
+        Inputs with ``measured_sle`` set; ``x_mm`` must hold every measured
+        position (repeat measurements at a position are scored one by one). [-]
     models : sequence of str, optional
         Model names; default every registered model. [-]
     validations : sequence of str
-        Subset of ``VALIDATIONS``. [-]
+        Subset of ``VALIDATIONS``. Leave-one-out needs at least three measured
+        support forces (an identified model must keep two); with fewer it is
+        dropped and ``warnings`` says so. [-]
     options : mapping of model name to option mapping, optional
         Options passed to each model. [-]
     forces_N : sequence of float, optional
         Score only these measured support forces (default all); the
         leave-one-out training sets still hold every other measured column. [N]
+    intervals : bool
+        Also compute every prediction's 95 % interval
+        (:func:`sle_models.intervals.predict_with_interval`) and its coverage
+        (``interval_points``, :meth:`BenchmarkResult.coverage`). [-]
+    uncertainty : sle_models.intervals.InputUncertainty, optional
+        Input uncertainty of the physics models (with ``intervals``). [-]
 
     Raises
     ------
     InvalidParameterError
-        No measurements, positions that do not match them, unknown validation.
+        No measurements, measured positions missing from the case, unknown validation.
     """
     measured = case.measured_sle
     if measured is None:
@@ -158,36 +213,51 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
     bad = [v for v in validations if v not in VALIDATIONS]
     if bad or not validations:
         raise InvalidParameterError(f"validations must be a non-empty subset of {', '.join(VALIDATIONS)}, got {bad}")
+    warnings = []
+    validations = list(validations)
+    if "leave-one-out" in validations and measured.forces_N.size < MIN_FORCES_LEAVE_ONE_OUT:
+        validations.remove("leave-one-out")
+        warnings.append(leave_one_out_impossible(measured))
+        if not validations:
+            raise InvalidParameterError(warnings[-1])
     options = dict(options or {})
     forces = measured.forces_N if forces_N is None else np.array(forces_N, dtype=float).reshape(-1)
     missing = [f for f in forces if f not in measured.forces_N]
     if missing:
         raise InvalidParameterError(f"run_benchmark: no measurements at {', '.join(f'{f:g}' for f in missing)} N")
-    x = np.sort(case.x_mm)
-    for force in forces:
-        xf, _ = measured.column(force)
-        if xf.size != x.size or not np.allclose(np.sort(xf), x):
-            raise InvalidParameterError(
-                f"run_benchmark: the case positions must be the measured positions; at {force:g} N "
-                f"the table has {xf.size} positions, the case {x.size}")
     order = np.argsort(case.x_mm)
-    score_rows, point_frames = [], []
+    x = case.x_mm[order]
+    rows_at = {float(force): _prediction_rows(x, measured.column(force)[0], force) for force in forces}
+    score_rows, point_frames, interval_frames = [], [], []
+    if intervals:
+        from sle_models.intervals import predict_with_interval
     for spec in specs:
         identified = "measured_sle" in spec.requires
         for validation in validations:
             for force in forces:
-                pred = predict_sle(spec.name, training_case(case, force, validation, identified), float(force),
-                                   options=options.get(spec.name))
+                training = training_case(case, force, validation, identified)
+                if intervals:
+                    pred = predict_with_interval(spec.name, training, float(force), options=options.get(spec.name),
+                                                 uncertainty=uncertainty)
+                else:
+                    pred = predict_sle(spec.name, training, float(force), options=options.get(spec.name))
                 xm, sle = measured.column(force)
-                predicted = pred.sle_mm[order]
+                take = order[rows_at[float(force)]]
+                predicted = pred.sle_mm[take]
                 error = predicted - sle
                 score_rows.append({"model": spec.name, "validation": validation,
                                    "support_force_N": float(force), **score_errors(error)})
                 point_frames.append(pd.DataFrame({
                     "model": spec.name, "validation": validation, "support_force_N": float(force), "x_mm": xm,
                     "measured_mm": sle, "predicted_mm": predicted, "error_mm": error,
-                    "stiffness_N_per_mm": pred.stiffness_N_per_mm[order],
-                    "cutting_force_N": pred.cutting_force_N[order]}))
+                    "stiffness_N_per_mm": pred.stiffness_N_per_mm[take],
+                    "cutting_force_N": pred.cutting_force_N[take]}))
+                if intervals:
+                    low, high = pred.sle_low_mm[take], pred.sle_high_mm[take]
+                    interval_frames.append(pd.DataFrame({
+                        "model": spec.name, "validation": validation, "support_force_N": float(force),
+                        "x_mm": xm, "measured_mm": sle, "predicted_mm": predicted, "sle_low_mm": low,
+                        "sle_high_mm": high, "inside": (sle >= low) & (sle <= high), "interval": pred.interval}))
     settings = {"scenario": {"tool": repr(case.tool), "cut": repr(case.cut),
                              "coefficients": case.coefficients.as_dict()},
                 "stiffness": None if case.stiffness is None else case.stiffness.describe(),
@@ -196,7 +266,30 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
                            scores=pd.DataFrame(score_rows, columns=SCORE_COLUMNS),
                            points=pd.concat(point_frames, ignore_index=True),
                            identified_models=tuple(s.name for s in specs if "measured_sle" in s.requires),
-                           settings=settings)
+                           settings=settings, warnings=tuple(warnings),
+                           interval_points=pd.concat(interval_frames, ignore_index=True) if intervals else None)
+
+
+def leave_one_out_impossible(measured) -> str:
+    """The sentence saying why leave-one-support-force-out cannot be scored."""
+    n = measured.forces_N.size
+    return (f"leave-one-out is impossible: the measured table ({measured.source or 'measured SLE'}) has "
+            f"{n} support force(s) ({', '.join(f'{f:g}' for f in measured.forces_N)} N); holding one out must "
+            f"leave an identified model at least two, so it needs >= {MIN_FORCES_LEAVE_ONE_OUT} "
+            f"(only in-sample scores are given)")
+
+
+def _prediction_rows(x_sorted: np.ndarray, x_measured: np.ndarray, force: float) -> np.ndarray:
+    """Index into the sorted case positions of every measured row (repeats map to the same position)."""
+    idx = np.clip(np.searchsorted(x_sorted, x_measured), 0, x_sorted.size - 1)
+    left = np.clip(idx - 1, 0, x_sorted.size - 1)
+    idx = np.where(np.abs(x_sorted[left] - x_measured) < np.abs(x_sorted[idx] - x_measured), left, idx)
+    off = np.abs(x_sorted[idx] - x_measured) > 1e-6 * max(1.0, float(np.max(np.abs(x_sorted))))
+    if np.any(off):
+        raise InvalidParameterError(
+            f"run_benchmark: the case positions must include every measured position; at {force:g} N the "
+            f"table has x = {x_measured[off][0]:g} mm, which the case lacks")
+    return idx
 
 
 def compare_with_d2(result: BenchmarkResult, d2_table: pd.DataFrame | None = None) -> pd.DataFrame:

@@ -67,7 +67,7 @@ from sle_models.prediction import MeasuredSLE, SLECase, SLEPrediction
 from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["NPMIdentification", "identify_npm", "npm_identified_stiffness", "npm_stiffness_table",
-           "select_npm_stiffness", "npm", "npm_prediction", "default_identification_force_N",
+           "select_npm_stiffness", "npm_sle_from_identification", "npm", "npm_prediction", "default_identification_force_N",
            "NPM_CUTTING_FORCES"]
 
 #: reported_values entry holding the Fc of Table 6.5 (467 N, D.2 §3.2).
@@ -277,6 +277,19 @@ def select_npm_stiffness(identification: NPMIdentification, x_mm, support_force_
             k[j] = float(ksup[near])
             source.append(f"nearest identified {fsup[near]:g} N")
     return k, source
+
+
+def npm_sle_from_identification(identification: NPMIdentification, x_mm, support_force_N, *,
+                                mean_supported: bool, unsupported_stiffness_N_per_mm=None) -> np.ndarray:
+    """SLE = (F_id - Fs)/k_s of the ``"identification"`` cutting force, from an identification. [mm]
+
+    The same rules as :func:`npm` (:func:`select_npm_stiffness`); used by
+    :mod:`sle_models.intervals` to linearise the SLE in the parabola coefficients.
+    """
+    fs = np.asarray(support_force_N, dtype=float).reshape(-1)
+    k, _ = select_npm_stiffness(identification, x_mm, fs, mean_supported=mean_supported,
+                                unsupported_stiffness_N_per_mm=unsupported_stiffness_N_per_mm)
+    return (identification.identification_force_N - fs) / k
 
 
 def npm_prediction(case: SLECase, support_force_N, *, model: str, mean_supported: bool, identification_force_N,

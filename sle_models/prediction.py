@@ -257,6 +257,12 @@ class SLEPrediction:
         Largest residual of the self-consistent depth (0 for closed forms). [mm]
     info : Mapping
         Model-specific details (modal parameters, identification, options). [-]
+    sle_low_mm, sle_high_mm : ndarray
+        Bounds of the prediction interval at every position; NaN where no
+        interval was computed (the models themselves do not compute one:
+        :func:`sle_models.intervals.predict_with_interval` does). [mm]
+    interval : str
+        How the interval was obtained, or why it is NaN. [-]
     """
 
     model: str
@@ -275,6 +281,9 @@ class SLEPrediction:
     iterations: int = 0
     max_residual_mm: float = 0.0
     info: Mapping[str, Any] = field(default_factory=dict)
+    sle_low_mm: np.ndarray | None = None
+    sle_high_mm: np.ndarray | None = None
+    interval: str = "not computed"
 
     _ARRAYS = ("x_mm", "support_force_N", "sle_mm", "cutting_force_N", "peak_cutting_force_N",
                "stiffness_N_per_mm", "cutting_deflection_mm", "support_deflection_mm",
@@ -286,6 +295,13 @@ class SLEPrediction:
             arr = np.array(getattr(self, name), dtype=float).reshape(-1)
             if arr.size == 1 and n != 1:
                 arr = np.full(n, arr[0])
+            if arr.size != n:
+                raise InvalidParameterError(f"SLEPrediction.{name}: {arr.size} values for {n} positions")
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+        for name in ("sle_low_mm", "sle_high_mm"):
+            value = getattr(self, name)
+            arr = np.full(n, np.nan) if value is None else np.array(value, dtype=float).reshape(-1)
             if arr.size != n:
                 raise InvalidParameterError(f"SLEPrediction.{name}: {arr.size} values for {n} positions")
             arr.flags.writeable = False
@@ -323,7 +339,14 @@ class SLEPrediction:
         """Tidy table, one row per position, units in the column names."""
         data = {"model": self.model, "x_mm": self.x_mm, "y_mm": self.y_mm}
         data.update({name: getattr(self, name) for name in self._ARRAYS if name != "x_mm"})
+        if self.has_interval:
+            data.update({"sle_low_mm": self.sle_low_mm, "sle_high_mm": self.sle_high_mm})
         return pd.DataFrame(data)
+
+    @property
+    def has_interval(self) -> bool:
+        """True if an interval was computed at some position."""
+        return bool(np.any(np.isfinite(self.sle_low_mm)))
 
     def summary(self) -> dict[str, float]:
         """Mean, min and max SLE [mm] and the largest cutting force [N], for tables."""

@@ -80,7 +80,7 @@ def test_json_payload_has_the_issue_shape(probe_case):
 def test_positions_must_match_the_measurements(probe_case):
     from thinwall_base.errors import InvalidParameterError
 
-    with pytest.raises(InvalidParameterError, match="the case positions must be the measured positions"):
+    with pytest.raises(InvalidParameterError, match="the case positions must include every measured position"):
         run_benchmark(replace(probe_case, x_mm=probe_case.x_mm[:5]), models=["static"])
 
 
