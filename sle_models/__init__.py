@@ -3,10 +3,12 @@
 Six models behind one registry (``available_sle_models()``), one dispatcher
 (``predict_sle(model, case, support_force_N)``) and one result record
 (:class:`SLEPrediction`): ``static``, ``frequency``, ``hybrid`` (paper D.2),
-``epm``, ``npm``, ``npm-m`` (thesis). Each is also a public function in its
+``epm``, ``npm``, ``npm-m`` (thesis), and ``ours-shape`` (ours, not the thesis's:
+the map's shape with two identified parameters, :mod:`sle_models.ours`). Each is also a public function in its
 own module. :mod:`sle_models.simulations` runs the thesis's peripheral
 simulations (support-force sweep, optimal support), :mod:`sle_models.benchmark`
-scores the models against the measured Table 6.3.
+scores the models against a measured table (Table 6.3, or a part's), and
+:mod:`sle_models.intervals` gives every prediction its 95 % interval.
 """
 
 import importlib
@@ -23,6 +25,8 @@ from sle_models.epm import epm
 from sle_models.npm import (NPMIdentification, identify_npm, npm, npm_identified_stiffness,
                             npm_stiffness_table)
 from sle_models.npm_m import npm_m
+from sle_models.ours import OURS_MODELS, ours_shape
+from sle_models.intervals import InputUncertainty, predict_with_interval
 from sle_models.frfs import fe_wall_frfs, frf_modes, frf_modes_frame, scale_frf_to_stiffness, wall_frfs
 
 #: public name -> submodule, for the studies built on the models: imported on first use
@@ -54,7 +58,8 @@ def __dir__():
 
 __all__ = ["DeflectedDepth", "solve_deflected_depth", "MeasuredSLE", "SLECase",
            "SLEPrediction", "SLEModelSpec", "available_sle_models", "predict_sle", "register_sle_model",
-           "sle_model_spec", "static", "frequency", "hybrid", "epm", "npm", "npm_m", "NPMIdentification",
+           "sle_model_spec", "static", "frequency", "hybrid", "epm", "npm", "npm_m", "ours_shape", "OURS_MODELS",
+           "InputUncertainty", "predict_with_interval", "NPMIdentification",
            "identify_npm", "npm_identified_stiffness", "npm_stiffness_table", "frf_modes", "frf_modes_frame",
            "scale_frf_to_stiffness", "wall_frfs", "fe_wall_frfs",
            *(name for names in _LAZY.values() for name in names)]

@@ -34,7 +34,7 @@ import pandas as pd
 
 from sle_models._registry import available_sle_models, predict_sle, sle_model_spec
 from sle_models.prediction import SLECase
-from thinwall_base.errors import InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
 __all__ = ["VALIDATIONS", "MIN_FORCES_LEAVE_ONE_OUT", "leave_one_out_impossible", "BenchmarkResult", "run_benchmark", "training_case", "score_errors", "compare_with_d2",
            "thesis_claims", "THESIS_BAR_FORCES_N"]
@@ -229,6 +229,7 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
     x = case.x_mm[order]
     rows_at = {float(force): _prediction_rows(x, measured.column(force)[0], force) for force in forces}
     score_rows, point_frames, interval_frames = [], [], []
+    refused: dict[tuple[str, str], list[str]] = {}
     if intervals:
         from sle_models.intervals import predict_with_interval
     for spec in specs:
@@ -236,11 +237,17 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
         for validation in validations:
             for force in forces:
                 training = training_case(case, force, validation, identified)
-                if intervals:
-                    pred = predict_with_interval(spec.name, training, float(force), options=options.get(spec.name),
-                                                 uncertainty=uncertainty)
-                else:
-                    pred = predict_sle(spec.name, training, float(force), options=options.get(spec.name))
+                try:
+                    if intervals:
+                        pred = predict_with_interval(spec.name, training, float(force),
+                                                     options=options.get(spec.name), uncertainty=uncertainty)
+                    else:
+                        pred = predict_sle(spec.name, training, float(force), options=options.get(spec.name))
+                except (FitError, InvalidParameterError) as exc:
+                    # a model whose assumptions the table breaks (e.g. NPM where SLE <= 0) is not
+                    # scored there; the reason is reported, never a number
+                    refused.setdefault((spec.name, str(exc)), []).append(f"{validation} {force:g} N")
+                    continue
                 xm, sle = measured.column(force)
                 take = order[rows_at[float(force)]]
                 predicted = pred.sle_mm[take]
@@ -258,6 +265,9 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
                         "model": spec.name, "validation": validation, "support_force_N": float(force),
                         "x_mm": xm, "measured_mm": sle, "predicted_mm": predicted, "sle_low_mm": low,
                         "sle_high_mm": high, "inside": (sle >= low) & (sle <= high), "interval": pred.interval}))
+    warnings += [f"{model} not scored ({', '.join(where)}): {why}" for (model, why), where in refused.items()]
+    if not point_frames:
+        raise InvalidParameterError("run_benchmark: no model could be scored: " + "; ".join(warnings))
     settings = {"scenario": {"tool": repr(case.tool), "cut": repr(case.cut),
                              "coefficients": case.coefficients.as_dict()},
                 "stiffness": None if case.stiffness is None else case.stiffness.describe(),

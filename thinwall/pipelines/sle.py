@@ -1,0 +1,378 @@
+"""SLE on a part (issue 10 §2): the part's map, FRFs, process and measured form errors.
+
+:func:`sle_inputs_for_part` builds the :class:`sle_models.SLECase` every model
+runs on, with the input uncertainty of its intervals and the options the
+identified models need:
+
+- static stiffness: the plate calibrated to the part's own probe points
+  (``stiffness.calibrated_map``); without probe points, the nominal plate;
+- FRFs: the part's measured tap tests, each fitted (``stiffness.fit_modal``,
+  one mode count for all points), interpolated between the tapped points
+  along the probe line (``stiffness.interpolate_modal``, nearest tapped point
+  outside their span), each keeping its *own* static limit H(0) (issue 9 §3);
+  inline single modes likewise; without FRFs, the plate's FE modes with the
+  part's modal damping ratio, scaled to the static map;
+- scenario: the part's ``[process]`` (tool, cut, coefficients from the JSON of
+  ``thinwall fit --out`` or inline) and the probe line ``probe_y_mm``;
+- intervals: the coefficients' 95 % intervals where the coefficients JSON
+  carries ``ci95``; the map's calibration uncertainty; +-10 % on every natural
+  frequency;
+- NPM/NPM-m: identification force F_id = the scenario's peak nominal normal
+  force (the thesis used its measured maximum, 467 N; a part has no measured
+  cutting force).
+
+The thesis part keeps today's inputs exactly (:func:`sle_models.thesis_case`:
+the parabola through D.2 Table 1 and the FE plate FRFs scaled to it, F_id =
+467 N), so its numbers are those of ``thinwall sle``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from thinwall_base.errors import InputFileError, InvalidParameterError
+
+__all__ = ["PartSLEInputs", "sle_inputs_for_part", "predict_for_part", "sweep_for_part", "benchmark_part",
+           "coefficient_halfwidths", "part_frfs"]
+
+#: Positions of a prediction when the part has no measured SLE: every this many mm along the wall. [mm]
+DEFAULT_STEP_MM = 5.0
+
+
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class PartSLEInputs:
+    """What every SLE model of a part runs on.
+
+    Attributes
+    ----------
+    part : Part
+    case : sle_models.SLECase
+        Map, FRFs, scenario, probe line, measured SLE (if any), positions. [-]
+    uncertainty : sle_models.intervals.InputUncertainty
+        Input uncertainty of the physics models' intervals. [-]
+    options : Mapping
+        Model name -> options the part implies (F_id of NPM/NPM-m). [-]
+    notes : tuple of str
+        What was used for each input, one line each (for ``--json`` "inputs"). [-]
+    warnings : tuple of str
+        What is doubtful (extrapolated FRFs, a missing input). [-]
+    """
+
+    part: object
+    case: object
+    uncertainty: object
+    options: Mapping[str, Mapping] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+    def model_options(self, model: str, extra: Mapping | None = None) -> dict:
+        """The part's options for ``model`` updated with ``extra`` (the user's)."""
+        return {**dict(self.options.get(model, {})), **dict(extra or {})}
+
+
+def coefficient_halfwidths(part) -> tuple[dict, str]:
+    """95 % half-widths of the part's cutting coefficients from its ``thinwall fit --out`` JSON.
+
+    Returns
+    -------
+    halfwidth : dict
+        CuttingCoefficients field name (ktc, ...) -> half-width [N/mm^2, N/mm];
+        empty when the coefficients are inline or the JSON has no ``ci95``.
+    text : str
+    """
+    path = part.process.coefficients
+    if path is None:
+        return {}, ("coefficients inline or from the scenario: no intervals" if part.process.inline_coefficients
+                    else "coefficients from the scenario: no intervals")
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    groups = doc["groups"]
+    chosen = next(g for g in groups if part.process.group is None or str(g.get("group")) == part.process.group)
+    ci = chosen.get("ci95") or {}
+    out = {}
+    for name, bounds in ci.items():
+        low, high = (float(b) if b is not None else float("nan") for b in bounds)
+        if np.isfinite(low) and np.isfinite(high):
+            out[name.lower()] = 0.5 * (high - low)
+    return out, (f"coefficient 95 % intervals from {path} group {chosen.get('group')}: {', '.join(sorted(out))}"
+                 if out else f"{path}: no finite ci95 intervals")
+
+
+def part_frfs(part, x_mm, y_mm: float, stiffness_map, wall) -> tuple[tuple, str, list[str]]:
+    """The part's FRF at every position (module doc): measured, inline modes, else FE.
+
+    Returns
+    -------
+    frfs : tuple of ModalFRF
+    text : str
+        Where they come from.
+    warnings : list of str
+    """
+    import stiffness
+    from sle_models.frfs import fe_wall_frfs
+
+    meas = part.measurements
+    warnings_: list[str] = []
+    if meas.frf is None and not meas.modes:
+        fe = stiffness.build_map("plate", wall=wall, thickness=part.thickness_field())
+        frfs = fe_wall_frfs(x_mm, y_mm, fe_model=fe, scale_to=stiffness_map)
+        return frfs, (f"FE plate modes with modal damping {wall.damping_ratio:g} (material.damping_ratio), "
+                      "scaled to the static map (no measured FRFs)"), warnings_
+    taps = part.frf_measurements()
+    if meas.modes:
+        modal = [t.frf for t in taps]
+        text = f"{len(modal)} inline single mode(s) (measurements.modes), own H(0)"
+    else:
+        fits = [stiffness.fit_modal(t.frf) for t in taps]
+        counts = {f.modes.natural_frequency_Hz.size for f in fits}
+        if len(counts) > 1:  # interpolation pairs mode r with mode r: one count for every point
+            fits = [stiffness.fit_modal(t.frf, n_modes=min(counts)) for t in taps]
+        for t, f in zip(taps, fits):
+            warnings_ += [f"{t.source}: {w}" for w in f.warnings]
+        modal = [dataclasses.replace(f.modes, x_mm=t.x_mm, y_mm=t.y_mm) for t, f in zip(taps, fits)]
+        text = (f"{len(modal)} measured FRF(s) fitted with {modal[0].natural_frequency_Hz.size} mode(s) "
+                f"(errors {', '.join(f'{f.error:.3f}' for f in fits)}), interpolated along the line, own H(0)")
+    if len(modal) == 1:
+        one = dataclasses.replace(modal[0], x_mm=float("nan"), y_mm=float("nan"))
+        warnings_.append(f"one FRF ({taps[0].source}) used at every position")
+        return tuple(one for _ in np.asarray(x_mm)), text, warnings_
+    taps_x = np.array([m.x_mm for m in modal])
+    outside = (np.asarray(x_mm) < taps_x.min()) | (np.asarray(x_mm) > taps_x.max())
+    if np.any(outside):
+        warnings_.append(f"FRFs at {int(outside.sum())} position(s) outside the tapped span "
+                         f"{taps_x.min():g}..{taps_x.max():g} mm take the nearest tapped point's")
+    import warnings as _w
+
+    with _w.catch_warnings():
+        _w.simplefilter("ignore")  # the extrapolation is reported once, above
+        frfs = tuple(stiffness.interpolate_modal(modal, float(x), _tap_line_y(modal, y_mm), extrapolate=True)
+                     for x in np.asarray(x_mm))
+    return frfs, text, warnings_
+
+
+def _tap_line_y(modal, y_mm: float) -> float:
+    """Taps on one line are interpolated along it: query on that line (the probe line if they are on it)."""
+    ys = np.array([m.y_mm for m in modal])
+    return float(ys[0]) if np.ptp(ys) == 0 else float(y_mm)
+
+
+def _part_map(part, wall):
+    import stiffness
+
+    if part.measurements.stiffness is None:
+        return stiffness.build_map("plate", wall=wall, thickness=part.thickness_field()), \
+            "nominal plate (no probe points in the part)"
+    inputs = part.calibration_inputs()
+    smap = stiffness.calibrated_map(wall, thickness=inputs["thickness"],
+                                    points=(inputs["x_mm"], inputs["y_mm"], inputs["stiffness_N_per_mm"]))
+    cal = smap.calibration
+    return smap, (f"plate calibrated to {cal.x_mm.size} probe points ({', '.join(cal.free)}; "
+                  f"chi2/dof = {cal.chi_square:.2f}/{cal.degrees_of_freedom})")
+
+
+def _measured(part):
+    from sle_models.prediction import MeasuredSLE
+
+    if part.measurements.sle is None:
+        return None
+    frame = part.measured_sle()
+    y = part.process.probe_y_mm
+    if "y_mm" in frame.columns:
+        lines = np.unique(frame["y_mm"].to_numpy(dtype=float))
+        if lines.size > 1 or not np.isclose(lines[0], y):
+            raise InvalidParameterError(
+                f"{part.label}: measurements.sle: rows on y_mm = {', '.join(f'{v:g}' for v in lines)} mm; the "
+                f"SLE models score one line, process.probe_y_mm = {y:g} mm (split the table or set probe_y_mm)")
+    return MeasuredSLE.from_frame(frame, source=str(part.measurements.sle))
+
+
+def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: bool = True) -> PartSLEInputs:
+    """The SLE inputs of a part (module doc).
+
+    Parameters
+    ----------
+    part : Part or str
+        A part (``thinwall.parts.resolve_part``) or its name/file. [-]
+    x_mm : sequence of float, optional
+        Positions; default the measured SLE positions, else every
+        ``DEFAULT_STEP_MM`` along the wall. [mm]
+    need_frf : bool
+        Build the FRFs (frequency, hybrid); False skips the modal fits. [-]
+
+    Returns
+    -------
+    PartSLEInputs
+
+    Raises
+    ------
+    InputFileError
+        The part has no ``process.scenario``.
+    InvalidParameterError
+        Measured SLE on another line than ``process.probe_y_mm``.
+    """
+    from sle_models import SLECase
+    from sle_models.intervals import InputUncertainty, map_relative_halfwidth
+    from sle_models.static import static
+    from thinwall.parts import resolve_part
+
+    part = resolve_part(part) if isinstance(part, str) else part
+    y = part.process.probe_y_mm
+    if part.shipped == "thesis":
+        return _thesis_inputs(part, x_mm, need_frf)
+    if part.process.scenario is None:
+        raise InputFileError(f"{part.label}: process.scenario: needed for the SLE models (tool and cut)")
+    measured = _measured(part)
+    wall = dataclasses.replace(part.wall(), damping_ratio=part.material.damping_ratio, fe_damping="modal")
+    smap, map_text = _part_map(part, wall)
+    if x_mm is not None:
+        x = np.asarray(x_mm, dtype=float).reshape(-1)
+    elif measured is not None:
+        x = np.unique(measured.x_mm)
+    else:
+        x = np.arange(-wall.length_mm + DEFAULT_STEP_MM, 0.0, DEFAULT_STEP_MM)
+    warnings_ = list(part.warnings)
+    notes = [f"part: {part.label}", f"stiffness: {map_text}", f"probe line: y = {y:g} mm"]
+    frf = None
+    if need_frf:
+        frf, frf_text, frf_warn = part_frfs(part, x, y, smap, wall)
+        notes.append(f"frf: {frf_text}")
+        warnings_ += frf_warn
+    scenario = part.scenario()
+    notes.append(f"scenario: {scenario.source}")
+    case = SLECase(scenario=scenario, x_mm=x, y_mm=y, stiffness=smap, frf=frf, measured_sle=measured, wall=wall)
+    halfwidths, coef_text = coefficient_halfwidths(part)
+    rel, rel_text = map_relative_halfwidth(smap, x, y)
+    notes += [f"intervals: {coef_text}; stiffness {rel_text}; natural frequencies +-10 %"]
+    f_id = float(np.max(static(case, 0.0, generating_force="peak").peak_cutting_force_N))
+    notes.append(f"npm/npm-m: identification force {f_id:.1f} N = peak nominal normal force of the scenario")
+    if measured is not None:
+        notes.append(f"measured SLE: {measured.source} ({measured.x_mm.size} rows, forces "
+                     f"{', '.join(f'{v:g}' for v in measured.forces_N)} N)")
+    return PartSLEInputs(part=part, case=case,
+                         uncertainty=InputUncertainty(coefficient_halfwidth=halfwidths, source=coef_text),
+                         options={"npm": {"identification_force_N": f_id}, "npm-m": {"identification_force_N": f_id}},
+                         notes=tuple(notes), warnings=tuple(warnings_))
+
+
+def _thesis_inputs(part, x_mm, need_frf) -> PartSLEInputs:
+    """Today's thesis inputs (sle_models.thesis_case), so the thesis part gives today's numbers."""
+    from sle_models.intervals import InputUncertainty
+    from sle_models.thesis import thesis_case
+
+    case = thesis_case(x_mm, frf_source="plate" if need_frf else None, y_mm=part.process.probe_y_mm)
+    notes = (f"part: {part.label}", "stiffness: parabola through D.2 Table 1 (stiffness.measured_map), as the thesis",
+             "frf: FE plate modes (Rayleigh damping of App. B.4) scaled to the map (thesis tap tests not tabulated)",
+             "scenario: scenario_peripheral (Table 3.4, coefficients Table 3.2: no intervals)",
+             "npm/npm-m: identification force 467 N (D.2 3.2, Table 6.5)",
+             f"measured SLE: {case.measured_sle.source}")
+    return PartSLEInputs(part=part, case=case, uncertainty=InputUncertainty(source="thesis: no coefficient intervals"),
+                         notes=notes, warnings=tuple(part.warnings))
+
+
+def _inputs(part, need_frf: bool, x_mm=None) -> PartSLEInputs:
+    return part if isinstance(part, PartSLEInputs) else sle_inputs_for_part(part, x_mm=x_mm, need_frf=need_frf)
+
+
+def _needs_frf(models) -> bool:
+    from sle_models import sle_model_spec
+
+    return any("frf" in sle_model_spec(m).requires for m in models)
+
+
+def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, options: Mapping | None = None,
+                     intervals: bool = True):
+    """One model's SLE along the part's probe line, with its 95 % interval.
+
+    Parameters
+    ----------
+    part : Part, str or PartSLEInputs
+    model : str
+        A registered SLE model. [-]
+    support_force_N : float or array_like
+        Constant or one per position. [N]
+    x_mm : array_like, optional
+        Positions (default as :func:`sle_inputs_for_part`). [mm]
+    options : mapping, optional
+        Model options (override the part's). [-]
+    intervals : bool
+        Compute the interval (``sle_low_mm``, ``sle_high_mm``). [-]
+
+    Returns
+    -------
+    prediction : SLEPrediction
+    inputs : PartSLEInputs
+    """
+    from sle_models import predict_sle
+    from sle_models.intervals import predict_with_interval
+
+    inputs = _inputs(part, _needs_frf([model]), x_mm)
+    opts = inputs.model_options(model, options)
+    if intervals:
+        pred = predict_with_interval(model, inputs.case, support_force_N, options=opts,
+                                     uncertainty=inputs.uncertainty)
+    else:
+        pred = predict_sle(model, inputs.case, support_force_N, options=opts)
+    return pred, inputs
+
+
+def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, options: Mapping | None = None,
+                   intervals: bool = True):
+    """Predictions at several constant support forces (one table, long format).
+
+    Returns
+    -------
+    frame : DataFrame
+        support_force_N, x_mm, sle_mm, sle_low_mm, sle_high_mm (NaN if unknown),
+        stiffness_N_per_mm, cutting_force_N. [N, mm, N/mm]
+    inputs : PartSLEInputs
+    """
+    import pandas as pd
+
+    forces = np.asarray(forces_N, dtype=float).reshape(-1)
+    if forces.size == 0:
+        raise InvalidParameterError("sweep_for_part: no support forces given")
+    inputs = _inputs(part, _needs_frf([model]), x_mm)
+    frames = []
+    for force in forces:  # one model call per force, each vectorised over positions
+        pred, _ = predict_for_part(inputs, model, float(force), options=options, intervals=intervals)
+        frames.append(pd.DataFrame({"support_force_N": float(force), "x_mm": pred.x_mm, "sle_mm": pred.sle_mm,
+                                    "sle_low_mm": pred.sle_low_mm, "sle_high_mm": pred.sle_high_mm,
+                                    "stiffness_N_per_mm": pred.stiffness_N_per_mm,
+                                    "cutting_force_N": pred.cutting_force_N}))
+    return pd.concat(frames, ignore_index=True), inputs
+
+
+def benchmark_part(part, *, models: Sequence[str] | None = None, options: Mapping[str, Mapping] | None = None,
+                   intervals: bool = True):
+    """Score every model against the part's measured SLE, in-sample and leave-one-support-force-out.
+
+    With fewer than three measured support forces only in-sample scores are
+    given and ``result.warnings`` says why.
+
+    Returns
+    -------
+    result : sle_models.benchmark.BenchmarkResult
+        ``result.coverage()`` with ``intervals``.
+    inputs : PartSLEInputs
+
+    Raises
+    ------
+    InputFileError
+        The part has no ``measurements.sle``.
+    """
+    from sle_models import available_sle_models
+    from sle_models.benchmark import run_benchmark
+
+    models = list(models) if models is not None else available_sle_models()
+    inputs = _inputs(part, _needs_frf(models))
+    if inputs.case.measured_sle is None:
+        raise InputFileError(f"{inputs.part.label}: measurements.sle: not given; the benchmark scores the models "
+                             "against it (x_mm,support_force_N,sle_mm)")
+    opts = {m: inputs.model_options(m, (options or {}).get(m)) for m in models}
+    result = run_benchmark(inputs.case, models=models, options={m: o for m, o in opts.items() if o},
+                           intervals=intervals, uncertainty=inputs.uncertainty)
+    return result, inputs
