@@ -10,9 +10,11 @@ least squares from every measured row (all support forces at once)::
     SLE(x; Fs) = (alpha - beta * Fs) / k(x)
 
 - ``alpha`` [N]: the effective generating force (the static model's Fc);
-- ``beta`` [-]: the fraction of the support force that acts through k(x)
-  (1 in the static model; < 1 when part of the push is lost in the contact
-  and in the stiffening of the supported wall).
+- ``beta`` [-]: how strongly the support force acts through k(x) (1 in the
+  static model; on Table 6.3 we identify alpha = 364 N, beta = 1.15: the
+  push acts about 15 % more strongly than through the measured stiffness,
+  and the effective cutting force lies between the static model's 77 N and
+  the peak force of about 450 N).
 
 Unlike NPM, a support force that was not measured needs no rule (no
 interpolation of a stiffness profile between forces): the model is linear in

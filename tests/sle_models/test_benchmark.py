@@ -133,11 +133,18 @@ def test_fe_frfs_scaled_to_the_map_make_frequency_and_hybrid_identical(full_benc
 
 
 def test_npm_is_best_in_sample_and_out_of_sample(full_benchmark):
-    """Thesis: NPM best of the models, 62 % better than EPM (in-sample). Out-of-sample we also find NPM best,
+    """Thesis: NPM best of the models, 62 % better than EPM (in-sample). Out-of-sample we also find NPM best
+    of the thesis's models (ours-shape beats it there: tests/sle_models/test_ours.py),
     but its margin over EPM shrinks (about 10 %), so the asserted in-sample improvement is >= 50 %.
     """
+    from sle_models import OURS_MODELS
+
+    overall = full_benchmark.overall()
+    thesis_models = overall[~overall.model.isin(OURS_MODELS)]
+    for validation in ("in-sample", "leave-one-out"):
+        table = thesis_models[thesis_models.validation == validation]
+        assert table.sort_values("rms_mm").iloc[0].model == "npm"
     assert full_benchmark.best("in-sample") == "npm"
-    assert full_benchmark.best("leave-one-out") == "npm"
     claims = thesis_claims(full_benchmark)
     npm_in = claims[(claims.validation == "in-sample") & claims.claim.str.startswith("npm improvement")]
     assert float(npm_in.ours.iloc[0]) >= 50.0

@@ -18,7 +18,7 @@ def test_models_lists_requirements(capsys):
     code, out, _ = run(capsys, "models", "--json")
     assert code == 0
     rows = {r["model"]: r for r in json.loads(out)["models"]}
-    assert list(rows) == ["static", "frequency", "hybrid", "epm", "npm", "npm-m"]
+    assert list(rows) == ["static", "frequency", "hybrid", "epm", "npm", "npm-m", "ours-shape"]
     assert rows["hybrid"]["requires"] == ["stiffness", "frf"]
 
 
