@@ -132,3 +132,50 @@ def test_sweep_carries_the_intervals(rib):
     assert list(frame.support_force_N.unique()) == [0.0, 50.0]
     assert np.all(frame.sle_low_mm <= frame.sle_mm) and np.all(frame.sle_mm <= frame.sle_high_mm)
     assert np.all(frame.sle_high_mm > frame.sle_low_mm)
+
+
+def test_coefficient_intervals_of_the_fit_json_widen_the_physics_band(tmp_path):
+    """A part whose [process] coefficients come from a `thinwall fit --out` JSON with ci95 gets the
+    coefficients' half-widths in its band; the static force is linear in each coefficient, so the
+    Ktc contribution alone is |SLE(Ktc + h) - SLE(Ktc)| (checked by hand here)."""
+    import json
+
+    values = {"Ktc": 1168.0, "Krc": 632.0, "Kac": 0.0, "Kte": 0.75, "Kre": 0.27, "Kae": 0.0}
+    ci = {k: [v - 50.0, v + 50.0] if k == "Ktc" else [v, v] for k, v in values.items()}
+    doc = {"groups": [{"group": "7000", **values, "ci95": ci}]}
+
+    def add_json(text):
+        (tmp_path / "rib" / "coefficients.json").write_text(json.dumps(doc))
+        return text.replace('probe_y_mm = -6.0', 'probe_y_mm = -6.0\ncoefficients = "coefficients.json"')
+
+    part = _copy_part(tmp_path, edit_toml=add_json)
+    inputs = sle_inputs_for_part(part, need_frf=False)
+    assert inputs.uncertainty.coefficient_halfwidth["ktc"] == pytest.approx(50.0)
+    assert inputs.uncertainty.coefficient_halfwidth["krc"] == 0.0
+    from sle_models.intervals import predict_with_interval
+
+    only_ktc = replace(inputs.uncertainty, stiffness_relative_halfwidth=0.0)
+    pred = predict_with_interval("static", inputs.case, 20.0, uncertainty=only_ktc)
+    c = inputs.case.coefficients
+    bumped = replace(inputs.case, scenario=replace(inputs.case.scenario, coefficients=replace(c, ktc=c.ktc + 50.0)))
+    by_hand = np.abs(predict_sle("static", bumped, 20.0).sle_mm - predict_sle("static", inputs.case, 20.0).sle_mm)
+    np.testing.assert_allclose(pred.sle_high_mm - pred.sle_mm, by_hand, rtol=1e-12)
+
+
+def test_json_documents_follow_the_convention(rib):
+    """{"results": [...], "warnings": [...], "inputs": {...}}, JSON-encodable, units in the keys."""
+    import json
+
+    from thinwall.pipelines.sle import benchmark_lines, benchmark_payload, prediction_payload
+    from thinwall_base.jsonable import to_jsonable
+
+    result, inputs = benchmark_part(rib, models=["static", "ours-shape"])
+    doc = benchmark_payload(result, inputs)
+    assert {"results", "warnings", "inputs", "coverage"} <= set(doc)
+    assert doc["inputs"]["part_file"] == str(rib.part.file)
+    json.dumps(to_jsonable(doc))
+    text = "\n".join(benchmark_lines(result, inputs))
+    assert "coverage" in text and "leave-one-out" in text
+    pred, _ = predict_for_part(rib, "static", 30.0)
+    record = prediction_payload(pred, inputs)["results"][0]
+    assert {"x_mm", "sle_mm", "sle_low_mm", "sle_high_mm", "support_force_N"} <= set(record)

@@ -38,6 +38,7 @@ import numpy as np
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
 __all__ = ["PartSLEInputs", "sle_inputs_for_part", "predict_for_part", "sweep_for_part", "benchmark_part",
+           "inputs_record", "prediction_payload", "sweep_payload", "benchmark_payload", "benchmark_lines",
            "coefficient_halfwidths", "part_frfs"]
 
 #: Positions of a prediction when the part has no measured SLE: every this many mm along the wall. [mm]
@@ -376,3 +377,64 @@ def benchmark_part(part, *, models: Sequence[str] | None = None, options: Mappin
     result = run_benchmark(inputs.case, models=models, options={m: o for m, o in opts.items() if o},
                            intervals=intervals, uncertainty=inputs.uncertainty)
     return result, inputs
+
+
+# ----------------------------------------------------------------------------- documents for the CLI
+
+def inputs_record(inputs: PartSLEInputs) -> dict:
+    """The ``"inputs"`` object of a ``--json`` document: the part (path as given) and what was used."""
+    part = inputs.part
+    return {"part": part.name, "part_file": str(part.file), "synthetic": bool(part.synthetic),
+            "y_mm": float(inputs.case.y_mm), "used": list(inputs.notes)}
+
+
+def prediction_payload(prediction, inputs: PartSLEInputs) -> dict:
+    """``thinwall sle predict --part P --json``: one record per position with the interval."""
+    frame = prediction.to_frame()
+    if not prediction.has_interval:
+        frame = frame.assign(sle_low_mm=prediction.sle_low_mm, sle_high_mm=prediction.sle_high_mm)
+    return {"results": frame.to_dict(orient="records"), "warnings": list(inputs.warnings),
+            "inputs": {**inputs_record(inputs), "model": prediction.model, "interval": prediction.interval,
+                       "info": dict(prediction.info)}}
+
+
+def sweep_payload(frame, inputs: PartSLEInputs, model: str) -> dict:
+    """``thinwall sle sweep --part P --json``: the long table of :func:`sweep_for_part`."""
+    return {"results": frame.to_dict(orient="records"), "warnings": list(inputs.warnings),
+            "inputs": {**inputs_record(inputs), "model": model}}
+
+
+def benchmark_payload(result, inputs: PartSLEInputs) -> dict:
+    """``thinwall sle benchmark --part P --json``: scores, coverage (if computed), warnings, inputs.
+
+    ``results`` are today's score records (model, validation, support_force_N,
+    max_abs_mm, max_signed_mm, mean_mm, rms_mm); ``coverage`` one record per
+    (model, validation) with the fraction of measurements inside their 95 %
+    interval beside rms_mm and max_abs_mm.
+    """
+    payload = result.to_json_payload(coverage=result.interval_points is not None)
+    payload["warnings"] = list(inputs.warnings) + list(result.warnings)
+    payload["inputs"] = {**inputs_record(inputs), "measured": result.settings["measured"],
+                         "options": result.settings["options"]}
+    return payload
+
+
+def benchmark_lines(result, inputs: PartSLEInputs) -> list[str]:
+    """The text of ``thinwall sle benchmark --part P``: per model and validation, errors and coverage."""
+    lines = [f"SLE models against {inputs.part.name}'s measured SLE ({result.settings['measured']}); "
+             "error = predicted - measured [mm]"]
+    lines += [f"  used: {note}" for note in inputs.notes]
+    if result.interval_points is not None:
+        table = result.coverage()
+        lines.append(f"{'model':12}{'validation':>15}{'max_abs':>9}{'rms':>9}{'coverage':>10}{'half-width':>12}")
+        for r in table.itertuples(index=False):
+            cov = "n/a" if not np.isfinite(r.coverage) else f"{100 * r.coverage:.0f} %"
+            hw = "n/a" if not np.isfinite(r.mean_halfwidth_mm) else f"{r.mean_halfwidth_mm:.4f}"
+            lines.append(f"{r.model:12}{r.validation:>15}{r.max_abs_mm:9.4f}{r.rms_mm:9.4f}{cov:>10}{hw:>12}")
+    else:
+        for r in result.overall().itertuples(index=False):
+            lines.append(f"{r.model:12}{r.validation:>15}{r.max_abs_mm:9.4f}{r.rms_mm:9.4f}")
+    if "leave-one-out" in result.validations:
+        lines.append(f"best out-of-sample (RMS): {result.best('leave-one-out')}")
+    lines += [f"warning: {w}" for w in list(inputs.warnings) + list(result.warnings)]
+    return lines
