@@ -54,7 +54,7 @@ import numpy as np
 from scipy.special import stdtrit
 
 from sle_models._registry import predict_sle, sle_model_spec
-from sle_models.npm import identify_npm, npm_sle_from_identification
+from sle_models.npm import identify_npm, npm_sle_from_identification, select_npm_stiffness
 from sle_models.prediction import MeasuredSLE, SLECase, SLEPrediction
 from thinwall_base.errors import InvalidParameterError
 
@@ -184,7 +184,16 @@ def identified_halfwidth_mm(case: SLECase, support_force_N, *, mean_supported: b
             f"{math.sqrt(s2) * 1e3:.2f} um ({dof} dof, t = {t:.3f}) plus the degree-{degree} fits' coefficient "
             f"covariance, linearised (central differences); excludes the error of the rule for forces not "
             f"identified (interpolation in Fs)")
-    return t * np.sqrt(var), text
+    hw = t * np.sqrt(var)
+    # Fs = 0 without an identified 0 N column uses the unsupported map, not the identification:
+    # its uncertainty is not the fit's, so no interval there (rather than a misleadingly narrow one)
+    _, source = select_npm_stiffness(ident, case.x_mm, fs, mean_supported=mean_supported,
+                                     unsupported_stiffness_N_per_mm=k0)
+    from_map = np.array([s.startswith("unsupported") for s in source])
+    if np.any(from_map):
+        hw = np.where(from_map, np.nan, hw)
+        text += f"; NaN at {int(from_map.sum())} position(s) predicted from the unsupported map (no 0 N column)"
+    return hw, text
 
 
 # ----------------------------------------------------------------------------- physics models

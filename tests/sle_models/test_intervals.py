@@ -243,7 +243,11 @@ def test_coverage_sits_beside_the_errors(probe_case):
     pts = result.interval_points
     sel = pts[(pts.model == "npm") & (pts.validation == "leave-one-out")]
     row = cov[(cov.model == "npm") & (cov.validation == "leave-one-out")].iloc[0]
+    known = np.isfinite(sel.sle_low_mm)
+    # held-out 0 N: NPM falls back to the unsupported map there, which has no identified interval
+    assert (~known).sum() == 12 and set(sel.support_force_N[~known]) == {0.0}
     inside = (sel.measured_mm >= sel.sle_low_mm) & (sel.measured_mm <= sel.sle_high_mm)
-    assert row.coverage == pytest.approx(inside.mean())
+    assert row.coverage == pytest.approx(inside[known].mean())
+    assert row.n_with_interval == 48
     assert "coverage" in result.to_json_payload(coverage=True)
     assert "coverage" not in result.to_json_payload()
