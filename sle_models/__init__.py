@@ -1,6 +1,6 @@
 """Surface-location-error (form error) models of a supported thin wall.
 
-Six models behind one registry (``available_sle_models()``), one dispatcher
+Seven models behind one registry (``available_sle_models()``), one dispatcher
 (``predict_sle(model, case, support_force_N)``) and one result record
 (:class:`SLEPrediction`): ``static``, ``frequency``, ``hybrid`` (paper D.2),
 ``epm``, ``npm``, ``npm-m`` (thesis), and ``ours-shape`` (ours, not the thesis's:
