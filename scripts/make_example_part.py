@@ -13,10 +13,7 @@ same on every run):
 - measured SLE at four support forces: the static model (D.2 Eq 5) on the
   plate's stiffness along the probe line, 5 um Gaussian noise.
 
-The clamped sides and pockets need the plate model of issue 9 §2
-(``Wall(clamped=...)``, ``stiffness.thickness.Pocket``); without it the script
-stops with a message. ``--pending`` writes only the part file without its
-measurements (what is shipped until the data are made).
+``--pending`` writes only the part file without its measurements.
 
 Usage::
 
@@ -138,12 +135,8 @@ def make(out: Path, force: bool) -> None:
     from sle_models.static import static
     from thinwall_base.units import UM_PER_MM
     from stiffness import plate_map
-    from thinwall.parts import load_part, stiffness_supports
+    from thinwall.parts import load_part
 
-    have = stiffness_supports()
-    if not (have["clamped"] and have["pockets"]):
-        sys.exit("make_example_part: this build's stiffness lacks clamped sides and/or pockets "
-                 "(issue 9 section 2); merge them first, or use --pending")
     rng = np.random.default_rng(SEED)
     with tempfile.TemporaryDirectory() as tmp:       # the part without data gives the models
         (Path(tmp) / "part.toml").write_text(part_toml(False), encoding="utf-8")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from thinwall.cli import main
-from thinwall.parts import FeatureUnavailableError, load_part, stiffness_supports
+from thinwall.parts import load_part
 from thinwall_base.errors import InputFileError
 
 HEAD = '[material]\nname = "Al 6082-T6"\n'
@@ -37,15 +37,15 @@ def test_geometry_part_takes_its_thickness_from_the_mesh(tmp_path):
     assert records["wall.scale"]["source"] == "default"
 
 
-def test_mesh_placement_needs_the_scale_offset_support(tmp_path):
+def test_mesh_placement_offset_moves_the_mesh_through_the_thickness_only(tmp_path):
     _stepped_stl(tmp_path / "wall.stl")
     path = tmp_path / "part.toml"
     path.write_text(f'name = "mesh"\n[wall]\nlength_mm = 100.0\nheight_mm = 50.0\ngeometry = "wall.stl"\n'
                     f'scale = 1.0\noffset_mm = [0.0, 0.0, 1.0]\n{HEAD}')
-    part = load_part(path)
-    if not stiffness_supports()["mesh_scale_offset"]:
-        with pytest.raises(FeatureUnavailableError, match="wall.scale/offset_mm"):
-            part.thickness_field()
+    field = load_part(path).thickness_field()
+    # a shift along Zw moves both faces: the thickness the rays measure is unchanged
+    assert field.at(-80.0, -25.0) == pytest.approx(6.0)
+    assert field.at(-50.0, -25.0) == pytest.approx(3.0)
 
 
 def test_scale_without_geometry_is_refused(tmp_path):
@@ -63,7 +63,7 @@ def test_coefficients_from_thinwall_fit_out_need_no_retyping(tmp_path, capsys):
     assert main(["fit", str(recordings_path() / "trials.csv"), "--out", str(tmp_path / "fit")]) == 0
     capsys.readouterr()
     fit = json.loads((tmp_path / "fit" / "coefficients.json").read_text())
-    wanted = next(g for g in fit["groups"] if g["group"] == "2300")
+    wanted = next(g for g in fit["results"] if g["group"] == "2300")
     path = tmp_path / "part.toml"
     path.write_text(f'name = "fit"\n[wall]\nlength_mm = 100.0\nheight_mm = 50.0\nthickness_mm = 4.0\n{HEAD}'
                     '[process]\nscenario = "scenario_face"\ncoefficients = "fit/coefficients.json"\n'
@@ -71,7 +71,8 @@ def test_coefficients_from_thinwall_fit_out_need_no_retyping(tmp_path, capsys):
     part = load_part(path)
     c = part.scenario().coefficients
     assert (c.ktc, c.krc, c.kac, c.kte, c.kre, c.kae) == tuple(
-        wanted[k] for k in ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae"))
+        wanted[k] for k in ("Ktc_N_per_mm2", "Krc_N_per_mm2", "Kac_N_per_mm2", "Kte_N_per_mm", "Kre_N_per_mm",
+                            "Kae_N_per_mm"))
     assert part.process.group == "2300"
 
 
@@ -104,6 +105,6 @@ def test_uff58_tap_test_is_accepted_and_read_by_stiffness(tmp_path):
                     '[measurements]\nfrf = "taps.csv"\n')
     part = load_part(path)
     assert list(part.frf_index()["file"]) == [(tmp_path / "tap.uff").resolve()]
-    if not stiffness_supports()["read_frf"]:
-        with pytest.raises(FeatureUnavailableError, match="measurements.frf: needs the measured-FRF reader"):
-            part.frf_measurements()
+    # the file is a UFF58 header only: stiffness.read_frf refuses it, naming the file
+    with pytest.raises(InputFileError, match="tap.uff"):
+        part.frf_measurements()

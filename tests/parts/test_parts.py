@@ -13,8 +13,7 @@ import pytest
 import calibration_data
 from stiffness import ModalFRF, Wall
 from thinwall.cli import main
-from thinwall.parts import (TEMPLATE, FeatureUnavailableError, load_part, resolve_part, shipped_parts,
-                            stiffness_supports)
+from thinwall.parts import TEMPLATE, load_part, resolve_part, shipped_parts
 from thinwall.parts.adapters import build_frfs
 from thinwall_base.errors import InputFileError, OutputExistsError, UnknownModelError
 
@@ -57,14 +56,12 @@ def test_example_part_is_labelled_synthetic_and_its_csvs_too():
     assert part.wall_spec.clamped == ("bottom", "left") and len(part.wall_spec.pockets) == 1
 
 
-def test_features_missing_from_stiffness_are_refused_only_for_parts_that_use_them():
-    rib = resolve_part("pocketed_rib")
-    if stiffness_supports()["clamped"]:
-        assert rib.wall().clamped == ("bottom", "left")
-    else:
-        with pytest.raises(FeatureUnavailableError, match="wall.clamped: needs the clamped-sides"):
-            rib.wall()
-    resolve_part("thesis").wall()        # the thesis part needs neither feature
+def test_part_walls_carry_clamps_material_and_fe_damping():
+    rib = resolve_part("pocketed_rib").wall()
+    assert rib.clamped == ("bottom", "left") and rib.fe_damping == "modal" and rib.damping_ratio == 0.02
+    assert (rib.length_mm, rib.height_mm, rib.thickness_mm) == (180.0, 60.0, 5.0)
+    # the thesis part is today's default wall, Rayleigh FE damping included (outputs unchanged)
+    assert resolve_part("thesis").wall() == Wall()
 
 
 def test_unknown_part_name_lists_the_shipped_ones():

@@ -56,31 +56,12 @@ def _run_new(args) -> int:
     return 0
 
 
-def _feature_warnings(part) -> list[str]:
-    """What the installed stiffness package cannot do yet for this part."""
-    from thinwall.parts import stiffness_supports
-
-    have = stiffness_supports()
-    w = part.wall_spec
-    needs = []
-    if w.clamped != ("bottom",) and not have["clamped"]:
-        needs.append(("wall.clamped", "clamped sides"))
-    if w.pockets and not have["pockets"]:
-        needs.append(("wall.pockets", "pockets"))
-    if w.geometry is not None and (w.scale != 1.0 or any(w.offset_mm)) and not have["mesh_scale_offset"]:
-        needs.append(("wall.scale/offset_mm", "mesh placement"))
-    if part.measurements.frf is not None and not have["read_frf"]:
-        needs.append(("measurements.frf", "the measured-FRF reader"))
-    return [f"{key}: this build's stiffness models lack {what}; stiffness/frf will refuse this "
-            "part until that support is merged" for key, what in needs]
-
-
 def _run_check(args) -> int:
     from thinwall.parts import resolve_part
 
     part = resolve_part(args.part)
     info = part.describe()
-    warnings = info["warnings"] + _feature_warnings(part)
+    warnings = list(info["warnings"])
     payload = {"results": info["records"], "warnings": warnings,
                "inputs": {"part": args.part, "file": info["file"]},
                "part": {k: info[k] for k in ("name", "shipped", "synthetic", "note", "not_given")}}

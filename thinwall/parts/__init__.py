@@ -12,7 +12,7 @@ model objects (``wall()``, ``thickness_field()``, ``probe_points()``,
 :func:`add_part_option` gives a subcommand its ``--part NAME|FILE`` option.
 """
 
-from thinwall.parts.adapters import FeatureUnavailableError, FRFMeasurement, stiffness_supports
+from thinwall.parts.adapters import FRFMeasurement
 from thinwall.parts.load import load_part, material_table
 from thinwall.parts.part import Part
 from thinwall.parts.shipped import (DEFAULT_PART, add_part_option, resolve_part, shipped_part_file,
@@ -20,5 +20,4 @@ from thinwall.parts.shipped import (DEFAULT_PART, add_part_option, resolve_part,
 from thinwall.parts.template import TEMPLATE
 
 __all__ = ["Part", "load_part", "resolve_part", "shipped_parts", "shipped_part_file", "DEFAULT_PART",
-           "add_part_option", "TEMPLATE", "FeatureUnavailableError", "FRFMeasurement",
-           "stiffness_supports", "material_table"]
+           "add_part_option", "TEMPLATE", "FRFMeasurement", "material_table"]

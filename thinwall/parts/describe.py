@@ -65,12 +65,13 @@ def describe_part(part) -> dict:
     for i, p in enumerate(w.pockets):
         add(f"wall.pockets[{i}]", {"x_mm": list(p.x_mm), "y_mm": list(p.y_mm), "floor_mm": p.floor_mm},
             "mm", "thickness reduced from the back face to floor_mm")
-    for key in ("E_MPa", "poisson", "density_t_per_mm3", "damping_ratio"):
+    for key in ("E_MPa", "poisson", "density_t_per_mm3", "damping_ratio", "fe_damping"):
         note = ""
         if key in m.from_table:
             note = f"from material.name = {m.name!r} (shipped table, thesis Table 3.1)"
         elif key == "damping_ratio":
-            note = "every FE mode (issue 9 §3)"
+            note = ("every FE mode (issue 9 §3)" if m.fe_damping == "modal"
+                    else "not used by the FE FRFs: fe_damping = rayleigh")
         add(f"material.{key}", getattr(m, key), SCHEMA["material"][key][0], note)
     meas = part.measurements
     tables = meas.tables

@@ -29,6 +29,8 @@ _METRES_BELOW_MM = 1.0
 _THICKNESS_METRES_BELOW_MM = 0.05
 #: A modulus below this is a value in GPa (the softest structural metals are ~40 GPa).
 _E_LOOKS_LIKE_GPA_BELOW_MPA = 1000.0
+#: FE damping models a part may choose (stiffness.Wall.fe_damping).
+FE_DAMPING = ("modal", "rayleigh")
 #: 1 g/cm^3 = 1000 kg/m^3.
 _G_PER_CM3_TO_T_PER_MM3 = 1e3 * KG_PER_M3_TO_T_PER_MM3
 _MESH_SUFFIXES = (".stl", ".obj", ".ply", ".off", ".glb", ".gltf", ".3mf")
@@ -289,8 +291,11 @@ def _material(section: dict, problem: Problem, defaults: set) -> MaterialSpec:
     zeta = number(_get(section, "damping_ratio", "material", defaults), "material.damping_ratio", problem)
     if not 0 < zeta < 1:
         raise problem("material.damping_ratio", f"must lie in (0, 1) (0.02 = 2 %), got {zeta:g}")
+    fe_damping = string(_get(section, "fe_damping", "material", defaults), "material.fe_damping", problem)
+    if fe_damping not in FE_DAMPING:
+        raise problem("material.fe_damping", f"must be one of {', '.join(FE_DAMPING)}, got {fe_damping!r}")
     return MaterialSpec(name=table_name, E_MPa=values["E_MPa"], poisson=values["poisson"],
-                        density_t_per_mm3=rho, damping_ratio=zeta,
+                        density_t_per_mm3=rho, damping_ratio=zeta, fe_damping=fe_damping,
                         from_table=tuple(k for k in values if k not in section))
 
 
@@ -350,10 +355,14 @@ def _fit_json(path: Path, group: str | None, problem: Problem) -> tuple[str, dic
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise problem(where, f"not valid JSON: {exc}") from None
-    groups = doc.get("groups") if isinstance(doc, dict) else None
+    # today's `thinwall fit --out` writes {"results": [{"group", "Ktc_N_per_mm2", ...}]}; older files
+    # {"groups": [{"group", "Ktc", ...}]}
+    groups = None
+    if isinstance(doc, dict):
+        groups = doc.get("results", doc.get("groups"))
     if not isinstance(groups, list) or not groups or not all(isinstance(g, dict) for g in groups):
         raise problem(where, "expected the coefficients.json of `thinwall fit --out` "
-                             "({\"groups\": [{\"group\": ..., \"Ktc\": ...}]})")
+                             "({\"results\": [{\"group\": ..., \"Ktc_N_per_mm2\": ...}]})")
     names = [str(g.get("group")) for g in groups]
     if group is None:
         if len(groups) > 1:
@@ -367,7 +376,7 @@ def _fit_json(path: Path, group: str | None, problem: Problem) -> tuple[str, dic
     values = {}
     for key, unit in COEFFICIENT_KEYS.items():
         short = key.split("_")[0]
-        value = chosen.get(short)
+        value = chosen.get(key, chosen.get(short))
         if value is None and short in ("Kac", "Kae", "Kte", "Kre"):
             value = 0.0
         values[key] = number(value, f"process.coefficients ({path}) group {names[groups.index(chosen)]} {short}",

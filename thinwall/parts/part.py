@@ -43,13 +43,14 @@ class WallSpec:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class MaterialSpec:
-    """Elastic constants [MPa, -, t/mm^3] and modal damping ratio [-]; ``name`` if from the table."""
+    """Elastic constants [MPa, -, t/mm^3], modal damping ratio [-] and FE damping model; ``name`` if from the table."""
 
     name: str | None
     E_MPa: float
     poisson: float
     density_t_per_mm3: float
     damping_ratio: float
+    fe_damping: str = "modal"
     from_table: tuple[str, ...] = ()
 
 
@@ -157,14 +158,20 @@ class Part:
         """Tapped points and their FRF files: columns x_mm, y_mm, file (absolute paths)."""
         return self._table("frf", "measurements.frf")
 
-    def frf_measurements(self, *, fmin_Hz: float | None = None) -> list:
+    def frf_measurements(self, *, fmin_Hz: float | None = None, coherence_min: float | None = 0.8) -> list:
         """The measured FRFs (``stiffness.read_frf``) or the inline single modes (``ModalFRF``).
 
-        ``fmin_Hz`` [Hz] goes to the reader: data below it are trimmed.
+        ``fmin_Hz`` [Hz] and ``coherence_min`` [-] go to the reader: data below them are trimmed.
         """
         from thinwall.parts import adapters
 
-        return adapters.build_frfs(self, fmin_Hz=fmin_Hz)
+        return adapters.build_frfs(self, fmin_Hz=fmin_Hz, coherence_min=coherence_min)
+
+    def probe_point_arrays(self):
+        """``(x_mm, y_mm, stiffness_N_per_mm)`` arrays of the probe points (``build_map(points=)``)."""
+        from thinwall.parts import adapters
+
+        return adapters.probe_point_arrays(self)
 
     def calibration_inputs(self) -> dict:
         """Keyword arguments for ``stiffness.calibrate_plate`` from the part's own points."""

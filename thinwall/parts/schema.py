@@ -43,6 +43,8 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "poisson": ("1", REQUIRED, "Poisson's ratio"),
         "density_t_per_mm3": ("t/mm^3", REQUIRED, "density (2.70 g/cm^3 = 2.70e-9 t/mm^3)"),
         "damping_ratio": ("1", 0.02, "modal damping ratio of the FE FRFs, every mode"),
+        "fe_damping": ("", "modal", "FE FRF damping: modal (damping_ratio for every mode) or rayleigh "
+                                    "(the thesis beam's alpha = 1 1/s, beta = 2e-5 s; 5-20 % on plate modes)"),
     },
     "measurements": {
         "stiffness": ("", None, "probe points CSV: x_mm,y_mm,stiffness_N_per_mm (or force_N,displacement_mm)"),
@@ -74,6 +76,7 @@ USED_BY = {
     "material": "stiffness, frf",
     "material.density_t_per_mm3": "frf (FE modes)",
     "material.damping_ratio": "frf (FE modes)",
+    "material.fe_damping": "frf (FE modes)",
     "measurements.stiffness": "stiffness (calibrated, measured, separable)",
     "measurements.frf": "frf --measured",
     "measurements.modes": "frf (single modes)",

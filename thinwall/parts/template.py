@@ -28,6 +28,7 @@ name = "Al 6082-T6"              # from the shipped table (thesis Table 3.1): Al
 # poisson = 0.33
 # density_t_per_mm3 = 2.70e-9    # 2.70 g/cm^3
 damping_ratio = 0.02             # modal damping of the FE FRFs (default 0.02)
+# fe_damping = "modal"           # or "rayleigh" (the thesis beam's alpha, beta: 5-20 % on plate modes)
 
 [measurements]
 # stiffness = "probe.csv"        # x_mm,y_mm,stiffness_N_per_mm   (or x_mm,y_mm,force_N,displacement_mm)
