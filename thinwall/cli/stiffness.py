@@ -6,10 +6,12 @@ import argparse
 import math
 import os
 import re
+import sys
 
 from thinwall.cli._common import (add_common_options, emit, parse_float_list, parse_points, positive_float,
                                   positive_int)
-from thinwall_base.errors import InvalidParameterError
+from thinwall.parts import add_part_option
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 MODELS = ("beam", "calibrated", "measured", "plate", "separable")  # checked against the registry in run()
 PATHS = ("straight", "rectangle", "circle")
@@ -31,6 +33,7 @@ def register(subparsers) -> None:
         "clamp has infinite stiffness, written as null.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--model", required=True, choices=MODELS, help="stiffness model")
+    add_part_option(parser)
     where = parser.add_argument_group("where (exactly one)")
     where.add_argument("--points", metavar="X1,Y1;X2,Y2;...",
                        help="query points, workpiece frame [mm], e.g. --points '-10,-6;-125,-6' (quote the ';' "
@@ -95,9 +98,44 @@ def _check_count(n_points: float, option: str) -> None:
                                     f"one call evaluates")
 
 
-def build_map_from_args(args, wall):
-    """The StiffnessMap the options describe (shared with ``thinwall frf``)."""
-    from stiffness.registry import available_maps, build_map
+#: Models that are made from the part's own probe points (measurements.stiffness).
+POINT_MODELS = ("calibrated", "measured", "separable")
+
+
+def part_points(part):
+    """The part's probe points for ``build_map(points=)``; None where they are D.2 Table 1.
+
+    The thesis part's points are D.2 Table 1, which ``stiffness`` calibrates with their
+    known rounding (0.1 um/N) and all three parameters: None keeps that fit and today's
+    output. Any other part's points are its own (5 % standard uncertainty, see
+    ``stiffness.calibrate_plate``).
+    """
+    import numpy as np
+
+    from stiffness import measured_points
+
+    x, y, k = part.probe_point_arrays()
+    tx, ty, tk = measured_points()
+    if x.shape == tx.shape and np.allclose(x, tx) and np.allclose(y, ty) and np.allclose(k, tk):
+        return None
+    return x, y, k
+
+
+def part_thickness(part):
+    """The part's thickness field, or None for a uniform wall (the models' own default)."""
+    spec = part.wall_spec
+    if spec.geometry is None and not spec.pockets:
+        return None
+    return part.thickness_field()
+
+
+def build_map_from_args(args, wall, part=None):
+    """The StiffnessMap the options describe (shared with ``thinwall frf``).
+
+    ``part`` gives the thickness field (pockets, mesh) and, for the point models
+    (calibrated, measured, separable), the probe points. [-]
+    """
+    from stiffness.registry import available_maps, build_map, map_options
 
     if args.model not in available_maps():  # the choices list above must follow the registry
         raise InvalidParameterError(f"--model {args.model!r} is not registered; known: {', '.join(available_maps())}")
@@ -106,14 +144,21 @@ def build_map_from_args(args, wall):
         if base is not None:
             raise InvalidParameterError("give --base-stiffness or --rigid-base, not both")
         base = math.inf
-    thickness = None
+    thickness = part_thickness(part) if part is not None else None
+    points = None
+    if part is not None and args.model in POINT_MODELS:
+        if "stiffness" not in part.measurements.tables:
+            raise InputFileError(f"{part.label}: measurements.stiffness: not given in this part file; "
+                                 f"--model {args.model} is made from the part's probe points")
+        points = part_points(part)
     if getattr(args, "geometry", None):
         from stiffness.geometry import load_mesh, thickness_field_from_mesh
         thickness = thickness_field_from_mesh(load_mesh(args.geometry), wall, spacing_mm=args.thickness_grid,
                                               name=args.geometry)
     options = {"n_elements": getattr(args, "elements", None), "base_stiffness_N_per_mm": base,
                "degree": getattr(args, "degree", None), "mesh_size_mm": getattr(args, "mesh_size", None),
-               "thickness": thickness}
+               "thickness": thickness if "thickness" in map_options(args.model) else None,
+               "points": points}
     try:
         return build_map(args.model, wall=wall, **options)
     except InvalidParameterError as exc:
@@ -128,10 +173,11 @@ def build_map_from_args(args, wall):
 
 
 def run(args) -> int:
-    from stiffness.maps import Wall
+    from thinwall.parts import resolve_part
     from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, check_writable
 
-    wall = Wall()
+    part = resolve_part(args.part)
+    wall = part.wall()
     outputs = [p for p in (args.csv, args.png, args.mesh_out) if p]
     if len({os.path.realpath(p) for p in outputs}) < len(outputs):
         raise InvalidParameterError(f"--csv, --png and --mesh-out must name different files, got {', '.join(outputs)}")
@@ -143,8 +189,10 @@ def run(args) -> int:
         raise InvalidParameterError(f"--mesh-out: {args.mesh_out}: file name must end in .ply or .glb")
     x, y, path = _query_points(args, wall)
     wall.check_points(x, y)
-    smap = build_map_from_args(args, wall)
+    smap = build_map_from_args(args, wall, part)
     k = smap.stiffness_N_per_mm(x, y)
+    calibration = getattr(smap, "calibration", None)
+    warnings = list(part.warnings) + smap.warnings_for(x, y) + list(getattr(calibration, "warnings", ()))
     # compute every output before writing the first one
     csv_text = png_data = mesh_data = None
     if args.csv:
@@ -154,10 +202,7 @@ def run(args) -> int:
         from stiffness.geometry import map_mesh_bytes
         mesh_data = map_mesh_bytes(smap, args.mesh_out)
     if args.png:
-        from reports.figures import render_png
-        from reports.sections.stiffness import stiffness_map_figure
-
-        png_data = render_png(stiffness_map_figure(smap, path=path, query=(x, y)), dpi=120)
+        png_data = _png(smap, part, calibration, path, (x, y))
     if csv_text is not None:
         atomic_write_text(args.csv, csv_text, force=args.force)
     if mesh_data is not None:
@@ -166,13 +211,81 @@ def run(args) -> int:
         atomic_write_bytes(args.png, png_data, force=args.force)
     results = [{"x_mm": float(a), "y_mm": float(b), "stiffness_N_per_mm": float(c)} for a, b, c in zip(x, y, k)]
     extra = {}
+    if calibration is not None:
+        extra["calibration"] = calibration_record(calibration)
     if path is not None:
         from stiffness.separable import path_mean_stiffness
 
         extra["path"] = {"name": path.name, "length_mm": path.length_mm,
                          "mean_stiffness_N_per_mm": path_mean_stiffness(smap, path)}
-    emit(args, results, _text(smap, x, y, k, path, outputs), **extra)
+    if not args.json:
+        for w in warnings:
+            print(f"warning: {w}", file=sys.stderr)
+    text = _text(smap, x, y, k, path, [])
+    if calibration is not None:
+        text += "\n" + calibration_text(calibration, wall)
+    text += "".join(f"\nwrote {p}" for p in outputs)
+    emit(args, results, text, warnings=warnings, inputs=part_inputs(part), **extra)
     return 0
+
+
+def _png(smap, part, calibration, path, query) -> bytes:
+    """The map figure of this part (outline, pockets, clamps, its own probe points)."""
+    import numpy as np
+
+    from reports.figures import render_png
+    from reports.figures_part import PART_DPI, part_stiffness_map_figure
+
+    probes = residual = None
+    if "stiffness" in part.measurements.tables:
+        table = part.probe_points()
+        labels = table["point"] if "point" in table else [f"P{i + 1}" for i in range(len(table))]
+        probes = (table["x_mm"].to_numpy(), table["y_mm"].to_numpy(), list(labels))
+        if calibration is not None and np.allclose(calibration.x_mm, probes[0]):
+            residual = 100.0 * calibration.relative_residuals
+    pockets = [(p.x_mm, p.y_mm, p.floor_mm) for p in part.wall_spec.pockets]
+    title = f"{part.name}: model {smap.name}" + (" (SYNTHETIC data)" if part.synthetic and
+                                                  "synthetic" not in part.name.lower() else "")
+    fig = part_stiffness_map_figure(smap, title=title, pockets=pockets, probes=probes, residual_pct=residual,
+                                    path=path, query=None if path is not None else query)
+    return render_png(fig, dpi=PART_DPI)
+
+
+def part_inputs(part) -> dict:
+    """What the part contributed, for the JSON ``inputs``."""
+    return {"part_file": str(part.file), "part_name": part.name, "part_synthetic": part.synthetic}
+
+
+def calibration_record(result) -> dict:
+    """The calibration for --json: fitted parameters, sigma, chi^2, residual per point."""
+    return {"free": list(result.free), "at_bound": list(result.at_bound),
+            "parameters": {n: result.parameters[n] for n in result.free},
+            "standard_deviation": {n: result.standard_deviation[n] for n in result.free},
+            "chi_square": result.chi_square, "degrees_of_freedom": result.degrees_of_freedom,
+            "uncertainty": result.uncertainty, "warnings": list(result.warnings),
+            "points": [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(m),
+                        "calibrated_N_per_mm": float(c), "residual_N_per_mm": float(c - m),
+                        "relative_residual": float(c / m - 1.0)}
+                       for a, b, m, c in zip(result.x_mm, result.y_mm, result.measured_N_per_mm,
+                                             result.predicted_N_per_mm)]}
+
+
+def calibration_text(result, wall) -> str:
+    """The calibration for the text output: parameters +- sigma, chi^2/dof, residual per point."""
+    lines = [f"calibration: {len(result.measured_N_per_mm)} probe points, uncertainty {result.uncertainty}"]
+    for name in result.free:
+        value, sigma = result.parameters[name], result.standard_deviation[name]
+        spread = "at its bound" if name in result.at_bound else f"+- {sigma:.3g}"
+        note = f"  (E = {value * wall.youngs_modulus_MPa:.5g} MPa)" if name == "modulus_scale" else ""
+        lines.append(f"  {name} = {value:.4g} {spread}{note}")
+    dof = result.degrees_of_freedom
+    lines.append(f"  chi^2/dof = {result.chi_square:.3g}/{dof} = {result.chi_square / dof:.3g}" if dof > 0 else
+                 f"  chi^2 = {result.chi_square:.3g} with 0 degrees of freedom (as many points as parameters)")
+    lines.append(f"{'x_mm':>10} {'y_mm':>10} {'measured_N_per_mm':>18} {'calibrated_N_per_mm':>20} "
+                 f"{'residual_pct':>13}")
+    lines += [f"{a:10.3f} {b:10.3f} {m:18.6g} {c:20.6g} {100 * (c / m - 1):13.2f}"
+              for a, b, m, c in zip(result.x_mm, result.y_mm, result.measured_N_per_mm, result.predicted_N_per_mm)]
+    return "\n".join(lines)
 
 
 def _text(smap, x, y, k, path, outputs) -> str:
