@@ -141,13 +141,20 @@ def part_stiffness_map_figure(smap, *, title: str, pockets=(), probes=None, resi
     return fig
 
 
+def _phase_deg(h) -> np.ndarray:
+    """Phase of a receptance in (-270, 90] deg: a mode's lag of 0..-180 deg does not wrap. [deg]"""
+    p = np.degrees(np.angle(h))
+    return np.where(p > 90.0, p - 360.0, p)
+
+
 def frf_fit_figure(fits, *, title: str):
     """Measured against fitted receptance, magnitude (log) and phase, one colour per tapped point.
 
     Parameters
     ----------
-    fits : sequence of (label, freq_Hz, measured_mm_per_N, fitted_mm_per_N)
-        One entry per tapped point: the measured FRF and the fit on its frequencies. [Hz, mm/N]
+    fits : sequence of (label, freq_Hz, measured_mm_per_N, fit_freq_Hz, fitted_mm_per_N)
+        One entry per tapped point: the measured FRF (points kept after trimming) and the fitted
+        model on a grid of its own (drawn as a line across trimmed bands too). [Hz, mm/N]
     title : str
         Figure title. [-]
 
@@ -158,16 +165,16 @@ def frf_fit_figure(fits, *, title: str):
     with matplotlib.rc_context(REPORT_RC):
         fig, axes = new_figure(2, 1, width_in=7.0, height_in=5.2, sharex=True)
         mag, phase = axes[0, 0], axes[1, 0]
-        for i, (label, f, measured, fitted) in enumerate(fits):
+        for i, (label, f, measured, f_fit, fitted) in enumerate(fits):
             c = COLORS[i % len(COLORS)]
-            mag.semilogy(f, np.abs(measured), ".", color=c, markersize=2.0, alpha=0.6, label=f"{label} measured")
-            mag.semilogy(f, np.abs(fitted), "-", color=c, linewidth=1.1, label=f"{label} fitted")
-            phase.plot(f, np.degrees(np.angle(measured)), ".", color=c, markersize=2.0, alpha=0.6)
-            phase.plot(f, np.degrees(np.angle(fitted)), "-", color=c, linewidth=1.1)
+            mag.semilogy(f, np.abs(measured), ".", color=c, markersize=2.0, alpha=0.5, label=f"{label} measured")
+            mag.semilogy(f_fit, np.abs(fitted), "-", color=c, linewidth=1.1, label=f"{label} fitted")
+            phase.plot(f, _phase_deg(measured), ".", color=c, markersize=2.0, alpha=0.5)
+            phase.plot(f_fit, _phase_deg(fitted), "-", color=c, linewidth=1.1)
         mag.set_ylabel("|H| receptance [mm/N]")
         mag.set_title(title)
         mag.legend(fontsize=7, ncols=2)
         phase.set_ylabel("phase [deg]")
-        phase.set_yticks([-180, -90, 0, 90, 180])
+        phase.set_yticks([-270, -180, -90, 0, 90])
         phase.set_xlabel("frequency [Hz]")
     return fig

@@ -1,12 +1,16 @@
-"""``thinwall frf``: receptance FRF of the wall at a point, from the beam or plate modal model."""
+"""``thinwall frf``: receptance FRF of the wall at a point: FE modal model, or the part's tap tests fitted."""
 
 from __future__ import annotations
 
 import argparse
 import math
 
-from thinwall.cli._common import add_common_options, emit, parse_float_list, positive_float, positive_int
-from thinwall_base.errors import InvalidParameterError
+import sys
+
+from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
+                                  positive_int, wrap)
+from thinwall.parts import add_part_option
+from thinwall_base.errors import InputFileError, InvalidParameterError
 
 MODELS = ("beam", "calibrated", "plate")
 #: Modes are added until the highest exceeds this multiple of --fmax (the rest is static correction).
@@ -24,19 +28,29 @@ def register(subparsers) -> None:
         description="Direct receptance H(f) [mm/N] at a point of the wall, force and displacement normal to it, "
         "from a sparse modal analysis of the beam or plate FE model, with Rayleigh (C = alpha M + beta K, "
         "thesis alpha = 1 1/s, beta = 2e-5 s) or modal damping, plus the static correction of the modes "
-        "left out, so H(0) equals the static compliance. CSV columns: freq_Hz,re_mm_per_N,im_mm_per_N.",
+        "left out, so H(0) equals the static compliance. CSV columns: freq_Hz,re_mm_per_N,im_mm_per_N. "
+        "With --measured: the part's tap-test FRFs (measurements.frf) fitted with modal parameters at every "
+        "tapped point (or its inline measurements.modes), each FRF keeping its own H(0); with --point, the "
+        "modal model interpolated to that point.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("--model", required=True, choices=MODELS, help="FE model")
-    parser.add_argument("--point", required=True, metavar="X,Y",
-                        help="the point, workpiece frame [mm], e.g. --point -125,-6")
-    parser.add_argument("--fmax", required=True, type=positive_float("--fmax"), help="highest frequency [Hz]")
+    parser.add_argument("--model", choices=MODELS,
+                        help="FE model (required without --measured); with --measured the map whose 1/k "
+                             "H(0) is compared with (default: calibrated if the part has probe points, else plate)")
+    add_part_option(parser)
+    parser.add_argument("--point", metavar="X,Y",
+                        help="the point, workpiece frame [mm], e.g. --point -125,-6 (with --measured: "
+                             "interpolate the tapped points' modes to it)")
+    parser.add_argument("--fmax", type=positive_float("--fmax"), help="highest frequency (required without "
+                        "--measured) [Hz]")
     parser.add_argument("--fmin", type=float, default=0.0, help="lowest frequency [Hz]")
     parser.add_argument("--n-freq", type=positive_int("--n-freq"), default=2001,
                         help=f"frequencies, evenly spaced (at most {MAX_FREQUENCIES})")
     parser.add_argument("--modes", type=positive_int("--modes"),
                         help=f"modes kept (default: all below {MODE_MARGIN:g} x fmax)")
-    parser.add_argument("--damping", choices=("rayleigh", "modal"), default="rayleigh", help="damping model")
-    parser.add_argument("--zeta", type=float, default=0.02, help="modal damping ratio (--damping modal) [-]")
+    parser.add_argument("--damping", choices=("rayleigh", "modal"),
+                        help="FE damping model (default: the part's material.fe_damping; thesis: rayleigh)")
+    parser.add_argument("--zeta", type=float,
+                        help="modal damping ratio for --damping modal (default: the part's material.damping_ratio) [-]")
     parser.add_argument("--alpha", type=float, default=1.0, help="Rayleigh mass coefficient [1/s]")
     parser.add_argument("--beta", type=float, default=2e-5, help="Rayleigh stiffness coefficient [s]")
     parser.add_argument("--elements", type=positive_int("--elements"), help="beam elements (default 21)")
@@ -48,6 +62,18 @@ def register(subparsers) -> None:
     parser.add_argument("--thickness-grid", type=positive_float("--thickness-grid"), default=2.0,
                         help="ray-casting grid for --geometry [mm]")
     parser.add_argument("--csv", metavar="FILE", help="write freq_Hz,re_mm_per_N,im_mm_per_N")
+    measured = parser.add_argument_group("measured FRFs (--measured)")
+    measured.add_argument("--measured", action="store_true",
+                          help="fit the part's tap tests (measurements.frf) or use its measurements.modes")
+    measured.add_argument("--fmin-Hz", dest="fmin_Hz", type=nonnegative_float("--fmin-Hz"),
+                          help="trim the measured FRFs below this frequency [Hz]")
+    measured.add_argument("--coherence-min", type=float, default=0.8,
+                          help="trim points of lower coherence (0 keeps all) [-]")
+    measured.add_argument("--n-modes", type=positive_int("--n-modes"),
+                          help="modes fitted per FRF (default: chosen by the fit error)")
+    measured.add_argument("--static-from", choices=("frfs", "map"), default="frfs",
+                          help="H(0) of the interpolated model at --point: from the FRFs or the stiffness map")
+    measured.add_argument("--png", metavar="FILE", help="measured vs fitted FRFs, magnitude and phase")
     add_common_options(parser)
     parser.set_defaults(func=run)
 
@@ -68,24 +94,33 @@ def _modes_for(smap, fmax, n_modes):
 def run(args) -> int:
     import numpy as np
 
-    from stiffness.maps import Wall
     from stiffness.modal import point_frf
-    from thinwall.cli.stiffness import build_map_from_args
+    from thinwall.cli.stiffness import build_map_from_args, part_inputs
+    from thinwall.parts import resolve_part
     from thinwall_base.outputs import atomic_write_text, check_writable
 
+    if args.measured:
+        return run_measured(args)
+    for option, value in (("--model", args.model), ("--point", args.point), ("--fmax", args.fmax)):
+        if value is None:
+            raise InvalidParameterError(f"{option} is required (without --measured)")
+    for option in ("png", "fmin_Hz", "n_modes"):
+        if getattr(args, option) is not None:
+            raise InvalidParameterError(f"--{option.replace('_', '-')} only applies with --measured")
     if args.csv:
         check_writable(args.csv, force=args.force)
+    part = resolve_part(args.part)
     x, y = parse_float_list(args.point, option="--point", count=2)
     if not (math.isfinite(args.fmin) and 0 <= args.fmin < args.fmax):
         raise InvalidParameterError(f"--fmin must lie in [0, --fmax), got {args.fmin!r}")
     for option, value in (("--zeta", args.zeta), ("--alpha", args.alpha), ("--beta", args.beta)):
-        if not (math.isfinite(value) and value >= 0):
+        if value is not None and not (math.isfinite(value) and value >= 0):
             raise InvalidParameterError(f"{option} must be >= 0, got {value!r}")
     if args.n_freq > MAX_FREQUENCIES:
         raise InvalidParameterError(f"--n-freq must be at most {MAX_FREQUENCIES}, got {args.n_freq}")
-    wall = Wall()
+    wall = part.wall()
     wall.check_points(x, y)
-    smap = build_map_from_args(args, wall)
+    smap = build_map_from_args(args, wall, part)
     if math.isinf(float(smap.stiffness_N_per_mm(x, y))):
         raise InvalidParameterError(f"--point {x:g},{y:g} lies on the rigidly clamped edge: the wall does not move "
                                     f"there (receptance 0)")
@@ -102,7 +137,9 @@ def run(args) -> int:
     modes = [{"mode": i + 1, "natural_frequency_Hz": float(fr), "damping_ratio": float(z),
               "modal_compliance_mm_per_N": float(a)} for i, (fr, z, a) in
              enumerate(zip(frf.natural_frequency_Hz, frf.damping_ratio, frf.modal_compliance_mm_per_N))]
+    warnings = list(part.warnings) + smap.warnings_for(x, y)
     extra = {"model": smap.name, "point": {"x_mm": x, "y_mm": y}, "modes": modes,
+             "damping": args.damping or wall.fe_damping,
              "residual_mm_per_N": frf.residual_mm_per_N,
              "static_compliance_mm_per_N": frf.static_compliance_mm_per_N}
     peak = int(np.argmax(np.abs(h)))
@@ -119,5 +156,152 @@ def run(args) -> int:
     lines.append(f"largest |H| in [{args.fmin:g}, {args.fmax:g}] Hz: {abs(h[peak]):.4g} mm/N at {f[peak]:.1f} Hz")
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, results, "\n".join(lines), **extra)
+    _print_warnings(args, warnings)
+    emit(args, results, "\n".join(lines), warnings=warnings, inputs=part_inputs(part), **extra)
     return 0
+
+
+def _print_warnings(args, warnings) -> None:
+    if not args.json:
+        for w in warnings:
+            print(f"warning: {w}", file=sys.stderr)
+
+
+
+# --------------------------------------------------------------------------- --measured
+
+def _modes_records(modes) -> list[dict]:
+    return [{"mode": i + 1, "natural_frequency_Hz": float(f), "damping_ratio": float(z),
+             "modal_compliance_mm_per_N": float(a), "modal_stiffness_N_per_mm": (1.0 / float(a) if a else None)}
+            for i, (f, z, a) in enumerate(zip(modes.natural_frequency_Hz, modes.damping_ratio,
+                                               modes.modal_compliance_mm_per_N))]
+
+
+def _modes_table(modes, indent: str = "  ") -> list[str]:
+    lines = [f"{indent}{'mode':>4} {'f_Hz':>10} {'zeta':>8} {'A_mm_per_N':>12} {'k_N_per_mm':>12}"]
+    lines += [f"{indent}{r['mode']:4d} {r['natural_frequency_Hz']:10.2f} {r['damping_ratio']:8.4f} "
+              f"{r['modal_compliance_mm_per_N']:12.4g} {r['modal_stiffness_N_per_mm'] or math.inf:12.5g}"
+              for r in _modes_records(modes)]
+    return lines
+
+
+def _comparison_map(args, part):
+    """The static map H(0) is compared with (and the interpolated H(0) scaled to, --static-from map)."""
+    from thinwall.cli.stiffness import build_map_from_args
+
+    model = args.model or ("calibrated" if "stiffness" in part.measurements.tables else "plate")
+    return build_map_from_args(argparse.Namespace(**{**vars(args), "model": model}), part.wall(), part)
+
+
+def run_measured(args) -> int:
+    """``thinwall frf --measured``: the part's tap tests fitted, compared with the map, interpolated."""
+    import numpy as np
+
+    from stiffness import ModalFRF, fit_modal, interpolate_modal
+    from thinwall.cli.stiffness import part_inputs
+    from thinwall.parts import resolve_part
+    from thinwall_base.outputs import atomic_write_bytes, check_writable
+
+    if args.csv:
+        raise InvalidParameterError("--csv writes an FE FRF; with --measured use --json (fitted modes) or --png")
+    if args.fmax is not None or args.modes is not None:
+        raise InvalidParameterError("--fmax and --modes apply to FE FRFs; with --measured use --fmin-Hz, "
+                                    "--coherence-min and --n-modes")
+    if not 0.0 <= args.coherence_min < 1.0:
+        raise InvalidParameterError(f"--coherence-min must lie in [0, 1), got {args.coherence_min!r}")
+    if args.png:
+        if not args.png.lower().endswith(".png"):
+            raise InvalidParameterError(f"--png: {args.png}: file name must end in .png")
+        check_writable(args.png, force=args.force)
+    part = resolve_part(args.part)
+    if part.measurements.frf is None and not part.measurements.modes:
+        raise InputFileError(f"{part.label}: measurements.frf: not given in this part file (give an FRF index "
+                             "CSV x_mm,y_mm,file or inline measurements.modes)")
+    query = None
+    if args.point is not None:
+        query = parse_float_list(args.point, option="--point", count=2)
+        part.wall().check_points(*query)
+    items = part.frf_measurements(fmin_Hz=args.fmin_Hz, coherence_min=args.coherence_min or None)
+    smap = _comparison_map(args, part)
+    warnings = list(part.warnings)
+    records, lines, figure_data, all_modes = [], [], [], []
+    px = np.array([it.x_mm for it in items])
+    py = np.array([it.y_mm for it in items])
+    k_map = smap.stiffness_N_per_mm(px, py)
+    warnings += smap.warnings_for(px, py)
+    lines.append(f"{part.label}: {len(items)} tapped point(s)")
+    lines.append(f"H(0) is each FRF's own static limit, compared with 1/k of the {smap.name} map")
+    for item, k in zip(items, k_map):
+        name = item.source if item.source.startswith("measurements.modes") else _short(item.source, part)
+        if isinstance(item.frf, ModalFRF):          # an inline single mode: nothing to fit
+            modes, fit, notes = item.frf, None, ()
+        else:
+            fit = fit_modal(item.frf, n_modes=args.n_modes)
+            modes, notes = fit.modes, item.frf.notes
+            warnings += [f"{name}: {w}" for w in fit.warnings]
+            f = np.asarray(item.frf.freq_Hz)
+            f_fit = np.linspace(max(f[0], 1e-3 * f[-1]), f[-1], 2000)
+            figure_data.append((f"({item.x_mm:g}, {item.y_mm:g})", f, np.asarray(item.frf.receptance_mm_per_N),
+                                f_fit, fit.receptance_mm_per_N(f_fit)))
+        all_modes.append(modes)
+        h0 = float(modes.static_compliance_mm_per_N)
+        ratio = h0 * float(k)
+        record = {"x_mm": item.x_mm, "y_mm": item.y_mm, "source": name, "n_modes": int(modes.natural_frequency_Hz.size),
+                  "modes": _modes_records(modes), "upper_residual_mm_per_N": float(modes.residual_mm_per_N),
+                  "static_compliance_mm_per_N": h0, "map_compliance_mm_per_N": 1.0 / float(k),
+                  "static_ratio": ratio, "notes": list(notes),
+                  "fit_error": None if fit is None else fit.error,
+                  "band_Hz": None if fit is None else list(fit.band_Hz),
+                  "fit_warnings": [] if fit is None else list(fit.warnings)}
+        records.append(record)
+        lines.append("")
+        head = f"({item.x_mm:g}, {item.y_mm:g}) mm, {name}"
+        if fit is None:
+            lines.append(f"{head}: single mode given in the part file")
+        else:
+            lines.append(f"{head}: {fit.n_modes} mode(s) fitted over {fit.band_Hz[0]:.4g}-{fit.band_Hz[1]:.4g} Hz "
+                         f"({fit.n_points} points), fit error {100 * fit.error:.2f} %")
+        lines += [wrap(f"note: {n}", indent="  ", subsequent="    ") for n in notes]
+        lines += _modes_table(modes)
+        lines.append(f"  H(0) {h0:.4g} mm/N (upper residual {modes.residual_mm_per_N:.3g} mm/N)")
+        lines.append(f"  {smap.name} map: k {k:.5g} N/mm, 1/k {1 / k:.4g} mm/N; H(0)*k = {ratio:.3g}")
+    extra = {"map_model": smap.name}
+    if query is not None:
+        qx, qy = query
+        interpolated = interpolate_modal(all_modes, qx, qy, static_from=args.static_from, stiffness_map=smap)
+        warnings += smap.warnings_for(qx, qy)
+        k_q = float(smap.stiffness_N_per_mm(qx, qy))
+        extra["interpolated"] = {"x_mm": qx, "y_mm": qy, "static_from": args.static_from,
+                                 "modes": _modes_records(interpolated),
+                                 "upper_residual_mm_per_N": float(interpolated.residual_mm_per_N),
+                                 "static_compliance_mm_per_N": float(interpolated.static_compliance_mm_per_N),
+                                 "map_compliance_mm_per_N": 1.0 / k_q}
+        lines += ["", wrap(f"interpolated at ({qx:g}, {qy:g}) mm (frequency and damping linear between the "
+                           f"tapped points; H(0) from the "
+                           f"{'FRFs' if args.static_from == 'frfs' else smap.name + ' map'}):")]
+        lines += _modes_table(interpolated)
+        lines.append(f"  H(0) {interpolated.static_compliance_mm_per_N:.4g} mm/N; {smap.name} map 1/k {1 / k_q:.4g} mm/N")
+    png_data = None
+    if args.png:
+        if not figure_data:
+            raise InvalidParameterError(f"--png: {part.label} has no measured FRF to draw (inline modes only)")
+        from reports.figures import render_png
+        from reports.figures_part import PART_DPI, frf_fit_figure
+
+        png_data = render_png(frf_fit_figure(figure_data, title=f"{part.name}: measured vs fitted receptance"),
+                              dpi=PART_DPI)
+        atomic_write_bytes(args.png, png_data, force=args.force)
+        lines += ["", f"wrote {args.png}"]
+    _print_warnings(args, warnings)
+    emit(args, records, "\n".join(lines), warnings=warnings, inputs=part_inputs(part), **extra)
+    return 0
+
+
+def _short(source: str, part) -> str:
+    """An FRF file as the part file names it (relative to the part's folder)."""
+    from pathlib import Path
+
+    try:
+        return str(Path(source).relative_to(part.file.parent))
+    except ValueError:
+        return source
