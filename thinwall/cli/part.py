@@ -70,6 +70,8 @@ def _run_check(args) -> int:
 
 
 def _value(value) -> str:
+    if isinstance(value, dict) and set(value) == {"x_mm", "y_mm", "floor_mm"}:   # a pocket, compactly
+        return f"x {_value(value['x_mm'])}, y {_value(value['y_mm'])}, floor {value['floor_mm']:g}"
     if isinstance(value, float):
         return f"{value:g}"
     if isinstance(value, dict):
@@ -82,23 +84,26 @@ def _value(value) -> str:
 def _check_text(part, info, warnings) -> str:
     from thinwall.cli.data import _format_rows
 
-    rows = [[r["key"], _value(r["value"]), r["unit"], r["source"], r["used_by"]]
-            for r in info["records"]]
-    lines = [f"{part.label}: OK - {part!r}"]
+    from thinwall.cli._common import wrap
+
+    # the source column of --json is folded into the value ("(default)"): the table fits 100 columns
+    rows = [[r["key"], _value(r["value"]) + (" (default)" if r["source"] == "default" else ""), r["unit"],
+             r["used_by"]] for r in info["records"]]
+    lines = [f"{part.label}: OK", wrap(repr(part), indent="  ")]
     if part.note:
-        lines.append(part.note)
+        lines.append(wrap(part.note, subsequent=""))
     if part.synthetic and "synthetic" not in (part.note or "").lower():
         lines.append("SYNTHETIC measurements")
-    lines += ["", _format_rows(["key", "value", "unit", "source", "used by"], rows)]
+    lines += ["", _format_rows(["key", "value", "unit", "used by"], rows)]
     notes = [f"{r['key']}: {r['note']}" for r in info["records"] if r["note"]]
     if notes:
-        lines += ["", "notes:"] + [f"  {n}" for n in notes]
+        lines += ["", "notes:"] + [wrap(n, indent="  ", subsequent="      ") for n in notes]
     if info["not_given"]:
         lines += ["", "not given: " + ", ".join(info["not_given"])]
-    lines += ["", "'used by' names the commands that read these values through --part; process, "
-                  "support, measurements.sle and measurements.position_error are checked but no "
-                  "model consumes them yet (issue 10)."]
-    lines += [f"warning: {w}" for w in warnings]
+    lines += ["", wrap("'used by' names the commands that read these values through --part; process, "
+                       "support, measurements.sle and measurements.position_error are checked but no "
+                       "model consumes them yet (issue 10).", subsequent="")]
+    lines += [wrap(f"warning: {w}") for w in warnings]
     return "\n".join(lines)
 
 

@@ -13,7 +13,7 @@ from thinwall.parts.schema import NOT_YET_USED, SCHEMA, USED_BY
 
 __all__ = ["describe_part"]
 
-_NOT_YET = "none yet (issue 10; checked only)"
+_NOT_YET = "none yet (issue 10)"
 
 
 def _used_by(dotted: str) -> str:

@@ -77,7 +77,7 @@ USED_BY = {
     "material.density_t_per_mm3": "frf (FE modes)",
     "material.damping_ratio": "frf (FE modes)",
     "material.fe_damping": "frf (FE modes)",
-    "measurements.stiffness": "stiffness (calibrated, measured, separable)",
+    "measurements.stiffness": "stiffness (point models)",
     "measurements.frf": "frf --measured",
     "measurements.modes": "frf (single modes)",
 }
