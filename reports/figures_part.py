@@ -12,6 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
+from matplotlib import patheffects  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
@@ -25,6 +26,10 @@ PART_DPI = 150
 MAP_GRID_X = 161
 #: Most query points drawn as markers (more would hide the map). [points]
 MAX_MARKED_QUERY_POINTS = 500
+
+
+#: Background of the white labels on the map (readable on every colour of the colour map).
+_LABEL_BOX = {"boxstyle": "round,pad=0.15", "facecolor": "black", "alpha": 0.45, "linewidth": 0}
 
 
 def _nice_ticks(lo: float, hi: float) -> list[float]:
@@ -100,7 +105,7 @@ def part_stiffness_map_figure(smap, *, title: str, pockets=(), probes=None, resi
             ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="white", linewidth=1.0,
                                    hatch="///", alpha=0.9))
             ax.text((x0 + x1) / 2, y1 - 1.5, f"pocket, floor {floor:g} mm", ha="center", va="top", fontsize=7,
-                    color="white")
+                    color="white", bbox=_LABEL_BOX)
         for name, ex, ey in _clamp_segments(wall):
             ax.plot(ex, ey, color="black", linewidth=4.5, solid_capstyle="butt", clip_on=False)
             if name == "bottom":
@@ -116,11 +121,11 @@ def part_stiffness_map_figure(smap, *, title: str, pockets=(), probes=None, resi
                     label="probe points (part file)")
             for j, (x, y, text) in enumerate(zip(px, py, labels)):
                 note = str(text) if residual_pct is None else f"{text}: {residual_pct[j]:+.1f} %"
-                ax.annotate(note, (x, y), textcoords="offset points", xytext=(5, -11), fontsize=7, color="white",
-                            bbox={"boxstyle": "round,pad=0.15", "facecolor": "black", "alpha": 0.45,
-                                  "linewidth": 0})
+                ax.annotate(note, (x, y), textcoords="offset points", xytext=(0, -7), ha="center", va="top",
+                            fontsize=7, color="white", bbox=_LABEL_BOX)
         if path is not None:
-            ax.plot(path.x_mm, path.y_mm, "w-", linewidth=0.9, label=f"path {path.name}")
+            ax.plot(path.x_mm, path.y_mm, "-", color="white", linewidth=1.2, label=f"path {path.name}",
+                    path_effects=[patheffects.Stroke(linewidth=2.6, foreground="black"), patheffects.Normal()])
         if query is not None and len(query[0]) <= MAX_MARKED_QUERY_POINTS:
             ax.plot(query[0], query[1], "+", color="black", markersize=7, markeredgewidth=1.2, linestyle="none",
                     label="query points")
