@@ -22,8 +22,11 @@ MAX_QUERY_POINTS = 1_000_000
 def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "stiffness", help="static stiffness k(x, y) of the wall from a beam, plate or measured-point model",
-        description="Static stiffness normal to the wall [N/mm] at points of the wall (workpiece frame: "
-        "Xw 0..-250 mm along the length, Yw 0 (free top edge) .. -101.6 mm (clamped bottom)). Models: "
+        description="Static stiffness normal to the wall [N/mm] at points of the wall of --part (default the "
+        "thesis wall; workpiece frame: Xw 0..-length along the length, Yw 0 (free top edge) .. -height). The "
+        "part gives the size, material, thickness (uniform, pockets, mesh), clamped edges and, for calibrated, "
+        "measured and separable, the probe points; points closer than 5 thicknesses to a clamp get a warning "
+        "(the plate overstates the stiffness there). Thesis models: "
         "beam (Euler-Bernoulli cantilever on the dynamometer spring, App. B.4), plate (Kirchhoff plate FE, "
         "clamped bottom edge, point force), measured (parabola through D.2 Table 1, constant over the "
         "height), separable (measured k(x) times the beam's height ratio, §4.3.4.1), calibrated (plate with "
@@ -276,8 +279,12 @@ def calibration_text(result, wall) -> str:
     for name in result.free:
         value, sigma = result.parameters[name], result.standard_deviation[name]
         spread = "at its bound" if name in result.at_bound else f"+- {sigma:.3g}"
-        note = f"  (E = {value * wall.youngs_modulus_MPa:.5g} MPa)" if name == "modulus_scale" else ""
-        lines.append(f"  {name} = {value:.4g} {spread}{note}")
+        note = (f"  (E = {value * wall.youngs_modulus_MPa:.5g} MPa)" if name == "modulus_scale"
+                else "  (rotational, in units of the plate's H/D)")
+        # a value a thousandth of its sigma is zero within round-off (a rigid clamp): its digits
+        # are the optimiser's, not the data's
+        shown = "0" if abs(value) < 1e-3 * sigma else f"{value:.4g}"
+        lines.append(f"  {name} = {shown} {spread}{note}")
     dof = result.degrees_of_freedom
     lines.append(f"  chi^2/dof = {result.chi_square:.3g}/{dof} = {result.chi_square / dof:.3g}" if dof > 0 else
                  f"  chi^2 = {result.chi_square:.3g} with 0 degrees of freedom (as many points as parameters)")
