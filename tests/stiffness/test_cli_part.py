@@ -105,7 +105,10 @@ def test_calibrated_fit_recovers_the_generators_modulus(capsys):
     """
     code, out, _ = run(capsys, "stiffness", "--part", RIB, "--model", "calibrated", "--points=-90,-6", "--json")
     assert code == 0
-    cal = json.loads(out)["calibration"]
+    data = json.loads(out)
+    cal = data["calibration"]
+    # S6 (-165, -6) is 15 mm = 3 t from the left clamp: said, since it would bias a real part's fit
+    assert any(w.startswith("calibration: probe 1 of 8 point(s)") for w in data["warnings"])
     scale, sigma = cal["parameters"]["modulus_scale"], cal["standard_deviation"]["modulus_scale"]
     assert 0 < sigma < 0.05 and abs(scale - 1.0) < sigma
     # 8 points, 2 free parameters; chi^2 well below dof because the stated 5 % exceeds the 3 % noise

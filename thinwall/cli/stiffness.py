@@ -195,7 +195,12 @@ def run(args) -> int:
     smap = build_map_from_args(args, wall, part)
     k = smap.stiffness_N_per_mm(x, y)
     calibration = getattr(smap, "calibration", None)
-    warnings = list(part.warnings) + smap.warnings_for(x, y) + list(getattr(calibration, "warnings", ()))
+    warnings = list(part.warnings) + smap.warnings_for(x, y)
+    if calibration is not None:
+        warnings += list(calibration.warnings)
+        # probe points in the near-clamp band pull the fit: the plate is too stiff there, so a real
+        # part's modulus would come out low (the synthetic rib's points were made by the plate itself)
+        warnings += [f"calibration: probe {w}" for w in smap.warnings_for(calibration.x_mm, calibration.y_mm)]
     # compute every output before writing the first one
     csv_text = png_data = mesh_data = None
     if args.csv:
