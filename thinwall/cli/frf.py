@@ -238,7 +238,7 @@ def run_measured(args) -> int:
         else:
             fit = fit_modal(item.frf, n_modes=args.n_modes)
             modes, notes = fit.modes, item.frf.notes
-            warnings += [f"{name}: {w}" for w in fit.warnings]
+            warnings += [w if w.startswith(item.frf.source) else f"{name}: {w}" for w in fit.warnings]
             f = np.asarray(item.frf.freq_Hz)
             f_fit = np.linspace(max(f[0], 1e-3 * f[-1]), f[-1], 2000)
             figure_data.append((f"({item.x_mm:g}, {item.y_mm:g})", f, np.asarray(item.frf.receptance_mm_per_N),
