@@ -14,6 +14,7 @@ Subcommands:
 from __future__ import annotations
 
 import argparse
+import math
 
 from calibration_data.geometry import PROBING_LINE_Y_MM
 from thinwall.cli._common import (add_common_options, emit, nonnegative_float, parse_float_list, positive_float,
@@ -53,6 +54,12 @@ def _add_inputs(parser, *, positions: bool = True, height: bool = True) -> None:
                            help="every STEP mm from X = -250 to 0 instead of --x [mm]")
 
 
+def _add_part(parser) -> None:
+    parser.add_argument("--part", metavar="NAME|FILE",
+                        help="run on a part (`thinwall part list` or a part file): its calibrated map, FRFs, "
+                             "process, probe line and measured SLE; without it, the thesis's inputs below")
+
+
 def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "sle", help="predict and benchmark the surface location error (SLE) of a supported wall",
@@ -76,6 +83,7 @@ def register(subparsers) -> None:
     predict.add_argument("--cutting-force", choices=("identification", "epm"),
                          help="npm/npm-m only: identification force or the EPM's simulated force")
     _add_inputs(predict)
+    _add_part(predict)
     predict.add_argument("--csv", metavar="FILE", help="write one row per position, units in the header")
     add_common_options(predict)
     predict.set_defaults(func=run_predict)
@@ -89,6 +97,7 @@ def register(subparsers) -> None:
                        help="largest support force for the optimum and the profile [N] "
                             "(default: the 350 N safe-mode limit of controller_gains)")
     _add_inputs(sweep)
+    _add_part(sweep)
     sweep.set_defaults(step=5.0)
     sweep.add_argument("--csv", metavar="FILE", help="write the sweep, one row per (force, position)")
     add_common_options(sweep)
@@ -98,6 +107,7 @@ def register(subparsers) -> None:
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     bench.add_argument("--models", metavar="M1,M2,...", help="models to score (default: all)")
     _add_inputs(bench, positions=False, height=False)
+    _add_part(bench)
     bench.add_argument("--csv", metavar="FILE", help="write the point-by-point errors")
     add_common_options(bench)
     bench.set_defaults(func=run_benchmark)
@@ -105,6 +115,7 @@ def register(subparsers) -> None:
     repro = sub.add_parser("reproduce", help="the thesis's §4.2 simulation numbers beside ours",
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     repro.add_argument("--step", type=positive_float("--step"), default=5.0, help="position spacing [mm]")
+    _add_part(repro)
     add_common_options(repro, force=False)
     repro.set_defaults(func=run_reproduce)
 
@@ -180,8 +191,122 @@ def run_models(args) -> int:
     return 0
 
 
+#: Options that choose the thesis's inputs; with --part the part decides them.
+_THESIS_INPUTS = {"scenario": "scenario_peripheral", "stiffness": "measured", "frf_source": "plate",
+                  "frf_scaling": "measured"}
+
+
+def _part_inputs(args):
+    """The part of ``--part``, after refusing the options that would contradict it."""
+    from thinwall.parts import resolve_part
+
+    for dest, default in _THESIS_INPUTS.items():
+        if getattr(args, dest, default) != default:
+            raise InvalidParameterError(f"--{dest.replace('_', '-')}: not with --part (the part's "
+                                        f"{'process' if dest == 'scenario' else 'map and FRFs'} are used)")
+    return resolve_part(args.part)
+
+
+def _part_positions(args):
+    """--x with --part; otherwise the part's own positions (its measured SLE points, else a grid on the wall)."""
+    return _positions(args) if getattr(args, "x", None) is not None else None
+
+
+def _interval_text(low, high) -> str:
+    return "  no interval" if not (math.isfinite(low) and math.isfinite(high)) else f"[{low:8.4f},{high:8.4f}]"
+
+
+def run_predict_part(args) -> int:
+    """``thinwall sle predict --part P``: one model on the part's probe line, with its 95 % interval."""
+    from sle_models import sle_model_spec
+    from thinwall.pipelines.sle import predict_for_part, prediction_payload
+    from thinwall_base.outputs import atomic_write_text, check_writable
+
+    spec = sle_model_spec(args.model)
+    part = _part_inputs(args)
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    pred, inputs = predict_for_part(part, spec.name, args.support_force, x_mm=_part_positions(args),
+                                    options=_model_options(args, spec.name) or None)
+    payload = prediction_payload(pred, inputs)
+    frame = pred.to_frame()
+    if args.csv:
+        atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
+    lines = [f"{pred.model} on part {part.name}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N"]
+    lines += [f"  used: {note}" for note in inputs.notes]
+    lines.append(f"95 % interval: {pred.interval}")
+    lines.append(f"{'x_mm':>8}{'sle_mm':>10}{'95 % interval [mm]':>21}{'Fc_N':>9}{'k_N/mm':>10}")
+    for x, v, lo, hi, fc, k in zip(pred.x_mm, pred.sle_mm, pred.sle_low_mm, pred.sle_high_mm,
+                                    pred.cutting_force_N, pred.stiffness_N_per_mm):
+        lines.append(f"{x:8.1f}{v:10.4f} {_interval_text(lo, hi):>20}{fc:9.1f}{k:10.0f}")
+    lines += [f"WARNING: {w}" for w in payload["warnings"]]
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, payload["results"], "\n".join(lines), warnings=payload["warnings"],
+         inputs={"part_option": args.part, **payload["inputs"]})
+    return 0
+
+
+def run_sweep_part(args) -> int:
+    """``thinwall sle sweep --part P``: constant support forces on the part, with intervals."""
+    from sle_models import sle_model_spec
+    from thinwall.pipelines.sle import sweep_for_part, sweep_payload
+    from thinwall_base.outputs import atomic_write_text, check_writable
+
+    spec = sle_model_spec(args.model)
+    forces = parse_float_list(args.forces, option="--forces")
+    if not forces or any(f < 0 for f in forces):
+        raise InvalidParameterError(f"--forces: expected support forces >= 0 N, got {args.forces!r}")
+    part = _part_inputs(args)
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    frame, inputs = sweep_for_part(part, spec.name, forces, x_mm=_part_positions(args),
+                                   options=_model_options(args, spec.name) or None)
+    payload = sweep_payload(frame, inputs, spec.name)
+    if args.csv:
+        atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
+    lines = [f"{spec.name} on part {part.name}: support-force sweep over {frame.x_mm.nunique()} positions "
+             f"at Yw = {inputs.case.y_mm:g} mm"]
+    lines += [f"  used: {note}" for note in inputs.notes]
+    lines.append(f"{'Fs_N':>7}{'SLE_mean':>10}{'SLE_min':>10}{'SLE_max':>10}{'95 % band of the mean [mm]':>28}")
+    for force, g in frame.groupby("support_force_N", sort=False):
+        lo, hi = float(g.sle_low_mm.mean()), float(g.sle_high_mm.mean())
+        lines.append(f"{force:7.0f}{g.sle_mm.mean():10.4f}{g.sle_mm.min():10.4f}{g.sle_mm.max():10.4f}"
+                     f"{_interval_text(lo, hi):>28}")
+    lines += [f"WARNING: {w}" for w in payload["warnings"]]
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, payload["results"], "\n".join(lines), warnings=payload["warnings"],
+         inputs={"part_option": args.part, **payload["inputs"]})
+    return 0
+
+
+def run_benchmark_part(args) -> int:
+    """``thinwall sle benchmark --part P``: every model against the part's measured SLE, with coverage."""
+    from thinwall.pipelines.sle import benchmark_lines, benchmark_part, benchmark_payload
+    from thinwall_base.outputs import atomic_write_text, check_writable
+
+    part = _part_inputs(args)
+    if args.csv:
+        check_writable(args.csv, force=args.force)
+    result, inputs = benchmark_part(part, models=_model_names(args.models))
+    payload = benchmark_payload(result, inputs)
+    if args.csv:
+        atomic_write_text(args.csv, _frame_csv(result.points), force=args.force)
+    lines = benchmark_lines(result, inputs)
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    results, warnings = payload.pop("results"), payload.pop("warnings")
+    part_inputs = payload.pop("inputs")
+    emit(args, results, "\n".join(lines), warnings=warnings, inputs={"part_option": args.part, **part_inputs},
+         **payload)
+    return 0
+
+
 def run_predict(args) -> int:
     from sle_models import sle_model_spec
+    if args.part is not None:
+        return run_predict_part(args)
     from thinwall.api import predict_sle
     from thinwall_base.outputs import atomic_write_text, check_writable
 
@@ -225,6 +350,8 @@ def run_sweep(args) -> int:
                                         support_sweep)
     from thinwall_base.outputs import atomic_write_text, check_writable
 
+    if args.part is not None:
+        return run_sweep_part(args)
     spec = sle_model_spec(args.model)
     forces = parse_float_list(args.forces, option="--forces")
     if not forces or any(f < 0 for f in forces):
@@ -275,6 +402,8 @@ def run_benchmark(args) -> int:
     from sle_models.benchmark import compare_with_d2, run_benchmark as bench, thesis_claims
     from thinwall_base.outputs import atomic_write_text, check_writable
 
+    if args.part is not None:
+        return run_benchmark_part(args)
     models = _model_names(args.models) or available_sle_models()
     if args.csv:
         check_writable(args.csv, force=args.force)
@@ -313,6 +442,14 @@ def run_benchmark(args) -> int:
 def run_reproduce(args) -> int:
     from sle_models.reproduction import reproduce_peripheral_simulations
 
+    if args.part is not None:
+        from thinwall.parts import resolve_part
+
+        part = resolve_part(args.part)
+        if part.shipped != "thesis":
+            raise InvalidParameterError(f"--part {args.part}: reproduce compares with the thesis's reported "
+                                        f"numbers, which only the thesis part carries; use 'thinwall sle "
+                                        "benchmark --part' to score the models against this part's measurements")
     numbers, details = reproduce_peripheral_simulations(step_mm=args.step)
     configs = [c for c in numbers.columns if c not in ("quantity", "unit", "thesis")]
     configurations = {c: details[c]["description"] for c in configs}
