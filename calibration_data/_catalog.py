@@ -1,7 +1,7 @@
 """The catalog: one :class:`TableSpec` per shipped table or parameter set.
 
 Every number in ``calibration_data/tables`` is transcribed from the thesis
-*Active form error control during robotic assisted milling* (the seed text) or
+*Active form error control during robotic assisted milling* (P. L. Fomo Kengne) or
 from its appendix papers; each spec names where, the unit of every column (or
 parameter key) and anything odd about the printed numbers (``notes``). The
 loader (:mod:`calibration_data.load`) checks each file against its spec.
@@ -21,8 +21,7 @@ from typing import Mapping
 __all__ = ["TableSpec", "CATALOG", "THESIS", "PAPER_D1", "PAPER_D2", "TEXT", "BOOL"]
 
 #: Citation of the thesis every table comes from.
-THESIS = ('thesis "Active form error control during robotic assisted milling" '
-          "(seed text 000_9cbf571da300b72f.txt)")
+THESIS = 'P. L. Fomo Kengne, PhD thesis "Active form error control during robotic assisted milling"'
 #: Appendix D.1 of the thesis.
 PAPER_D1 = ('thesis App. D.1 = "Integration and demonstration of force controlled support in '
             'pocket milling", 9th CIRP Conference on High Performance Cutting (HPC 2020)')
