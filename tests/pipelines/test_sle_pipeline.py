@@ -140,9 +140,14 @@ def test_coefficient_intervals_of_the_fit_json_widen_the_physics_band(tmp_path):
     Ktc contribution alone is |SLE(Ktc + h) - SLE(Ktc)| (checked by hand here)."""
     import json
 
+    units = {"Ktc": "N_per_mm2", "Krc": "N_per_mm2", "Kac": "N_per_mm2", "Kte": "N_per_mm", "Kre": "N_per_mm",
+             "Kae": "N_per_mm"}
     values = {"Ktc": 1168.0, "Krc": 632.0, "Kac": 0.0, "Kte": 0.75, "Kre": 0.27, "Kae": 0.0}
-    ci = {k: [v - 50.0, v + 50.0] if k == "Ktc" else [v, v] for k, v in values.items()}
-    doc = {"groups": [{"group": "7000", **values, "ci95": ci}]}
+    record = {"group": "7000"}
+    for k, v in values.items():   # the shape `thinwall fit --out` writes
+        record[f"{k}_{units[k]}"] = v
+        record[f"{k}_ci95_{units[k]}"] = [v - 50.0, v + 50.0] if k == "Ktc" else [v, v]
+    doc = {"results": [record]}
 
     def add_json(text):
         (tmp_path / "rib" / "coefficients.json").write_text(json.dumps(doc))

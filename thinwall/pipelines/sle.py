@@ -91,14 +91,15 @@ def coefficient_halfwidths(part) -> tuple[dict, str]:
         return {}, ("coefficients inline or from the scenario: no intervals" if part.process.inline_coefficients
                     else "coefficients from the scenario: no intervals")
     doc = json.loads(path.read_text(encoding="utf-8"))
-    groups = doc["groups"]
+    groups = doc["results"]   # thinwall fit --out: one record per group, "Ktc_ci95_N_per_mm2": [low, high]
     chosen = next(g for g in groups if part.process.group is None or str(g.get("group")) == part.process.group)
-    ci = chosen.get("ci95") or {}
     out = {}
-    for name, bounds in ci.items():
+    for key, bounds in chosen.items():
+        if "_ci95_" not in key or not isinstance(bounds, list):
+            continue
         low, high = (float(b) if b is not None else float("nan") for b in bounds)
         if np.isfinite(low) and np.isfinite(high):
-            out[name.lower()] = 0.5 * (high - low)
+            out[key.split("_")[0].lower()] = 0.5 * (high - low)
     return out, (f"coefficient 95 % intervals from {path} group {chosen.get('group')}: {', '.join(sorted(out))}"
                  if out else f"{path}: no finite ci95 intervals")
 
