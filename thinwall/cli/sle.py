@@ -216,6 +216,16 @@ def _interval_text(low, high) -> str:
     return "  no interval" if not (math.isfinite(low) and math.isfinite(high)) else f"[{low:8.4f},{high:8.4f}]"
 
 
+def _emit_part(args, payload: dict, lines: list[str]) -> int:
+    """Print a part document (``--json``) or its text with the warnings and the file written."""
+    lines = lines + [f"WARNING: {w}" for w in payload["warnings"]]
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, payload["results"], "\n".join(lines), warnings=payload["warnings"],
+         inputs={"part_option": args.part, **payload["inputs"]})
+    return 0
+
+
 def run_predict_part(args) -> int:
     """``thinwall sle predict --part P``: one model on the part's probe line, with its 95 % interval."""
     from sle_models import sle_model_spec
@@ -239,12 +249,7 @@ def run_predict_part(args) -> int:
     for x, v, lo, hi, fc, k in zip(pred.x_mm, pred.sle_mm, pred.sle_low_mm, pred.sle_high_mm,
                                     pred.cutting_force_N, pred.stiffness_N_per_mm):
         lines.append(f"{x:8.1f}{v:10.4f} {_interval_text(lo, hi):>20}{fc:9.1f}{k:10.0f}")
-    lines += [f"WARNING: {w}" for w in payload["warnings"]]
-    if args.csv:
-        lines.append(f"wrote {args.csv}")
-    emit(args, payload["results"], "\n".join(lines), warnings=payload["warnings"],
-         inputs={"part_option": args.part, **payload["inputs"]})
-    return 0
+    return _emit_part(args, payload, lines)
 
 
 def run_sweep_part(args) -> int:
@@ -273,12 +278,7 @@ def run_sweep_part(args) -> int:
         lo, hi = float(g.sle_low_mm.mean()), float(g.sle_high_mm.mean())
         lines.append(f"{force:7.0f}{g.sle_mm.mean():10.4f}{g.sle_mm.min():10.4f}{g.sle_mm.max():10.4f}"
                      f"{_interval_text(lo, hi):>28}")
-    lines += [f"WARNING: {w}" for w in payload["warnings"]]
-    if args.csv:
-        lines.append(f"wrote {args.csv}")
-    emit(args, payload["results"], "\n".join(lines), warnings=payload["warnings"],
-         inputs={"part_option": args.part, **payload["inputs"]})
-    return 0
+    return _emit_part(args, payload, lines)
 
 
 def run_benchmark_part(args) -> int:
