@@ -45,6 +45,19 @@ class SLEModelSpec:
 
 _REGISTRY: dict[str, SLEModelSpec] = {}
 
+#: The modules whose models register themselves on import, in the registry's order. The registry
+#: imports them on its first query, so ``import sle_models`` (and the controllers' plant,
+#: ``sle_models.coupling``) does not load pandas and every model.
+MODEL_MODULES = ("sle_models.static", "sle_models.frequency", "sle_models.hybrid", "sle_models.epm",
+                 "sle_models.npm", "sle_models.npm_m", "sle_models.ours")
+
+
+def _load_models() -> None:
+    import importlib
+
+    for module in MODEL_MODULES:
+        importlib.import_module(module)
+
 
 def register_sle_model(name: str, *, requires: tuple[str, ...] = ()):
     """Decorator registering an SLE model function under ``name``.
@@ -95,8 +108,12 @@ def check_required(model: str, **inputs) -> None:
 
 
 def available_sle_models() -> list[str]:
-    """Names of the registered SLE models, in registration order."""
-    return list(_REGISTRY)
+    """Names of the registered SLE models: the shipped ones in ``MODEL_MODULES`` order, then any other
+    in registration order (so the order does not depend on which module was imported first)."""
+    _load_models()
+    rank = {module: i for i, module in enumerate(MODEL_MODULES)}
+    names = list(_REGISTRY)
+    return sorted(names, key=lambda n: (rank.get(_REGISTRY[n].function.__module__, len(rank)), names.index(n)))
 
 
 def sle_model_spec(model: str) -> SLEModelSpec:
@@ -107,6 +124,7 @@ def sle_model_spec(model: str) -> SLEModelSpec:
     UnknownModelError
         The name is not registered; the message lists the known names.
     """
+    _load_models()
     try:
         return _REGISTRY[model]
     except (KeyError, TypeError):
