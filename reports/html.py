@@ -95,10 +95,10 @@ def render_html(report) -> str:
 <style>{_CSS}</style>
 </head>
 <body>
-<h1>thinwall report: robotic-assisted milling of a thin wall</h1>
+<h1>{html.escape(meta.get('title', 'thinwall report: robotic-assisted milling of a thin wall'))}</h1>
 <p class="meta">thinwall {html.escape(str(meta['thinwall_version']))} &middot; generated
-{html.escape(meta['generated_utc'])} &middot; built in {meta['build_time_s']:.1f} s from the shipped
-calibration data alone &middot; {len(report.images)} figures, {sum(len(s.tables) for s in report.sections)}
+{html.escape(meta['generated_utc'])} &middot; built in {meta['build_time_s']:.1f} s from
+{html.escape(meta.get('data', 'the shipped calibration data alone'))} &middot; {len(report.images)} figures, {sum(len(s.tables) for s in report.sections)}
 tables (CSV in <code>tables/</code>, key numbers in <code>summary.json</code>)</p>
 <p>Every figure and table below is computed from the data shipped in <code>calibration_data</code>
 (the thesis's tables and the synthetic dynamometer recordings) with the toolkit's own models; captions

@@ -35,9 +35,10 @@ def render_markdown(report) -> str:
     """The whole Markdown document for a :class:`reports.build.BuiltReport`. [-]"""
     meta = report.meta
     head = [
-        "# thinwall report: robotic-assisted milling of a thin wall", "",
+        f"# {meta.get('title', 'thinwall report: robotic-assisted milling of a thin wall')}", "",
         f"thinwall {meta['thinwall_version']}, generated {meta['generated_utc']}, built in "
-        f"{meta['build_time_s']:.1f} s from the shipped calibration data alone. Units: mm, N, s, N/mm, "
+        f"{meta['build_time_s']:.1f} s from {meta.get('data', 'the shipped calibration data alone')}. "
+        "Units: mm, N, s, N/mm, "
         "N/mm^2; SLE > 0 is an undercut (material left).", "",
         "## Contents", "",
     ]

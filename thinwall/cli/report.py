@@ -16,6 +16,10 @@ def register(subparsers) -> None:
         "anything is written; an existing folder is replaced only with --force.")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="folder to create (its parent must exist)")
+    parser.add_argument("--part", metavar="NAME|FILE",
+                        help="the report on a part (`thinwall part list` or a part file): its map, tap tests, "
+                             "SLE models against its measurements and its controllers, opening with a summary; "
+                             "without it, the thesis report")
     parser.add_argument("--sections", metavar="KEY,KEY,...",
                         help="build only these comma-separated sections (default: all; an unknown key "
                              "lists the known ones)")
@@ -62,14 +66,19 @@ def run(args) -> int:
     from thinwall_base.errors import OutputExistsError
 
     out = Path(args.out)
-    keys = _sections(args.sections)
+    keys = _sections(args.sections) if args.part is None else None
+    if args.part is not None and args.sections is not None:
+        raise InvalidParameterError("--sections: not with --part (the part report has its own sections)")
     # Refuse an existing folder before minutes of work, not after.
     if out.exists() and not args.force:
         raise OutputExistsError(f"{out}: exists; pass --force to replace it")
     if not (out.parent if str(out.parent) else Path(".")).exists():
         raise OutputExistsError(f"{out}: folder {out.parent} does not exist")
-    # tqdm on stderr, stdout stays clean
-    report = build_report(keys, progress=not args.no_progress, parallel=not args.serial)
+    if args.part is not None:
+        report = _part_report(args)
+    else:
+        # tqdm on stderr, stdout stays clean
+        report = build_report(keys, progress=not args.no_progress, parallel=not args.serial)
     path = write_report(report, out, force=args.force)
     summary = summary_of(report)
     lines = summary_lines(report, path)
@@ -79,6 +88,21 @@ def run(args) -> int:
                                                    for s in report.sections if not s.available],
          report=summary["report"], folder=str(path))
     return 0
+
+
+def _part_report(args):
+    """The report on ``--part``: one line per section on stderr (a log) unless --no-progress."""
+    import sys
+
+    from thinwall.parts import resolve_part
+    from thinwall.pipelines.report import build_part_report
+
+    part = resolve_part(args.part)
+
+    def progress(key):
+        if not args.no_progress:
+            print(f"thinwall report --part {args.part}: {key}", file=sys.stderr, flush=True)
+    return build_part_report(part, progress=progress)
 
 
 __all__ = ["register", "run", "summary_lines"]

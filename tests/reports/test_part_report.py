@@ -1,0 +1,51 @@
+"""``thinwall report --part``: the report on a user's part (issue 10 §4)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+
+from thinwall.cli import main
+
+pytestmark = pytest.mark.slow  # builds whole part reports (about 30 s each on this machine)
+
+
+@pytest.fixture(scope="module")
+def rib_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rib") / "report"
+    assert main(["report", "--part", "pocketed_rib", "--out", str(out), "--no-progress"]) == 0
+    return out
+
+
+def test_the_part_report_opens_with_its_answer(rib_report):
+    md = (rib_report / "report.md").read_text()
+    assert md.startswith("# thinwall report: pocketed rib")
+    summary = md.split("## Summary", 1)[1].split("\n## ", 1)[0]
+    assert "Recommended: **" in summary and "Best form-error model" in summary
+    assert "SYNTHETIC" in summary   # a colleague must not take the example for a real wall
+
+
+def test_the_part_report_has_every_section_with_its_figures(rib_report):
+    doc = json.loads((rib_report / "summary.json").read_text())
+    assert list(doc["sections"]) == ["summary", "stiffness", "frf", "sle", "controllers"]
+    figures = sorted(p.name for p in (rib_report / "figures").iterdir())
+    assert figures == ["part_controllers.png", "part_frf_fits.png", "part_sle_measured_vs_model.png",
+                       "part_stiffness_map.png"]
+
+
+def test_a_section_without_its_data_says_what_is_missing(tmp_path, capsys):
+    from thinwall.parts import resolve_part
+
+    source = resolve_part("pocketed_rib").file.parent
+    folder = tmp_path / "part"
+    shutil.copytree(source, folder)
+    text = (folder / "part.toml").read_text()
+    lines = [ln for ln in text.splitlines() if not ln.strip().startswith(("sle =", "frf ="))]
+    (folder / "part.toml").write_text("\n".join(lines) + "\n")
+    out = tmp_path / "report"
+    assert main(["report", "--part", str(folder / "part.toml"), "--out", str(out), "--no-progress"]) == 0
+    md = (out / "report.md").read_text()
+    assert "lists no tap tests: add [measurements] frf" in md
+    assert "lists no measured form errors: add [measurements] sle" in md
