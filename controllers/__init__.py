@@ -22,7 +22,7 @@ Layers (each usable on its own):
 * :mod:`controllers.registry` - the controllers by name: none, fcm, fmm,
   tcm and, beyond the thesis, fmm-gs, tcm-ff, planner.
 * :mod:`controllers.metrics`, :mod:`controllers.tuning` - step metrics
-  (python-control ``step_info``) and a PI tuner for a settling-time target.
+  (python-control's ``step_info`` definition, restated in numpy and tested against it) and a PI tuner for a settling-time target.
 * :mod:`controllers.runs`, :mod:`controllers.studies` - one run as the CLI
   asks for it, and the thesis's studies as tidy tables with the thesis's
   numbers side by side (``thinwall control sweep NAME``).

@@ -218,7 +218,7 @@ def stiffness_study(settings: SimulationSettings = SimulationSettings(), *, mult
                                            else math.nan),
             })
     notes = (
-        "step metrics of the loop linearised at the pass start (X-250: k = 2035 N/mm x multiple), python-control step_info",
+        "step metrics of the loop linearised at the pass start (X-250: k = 2035 N/mm x multiple), step_info (python-control's definition, restated in numpy)",
         "thesis Fig 4.20 is not tabulated: it states TCM is unaffected by the stiffness and FMM is faster on "
         "stiffer walls; only the nominal 0.06 s rise / 0.1 s settling (Fig 4.7, 4.10) are numbers",
         f"mean_sle_mm / rms_sle_mm: form error over the first {first_mm:g} mm with the Case 1 position error "
