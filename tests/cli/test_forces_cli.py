@@ -82,3 +82,28 @@ def test_a_diameter_in_metres_is_named(capsys):
     code, out, _ = run(capsys, "--scenario", "scenario_peripheral")
     assert code == 0 and "warning" not in out
 
+
+
+def test_forces_take_the_fit_output_and_a_part(tmp_path, capsys):
+    """The JSON `thinwall fit --out` writes is read as the coefficients: no retyping (issue 10 §1)."""
+    import json
+
+    import calibration_data
+    from thinwall.cli import main
+
+    assert main(["fit", str(calibration_data.recordings_path() / "trials.csv"), "--out", str(tmp_path / "fit")]) == 0
+    capsys.readouterr()
+    fit = json.loads((tmp_path / "fit" / "coefficients.json").read_text())
+    group = next(g for g in fit["results"] if g["group"] == "4300")
+    assert main(["forces", "--scenario", "scenario_face", "--coefficients", str(tmp_path / "fit" / "coefficients.json"),
+                 "--group", "4300", "--json"]) == 0
+    by_json = json.loads(capsys.readouterr().out)
+    options = [f"--{k.lower()}={group[f'{k}_N_per_mm2' if k.endswith('c') else f'{k}_N_per_mm']!r}"
+               for k in ("Ktc", "Krc", "Kac", "Kte", "Kre", "Kae")]
+    assert main(["forces", "--scenario", "scenario_face", *options, "--json"]) == 0
+    by_hand = json.loads(capsys.readouterr().out)
+    assert by_json["results"] == by_hand["results"]
+    assert main(["forces", "--scenario", "scenario_face", "--coefficients",
+                 str(tmp_path / "fit" / "coefficients.json")]) == 2
+    assert "--group" in capsys.readouterr().err
+    assert main(["forces", "--part", "pocketed_rib", "--json"]) == 0

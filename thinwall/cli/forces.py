@@ -26,6 +26,11 @@ def register(subparsers) -> None:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--scenario", metavar="NAME|FILE.toml",
                         help="shipped scenario name or a TOML file with [tool], [cut], [coefficients]")
+    parser.add_argument("--part", metavar="NAME|FILE",
+                        help="start from a part's process (its scenario and coefficients) instead of --scenario")
+    parser.add_argument("--coefficients", metavar="FILE.json",
+                        help="coefficients from `thinwall fit --out` (coefficients.json); --group picks one")
+    parser.add_argument("--group", help="with --coefficients: the fit group (e.g. 4300)")
     tool = parser.add_argument_group("tool")
     tool.add_argument("--flutes", type=positive_int("--flutes"), help="number of flutes N [-]")
     tool.add_argument("--diameter", type=positive_float("--diameter"), help="tool diameter D [mm]")
@@ -62,8 +67,18 @@ def build_inputs(args):
     from forcecoef.scenario import load_scenario
 
     tool_kw, cut_kw, coeff_kw = {}, {}, {}
-    if args.scenario:
+    if args.scenario and args.part:
+        raise InvalidParameterError("--scenario: not with --part (the part names its scenario)")
+    if args.group is not None and args.coefficients is None:
+        raise InvalidParameterError("--group: needs --coefficients FILE.json")
+    base = None
+    if args.part:
+        from thinwall.parts import resolve_part
+
+        base = resolve_part(args.part).scenario()
+    elif args.scenario:
         base = load_scenario(args.scenario)
+    if base is not None:
         tool_kw = {f: getattr(base.tool, f) for f in _TOOL_OPTIONS.values()} | {"pitch_deg": base.tool.pitch_deg}
         cut_kw = {f: getattr(base.cut, f) for f in _CUT_OPTIONS.values()}
         coeff_kw = {n: getattr(base.coefficients, n) for n in _COEFF_OPTIONS}
@@ -75,6 +90,11 @@ def build_inputs(args):
     for option, field in _CUT_OPTIONS.items():
         if getattr(args, option) is not None:
             cut_kw[field] = getattr(args, option)
+    if args.coefficients is not None:
+        from thinwall.parts.load import read_fit_coefficients
+
+        _, fitted = read_fit_coefficients(args.coefficients, args.group)
+        coeff_kw = {n: getattr(fitted, n) for n in _COEFF_OPTIONS}
     for name in _COEFF_OPTIONS:
         if getattr(args, name) is not None:
             coeff_kw[name] = getattr(args, name)

@@ -21,7 +21,7 @@ from thinwall.parts.schema import CLAMP_EDGES, COEFFICIENT_KEYS, MODE_KEYS, POCK
 from thinwall_base.errors import InputFileError, ThinwallError
 from thinwall_base.units import GPA_TO_MPA, KG_PER_M3_TO_T_PER_MM3
 
-__all__ = ["load_part", "material_table"]
+__all__ = ["load_part", "material_table", "read_fit_coefficients"]
 
 #: Shortest metre-looking length: a wall shorter or lower than 1 mm is a length in metres.
 _METRES_BELOW_MM = 1.0
@@ -346,6 +346,30 @@ def _scenario(text: str, base: Path, problem: Problem):
     except ThinwallError as exc:
         raise problem("process.scenario", str(exc)) from None
     return target
+
+
+def read_fit_coefficients(path, group: str | None = None, *, option: str = "--coefficients"):
+    """One group of a ``thinwall fit --out`` coefficients.json as ``forcecoef.CuttingCoefficients``.
+
+    The same reader the part file's ``[process] coefficients`` uses; errors are one line naming
+    ``option``, the file and the group.
+
+    Returns
+    -------
+    group : str
+    coefficients : forcecoef.model.CuttingCoefficients
+    """
+    from forcecoef.model import CuttingCoefficients
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputFileError(f"{option}: {path}: no such file")
+    try:
+        name, values = _fit_json(path, group, Problem(option))
+    except InputFileError as exc:  # the part file's key names become the command's options
+        raise InputFileError(str(exc).replace(f"{option}: process.group", "--group")
+                             .replace("process.group", "--group")) from None
+    return name, CuttingCoefficients(**{key.split("_")[0].lower(): value for key, value in values.items()})
 
 
 def _fit_json(path: Path, group: str | None, problem: Problem) -> tuple[str, dict]:
