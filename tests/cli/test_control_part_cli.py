@@ -66,3 +66,42 @@ def test_sweep_on_a_part_runs_every_controller_on_every_path(capsys):
     assert {r["controller"] for r in rows} == {"none", "tcm"}
     by = {r["controller"]: r for r in rows}
     assert abs(by["tcm"]["mean_sle_mm"]) < abs(by["none"]["mean_sle_mm"])
+
+
+def _part_with_gains(tmp_path, gains: str):
+    import shutil
+
+    from thinwall.parts import resolve_part
+
+    folder = tmp_path / "part"
+    shutil.copytree(resolve_part("pocketed_rib").file.parent, folder)
+    text = (folder / "part.toml").read_text()
+    (folder / "part.toml").write_text(text.replace('paths = ["straight"]', f'paths = ["straight"]\ngains = {gains}', 1))
+    return folder / "part.toml"
+
+
+def test_gains_from_the_part_file_drive_the_loop(tmp_path, capsys):
+    from controllers.pid import PIDGains
+    from thinwall.parts import load_part
+    from thinwall.pipelines.control import run_controller_for_part
+
+    path = _part_with_gains(tmp_path, "{ tcm = { kp = -0.25, ki = -50.0 } }")
+    code, out, err = run(capsys, "control", "--part", str(path), "--controller", "tcm", "--json")
+    assert code == 0, err
+    record = json.loads(out)["results"][0]
+    assert record["gains_source"] == "part file support.gains"
+    given = run_controller_for_part(load_part(path), "tcm",
+                                    gains=PIDGains(kp=-0.25, ki=-50.0, kd=0.0, input_unit="mm")).record()
+    assert record["mean_sle_mm"] == given["mean_sle_mm"]
+
+
+@pytest.mark.parametrize("gains, message", [
+    ("{ tcm = { kp = 0.25, ki = -50.0 } }", "wrong sign"),
+    ("{ tcmx = { kp = -0.25 } }", "no controller 'tcmx'"),
+    ("{ none = { kp = 1.0 } }", "no feedback loop"),
+    ("{ tcm = { kp = -0.25, kq = 1.0 } }", "support.gains.tcm"),
+])
+def test_bad_part_gains_are_one_line(tmp_path, capsys, gains, message):
+    path = _part_with_gains(tmp_path, gains)
+    code, out, err = run(capsys, "control", "--part", str(path), "--controller", "tcm")
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1

@@ -101,7 +101,7 @@ def test_check_json_follows_the_convention(capsys):
     assert keys["wall.length_mm"] == {"key": "wall.length_mm", "value": 250.0, "unit": "mm",
                                       "source": "file", "used_by": "stiffness, frf, geometry", "note": ""}
     assert all(r["source"] in ("file", "default") for r in doc["results"])
-    assert "issue 10" in keys["support.force_limit_N"]["used_by"]
+    assert "control" in keys["support.force_limit_N"]["used_by"]
 
 
 def test_defaults_are_marked(tmp_path):

@@ -100,9 +100,7 @@ def _check_text(part, info, warnings) -> str:
         lines += ["", "notes:"] + [wrap(n, indent="  ", subsequent="      ") for n in notes]
     if info["not_given"]:
         lines += ["", "not given: " + ", ".join(info["not_given"])]
-    lines += ["", wrap("'used by' names the commands that read these values through --part; process, "
-                       "support, measurements.sle and measurements.position_error are checked but no "
-                       "model consumes them yet (issue 10).", subsequent="")]
+    lines += ["", wrap("'used by' names the commands that read these values through --part.", subsequent="")]
     lines += [wrap(f"warning: {w}") for w in warnings]
     return "\n".join(lines)
 

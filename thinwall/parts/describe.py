@@ -105,6 +105,8 @@ def describe_part(part) -> dict:
     add("support.paths", s.paths)
     if s.contact_stiffness_N_per_mm is not None:
         add("support.contact_stiffness_N_per_mm", s.contact_stiffness_N_per_mm, "N/mm")
+    for name, kp, ki, kd in s.gains:
+        add(f"support.gains.{name}", f"kp={kp:g}, ki={ki:g}, kd={kd:g}", "", "control --kp/--ki/--kd units")
     absent = [f"measurements.{k}" for k in ("stiffness", "frf", "sle")
               if getattr(meas, k) is None and not (k == "frf" and meas.modes)]
     return {"name": part.name, "file": str(part.file), "shipped": part.shipped,

@@ -428,7 +428,38 @@ def _support(section: dict, base: Path, wall: WallSpec, problem: Problem, defaul
     contact = section.get("contact_stiffness_N_per_mm")
     if contact is not None:
         contact = positive(contact, "support.contact_stiffness_N_per_mm", problem, "N/mm")
-    return SupportSpec(force_limit_N=limit, paths=tuple(paths), contact_stiffness_N_per_mm=contact)
+    gains = _gains(section.get("gains"), problem)
+    return SupportSpec(force_limit_N=limit, paths=tuple(paths), contact_stiffness_N_per_mm=contact, gains=gains)
+
+
+def _gains(table, problem: Problem) -> tuple:
+    """``[support] gains = {tcm = {kp, ki, kd}}``: finite numbers for feedback controllers."""
+    import math
+
+    from controllers.registry import available_controllers, controller_spec
+
+    if table is None:
+        return ()
+    if not isinstance(table, dict) or not table:
+        raise problem("support.gains", "expected a table of controllers, e.g. {tcm = {kp = -0.192, ki = -38.3}}")
+    out = []
+    for name, entry in table.items():
+        key = f"support.gains.{name}"
+        if name not in available_controllers():
+            raise problem(key, f"no controller {name!r}; known: {', '.join(available_controllers())}")
+        if not controller_spec(name).has_feedback:
+            raise problem(key, f"controller {name!r} has no feedback loop, so no gains")
+        if not isinstance(entry, dict):
+            raise problem(key, "expected {kp = ..., ki = ..., kd = ...}")
+        check_keys(entry, {"kp": "", "ki": "", "kd": ""}, key, problem)
+        values = []
+        for gain in ("kp", "ki", "kd"):
+            value = entry.get(gain, 0.0)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise problem(f"{key}.{gain}", f"must be a finite number, got {value!r}")
+            values.append(float(value))
+        out.append((name, *values))
+    return tuple(out)
 
 
 # ----------------------------------------------------------------------------- [measurements]

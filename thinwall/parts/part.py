@@ -95,6 +95,8 @@ class SupportSpec:
     force_limit_N: float
     paths: tuple[str | Path, ...]
     contact_stiffness_N_per_mm: float | None
+    #: controller name -> (kp, ki, kd) in the units of ``thinwall control --kp/--ki/--kd``
+    gains: tuple[tuple[str, float, float, float], ...] = ()
 
 
 @dataclass(frozen=True, slots=True, kw_only=True, eq=False)

@@ -64,13 +64,15 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "force_limit_N": ("N", 350.0, "support-force limit (the thesis's ball caster: 350 N)"),
         "paths": ("", ["straight"], "named paths or CSV polylines x_mm,y_mm"),
         "contact_stiffness_N_per_mm": ("N/mm", None, "stiffness of the support contact"),
+        "gains": ("", None, "PID gains per controller, e.g. {tcm = {kp = -0.192, ki = -38.3, kd = 0.0}} "
+                            "(units of thinwall control --kp/--ki/--kd)"),
     },
 }
 
 POCKET_KEYS = {"x_mm": "mm", "y_mm": "mm", "floor_mm": "mm"}
 MODE_KEYS = {"x_mm": "mm", "y_mm": "mm", "fn_Hz": "Hz", "damping_ratio": "1", "stiffness_N_per_mm": "N/mm"}
 
-#: Which commands use each section (issue 9 consumers); sections in NOT_YET_USED are validated only.
+#: Which commands use each section; sections in NOT_YET_USED are validated only.
 USED_BY = {
     "wall": "stiffness, frf, geometry",
     "material": "stiffness, frf",
@@ -80,5 +82,13 @@ USED_BY = {
     "measurements.stiffness": "stiffness (point models)",
     "measurements.frf": "frf --measured",
     "measurements.modes": "frf (single modes)",
+    "measurements.sle": "sle benchmark, report",
+    "measurements.position_error": "control",
+    "process": "forces, sle, control, lobes, report",
+    "process.probe_y_mm": "sle, control (straight path)",
+    "support": "control, report",
+    "support.contact_stiffness_N_per_mm": "lobes (support coupling)",
+    "support.gains": "control (gains of the part's loop)",
 }
-NOT_YET_USED = ("measurements.sle", "measurements.position_error", "process", "support")
+#: Sections checked but read by no command (none today).
+NOT_YET_USED: tuple[str, ...] = ()

@@ -380,6 +380,7 @@ class PartControlRun:
     result: object
     unsupported: object
     tuning: "PartTuning | None" = None
+    gains_origin: str | None = None   #: "part file", "given"; None: tuned or the thesis's
 
     @property
     def improvement_pct(self) -> float:
@@ -407,7 +408,7 @@ class PartControlRun:
             "stiffness_model": p.stiffness_model, "min_stiffness_N_per_mm": k_lo, "max_stiffness_N_per_mm": k_hi,
             "mean_stiffness_N_per_mm": s["mean_stiffness_N_per_mm"],
             "gains": self.result.gains.as_dict() if self.result.gains else None,
-            "gains_source": ("tuned" if self.tuning is not None
+            "gains_source": ("tuned" if self.tuning is not None else self.gains_origin if self.gains_origin
                              else ("thesis Eq 4.1/4.2" if self.result.gains else None)),
             "contact": self.result.contact.as_dict(), "path_length_mm": p.path.length_mm,
             "duration_s": s["duration_s"], "periods": s["periods"], "converged": s["converged"],
@@ -482,12 +483,37 @@ def _simulate(prepared: PartPass, config, settings):
                          position_error=prepared.position_error, controller=config, settings=settings)
 
 
+def part_gains(part, controller: str):
+    """The part file's ``[support] gains`` for ``controller`` as ``PIDGains`` (None: not given there).
+
+    Checked like ``thinwall control --kp/--ki/--kd``: the signs must suit the controller's plant.
+    """
+    from controllers.pid import PIDGains, check_gain_signs
+    from controllers.registry import SIGNALS, controller_spec
+
+    entry = next((g for g in part.support.gains if g[0] == controller), None)
+    if entry is None:
+        return None
+    _, kp, ki, kd = entry
+    unit, plant_sign, plant = SIGNALS[controller_spec(controller).signal]
+    gains = PIDGains(kp=kp, ki=ki, kd=kd, input_unit=unit)
+    try:
+        check_gain_signs(gains, plant_sign, controller=controller, plant=plant)
+    except InvalidParameterError as exc:
+        raise InvalidParameterError(f"{part.label}: support.gains.{controller}: {exc}") from None
+    return gains
+
+
 def _run(prepared: PartPass, controller: str, settings, *, gains=None, target_force_N=None, estimate="mean",
          baseline=None) -> PartControlRun:
     from controllers.config import ControllerConfig
 
     tuning = None
     reference = None
+    origin = None if gains is None or isinstance(gains, str) else "given"
+    if gains is None:
+        gains = part_gains(prepared.part, controller)
+        origin = "part file support.gains" if gains is not None else None
     if isinstance(gains, str):
         if gains != "tuned":
             raise InvalidParameterError(f"gains must be PIDGains, None (thesis) or 'tuned', got {gains!r}")
@@ -499,7 +525,8 @@ def _run(prepared: PartPass, controller: str, settings, *, gains=None, target_fo
     if baseline is None:
         baseline = result if controller == "none" else _simulate(prepared, ControllerConfig(controller="none"),
                                                                  settings)
-    return PartControlRun(prepared=prepared, result=result, unsupported=baseline, tuning=tuning)
+    return PartControlRun(prepared=prepared, result=result, unsupported=baseline, tuning=tuning,
+                          gains_origin=origin)
 
 
 def run_controller_for_part(part, controller: str = "none", *, path=None, position_error=None, safe: bool = False,
