@@ -1,4 +1,4 @@
-"""Stability-lobe figure: limiting axial depth against spindle speed, one curve per case."""
+"""Stability-lobe figures: limiting axial depth against spindle speed, and over (position, speed)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 
 from reports.figures import COLORS, new_figure, render_png, style_axes
 
-__all__ = ["lobes_figure", "lobes_png"]
+__all__ = ["lobes_figure", "lobes_png", "lobes_map_figure", "lobes_map_png"]
 
 
 def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, sle=None):
@@ -72,3 +72,56 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, 
 def lobes_png(series, **kwargs) -> bytes:
     """:func:`lobes_figure` as PNG bytes."""
     return render_png(lobes_figure(series, **kwargs))
+
+
+def lobes_map_figure(x_mm, rpm, depth_limit_mm, kind, *, title: str = "", depth_top_mm: float | None = None):
+    """Limiting depth over (position along the wall, spindle speed) as an image; flip cells marked.
+
+    Parameters
+    ----------
+    x_mm : array_like (P,)
+        Cutting-point positions Xw. [mm]
+    rpm : array_like (S,)
+        Spindle speeds. [rpm]
+    depth_limit_mm : array_like (P, S)
+        Limiting depth (inf/nan: no limit found, drawn grey). [mm]
+    kind : array_like (P, S) of str
+        'hopf', 'flip', 'fold' or 'none'; flip cells get a dot. [-]
+    title : str
+        Axes title. [-]
+    depth_top_mm : float or None
+        Top of the colour scale (default: the highest finite limit); deeper limits get its colour. [mm]
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    x = np.asarray(x_mm, dtype=float)
+    r = np.asarray(rpm, dtype=float)
+    depth = np.asarray(depth_limit_mm, dtype=float)
+    kind = np.asarray(kind)
+    if depth.shape != (x.size, r.size) or kind.shape != depth.shape:
+        raise ValueError(f"depth_limit_mm and kind must have shape ({x.size}, {r.size}), got {depth.shape}")
+    finite = np.isfinite(depth)
+    fig, axes = new_figure(1, 1, width_in=7.0, height_in=4.2)
+    ax = axes[0, 0]
+    ax.set_facecolor("0.85")  # no limit found on the depth grid
+    top = depth_top_mm if depth_top_mm else (float(depth[finite].max()) if np.any(finite) else 1.0)
+    mesh = ax.pcolormesh(r, x, np.ma.masked_invalid(np.where(finite, depth, np.nan)), shading="nearest",
+                         cmap="viridis", vmin=0.0, vmax=top)
+    over = bool(np.any(depth[finite] > top))
+    fig.colorbar(mesh, ax=ax, label="limiting axial depth [mm]", extend="max" if over else "neither")
+    flip = (kind == "flip") & finite
+    if np.any(flip):
+        rr, xx = np.meshgrid(r, x)
+        ax.plot(rr[flip], xx[flip], ".", ms=2, color="w", label="flip (period doubling)")
+        ax.legend(loc="upper right")
+    ax.set_xlabel("spindle speed [rpm]")
+    ax.set_ylabel("cutting point Xw [mm]")
+    ax.set_title(title or "limiting depth along the wall (grey: above the depth grid)")
+    return fig
+
+
+def lobes_map_png(x_mm, rpm, depth_limit_mm, kind, **kwargs) -> bytes:
+    """:func:`lobes_map_figure` as PNG bytes."""
+    return render_png(lobes_map_figure(x_mm, rpm, depth_limit_mm, kind, **kwargs))

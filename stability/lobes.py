@@ -55,7 +55,8 @@ def _check_rpm(rpm) -> np.ndarray:
 
 
 def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm: float | None = None,
-                    n_depths: int = 200, steps: int = sdm.DEFAULT_STEPS, bisections: int = 12) -> StabilityLobes:
+                    n_depths: int = 200, steps: int = sdm.DEFAULT_STEPS, bisections: int = 12,
+                    client=None, speeds_per_chunk: int | None = None) -> StabilityLobes:
     """Limiting axial depth at each spindle speed.
 
     Parameters
@@ -72,6 +73,11 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         sdm: top of the depth grid (default ``DEPTH_MAX_FACTOR`` x the lowest zero-order limit). [mm]
     n_depths, steps, bisections : int
         sdm: depth grid size, steps across the cut, bisections of the bracketing cell. [-]
+    client : distributed.Client or None
+        sdm: run the speeds in chunks on this Dask client (:func:`stability.sweep.sweep_envelope`);
+        the result is identical to the serial one. [-]
+    speeds_per_chunk : int or None
+        sdm with ``client``: speeds per task (default ``stability.sweep.DEFAULT_SPEEDS_PER_CHUNK``). [-]
 
     Returns
     -------
@@ -97,8 +103,16 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         if not math.isfinite(lowest):
             raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
         depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
-    env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
-                           bisections=bisections)
+    if client is None:
+        env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
+                               bisections=bisections)
+    else:
+        from stability.sweep import DEFAULT_SPEEDS_PER_CHUNK, sweep_envelope
+
+        limit, kind = sweep_envelope(process, dynamics, rpm, depth_max_mm, client=client, n_depths=n_depths,
+                                     steps=steps, bisections=bisections,
+                                     speeds_per_chunk=speeds_per_chunk or DEFAULT_SPEEDS_PER_CHUNK)
+        env = {"depth_limit_mm": limit, "kind": kind}
     open_top = int(np.sum(~np.isfinite(env["depth_limit_mm"])))
     if open_top:
         warnings.append(f"{open_top} speed(s) stable up to the top of the depth grid ({depth_max_mm:.4g} mm): "

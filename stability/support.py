@@ -27,7 +27,8 @@ REFERENCE_FORCE_N = 120.0
 def wall_dynamics_from_fe(stiffness_map, x_mm: float, y_mm: float, *, support_xy_mm=None,
                           support_stiffness_N_per_mm: float = 0.0, support_damping_Ns_per_mm: float = 0.0,
                           n_modes: int = 20, modes=None, rayleigh_mass_per_s: float = 1.0,
-                          rayleigh_stiffness_s: float = 2e-5) -> tuple[WallDynamics, list[str]]:
+                          rayleigh_stiffness_s: float = 2e-5,
+                          damping_ratio: float | None = None) -> tuple[WallDynamics, list[str]]:
     """Modes of the FE wall at a cutting point, optionally with the support at ``support_xy_mm``.
 
     Parameters
@@ -46,6 +47,9 @@ def wall_dynamics_from_fe(stiffness_map, x_mm: float, y_mm: float, *, support_xy
         Precomputed modes of this model. [-]
     rayleigh_mass_per_s, rayleigh_stiffness_s : float
         Rayleigh damping alpha and beta of the wall (thesis: 1 1/s, 2e-5 s). [1/s], [s]
+    damping_ratio : float or None
+        One modal damping ratio for every mode instead of Rayleigh damping (a part's material
+        ``damping_ratio``). [-]
 
     Returns
     -------
@@ -64,7 +68,12 @@ def wall_dynamics_from_fe(stiffness_map, x_mm: float, y_mm: float, *, support_xy
     if static > 0 and (static - modal) / static > RESIDUAL_WARNING_FRACTION:
         warnings.append(f"the {basis.natural_frequency_Hz.size} modes hold {100 * modal / static:.0f} % of the "
                         f"static compliance at ({x_mm:g}, {y_mm:g}) mm; the rest is left out (keep more modes)")
-    zeta = rayleigh_damping_ratio(f, rayleigh_mass_per_s, rayleigh_stiffness_s)
+    if damping_ratio is None:
+        zeta = rayleigh_damping_ratio(f, rayleigh_mass_per_s, rayleigh_stiffness_s)
+    else:
+        if not (math.isfinite(damping_ratio) and 0 <= damping_ratio < 1):
+            raise InvalidParameterError(f"damping_ratio must lie in [0, 1), got {damping_ratio!r}")
+        zeta = np.full(f.shape, float(damping_ratio))
     dyn = WallDynamics(natural_frequency_Hz=f, damping_ratio=zeta, shape_at_cut=phi_cut)
     if support_stiffness_N_per_mm > 0 or support_damping_Ns_per_mm > 0:
         sx, sy = (x_mm, y_mm) if support_xy_mm is None else support_xy_mm

@@ -15,7 +15,7 @@ import numpy as np
 from stability.sdm import DEFAULT_STEPS, sdm_envelope, spectral_radius
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["sweep_spectral_radius", "sweep_envelope", "DEFAULT_SPEEDS_PER_CHUNK"]
+__all__ = ["sweep_spectral_radius", "sweep_envelope", "sweep_positions", "DEFAULT_SPEEDS_PER_CHUNK"]
 
 #: Speeds per task: at 200 depths and 30 steps, about 2-4 s of work for one mode. [-]
 DEFAULT_SPEEDS_PER_CHUNK = 25
@@ -59,3 +59,49 @@ def sweep_envelope(process, dynamics, rpm, depth_max_mm: float, *, client=None, 
     parts = _run(_envelope_chunk, _chunks(rpm, speeds_per_chunk), client, process=process, dynamics=dynamics,
                  depth_max_mm=depth_max_mm, n_depths=n_depths, steps=steps, bisections=bisections)
     return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+
+
+def _positions_chunk(dynamics, *, process, rpm, method, depth_max_mm, n_depths, steps, bisections):
+    from stability.lobes import stability_lobes
+
+    return [stability_lobes(process, d, rpm, method=method, depth_max_mm=depth_max_mm, n_depths=n_depths,
+                            steps=steps, bisections=bisections) for d in dynamics]
+
+
+def sweep_positions(process, dynamics, rpm, *, client=None, method: str = "sdm", depth_max_mm: float | None = None,
+                    n_depths: int = 200, steps: int = DEFAULT_STEPS, bisections: int = 12,
+                    positions_per_chunk: int = 1) -> list:
+    """Lobes at many points of the wall (one ``WallDynamics`` each), all speeds of a point in one task.
+
+    A task is :func:`stability.lobes.stability_lobes` over every speed of ``positions_per_chunk``
+    positions (vectorised across the speeds), so a task costs seconds for an sdm map of a few
+    hundred speeds and the scheduling little; serial and distributed runs give identical results.
+
+    Parameters
+    ----------
+    process : CuttingProcess
+    dynamics : sequence of WallDynamics
+        The wall's dynamics at each position (support included). [-]
+    rpm : array_like (S,)
+        Spindle speeds. [rpm]
+    client : distributed.Client or None
+        Run the tasks on its workers; None = here, one after the other. [-]
+    method, depth_max_mm, n_depths, steps, bisections
+        As :func:`stability.lobes.stability_lobes` (``depth_max_mm`` None: per position). [-]
+    positions_per_chunk : int
+        Positions per task. [-]
+
+    Returns
+    -------
+    list of StabilityLobes
+        One per position, in order.
+    """
+    dynamics = list(dynamics)
+    if not (isinstance(positions_per_chunk, (int, np.integer)) and positions_per_chunk >= 1):
+        raise InvalidParameterError(f"positions_per_chunk must be an integer >= 1, got {positions_per_chunk!r}")
+    if not dynamics:
+        raise InvalidParameterError("sweep_positions: no positions given")
+    chunks = [dynamics[i:i + positions_per_chunk] for i in range(0, len(dynamics), positions_per_chunk)]
+    parts = _run(_positions_chunk, chunks, client, process=process, rpm=np.asarray(rpm, dtype=float),
+                 method=method, depth_max_mm=depth_max_mm, n_depths=n_depths, steps=steps, bisections=bisections)
+    return [lobes for part in parts for lobes in part]

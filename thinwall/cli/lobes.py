@@ -10,11 +10,13 @@ from thinwall.cli._common import add_common_options, emit, nonnegative_float, pa
     positive_int
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["register", "run", "LobesInputs", "resolve_inputs", "parse_rpm_range", "sle_lobes", "speed_windows"]
+__all__ = ["register", "run", "run_map", "LobesInputs", "resolve_inputs", "part_inputs", "parse_range",
+           "parse_rpm_range", "sle_lobes", "speed_windows", "dask_client"]
 
 #: Most spindle speeds one call evaluates. [-]
 MAX_SPEEDS = 20_000
 FE_MODELS = ("plate", "beam", "calibrated")
+FRF_SOURCES = ("auto", "measured", "fe")
 #: Without a wall height, depths beyond this many tool diameters (a long flute) are not cuttable. [-]
 PLAUSIBLE_DEPTH_DIAMETERS = 4.0
 
@@ -28,10 +30,19 @@ def register(subparsers) -> None:
         "discretization of the delay equation and its Floquet multipliers, which also finds the flip "
         "(period-doubling) lobes of low radial immersion. The wall's modes come from --mode (repeatable) "
         "or from the FE model of the thesis wall at --x/--y. A support (--support-stiffness, "
-        "--support-damping) is coupled at the support point and the lobes are given with and without it.",
+        "--support-damping) is coupled at the support point and the lobes are given with and without it. "
+        "--part P takes the process, the FRF and the support from a part file; `thinwall lobes map --part P "
+        "--x=START:STOP:STEP` maps the limiting depth over (position along the wall, speed).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("--scenario", default="scenario_peripheral", metavar="NAME|FILE.toml",
-                        help="tool, cut (radial depth, milling) and coefficients (Ktc, Krc), as thinwall forces reads")
+    parser.add_argument("action", nargs="?", choices=("map",),
+                        help="map: the limiting depth over (position --x=START:STOP:STEP, speed) on a part, the "
+                        "support following the cutting point")
+    parser.add_argument("--part", metavar="NAME|FILE",
+                        help="a shipped part (`thinwall part list`) or part file: its process, its wall's FRF at "
+                        "--x/--y (measured or FE, see --frf) and its [support] contact stiffness")
+    parser.add_argument("--scenario", metavar="NAME|FILE.toml",
+                        help="tool, cut (radial depth, milling) and coefficients (Ktc, Krc), as thinwall forces "
+                        "reads (default scenario_peripheral; not with --part)")
     parser.add_argument("--radial-immersion", type=positive_float("--radial-immersion"),
                         help="radial depth over diameter b/D in (0, 1] (default: the scenario's)")
     parser.add_argument("--milling", choices=("up", "down"), help="up or down milling (default: the scenario's)")
@@ -40,15 +51,23 @@ def register(subparsers) -> None:
     dyn = parser.add_argument_group("the wall's dynamics at the cutting point (one of)")
     dyn.add_argument("--mode", action="append", metavar="FN_HZ,ZETA,K_N_PER_MM",
                      help="a mode of the wall normal to it at the cutting point (repeatable)")
-    dyn.add_argument("--x", type=float, help="cutting point Xw on the thesis wall, FE model [mm]")
-    dyn.add_argument("--y", type=float, help="cutting point Yw on the thesis wall, FE model [mm]")
-    dyn.add_argument("--model", choices=FE_MODELS, default="plate", help="FE model for --x/--y")
+    dyn.add_argument("--x", metavar="X|START:STOP:STEP",
+                     help="cutting point Xw (lobes map: positions, written --x=START:STOP:STEP) [mm]")
+    dyn.add_argument("--y", type=float,
+                     help="cutting point Yw (lobes map: default the part's process.probe_y_mm) [mm]")
+    dyn.add_argument("--model", choices=FE_MODELS,
+                     help="FE model of the thesis wall for --x/--y (default plate; with --part the part's plate)")
+    dyn.add_argument("--frf", choices=FRF_SOURCES, default="auto",
+                     help="with --part: the wall's FRF from its measured FRFs (fitted, interpolated between the "
+                     "tapped points) or from the FE plate of the part's wall; auto = measured if the part has "
+                     "FRFs, else FE")
     dyn.add_argument("--modes", type=positive_int("--modes"), default=6,
                      help="lowest FE modes kept for --x/--y (sdm cost grows with their number; a warning says "
                      "when the ones left out hold more than 5 %% of the static compliance)")
     sup = parser.add_argument_group("support robot")
-    sup.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"), default=0.0,
-                     help="contact stiffness of the support head [N/mm]")
+    sup.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"),
+                     help="contact stiffness of the support head (default 0, or with --part its "
+                     "support.contact_stiffness_N_per_mm) [N/mm]")
     sup.add_argument("--support-damping", type=nonnegative_float("--support-damping"), default=0.0,
                      help="contact damping of the support head [N*s/mm]")
     sup.add_argument("--support-point", metavar="X,Y",
@@ -68,30 +87,44 @@ def register(subparsers) -> None:
                      help="support force in the SLE model (its static term, through H(0)) [N]")
     sle.add_argument("--tolerance-mm", type=positive_float("--tolerance-mm"),
                      help="list the speed windows that are stable with |SLE| <= this [mm]")
+    par = parser.add_argument_group("sweeps on Dask (pip install thinwall[sweep])")
+    par.add_argument("--workers", type=positive_int("--workers"),
+                     help="run the sdm chunks on a local Dask cluster of this many worker processes")
+    par.add_argument("--scheduler", metavar="ADDRESS", help="run them on an existing Dask cluster (tcp://host:port)")
+    par.add_argument("--speeds-per-chunk", type=positive_int("--speeds-per-chunk"),
+                     help="plain lobes: speeds per Dask task (default 25); lobes map: one position per task")
     out = parser.add_argument_group("output")
-    out.add_argument("--csv", metavar="FILE", help="write rpm,depth_limit_mm,kind (+ unsupported columns)")
+    out.add_argument("--csv", metavar="FILE", help="write rpm,depth_limit_mm,kind (+ unsupported columns; "
+                     "lobes map: x_mm,y_mm,rpm,depth_limit_mm,kind)")
     out.add_argument("--png", metavar="FILE", help="draw the lobes")
     add_common_options(out)
     parser.set_defaults(func=run)
 
 
-def parse_rpm_range(text: str) -> "numpy.ndarray":  # noqa: F821
-    """``START:STOP:STEP`` -> speeds START, START+STEP, ... <= STOP (inclusive). [rpm]"""
+def parse_range(text: str, option: str, *, positive: bool, most: int) -> "numpy.ndarray":  # noqa: F821
+    """``START:STOP:STEP`` -> START, START+STEP, ... <= STOP (inclusive); the error names ``option``."""
     import numpy as np
 
     parts = text.split(":")
     if len(parts) != 3:
-        raise InvalidParameterError(f"--rpm: expected START:STOP:STEP, got {text!r}")
+        raise InvalidParameterError(f"{option}: expected START:STOP:STEP, got {text!r}")
     try:
         start, stop, step = (float(p) for p in parts)
     except ValueError:
-        raise InvalidParameterError(f"--rpm: expected numbers START:STOP:STEP, got {text!r}") from None
-    if not all(math.isfinite(v) for v in (start, stop, step)) or not (0 < start <= stop) or step <= 0:
-        raise InvalidParameterError(f"--rpm: need 0 < START <= STOP and STEP > 0, got {text!r}")
+        raise InvalidParameterError(f"{option}: expected numbers START:STOP:STEP, got {text!r}") from None
+    if not all(math.isfinite(v) for v in (start, stop, step)) or not (start <= stop) or step <= 0 \
+            or (positive and start <= 0):
+        need = "0 < START <= STOP" if positive else "START <= STOP"
+        raise InvalidParameterError(f"{option}: need {need} and STEP > 0, got {text!r}")
     count = int(math.floor((stop - start) / step + 1e-9)) + 1
-    if count > MAX_SPEEDS:
-        raise InvalidParameterError(f"--rpm {text} gives {count} speeds; at most {MAX_SPEEDS}")
+    if count > most:
+        raise InvalidParameterError(f"{option} {text} gives {count} values; at most {most}")
     return start + step * np.arange(count)
+
+
+def parse_rpm_range(text: str) -> "numpy.ndarray":  # noqa: F821
+    """``START:STOP:STEP`` -> speeds START, START+STEP, ... <= STOP (inclusive). [rpm]"""
+    return parse_range(text, "--rpm", positive=True, most=MAX_SPEEDS)
 
 
 @dataclass
@@ -134,7 +167,7 @@ def _fe_dynamics(args, support_point):
     wall.check_points(args.x, args.y)
     if support_point is not None:
         wall.check_points(*support_point)
-    smap = build_map_from_args(argparse.Namespace(model=args.model), wall)
+    smap = build_map_from_args(argparse.Namespace(model=args.model or "plate"), wall)
     if math.isinf(float(smap.stiffness_N_per_mm(args.x, args.y))):
         raise InvalidParameterError(f"--x {args.x:g} --y {args.y:g} lies on the clamped edge: the wall does not "
                                     "move there")
@@ -164,14 +197,16 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None, frf=None) -> LobesI
 
     inputs = {}
     if scenario is None:
-        scenario = load_scenario(args.scenario)
-        inputs["scenario"] = args.scenario
+        scenario = load_scenario(args.scenario or "scenario_peripheral")
+        inputs["scenario"] = args.scenario or "scenario_peripheral"
     if args.radial_immersion is not None and args.radial_immersion > 1:
         raise InvalidParameterError(f"--radial-immersion must lie in (0, 1], got {args.radial_immersion:g}")
     process = process_from_scenario(scenario, radial_immersion=args.radial_immersion, milling=args.milling)
     support_point = None
     if args.support_point:
         support_point = tuple(parse_float_list(args.support_point, option="--support-point", count=2))
+    if args.support_stiffness is None:
+        args.support_stiffness = 0.0
     has_support = args.support_stiffness > 0 or args.support_damping > 0
     if dynamics_at is None:
         fe = args.x is not None or args.y is not None
@@ -262,13 +297,24 @@ def _csv(rpm, main, other, sle=None) -> str:
     return "\n".join(rows) + "\n"
 
 
-def run(args, *, scenario=None, dynamics_at=None, frf=None) -> int:
+def _point(text, option: str):
+    """A single coordinate given as text (--x is a range in ``lobes map``). [mm]"""
+    if text is None:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise InvalidParameterError(f"{option}: expected a number [mm], got {text!r} (a range START:STOP:STEP "
+                                    "is for `thinwall lobes map`)") from None
+    if not math.isfinite(value):
+        raise InvalidParameterError(f"{option}: must be finite, got {text!r}")
+    return value
+
+
+def _check_outputs(args):
     import os
 
-    import numpy as np
-
-    from stability.lobes import stability_lobes
-    from thinwall_base.outputs import atomic_write_bytes, atomic_write_text, check_writable
+    from thinwall_base.outputs import check_writable
 
     outputs = [p for p in (args.csv, args.png) if p]
     if len({os.path.realpath(p) for p in outputs}) < len(outputs):
@@ -277,9 +323,39 @@ def run(args, *, scenario=None, dynamics_at=None, frf=None) -> int:
         check_writable(path, force=args.force)
     if args.steps < 2:
         raise InvalidParameterError(f"--steps must be >= 2, got {args.steps}")
+    return outputs
+
+
+def run(args, *, scenario=None, dynamics_at=None, frf=None) -> int:
+    if getattr(args, "action", None) == "map":
+        return run_map(args)
+    _check_dask_options(args)
+    args.x = _point(args.x, "--x")
+    if getattr(args, "part", None) is not None:
+        if scenario is not None or dynamics_at is not None:
+            raise InvalidParameterError("--part: the part gives the scenario and the dynamics")
+        _check_part_options(args)
+        if args.x is None or args.y is None:
+            raise InvalidParameterError("--part needs the cutting point --x X --y Y [mm]")
+        part_got = part_inputs(args)
+        with dask_client(args) as client:
+            return _run_point(args, part_got, client)
+    with dask_client(args) as client:
+        return _run_point(args, None, client, scenario=scenario, dynamics_at=dynamics_at, frf=frf)
+
+
+def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=None) -> int:
+    import numpy as np
+
+    from stability.lobes import stability_lobes
+    from thinwall_base.outputs import atomic_write_bytes, atomic_write_text
+
+    outputs = _check_outputs(args)
     rpm = parse_rpm_range(args.rpm)
-    got = resolve_inputs(args, scenario=scenario, dynamics_at=dynamics_at, frf=frf)
-    kw = dict(method=args.method, depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps)
+    got = part_got if part_got is not None else resolve_inputs(args, scenario=scenario, dynamics_at=dynamics_at,
+                                                              frf=frf)
+    kw = dict(method=args.method, depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps,
+              client=client, speeds_per_chunk=args.speeds_per_chunk)
     bare = stability_lobes(got.process, got.unsupported, rpm, **kw)
     main, other = bare, None
     if got.supported is not None:
@@ -364,4 +440,316 @@ def run(args, *, scenario=None, dynamics_at=None, frf=None) -> int:
     lines += [f"warning: {w}" for w in warnings]
     lines += [f"wrote {p}" for p in outputs]
     emit(args, payload, "\n".join(lines))
+    return 0
+
+
+# ----------------------------------------------------------------------------- Dask
+
+def _check_dask_options(args) -> None:
+    if args.workers is not None and args.scheduler is not None:
+        raise InvalidParameterError("give --workers N (a local cluster) or --scheduler ADDRESS, not both")
+    if args.method == "zoa" and (args.workers is not None or args.scheduler is not None):
+        raise InvalidParameterError("--workers/--scheduler: only the sdm method runs on Dask (zoa is closed form)")
+
+
+class dask_client:  # noqa: N801 - a context manager used like a function
+    """``with dask_client(args) as client``: None, a local cluster (--workers) or a connection (--scheduler)."""
+
+    def __init__(self, args):
+        self.args = args
+        self.client = self.cluster = None
+
+    def __enter__(self):
+        workers, address = getattr(self.args, "workers", None), getattr(self.args, "scheduler", None)
+        if workers is None and address is None:
+            return None
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            option = "--workers" if workers is not None else "--scheduler"
+            raise InvalidParameterError(f"{option} needs Dask, which is not installed: "
+                                        "pip install 'thinwall[sweep]'") from None
+        import logging
+
+        if workers is not None:
+            # one thread per worker process: the sdm chunks are numpy, and BLAS threads would fight
+            self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                        dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+        else:
+            try:
+                self.client = Client(address, timeout="10s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise InvalidParameterError(f"--scheduler {address}: cannot connect ({exc})") from None
+        return self.client
+
+    def __exit__(self, *exc):
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+        return False
+
+
+# ----------------------------------------------------------------------------- --part
+
+def _check_part_options(args) -> None:
+    for option, value in (("--scenario", args.scenario), ("--mode", args.mode), ("--model", args.model),
+                          ("--support-point", args.support_point)):
+        if value:
+            raise InvalidParameterError(f"{option}: not with --part (the part gives the process and the wall; "
+                                        "the support acts at the cutting point)")
+
+
+def _support_values(args, part) -> tuple[float, str]:
+    """Contact stiffness [N/mm]: the option, else the part's [support] section, else 0; and its source."""
+    if args.support_stiffness is not None:
+        return float(args.support_stiffness), "--support-stiffness"
+    k = part.support.contact_stiffness_N_per_mm
+    if k is not None:
+        return float(k), f"{part.label}: support.contact_stiffness_N_per_mm"
+    return 0.0, "none (the part gives no support.contact_stiffness_N_per_mm)"
+
+
+def _frf_source(args, part) -> str:
+    has = part.measurements.frf is not None or bool(part.measurements.modes)
+    if args.frf == "auto":
+        return "measured" if has else "fe"
+    if args.frf == "measured" and not has:
+        raise InvalidParameterError(f"--frf measured: {part.label} has no measurements.frf or measurements.modes "
+                                    "(use --frf fe)")
+    return args.frf
+
+
+def _fitted_frfs(part):
+    """The part's measured FRFs as ModalFRFs at their tapped points, one mode count for all."""
+    import dataclasses
+
+    from stiffness import fit_modal
+    from stiffness.frf import ModalFRF
+
+    measured = part.frf_measurements()
+    if all(isinstance(m.frf, ModalFRF) for m in measured):  # inline single modes
+        return [m.frf for m in measured], "inline measurements.modes"
+    fits = [fit_modal(m.frf) for m in measured]
+    n = min(f.n_modes for f in fits)  # interpolation needs the same modes at every point
+    fits = [f if f.n_modes == n else fit_modal(m.frf, n_modes=n) for f, m in zip(fits, measured)]
+    return ([dataclasses.replace(f.modes, x_mm=m.x_mm, y_mm=m.y_mm) for f, m in zip(fits, measured)],
+            f"{len(fits)} measured FRFs fitted with {n} mode(s) (stiffness.fit_modal), interpolated")
+
+
+def _measured_frf(frfs, x: float, y: float):
+    from stiffness import interpolate_modal
+    from thinwall_base.errors import OutOfDomainError
+
+    if len(frfs) == 1:
+        only = frfs[0]
+        if (only.x_mm, only.y_mm) != (x, y):
+            raise InvalidParameterError(f"--x {x:g} --y {y:g}: the part has one measured FRF, at ({only.x_mm:g}, "
+                                        f"{only.y_mm:g}) mm; nothing to interpolate (use --frf fe)")
+        return only
+    try:
+        return interpolate_modal(frfs, x, y)
+    except OutOfDomainError as exc:
+        raise InvalidParameterError(f"--x {x:g} --y {y:g}: {str(exc).split('; pass')[0]} (use --frf fe for the FE "
+                                    "model of the part's wall)") from None
+
+
+class _PartFE:
+    """The FE plate of a part's wall and its modes, computed once; dynamics at any point of it."""
+
+    def __init__(self, part, n_modes: int):
+        from stiffness.modal import modal_analysis
+        from stiffness.registry import build_map
+
+        self.part = part
+        self.wall = part.wall()
+        self.map = build_map("plate", wall=self.wall, thickness=part.thickness_field())
+        self.basis = modal_analysis(self.map, n_modes)
+        self.damping_ratio = float(part.material.damping_ratio)
+
+    def check(self, x: float, y: float, option: str = "--x/--y") -> None:
+        self.wall.check_points(x, y)
+        if math.isinf(float(self.map.stiffness_N_per_mm(x, y))):
+            raise InvalidParameterError(f"{option} ({x:g}, {y:g}) mm lies on a clamped edge of {self.part.label}: "
+                                        "the wall does not move there")
+
+    def dynamics(self, x: float, y: float, k_s: float = 0.0, c_s: float = 0.0):
+        from stability.support import wall_dynamics_from_fe
+
+        return wall_dynamics_from_fe(self.map, x, y, modes=self.basis, damping_ratio=self.damping_ratio,
+                                     support_stiffness_N_per_mm=k_s, support_damping_Ns_per_mm=c_s)
+
+    def frf(self, x: float, y: float):
+        from stiffness.modal import point_frf
+
+        return point_frf(self.map, x, y, modes=self.basis, damping="modal", damping_ratio=self.damping_ratio)
+
+    def describe(self) -> dict:
+        return {"frf": "fe", "fe_model": f"plate of the part's wall ({self.map.name})",
+                "fe_modes": int(self.basis.natural_frequency_Hz.size),
+                "damping": f"modal {self.damping_ratio:g} (material.damping_ratio)"}
+
+
+def part_inputs(args) -> LobesInputs:
+    """``--part``: the part's scenario, its wall's FRF at --x/--y and its support, as :class:`LobesInputs`."""
+    from stability import WallDynamics
+    from thinwall.parts import resolve_part
+
+    part = resolve_part(args.part)
+    k_s, k_source = _support_values(args, part)
+    args.support_stiffness = k_s
+    source = _frf_source(args, part)
+    x, y = float(args.x), float(args.y)
+    if source == "measured":
+        part.wall().check_points(x, y)
+        frfs, how = _fitted_frfs(part)
+        frf = _measured_frf(frfs, x, y)
+        base, warned = WallDynamics.from_modal_frf(frf)
+        described = {"frf": "measured", "frf_fit": how}
+
+        def dynamics_at(k, c):
+            return (base.with_support(k, c) if k > 0 or c > 0 else base), list(warned)
+    else:
+        fe = _PartFE(part, args.modes)
+        fe.check(x, y)
+        frf = fe.frf(x, y)
+        described = fe.describe()
+
+        def dynamics_at(k, c):
+            return fe.dynamics(x, y, k, c)
+    got = resolve_inputs(args, scenario=part.scenario(), dynamics_at=dynamics_at, frf=frf)
+    got.inputs = {"part": args.part, "point": {"x_mm": x, "y_mm": y}, **described,
+                  "scenario": str(part.process.scenario), **got.inputs}
+    if "support" in got.inputs:
+        got.inputs["support"]["stiffness_from"] = k_source
+    got.x_mm = x
+    got.plausible_depth_mm, got.plausible_reason = float(part.wall_spec.height_mm), "the wall height"
+    got.warnings += [f"{part.label}: {w}" for w in part.warnings]
+    if part.synthetic:
+        got.warnings.append(f"{part.label}: the part's measurements are SYNTHETIC")
+    return got
+
+
+# ----------------------------------------------------------------------------- lobes map
+
+#: Most positions one map evaluates. [-]
+MAX_POSITIONS = 2000
+
+
+def _map_csv(x, y, rpm, depth, kind) -> str:
+    rows = ["x_mm,y_mm,rpm,depth_limit_mm,kind"]
+    for i, xi in enumerate(x):
+        rows += [f"{xi:.6g},{y:.6g},{r:.6g},{depth[i, j]:.6g},{kind[i, j]}" for j, r in enumerate(rpm)]
+    return "\n".join(rows) + "\n"
+
+
+def run_map(args) -> int:
+    """``thinwall lobes map --part P --rpm A:B:S --x=A:B:S [--y Y]``: limiting depth over (position, speed)."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from stability import process_from_scenario
+    from stability.sweep import sweep_positions
+    from thinwall.parts import resolve_part
+    from thinwall_base.outputs import atomic_write_bytes, atomic_write_text
+
+    if args.part is None:
+        raise InvalidParameterError("lobes map needs --part P (the wall whose FRF changes along the path)")
+    _check_part_options(args)
+    _check_dask_options(args)
+    for option, value in (("--sle-depth", args.sle_depth), ("--tolerance-mm", args.tolerance_mm),
+                          ("--speeds-per-chunk", args.speeds_per_chunk)):
+        if value is not None:
+            raise InvalidParameterError(f"{option}: not with lobes map")
+    if args.x is None:
+        raise InvalidParameterError("lobes map needs the positions --x=START:STOP:STEP [mm]")
+    outputs = _check_outputs(args)
+    rpm = parse_rpm_range(args.rpm)
+    xs = parse_range(args.x, "--x", positive=False, most=MAX_POSITIONS)
+    part = resolve_part(args.part)
+    y = float(args.y) if args.y is not None else float(part.process.probe_y_mm)
+    if args.radial_immersion is not None and args.radial_immersion > 1:
+        raise InvalidParameterError(f"--radial-immersion must lie in (0, 1], got {args.radial_immersion:g}")
+    process = process_from_scenario(part.scenario(), radial_immersion=args.radial_immersion, milling=args.milling)
+    k_s, k_source = _support_values(args, part)
+    c_s = float(args.support_damping)
+    source = _frf_source(args, part)
+    warnings = []
+    if source == "measured":
+        from stability import WallDynamics
+
+        part.wall().check_points(xs, np.full(xs.size, y))
+        frfs, how = _fitted_frfs(part)
+        dynamics = []
+        for x in xs:  # one interpolation per position: cheap next to the sdm map
+            base, warned = WallDynamics.from_modal_frf(_measured_frf(frfs, float(x), y))
+            dynamics.append(base.with_support(k_s, c_s) if k_s > 0 or c_s > 0 else base)
+            warnings += [f"x = {x:g} mm: {w}" for w in warned]
+        described = {"frf": "measured", "frf_fit": how}
+    else:
+        fe = _PartFE(part, args.modes)
+        dynamics = []
+        for x in xs:  # the modal basis is computed once; each position is a projection of it
+            fe.check(float(x), y, option="--x")
+            dyn, warned = fe.dynamics(float(x), y, k_s, c_s)
+            dynamics.append(dyn)
+            warnings += [f"x = {x:g} mm: {w}" for w in warned]
+        described = fe.describe()
+    with dask_client(args) as client:
+        lobes = sweep_positions(process, dynamics, rpm, client=client, method=args.method,
+                                depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps)
+    depth = np.array([lb.depth_limit_mm for lb in lobes])
+    kind = np.array([lb.kind for lb in lobes])
+    for x, lb in zip(xs, lobes):
+        warnings += [f"x = {x:g} mm: {w}" for w in lb.warnings if not w.startswith("helix")]
+    if process.helix_deg != 0:
+        warnings.insert(0, f"helix {process.helix_deg:g} deg taken as 0 (straight flutes), as both methods assume")
+    deep = np.isfinite(depth) & (depth > part.wall_spec.height_mm)
+    if np.any(deep):
+        warnings.append(f"{int(deep.sum())} (position, speed) cell(s) have limits above the wall height "
+                        f"({part.wall_spec.height_mm:g} mm): no depth that can be cut chatters there")
+    if part.synthetic:
+        warnings.append(f"{part.label}: the part's measurements are SYNTHETIC")
+    records = [{"x_mm": float(x), "y_mm": y, "rpm": float(r),
+                "depth_limit_mm": float(depth[i, j]) if np.isfinite(depth[i, j]) else None, "kind": str(kind[i, j])}
+               for i, x in enumerate(xs) for j, r in enumerate(rpm)]
+    support = {"stiffness_N_per_mm": k_s, "damping_Ns_per_mm": c_s, "stiffness_from": k_source,
+               "point": "follows the cutting point"} if k_s > 0 or c_s > 0 else None
+    inputs = {"part": args.part, "x": args.x, "y_mm": y, "rpm": args.rpm, "method": args.method, **described,
+              "scenario": str(part.process.scenario), "process": process.as_dict(), "support": support}
+    if args.method == "sdm":
+        inputs["sdm"] = {"depth_max_mm": [lb.depth_max_mm for lb in lobes] if args.depth_max is None
+                         else args.depth_max, "depths": args.depths, "steps": args.steps}
+    if args.workers or args.scheduler:
+        inputs["dask"] = {"workers": args.workers, "scheduler": args.scheduler, "positions_per_task": 1}
+    finite = np.isfinite(depth)
+    if args.csv:
+        atomic_write_text(args.csv, _map_csv(xs, y, rpm, depth, kind), force=args.force)
+    if args.png:
+        from reports.figures_stability import lobes_map_png
+
+        title = (f"{args.method} lobes, {Path(str(args.part)).stem}, y = {y:g} mm, "
+                 + (f"support {k_s:g} N/mm" if support else "unsupported"))
+        # the colour scale stops at the wall height: deeper limits cannot be cut anyway
+        top = min(float(np.nanmax(np.where(finite, depth, np.nan))) if np.any(finite) else 1.0,
+                  float(part.wall_spec.height_mm))
+        atomic_write_bytes(args.png, lobes_map_png(xs, rpm, depth, kind, title=title, depth_top_mm=top),
+                           force=args.force)
+    lines = [f"{args.method} lobes map, {xs.size} positions x {xs[0]:g}..{xs[-1]:g} mm at y = {y:g} mm, "
+             f"{rpm.size} speeds {rpm[0]:g}-{rpm[-1]:g} rpm, "
+             + ("support " + f"{k_s:g} N/mm, {c_s:g} N*s/mm following the cut" if support else "unsupported")]
+    if np.any(finite):
+        i, j = np.unravel_index(int(np.nanargmin(np.where(finite, depth, np.nan))), depth.shape)
+        lines.append(f"lowest limiting depth {depth[i, j]:.4g} mm at x = {xs[i]:g} mm, {rpm[j]:g} rpm ({kind[i, j]})")
+        per_x = np.nanmin(np.where(finite, depth, np.nan), axis=1)
+        k = int(np.nanargmax(per_x))
+        lines.append(f"best position: x = {xs[k]:g} mm, lowest limit over the speeds {per_x[k]:.4g} mm")
+    n_flip = int(np.sum(kind == "flip"))
+    if n_flip:
+        lines.append(f"{n_flip} of {kind.size} cells limited by flip (period-doubling) lobes")
+    lines += [f"warning: {w}" for w in warnings]
+    lines += [f"wrote {p}" for p in outputs]
+    emit(args, {"results": records, "warnings": warnings, "inputs": inputs}, "\n".join(lines))
     return 0
