@@ -5,8 +5,10 @@
 Cases: one mode (800 Hz, zeta 0.02, 3000 N/mm) and the plate FE wall at
 (Xw, Yw) = (-125, -6) mm with its 4 lowest modes, the thesis peripheral cut
 (scenario_peripheral: 2 flutes, b/D = 0.1, down milling), 5000-30000 rpm.
-Prints the wall time of the Floquet map (matrices + eigenvalues) and of the
-envelope (depth grid + 12 bisections), and the time per (speed, depth) case.
+Prints the wall and CPU time of the stability map (matrices + the test of
+every case: eigenvalues, or the certified bounds of ``stability.sdm.unstable``
+with eigenvalues only where they cannot tell) and of the envelope (depth grid
++ 12 bisections) with either grid test, and the CPU time per (speed, depth) case.
 BLAS runs single-threaded (OPENBLAS_NUM_THREADS=1 unless set): thousands of
 small eigenproblems gain nothing from threads and lose to their start-up.
 """
@@ -45,7 +47,7 @@ def main(argv=None) -> int:
 
     from forcecoef.scenario import load_scenario
     from stability import WallDynamics, process_from_scenario
-    from stability.sdm import sdm_envelope, spectral_radius
+    from stability.sdm import sdm_envelope, spectral_radius, unstable
     from stability.support import wall_dynamics_from_fe
     from stiffness.maps import Wall
     from stiffness.modal import modal_analysis
@@ -60,15 +62,19 @@ def main(argv=None) -> int:
           f"{os.cpu_count()} CPUs, load {os.getloadavg()[0]:.1f}")
     for name, dyn in cases.items():
         depth = np.linspace(0.0, 10.0, args.depths + 1)[1:]
+        n = args.speeds * args.depths
+        print(f"{name} (state {2 * dyn.n_modes + args.steps + 1}):")
         t_map, c_map, radius = _best_of(args.repeat, lambda: spectral_radius(process, dyn, rpm, depth,
                                                                              steps=args.steps))
-        t_env, c_env, env = _best_of(1, lambda: sdm_envelope(process, dyn, rpm, 10.0, n_depths=args.depths,
-                                                             steps=args.steps))
-        n = args.speeds * args.depths
-        print(f"{name:18s} state {2 * dyn.n_modes + args.steps + 1:3d}: map {t_map:6.2f} s wall / {c_map:6.2f} s CPU "
-              f"({1e6 * c_map / n:5.1f} us CPU per case, {np.mean(radius < 1):.0%} stable); "
-              f"envelope {t_env:6.2f} s wall / {c_env:6.2f} s CPU, lowest limit "
-              f"{np.nanmin(env['depth_limit_mm']):.3f} mm")
+        t_b, c_b, chatter = _best_of(args.repeat, lambda: unstable(process, dyn, rpm, depth, steps=args.steps))
+        assert np.array_equal(chatter, radius >= 1.0), "the bounds and the eigenvalues disagree"
+        print(f"  map, eigenvalues {t_map:6.2f} s wall / {c_map:6.2f} s CPU ({1e6 * c_map / n:5.1f} us per case); "
+              f"bounds {t_b:6.2f} s wall / {c_b:6.2f} s CPU ({1e6 * c_b / n:5.1f} us); {np.mean(radius < 1):.0%} stable")
+        for test in ("eig", "bounds"):
+            t_env, c_env, env = _best_of(1, lambda: sdm_envelope(process, dyn, rpm, 10.0, n_depths=args.depths,
+                                                                 steps=args.steps, grid_test=test))
+            print(f"  envelope, grid by {test:6s} {t_env:6.2f} s wall / {c_env:6.2f} s CPU, lowest limit "
+                  f"{np.nanmin(env['depth_limit_mm']):.4f} mm")
     return 0
 
 

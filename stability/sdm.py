@@ -42,8 +42,8 @@ import scipy.linalg
 
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["step_grid", "discrete_matrices", "monodromy", "spectral_radius", "sdm_envelope", "instability_kind",
-           "DEFAULT_STEPS"]
+__all__ = ["step_grid", "discrete_matrices", "monodromy", "spectral_radius", "unstable", "sdm_envelope",
+           "instability_kind", "DEFAULT_STEPS", "GRID_TESTS"]
 
 #: Steps across the cut (or across the tooth period when the flutes always cut). [-]
 DEFAULT_STEPS = 30
@@ -51,6 +51,12 @@ DEFAULT_STEPS = 30
 _CHUNK_BYTES = 64e6
 #: Relative imaginary part below which a critical multiplier is real. [-]
 _REAL_TOL = 1e-7
+#: How the depth grid is classified: certified bounds (eigenvalues only where they cannot tell) or eigenvalues. [-]
+GRID_TESTS = ("bounds", "eig")
+#: Squarings of the monodromy matrix tried by the bounds before falling back to eigenvalues (k up to 2^12). [-]
+_SQUARINGS = 12
+#: Relative margin of the bounds, far above the rounding of 12 squarings. [-]
+_BOUND_MARGIN = 1e-6
 
 
 def step_grid(process, steps: int = DEFAULT_STEPS) -> tuple[np.ndarray, np.ndarray]:
@@ -159,6 +165,93 @@ def _critical(matrices):
     return np.take_along_axis(mu, idx[..., None], axis=-1)[..., 0]
 
 
+def _certified(matrices) -> np.ndarray:
+    """+1 (rho < 1 certain), -1 (rho > 1 certain) or 0 (undecided) for each matrix of a stack.
+
+    With M^k (k = 1, 2, 4, ... by repeated squaring, rescaled so it cannot overflow), the
+    spectral radius rho obeys (|tr M^k| / N)^(1/k) <= rho <= ||M^k||_F^(1/k): ||M^k||_F < 1
+    proves stability, |tr M^k| > N proves instability. Both are exact statements, so the cases
+    they decide are decided as the eigenvalues would; each case leaves the loop once decided,
+    and the few left after ``_SQUARINGS`` (rho within ~1e-3 of 1) go to the eigenvalue solver.
+    """
+    size = matrices.shape[-1]
+    flat = matrices.reshape(-1, size, size)
+    verdict = np.zeros(flat.shape[0], dtype=np.int8)
+    idx = np.arange(flat.shape[0])
+    power = flat.copy()
+    log_scale = np.zeros(idx.size)  # M^k = exp(log_scale) * power, ||power||_F = 1
+    log_n = math.log(size)
+    for j in range(_SQUARINGS + 1):
+        norm = np.sqrt(np.einsum("kij,kij->k", power, power))
+        norm = np.where(norm > 0, norm, 1.0)
+        power /= norm[:, None, None]
+        log_scale += np.log(norm)
+        trace = np.abs(np.einsum("kii->k", power))
+        stable = log_scale < -_BOUND_MARGIN
+        with np.errstate(divide="ignore"):
+            growing = ~stable & (log_scale + np.log(trace) > log_n + _BOUND_MARGIN)
+        verdict[idx[stable]] = 1
+        verdict[idx[growing]] = -1
+        keep = ~(stable | growing)
+        idx, power, log_scale = idx[keep], power[keep], log_scale[keep]
+        if idx.size == 0:
+            break
+        if j < _SQUARINGS:
+            power = power @ power
+            log_scale *= 2.0
+    return verdict.reshape(matrices.shape[:-2])
+
+
+def _grid_unstable(matrices, test: str) -> np.ndarray:
+    if test == "eig":
+        return np.abs(_critical(matrices)) >= 1.0
+    verdict = _certified(matrices)
+    out = verdict == -1
+    open_ = verdict == 0
+    if np.any(open_):
+        out[open_] = np.abs(_critical(matrices[open_])) >= 1.0
+    return out
+
+
+def _check_grid(rpm, depth):
+    if np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
+        raise InvalidParameterError("spindle speeds must be finite and > 0 rpm")
+    if np.any(~np.isfinite(depth)) or np.any(depth < 0):
+        raise InvalidParameterError("axial depths must be finite and >= 0 mm")
+
+
+def _by_chunks(process, dynamics, rpm, depth, steps, func, dtype):
+    """func(monodromy matrices (s, D, N, N)) -> (s, D), over speed chunks that bound the memory."""
+    mats = _period_matrices(process, dynamics, rpm, steps)
+    n, m = mats[5].size, mats[3].size
+    per_chunk = max(1, int(_CHUNK_BYTES // (8 * (n + m) ** 2 * 3 * depth.size)))  # speeds per chunk
+    out = np.empty((rpm.size, depth.size), dtype=dtype)
+    for start in range(0, rpm.size, per_chunk):
+        sl = slice(start, start + per_chunk)
+        chunk = tuple(v[sl] for v in mats[:3]) + mats[3:]
+        out[sl] = func(_monodromy(chunk, np.broadcast_to(depth, (chunk[0].shape[0], depth.size))))
+    return out
+
+
+def unstable(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS, test: str = "bounds") -> np.ndarray:
+    """Whether the cut chatters (max |Floquet multiplier| >= 1) on the grid rpm x depth_mm.
+
+    ``test="bounds"`` decides most cases by certified bounds on the spectral radius from powers of
+    the monodromy matrix (see :func:`_certified`) and the rest by eigenvalues; ``"eig"`` uses
+    eigenvalues everywhere. Both give the same answer (tested); the bounds are about twice as fast.
+
+    Returns
+    -------
+    ndarray of bool (S, D)
+    """
+    if test not in GRID_TESTS:
+        raise InvalidParameterError(f"test must be one of {', '.join(GRID_TESTS)}, got {test!r}")
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
+    _check_grid(rpm, depth)
+    return _by_chunks(process, dynamics, rpm, depth, steps, lambda mats: _grid_unstable(mats, test), bool)
+
+
 def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS,
                     return_multiplier: bool = False):
     """Largest Floquet multiplier modulus on the grid rpm x depth_mm.
@@ -183,18 +276,8 @@ def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_ST
     """
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
-    if np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
-        raise InvalidParameterError("spindle speeds must be finite and > 0 rpm")
-    if np.any(~np.isfinite(depth)) or np.any(depth < 0):
-        raise InvalidParameterError("axial depths must be finite and >= 0 mm")
-    mats = _period_matrices(process, dynamics, rpm, steps)
-    n, m = mats[5].size, mats[3].size
-    per_chunk = max(1, int(_CHUNK_BYTES // (8 * (n + m) ** 2 * 3 * depth.size)))  # speeds per chunk
-    mu = np.empty((rpm.size, depth.size), dtype=complex)
-    for start in range(0, rpm.size, per_chunk):
-        sl = slice(start, start + per_chunk)
-        chunk = tuple(v[sl] for v in mats[:3]) + mats[3:]
-        mu[sl] = _critical(_monodromy(chunk, np.broadcast_to(depth, (chunk[0].shape[0], depth.size))))
+    _check_grid(rpm, depth)
+    mu = _by_chunks(process, dynamics, rpm, depth, steps, _critical, complex)
     radius = np.abs(mu)
     return (radius, mu) if return_multiplier else radius
 
@@ -207,7 +290,7 @@ def instability_kind(multiplier) -> np.ndarray:
 
 
 def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int = 200,
-                 steps: int = DEFAULT_STEPS, bisections: int = 12) -> dict:
+                 steps: int = DEFAULT_STEPS, bisections: int = 12, grid_test: str = "bounds") -> dict:
     """Limiting depth at each speed: the lowest unstable depth of a depth grid, refined by bisection.
 
     Parameters
@@ -224,12 +307,14 @@ def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int =
         Steps across the cut. [-]
     bisections : int
         Halvings of the bracketing grid cell (all speeds at once). [-]
+    grid_test : {"bounds", "eig"}
+        How the depth grid is classified (:func:`unstable`; the same answer, bounds faster). [-]
 
     Returns
     -------
     dict
         ``depth_limit_mm`` (S,), ``kind`` (S,) of str ('flip', 'hopf', 'fold', 'none' if stable
-        up to depth_max), ``multiplier`` (S,) complex, ``radius_map`` (S, n_depths) and ``depth_grid_mm``.
+        up to depth_max), ``multiplier`` (S,) complex, ``unstable_map`` (S, n_depths) of bool and ``depth_grid_mm``.
     """
     if not (math.isfinite(depth_max_mm) and depth_max_mm > 0):
         raise InvalidParameterError(f"depth_max_mm must be finite and > 0 mm, got {depth_max_mm!r}")
@@ -237,10 +322,9 @@ def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int =
         raise InvalidParameterError(f"n_depths must be an integer >= 1, got {n_depths!r}")
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     grid = depth_max_mm * np.arange(1, n_depths + 1) / n_depths
-    radius = spectral_radius(process, dynamics, rpm, grid, steps=steps)
-    unstable = radius >= 1.0
-    found = unstable.any(axis=1)
-    first = np.argmax(unstable, axis=1)
+    chatter = unstable(process, dynamics, rpm, grid, steps=steps, test=grid_test)
+    found = chatter.any(axis=1)
+    first = np.argmax(chatter, axis=1)
     hi = np.where(found, grid[first], depth_max_mm)
     lo = np.where(found & (first > 0), grid[np.maximum(first - 1, 0)], 0.0)
     todo = np.flatnonzero(found)
@@ -257,7 +341,7 @@ def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int =
         _, mu_hi[todo] = _pointwise(process, dynamics, rpm[todo], hi[todo], steps)
     limit = np.where(found, 0.5 * (lo + hi), np.inf)
     kind = np.where(found, instability_kind(np.where(found, mu_hi, 0)), "none")
-    return {"depth_limit_mm": limit, "kind": kind, "multiplier": mu_hi, "radius_map": radius,
+    return {"depth_limit_mm": limit, "kind": kind, "multiplier": mu_hi, "unstable_map": chatter,
             "depth_grid_mm": grid}
 
 

@@ -204,3 +204,26 @@ def test_bad_speeds_and_method_are_refused():
         stability_lobes(process(), ONE_MODE, [0.0, 1000.0])
     with pytest.raises(InvalidParameterError, match="method"):
         stability_lobes(process(), ONE_MODE, [1000.0], method="cutpro")
+
+
+@pytest.mark.parametrize("case", ["one mode", "two modes", "low immersion", "supported"])
+def test_bounds_grid_test_gives_the_eigenvalue_envelope_exactly(case):
+    """The certified bounds (powers of the monodromy matrix) classify the depth grid as eigenvalues do."""
+    from stability.sdm import sdm_envelope, unstable
+
+    one = WallDynamics.from_modes([800.0], [0.02], [3000.0])
+    p = CuttingProcess(flutes=2, ktc_N_per_mm2=1168, krc_N_per_mm2=632,
+                       radial_immersion=0.05 if case == "low immersion" else 0.5)
+    dyn = {"one mode": one, "low immersion": one, "supported": one.with_support(2000.0, 0.05),
+           "two modes": WallDynamics.from_modes([800.0, 1500.0], [0.02, 0.03], [3000.0, 8000.0])}[case]
+    rpm = np.linspace(5000, 30000, 60)
+    top = 20.0 if case != "supported" else 60.0
+    fast = sdm_envelope(p, dyn, rpm, top, n_depths=60, steps=12)
+    slow = sdm_envelope(p, dyn, rpm, top, n_depths=60, steps=12, grid_test="eig")
+    assert np.array_equal(fast["unstable_map"], slow["unstable_map"])
+    assert np.array_equal(fast["depth_limit_mm"], slow["depth_limit_mm"])
+    assert np.array_equal(fast["kind"], slow["kind"])
+    assert fast["unstable_map"].any() and not fast["unstable_map"].all()  # both verdicts occur
+    grid = np.linspace(0.1, top, 60)
+    assert np.array_equal(unstable(p, dyn, rpm, grid, steps=12),
+                          spectral_radius(p, dyn, rpm, grid, steps=12) >= 1.0)
