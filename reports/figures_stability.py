@@ -114,7 +114,7 @@ def lobes_map_figure(x_mm, rpm, depth_limit_mm, kind, *, title: str = "", depth_
     flip = (kind == "flip") & finite
     if np.any(flip):
         rr, xx = np.meshgrid(r, x)
-        ax.plot(rr[flip], xx[flip], ".", ms=2, color="w", label="flip (period doubling)")
+        ax.plot(rr[flip], xx[flip], ".", ms=3, color="r", label="flip (period doubling)")
         ax.legend(loc="upper right")
     ax.set_xlabel("spindle speed [rpm]")
     ax.set_ylabel("cutting point Xw [mm]")

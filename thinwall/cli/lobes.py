@@ -627,7 +627,7 @@ def part_inputs(args) -> LobesInputs:
     got.plausible_depth_mm, got.plausible_reason = float(part.wall_spec.height_mm), "the wall height"
     got.warnings += [f"{part.label}: {w}" for w in part.warnings]
     if part.synthetic:
-        got.warnings.append(f"{part.label}: the part's measurements are SYNTHETIC")
+        got.warnings.append(f"{args.part}: the part's measurements are SYNTHETIC (made from the models plus noise)")
     return got
 
 
@@ -711,7 +711,7 @@ def run_map(args) -> int:
         warnings.append(f"{int(deep.sum())} (position, speed) cell(s) have limits above the wall height "
                         f"({part.wall_spec.height_mm:g} mm): no depth that can be cut chatters there")
     if part.synthetic:
-        warnings.append(f"{part.label}: the part's measurements are SYNTHETIC")
+        warnings.append(f"{args.part}: the part's measurements are SYNTHETIC (made from the models plus noise)")
     records = [{"x_mm": float(x), "y_mm": y, "rpm": float(r),
                 "depth_limit_mm": float(depth[i, j]) if np.isfinite(depth[i, j]) else None, "kind": str(kind[i, j])}
                for i, x in enumerate(xs) for j, r in enumerate(rpm)]
