@@ -160,3 +160,19 @@ def test_plain_lobes_on_a_local_dask_cluster_equal_the_serial_lobes(capsys):
     serial = lobes_json(capsys, *argv)
     parallel = lobes_json(capsys, *argv, "--workers", "1", "--speeds-per-chunk", "4")
     assert parallel["results"] == serial["results"]
+
+
+def test_scheduler_address_runs_on_an_existing_cluster(capsys):
+    distributed = pytest.importorskip("distributed")
+    serial = lobes_json(capsys, *map_argv())
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        remote = lobes_json(capsys, *map_argv("--scheduler", cluster.scheduler_address))
+    assert remote["results"] == serial["results"]
+    assert remote["inputs"]["dask"]["scheduler"] == cluster.scheduler_address
+
+
+def test_unreachable_scheduler_is_one_clear_line(capsys):
+    pytest.importorskip("distributed")
+    code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", RPM, *SMALL, "--scheduler", "tcp://127.0.0.1:9")
+    assert code != 0 and "--scheduler tcp://127.0.0.1:9: cannot connect" in err
