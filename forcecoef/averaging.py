@@ -21,34 +21,47 @@ All averages are exact integrals of the piecewise-linear interpolant of the
 samples over the window (not sums of samples), so they do not depend on where
 the samples fall, only on the signal.
 
-Detection, in terms of the one-revolution moving mean ``M(t)`` of the three
-channels (which removes the tooth-passing oscillation and runout):
+Air cutting (:func:`estimate_baseline`), in terms of the one-revolution
+moving mean ``M(t)`` of the three channels (which removes the tooth-passing
+oscillation and runout): the stretch from the first sample over which ``M``
+stays within ``max(5 sigma_air, 0.2 % of max |M|)`` of its first value
+(``sigma_air``: noise of a one-revolution mean from the sample-to-sample
+scatter of the first revolution; a tight band because the exit fades out
+slowly, as the last thin-chip arcs leave the workpiece), and whose level is
+below 10 % of ``max |M|``; it ends one and a half revolutions before ``M``
+leaves that band (half a revolution is the moving window, one a margin);
+likewise at the end.
 
-* noise level ``sigma``: robust spread (90th percentile) of the second differences of
-  successive one-revolution means -- a straight ramp or drift has none --
-  taken where ``|M - baseline|`` is within ``max(5 %, 5 sigma_0)`` of its
-  plateau ``P`` (not on the entry/exit ramps, whose curvature is not noise;
-  ``sigma_0`` is the same measure over the cut, where ``|M| > P / 2``);
-* air cutting at the start: the stretch from the first sample over which
-  ``M`` stays within ``max(5 sigma_air, 0.2 % of max |M|)`` of its first
-  value (``sigma_air``: noise of a one-revolution mean from the sample-to-
-  sample scatter of the first revolution; a tight band because the exit
-  fades out slowly, as the last thin-chip arcs leave the workpiece), and
-  whose level is below 10 % of ``max |M|``; it ends one and a half
-  revolutions before ``M`` leaves that band (half a revolution is the moving
-  window, one a margin); likewise at the end;
-* plateau: ``P`` = 99th percentile of ``|M - baseline|``; steady where
-  ``|M - baseline| >= P - max(5 sigma, 0.2 % P)``; the longest such run
-  (gaps under one revolution bridged), trimmed by ``margin_revolutions``
-  (default 2) on each side, and centred whole revolutions inside it.
+Steady window (:func:`detect_steady_window`), from the **per-revolution
+means** (consecutive whole revolutions from the first sample, baseline
+removed) and their magnitude ``L_k``, so that it does not depend on the
+sensor noise (issue 11: with the old sample-noise threshold, 3 N of noise grew
+a window from 41 to 65 revolutions, into the entry and exit):
 
-Limitation: a noise-free simulated force with steps (a straight flute entering
-the cut with its edge force), sampled just off a whole number of samples per
-revolution, gives one-revolution means that drift slowly by up to
-``J dt / (2 T)`` (step J, sample interval dt, revolution T) as the samples slide
-past the step; the noise estimate cannot see a slow drift, and when it exceeds
-0.2 % of the plateau no window is found. Measured signals are band-limited and
-noisy, so this only concerns synthetic ones: give them start_s/end_s.
+* the cut: the longest run with ``L_k >= 50 %`` of the 90th percentile;
+* between-revolution scatter ``s``: robust (MAD) spread of the second
+  differences of ``L_k`` over the central half of the cut (a ramp has none);
+* the levels are smoothed by a centred moving median of ``w`` revolutions,
+  ``w`` the smallest odd width that brings its scatter (``1.25 s / sqrt(w)``)
+  to a quarter of the tolerance (at most a quarter of the cut). A median keeps
+  a monotone ramp and a step where they are, so this does not move the edges;
+* steady: the longest run whose smoothed level lies within the tolerance of
+  the plateau (the median level of the run; from the median of the central
+  revolutions, iterated to a fixed point). The tolerance is
+  :data:`STEADY_RELATIVE_TOLERANCE` (0.5 %) of the plateau -- a fixed fraction,
+  not a multiple of the noise -- or :data:`WANDER_FACTOR` robust standard
+  deviations of the smoothed levels about the plateau inside the run if that
+  is larger (a real cut wanders slowly; the shared DynoWare exports by up to
+  0.6 % over tens of revolutions);
+* trimmed by ``margin_revolutions`` (default 2) on each side, and centred
+  whole revolutions inside it.
+
+Measured (tests/forcecoef/test_averaging.py): slots at 0.03 mm/tooth, 1300 and
+4300 rpm, 40 steady revolutions: the window at 3 N noise has the same number
+of revolutions as without noise, +-1, and lies within 3 revolutions of it; the
+0.5 % band lets in the last few revolutions of the entry (0.1-0.5 % below the
+plateau), which move a noise-free 20-revolution average by < 0.05 % (Fx, Fy)
+and < 0.12 % (the small axial Fz).
 """
 
 from __future__ import annotations
@@ -75,7 +88,9 @@ __all__ = [
     "average_trial",
     "NOISE_FACTOR",
     "STEADY_RELATIVE_TOLERANCE",
-    "PLATEAU_SEARCH_FRACTION",
+    "MEDIAN_NOISE_FACTOR",
+    "WANDER_FACTOR",
+    "CUT_LEVEL_FRACTION",
     "AIR_BAND_FRACTION",
     "AIR_LEVEL_FRACTION",
     "MIN_SAMPLES_PER_TOOTH",
@@ -86,15 +101,24 @@ __all__ = [
 
 #: Tolerances in units of the noise of one-revolution means.
 NOISE_FACTOR = 5.0
-#: Smallest tolerance of the plateau test, relative to the plateau level.
-STEADY_RELATIVE_TOLERANCE = 0.002
+#: Tolerance of the plateau test, relative to the plateau level: a revolution whose
+#: (median-smoothed) mean level is within it of the plateau is steady. Fixed, not
+#: scaled with the noise, so the window does not grow with it; the tail of a slot's
+#: entry inside 0.5 % moves a 20-revolution average by about 0.03 %.
+STEADY_RELATIVE_TOLERANCE = 0.005
+#: ...or this many robust standard deviations of the smoothed levels about the plateau
+#: inside the run, if larger: a real cut's per-revolution means wander slowly (by up to
+#: 0.6 % over tens of revolutions in the shared DynoWare set), a simulated one's do not.
+WANDER_FACTOR = 3.0
+#: The moving median must bring the noise to 1/MEDIAN_NOISE_FACTOR of the tolerance.
+MEDIAN_NOISE_FACTOR = 4.0
+#: A revolution is in the cut (not air) above this fraction of the 90th-percentile level.
+CUT_LEVEL_FRACTION = 0.5
 #: Smallest band of the air-cutting test, relative to the largest one-revolution mean.
 AIR_BAND_FRACTION = 0.002
 #: A flat stretch at an end is air cutting only if its level is below this
 #: fraction of the largest one-revolution mean (else it is steady cutting).
 AIR_LEVEL_FRACTION = 0.10
-#: First, generous pass of the plateau search (relative to the plateau level).
-PLATEAU_SEARCH_FRACTION = 0.05
 #: Fewest samples per tooth period accepted: below two the tooth-passing frequency
 #: lies above the Nyquist frequency and aliases to a slow oscillation, which a whole
 #: number of revolutions no longer cancels (the averages then depend on where the
@@ -289,25 +313,6 @@ def _moving_mean(recording: Recording, period: float):
     return grid, (upper - lower) / period
 
 
-def _noise(moving_mean: np.ndarray) -> float:
-    """Noise of one-revolution means from the MAD of their second differences. [N]
-
-    ``moving_mean`` is the one-revolution moving mean on the grid; second
-    differences are taken one revolution apart from every grid point (so a
-    short recording still gives many, if correlated, values).
-    """
-    lag = _GRID_PER_REV
-    if moving_mean.shape[0] < 2 * lag + 5:
-        return 0.0
-    d2 = moving_mean[2 * lag:] - 2 * moving_mean[lag:-lag] + moving_mean[:-2 * lag]
-    # 90th percentile of |d2| (1.645 sigma for Gaussian noise; var(d2) = 6 var(mean)):
-    # robust to the few ramp points, but it sees sparse jitter (e.g. the sampling
-    # of a short single-flute cut) that a median would miss
-    spread = np.quantile(np.abs(d2 - np.median(d2, axis=0)), 0.9, axis=0)
-    sigma = spread / 1.645 / np.sqrt(6.0)
-    return float(np.sqrt(np.sum(sigma**2)))
-
-
 def _check_length(recording: Recording, rpm: float, revolutions: float, what: str) -> float:
     period = revolution_period_s(rpm)
     if recording.duration_s < revolutions * period * (1 - 1e-9):
@@ -372,6 +377,12 @@ def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline
                          margin_revolutions: float = 2.0) -> SteadyWindow:
     """Steady-cut window of whole revolutions, excluding entry and exit transients.
 
+    From the per-revolution means (module docstring, "Detection"): the level
+    of each revolution is compared with the plateau after a moving median
+    whose width grows with the between-revolution scatter, so the tolerance
+    (:data:`STEADY_RELATIVE_TOLERANCE` of the plateau) and hence the window do
+    not depend on the noise.
+
     Parameters
     ----------
     recording : Recording
@@ -395,25 +406,12 @@ def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline
                            "what automatic steady-window detection needs")
     if baseline is None:
         baseline = estimate_baseline(recording, rpm=rpm)
-    grid, mean = _moving_mean(recording, period)
-    corrected = mean - baseline.value(grid)
-    level = np.linalg.norm(corrected, axis=1)
-    plateau = float(np.quantile(level, 0.99))
-    # the noise is measured where the force is near its plateau, not on the
-    # entry/exit ramps (whose curvature is no noise): first over the cut (above
-    # half the plateau), then within max(5 %, 5 sigma) of the plateau
-    start, stop = _longest_run(level >= 0.5 * plateau, bridge=_GRID_PER_REV)
-    sigma = _noise(corrected[start:stop + 1])
-    band = max(PLATEAU_SEARCH_FRACTION * plateau, NOISE_FACTOR * sigma)
-    start, stop = _longest_run(level >= plateau - band, bridge=_GRID_PER_REV)
-    sigma = _noise(corrected[start:stop + 1])
-    tolerance = max(NOISE_FACTOR * sigma, STEADY_RELATIVE_TOLERANCE * plateau)
-    start, stop = _longest_run(level >= plateau - tolerance, bridge=_GRID_PER_REV)
-    # grid points are centres of one-revolution windows: the steady data span
-    # [g_start - T/2, g_stop + T/2]; trim the margin from both sides
-    lo = grid[start] - 0.5 * period + margin_revolutions * period
-    hi = grid[stop] + 0.5 * period - margin_revolutions * period
-    revolutions = int(np.floor((hi - lo) / period + 1e-9))
+    bounds, means = _revolution_tiles(recording, period)
+    level = np.linalg.norm(means - baseline.value(0.5 * (bounds[:-1] + bounds[1:])), axis=1)
+    start, stop = _steady_run(level)
+    lo = bounds[start] + margin_revolutions * period
+    hi = bounds[stop + 1] - margin_revolutions * period
+    revolutions = int(np.floor((hi - lo) / period + 1e-9)) if stop >= start else 0
     if revolutions < 1:
         raise InputFileError(
             f"{recording.source}: no steady cut of one whole revolution ({period:.6g} s at "
@@ -423,6 +421,83 @@ def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline
     half = 0.5 * revolutions * period
     return SteadyWindow(start_s=float(centre - half), end_s=float(centre + half),
                         revolutions=revolutions, period_s=period, method="auto")
+
+
+def _steady_run(level: np.ndarray) -> tuple[int, int]:
+    """First and last revolution of the steady cut in per-revolution levels (module docstring)."""
+    if level.size == 0:
+        return 0, -1
+    cut = _longest_run(level >= CUT_LEVEL_FRACTION * np.quantile(level, 0.9), bridge=1)
+    inside = level[cut[0]:cut[1] + 1]
+    if inside.size < 3:
+        return 0, -1
+    quarter = inside.size // 4
+    scatter = _between_revolution_scatter(inside[quarter:inside.size - quarter])
+    reference = float(np.median(inside[quarter:inside.size - quarter]))
+    wander = 0.0
+    for _ in range(4):                       # plateau <-> run <-> wander, to a fixed point
+        fixed = STEADY_RELATIVE_TOLERANCE * abs(reference)
+        width = _median_width(scatter, fixed, inside.size)
+        smooth = _moving_median(level, width)
+        tolerance = max(fixed, WANDER_FACTOR * wander,
+                        MEDIAN_NOISE_FACTOR * 1.2533 * scatter / np.sqrt(width))
+        start, stop = _longest_run(np.abs(smooth - reference) <= tolerance, bridge=1)
+        if stop < start:
+            return start, stop
+        reference = float(np.median(level[start:stop + 1]))
+        # a real cut wanders slowly about its plateau (the smoothed levels of the run
+        # spread), a simulated one at any noise does not once the median has smoothed it
+        wander = 1.4826 * float(np.median(np.abs(smooth[start:stop + 1] - reference)))
+    return start, stop
+
+
+def _median_width(scatter: float, tolerance: float, available: int) -> int:
+    """Odd moving-median width that brings its noise under the tolerance (capped). [rev]
+
+    The median of ``w`` independent values scatters by about ``1.2533 s / sqrt(w)``;
+    the width is capped at a quarter of the cut, beyond which the tolerance grows.
+    """
+    if tolerance <= 0 or scatter <= 0:
+        return 1
+    needed = (MEDIAN_NOISE_FACTOR * 1.2533 * scatter / tolerance) ** 2
+    width = int(np.ceil(needed))
+    width = min(width, max(1, available // 4))
+    return width + 1 - width % 2
+
+
+def _revolution_tiles(recording: Recording, period: float):
+    """Bounds and means of consecutive whole revolutions from the first sample. [s], [N]"""
+    t0 = float(recording.time_s[0])
+    count = int(np.floor((recording.time_s[-1] - t0) / period + 1e-9))
+    bounds = t0 + period * np.arange(count + 1)
+    return bounds, interval_means(recording.time_s, recording.forces_N, bounds[:-1], bounds[1:])
+
+
+def _moving_median(values: np.ndarray, width: int) -> np.ndarray:
+    """Centred moving median over ``width`` (odd) values, shrinking at the ends.
+
+    A median keeps a monotone ramp and a step exactly where they are (the
+    median of a monotone stretch is its centre value), so smoothing the noise
+    does not move the edges of the steady cut.
+    """
+    if width <= 1:
+        return values.copy()
+    half = width // 2
+    padded = np.pad(values, half, mode="constant", constant_values=np.nan)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, width)
+    return np.nanmedian(windows, axis=1)
+
+
+def _between_revolution_scatter(level: np.ndarray) -> float:
+    """Robust standard deviation of one revolution's mean level, from second differences. [N]
+
+    Second differences remove a slow ramp or drift; ``var(d2) = 6 var`` for
+    independent revolutions; the MAD makes a few outliers harmless.
+    """
+    if level.size < 5:
+        return 0.0
+    d2 = level[2:] - 2.0 * level[1:-1] + level[:-2]
+    return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0))
 
 
 def _longest_run(mask: np.ndarray, *, bridge: int) -> tuple[int, int]:

@@ -121,11 +121,46 @@ def test_detected_window_excludes_entry_and_exit(feed, rpm):
     assert window.method == "auto" and window.revolutions >= 16
     assert window.end_s - window.start_s == pytest.approx(window.revolutions * period)
     entry = 6.0 / cut.feed_speed_mm_per_s(TOOL)          # tool radius of feed travel
-    assert window.start_s > 7.0 + 0.2 + entry - 3 * period   # at most a few near-full revolutions
+    # at most a few near-full revolutions: the 0.5 % band (STEADY_RELATIVE_TOLERANCE) admits
+    # the last ~4 revolutions of the entry, 0.1-0.5 % below the plateau; the mean check below
+    # bounds what they do to the average
+    assert window.start_s > 7.0 + 0.2 + entry - 4 * period
     assert window.end_s < 7.0 + 0.2 + entry + 20 * period + 1e-9
     mean, _ = revolution_average(recording, window, estimate_baseline(recording, rpm=rpm))
-    # noise-free: the only error is the tail of the entry ramp the band lets in, < 0.05 %
-    np.testing.assert_allclose(mean, -average_forces(TOOL, cut, TABLE_3_3_1300), rtol=5e-4)
+    # noise-free: the only error is the tail of the entry ramp the 0.5 % band lets in: < 0.05 %
+    # of Fx, Fy; < 0.12 % of the small axial Fz (0.10 % at 0.05 mm/tooth; the old 0.2 % band,
+    # which grew with the noise, gave < 0.05 %)
+    exact = -average_forces(TOOL, cut, TABLE_3_3_1300)
+    np.testing.assert_allclose(mean[:2], exact[:2], rtol=5e-4)
+    np.testing.assert_allclose(mean[2], exact[2], rtol=1.2e-3)
+
+
+@pytest.mark.parametrize("rpm, seed", [(1300.0, 1), (1300.0, 2), (4300.0, 1), (4300.0, 2)])
+def test_window_does_not_move_with_3_N_of_noise(rpm, seed):
+    # issue 11: 3 N RMS noise at f = 0.03 mm/tooth grew the old sample-threshold window
+    # from 41 to 65 revolutions; the per-revolution detector's tolerance is a fixed
+    # fraction of the plateau and its moving median is widened against the noise, so the
+    # window stays within one revolution of the noise-free one
+    cut = slot(0.03, rpm)
+    k = CuttingCoefficients(ktc=700, krc=200, kac=100, kte=20, kre=25, kae=3)
+
+    def window(noise):
+        recording = simulate_recording(TOOL, cut, k, sample_rate_Hz=5000.0,
+                                       steady_revolutions=40, air_s=0.2, noise_N=noise,
+                                       rng=np.random.default_rng(seed), offset_N=(1.0, -2.0, 0.5),
+                                       drift_N_per_s=(0.3, 0.2, -0.1))
+        return detect_steady_window(recording, rpm=rpm)
+
+    clean, noisy = window(0.0), window(3.0)
+    assert abs(noisy.revolutions - clean.revolutions) <= 1
+    # its position moves by up to 3 revolutions at 4300 rpm (70 samples per revolution):
+    # the entry's tail is shallow (0.1 % of the force per revolution where it crosses the
+    # band), so the median's residual noise moves the crossing by a few revolutions
+    assert abs(noisy.start_s - clean.start_s) <= 3.01 * clean.period_s
+    assert abs(noisy.end_s - clean.end_s) <= 3.01 * clean.period_s
+    # and the noise-free one holds the 40 steady revolutions and at most ~4 of the entry
+    # tail (trimmed by the 2-revolution margins): 36 <= revolutions <= 44
+    assert 36 <= clean.revolutions <= 44
 
 
 @pytest.mark.skipif(not REAL.is_dir(), reason="shared real DynoWare exports absent")

@@ -152,8 +152,10 @@ def test_runout_is_what_moves_the_small_kae_of_the_example():
     with_runout = noise_free_example(0.003)
     for rpm in truth:
         error = plain[rpm] / truth[rpm] - 1
-        # detection, transients and sampling alone: every coefficient within 0.6 %
-        np.testing.assert_array_less(np.abs(error), 0.006, err_msg=f"{rpm} rpm without runout")
+        # detection, transients and sampling alone: every coefficient within 0.7 % (the
+        # per-revolution detector's 0.5 % band lets in the entry's tail: the small Kae of
+        # 1300 rpm, 1.06 N/mm, moves by 0.63 %, all others by < 0.1 %)
+        np.testing.assert_array_less(np.abs(error), 0.007, err_msg=f"{rpm} rpm without runout")
     for rpm in (3300, 4300):
         # 3 um of runout alone: Kae (-0.11 N/mm) moves by about +0.01 N/mm, i.e. ~9 %
         shift = with_runout[rpm][5] - truth[rpm][5]
