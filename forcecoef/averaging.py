@@ -46,8 +46,10 @@ a window from 41 to 65 revolutions, into the entry and exit):
   to a quarter of the tolerance (at most a quarter of the cut). A median keeps
   a monotone ramp and a step where they are, so this does not move the edges;
 * steady: the longest run whose smoothed level lies within the tolerance of
-  the plateau (the median level of the run; from the median of the central
-  revolutions, iterated to a fixed point). The tolerance is
+  the plateau (the median level of the run, iterated to a fixed point from two
+  first guesses -- the median of the central revolutions, and the 90th
+  percentile of the smoothed cut, for cuts whose ramps hold most of the
+  revolutions -- the longer run is kept). The tolerance is
   :data:`STEADY_RELATIVE_TOLERANCE` (0.5 %) of the plateau -- a fixed fraction,
   not a multiple of the noise -- or :data:`WANDER_FACTOR` robust standard
   deviations of the smoothed levels about the plateau inside the run if that
@@ -433,12 +435,24 @@ def _steady_run(level: np.ndarray) -> tuple[int, int]:
         return 0, -1
     quarter = inside.size // 4
     scatter = _between_revolution_scatter(inside[quarter:inside.size - quarter])
-    reference = float(np.median(inside[quarter:inside.size - quarter]))
+    fixed = STEADY_RELATIVE_TOLERANCE * float(np.median(inside))
+    width = _median_width(scatter, fixed, inside.size)
+    smooth = _moving_median(level, width)
+    # two first guesses of the plateau: the median of the central revolutions, and high
+    # in the smoothed cut (the entry and exit ramps may hold most of its revolutions, so
+    # that median may lie on a ramp); the longer steady run they lead to is taken
+    guesses = (float(np.median(inside[quarter:inside.size - quarter])),
+               float(np.quantile(smooth[cut[0]:cut[1] + 1], 0.9)))
+    runs = [_plateau_run(level, smooth, guess, scatter, width) for guess in guesses]
+    return max(runs, key=lambda run: run[1] - run[0])
+
+
+def _plateau_run(level, smooth, reference, scatter, width):
+    """Longest run within the tolerance of the plateau, iterated from a first guess of it."""
     wander = 0.0
-    for _ in range(4):                       # plateau <-> run <-> wander, to a fixed point
+    start, stop = 0, -1
+    for _ in range(6):                       # plateau <-> run <-> wander, to a fixed point
         fixed = STEADY_RELATIVE_TOLERANCE * abs(reference)
-        width = _median_width(scatter, fixed, inside.size)
-        smooth = _moving_median(level, width)
         tolerance = max(fixed, WANDER_FACTOR * wander,
                         MEDIAN_NOISE_FACTOR * 1.2533 * scatter / np.sqrt(width))
         start, stop = _longest_run(np.abs(smooth - reference) <= tolerance, bridge=1)

@@ -16,11 +16,15 @@ A group whose trials differ in axial depth or radial immersion is fitted
 jointly instead (:func:`fit_joint`): all trials' equations at once, with
 shared coefficients.
 
-Uncertainty: the three axes share one design, so the slope and intercept
-vectors have covariance ``V[1,1] S``, ``V[0,0] S`` (cross ``V[0,1] S``), with
-``V = (X'X)^-1`` and ``S`` the 3x3 residual covariance (``n - 2`` degrees of
-freedom). It is carried through ``A^-1`` and ``B^-1``; 95 % intervals use
-Student's t with ``n - 2`` degrees of freedom.
+Uncertainty: each trial's mean force carries the variance of a mean of its
+revolutions (``cov(revolution means) / revolutions``, the variation between
+revolutions) plus a between-trial part common to all (the scatter about the
+line that the revolutions do not explain, estimated from the residuals by
+moments). The three axes share one design, so the OLS slope and intercept
+vectors have the sandwich covariance of these (:func:`_line_covariance`; with
+equal trial variances it is the usual ``V S``, ``V = (X'X)^-1``, ``S`` the 3x3
+residual covariance). It is carried through ``A^-1`` and ``B^-1``; 95 %
+intervals use Student's t with ``n - 2`` degrees of freedom.
 
 Linearity check (the premise of the method), per axis; each failure is a
 warning in :attr:`FitDiagnostics.warnings` (and so in the CLI text, JSON and
@@ -242,7 +246,8 @@ def fit_group(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
     ke = B_inv @ intercept
     coefficients = CuttingCoefficients(ktc=kc[0], krc=kc[1], kac=kc[2], kte=ke[0], kre=ke[1],
                                        kae=ke[2])
-    covariance, ci95 = _uncertainty(X, residuals, dof, A_inv, B_inv, np.concatenate([kc, ke]))
+    covariance, ci95 = _uncertainty(X, residuals, dof, A_inv, B_inv, np.concatenate([kc, ke]),
+                                    _trial_covariances(items))
     r2 = _r2(forces, residuals)
     curvature_p, curvature_fraction = _curvature(feeds, forces, distinct.size)
     warnings = _warnings(group, r2, curvature_p, curvature_fraction, distinct.size, items)
@@ -350,18 +355,56 @@ def _student_t_sf(t, dof):
     return stdtr(dof, -np.asarray(t, dtype=float))
 
 
-def _uncertainty(X, residuals, dof, A_inv, B_inv, values):
+def _trial_covariances(items) -> np.ndarray:
+    """Covariance of each trial's mean force from its between-revolution scatter. [N^2]
+
+    ``cov(revolution means) / revolutions`` (shape (n, 3, 3)); zero for a trial of
+    one revolution (no scatter to measure).
+    """
+    out = np.zeros((len(items), 3, 3))
+    for k, a in enumerate(items):
+        means = a.revolution_means_N
+        if means.shape[0] >= 2:
+            out[k] = np.cov(means, rowvar=False, ddof=1) / means.shape[0]
+    return out
+
+
+def _line_covariance(X, residuals, dof, trial_cov):
+    """Covariance of [intercept, slope] of all axes, shape (2, 2, 3, 3). [N^2, N^2/mm, N^2/mm^2]
+
+    Each trial's mean carries its measured between-revolution variance ``Sigma_i``
+    plus a common between-trial (lack-of-fit) part ``Tau`` estimated from the
+    residuals by moments: ``E[R'R] = sum_i (1 - h_ii) (Sigma_i + Tau)``, clipped
+    to be positive semi-definite. The OLS line's covariance is then the sandwich
+    ``sum_i a_i a_i' (Sigma_i + Tau)``, ``a_i = (X'X)^-1 x_i``. With equal ``Sigma_i``
+    this is the usual ``(X'X)^-1 S``; where the residuals of a few trials are by
+    chance smaller than the scatter within each trial implies, the measured
+    scatter keeps the interval from shrinking below it.
+    """
+    V = np.linalg.inv(X.T @ X)
+    a = X @ V                                             # (n, 2): row i is a_i
+    leverage = np.sum(X * a, axis=1)
+    rss = residuals.T @ residuals
+    tau = (rss - np.einsum("i,ijk->jk", 1.0 - leverage, trial_cov)) / dof
+    w, vec = np.linalg.eigh(0.5 * (tau + tau.T))
+    tau = (vec * np.clip(w, 0.0, None)) @ vec.T
+    total = trial_cov + tau
+    return np.einsum("ip,iq,ijk->pqjk", a, a, total)
+
+
+def _uncertainty(X, residuals, dof, A_inv, B_inv, values, trial_cov=None):
     nan6 = np.full((6, 6), np.nan)
     if dof < 1:
         ci = {name: (np.nan, np.nan) for name in COEFFICIENT_NAMES}
         return nan6, ci
-    S = residuals.T @ residuals / dof                    # 3x3 residual covariance
-    V = np.linalg.inv(X.T @ X)                           # [intercept, slope]
+    if trial_cov is None:
+        trial_cov = np.zeros((X.shape[0], 3, 3))
+    C = _line_covariance(X, residuals, dof, trial_cov)    # [intercept, slope] x axes
     T = np.zeros((6, 6))
-    blocks = {(0, 0): V[1, 1], (1, 1): V[0, 0], (0, 1): V[1, 0], (1, 0): V[0, 1]}
-    maps = (A_inv, B_inv)
-    for (i, j), v in blocks.items():
-        T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ (v * S) @ maps[j].T
+    maps = (A_inv, B_inv)                                 # Kc from the slope, Ke from the intercept
+    for i, p in ((0, 1), (1, 0)):
+        for j, q in ((0, 1), (1, 0)):
+            T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ C[p, q] @ maps[j].T
     t = _student_t_quantile(0.975, dof)
     half = t * np.sqrt(np.clip(np.diag(T), 0.0, None))
     ci = {name: (float(v - h), float(v + h)) for name, v, h in zip(COEFFICIENT_NAMES, values, half)}
