@@ -208,6 +208,9 @@ class Baseline:
         Reference time. [s]
     segments_s : tuple of (float, float)
         Air-cutting stretches used. [s]
+    segment_variance_N2 : ndarray, shape (len(segments_s), 3)
+        Variance of each stretch's mean level from its sample noise (white noise:
+        sample variance / samples); zero rows when not measured. [N^2]
     """
 
     kind: str = "none"
@@ -215,17 +218,49 @@ class Baseline:
     slope_N_per_s: np.ndarray = field(default_factory=lambda: np.zeros(3))
     reference_s: float = 0.0
     segments_s: tuple[tuple[float, float], ...] = ()
+    segment_variance_N2: np.ndarray | None = None
 
     def __post_init__(self):
         for name in ("level_N", "slope_N_per_s"):
             value = np.array(getattr(self, name), dtype=float).reshape(3)
             value.flags.writeable = False
             object.__setattr__(self, name, value)
+        variance = (np.zeros((len(self.segments_s), 3)) if self.segment_variance_N2 is None
+                    else np.array(self.segment_variance_N2, dtype=float).reshape(-1, 3))
+        variance.flags.writeable = False
+        object.__setattr__(self, "segment_variance_N2", variance)
 
     def value(self, time_s) -> np.ndarray:
         """Baseline at ``time_s`` (shape (..., 3)). [N]"""
         t = np.asarray(time_s, dtype=float)[..., None]
         return self.level_N + self.slope_N_per_s * (t - self.reference_s)
+
+    def variance(self, time_s: float) -> np.ndarray:
+        """Variance of the baseline at ``time_s`` from the noise of its air stretches. [N^2]
+
+        One stretch: its level's variance; two: the straight line through their
+        mean levels, ``(1 - u)^2 v0 + u^2 v1`` with ``u`` the position between
+        their centres. (Drift that a single stretch cannot see is not included.)
+        """
+        v = self.segment_variance_N2
+        if v.shape[0] == 0:
+            return np.zeros(3)
+        if v.shape[0] == 1:
+            return v[0].copy()
+        c0, c1 = (0.5 * (a + b) for a, b in self.segments_s[:2])
+        u = (float(time_s) - c0) / (c1 - c0)
+        return (1.0 - u) ** 2 * v[0] + u**2 * v[1]
+
+
+def _segment_variance(recording: Recording, start_s: float, end_s: float) -> np.ndarray:
+    """Variance of the mean of the samples in [start, end], white noise assumed. [N^2]"""
+    inside = (recording.time_s >= start_s) & (recording.time_s <= end_s)
+    samples = recording.forces_N[inside]
+    if samples.shape[0] < 3:
+        return np.zeros(3)
+    step = np.diff(samples, axis=0)
+    sigma = 1.4826 * np.median(np.abs(step - np.median(step, axis=0)), axis=0) / np.sqrt(2.0)
+    return sigma**2 / samples.shape[0]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -274,6 +309,9 @@ class TrialAverage:
         Mean of each revolution, on the tool. [N]
     warnings : tuple of str
         Data-quality warnings of this recording (e.g. a low sampling rate).
+    baseline_variance_N2 : ndarray, shape (3,)
+        Variance that removing the baseline adds to ``mean_force_N`` (tool frame;
+        :meth:`Baseline.variance` at the window's centre). [N^2]
     """
 
     file: str
@@ -286,9 +324,10 @@ class TrialAverage:
     mean_force_N: np.ndarray
     revolution_means_N: np.ndarray
     warnings: tuple[str, ...] = ()
+    baseline_variance_N2: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
     def __post_init__(self):
-        for name in ("mean_force_N", "revolution_means_N"):
+        for name in ("mean_force_N", "revolution_means_N", "baseline_variance_N2"):
             value = np.array(getattr(self, name), dtype=float)
             value.flags.writeable = False
             object.__setattr__(self, name, value)
@@ -372,7 +411,8 @@ def estimate_baseline(recording: Recording, *, rpm: float) -> Baseline:
         slope = np.zeros(3)
         kind = "air before" if segments[0] is not None else "air after"
     return Baseline(kind=kind, level_N=levels[0], slope_N_per_s=slope, reference_s=centres[0],
-                    segments_s=tuple((float(a), float(b)) for a, b in found))
+                    segments_s=tuple((float(a), float(b)) for a, b in found),
+                    segment_variance_N2=[_segment_variance(recording, a, b) for a, b in found])
 
 
 def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline | None = None,
@@ -623,7 +663,8 @@ def air_window_baseline(recording: Recording, *, start_s: float, end_s: float) -
     start, end = max(start_s, t0), min(end_s, t1)
     level = interval_means(recording.time_s, recording.forces_N, [start], [end])[0]
     return Baseline(kind="given air window", level_N=level, reference_s=0.5 * (start + end),
-                    segments_s=((float(start), float(end)),))
+                    segments_s=((float(start), float(end)),),
+                    segment_variance_N2=[_segment_variance(recording, start, end)])
 
 
 def _baseline(trial, recording: Recording) -> Baseline:
@@ -664,4 +705,5 @@ def average_trial(trial, recording: Recording) -> TrialAverage:
     return TrialAverage(file=str(trial.file), group=trial.group, tool=trial.tool, cut=trial.cut,
                         dyno_axes=str(trial.dyno_axes), window=window, baseline=baseline,
                         mean_force_N=per_rev_tool.mean(axis=0), revolution_means_N=per_rev_tool,
-                        warnings=warnings)
+                        warnings=warnings, baseline_variance_N2=np.abs(trial.dyno_axes.to_tool(
+                            baseline.variance(0.5 * (window.start_s + window.end_s)))))

@@ -24,7 +24,7 @@ moments). The three axes share one design, so the OLS slope and intercept
 vectors have the sandwich covariance of these (:func:`_line_covariance`; with
 equal trial variances it is the usual ``V S``, ``V = (X'X)^-1``, ``S`` the 3x3
 residual covariance). It is carried through ``A^-1`` and ``B^-1``; 95 %
-intervals use Student's t with ``n - 2`` degrees of freedom.
+intervals use Student's t with ``n - 2`` degrees of freedom (:func:`_uncertainty`).
 
 Linearity check (the premise of the method), per axis; each failure is a
 warning in :attr:`FitDiagnostics.warnings` (and so in the CLI text, JSON and
@@ -356,30 +356,34 @@ def _student_t_sf(t, dof):
 
 
 def _trial_covariances(items) -> np.ndarray:
-    """Covariance of each trial's mean force from its between-revolution scatter. [N^2]
+    """Covariance of each trial's mean force: between revolutions, and its baseline. [N^2]
 
-    ``cov(revolution means) / revolutions`` (shape (n, 3, 3)); zero for a trial of
-    one revolution (no scatter to measure).
+    ``cov(revolution means) / revolutions`` (zero for a trial of one revolution:
+    no scatter to measure) plus the variance of the removed baseline, which is
+    common to all revolutions of the trial and so not in their scatter
+    (shape (n, 3, 3)).
     """
     out = np.zeros((len(items), 3, 3))
     for k, a in enumerate(items):
         means = a.revolution_means_N
         if means.shape[0] >= 2:
             out[k] = np.cov(means, rowvar=False, ddof=1) / means.shape[0]
+        out[k] += np.diag(a.baseline_variance_N2)
     return out
 
 
 def _line_covariance(X, residuals, dof, trial_cov):
-    """Covariance of [intercept, slope] of all axes, shape (2, 2, 3, 3). [N^2, N^2/mm, N^2/mm^2]
+    """Covariance of [intercept, slope] of all axes, each shape (2, 2, 3, 3), in two parts.
 
     Each trial's mean carries its measured between-revolution variance ``Sigma_i``
     plus a common between-trial (lack-of-fit) part ``Tau`` estimated from the
     residuals by moments: ``E[R'R] = sum_i (1 - h_ii) (Sigma_i + Tau)``, clipped
-    to be positive semi-definite. The OLS line's covariance is then the sandwich
-    ``sum_i a_i a_i' (Sigma_i + Tau)``, ``a_i = (X'X)^-1 x_i``. With equal ``Sigma_i``
-    this is the usual ``(X'X)^-1 S``; where the residuals of a few trials are by
-    chance smaller than the scatter within each trial implies, the measured
-    scatter keeps the interval from shrinking below it.
+    to be positive semi-definite. The OLS line's covariance is the sandwich
+    ``sum_i a_i a_i' (Sigma_i + Tau)``, ``a_i = (X'X)^-1 x_i``; returned as the
+    ``Sigma`` part and the ``Tau`` part (their sum is the covariance). With equal
+    ``Sigma_i`` the sum is the usual ``(X'X)^-1 S``; where the residuals of a few
+    trials are by chance smaller than the scatter within each trial implies, the
+    measured scatter keeps the interval from shrinking below it.
     """
     V = np.linalg.inv(X.T @ X)
     a = X @ V                                             # (n, 2): row i is a_i
@@ -388,23 +392,39 @@ def _line_covariance(X, residuals, dof, trial_cov):
     tau = (rss - np.einsum("i,ijk->jk", 1.0 - leverage, trial_cov)) / dof
     w, vec = np.linalg.eigh(0.5 * (tau + tau.T))
     tau = (vec * np.clip(w, 0.0, None)) @ vec.T
-    total = trial_cov + tau
-    return np.einsum("ip,iq,ijk->pqjk", a, a, total)
+    within = np.einsum("ip,iq,ijk->pqjk", a, a, trial_cov)
+    between = np.einsum("ip,iq->pq", a, a)[:, :, None, None] * tau
+    return within, between
+
+
+def _map_line(C, A_inv, B_inv):
+    """Covariance (6, 6) of [Kc, Ke] from that of [intercept, slope] (2, 2, 3, 3)."""
+    T = np.zeros((6, 6))
+    maps = (A_inv, B_inv)                                 # Kc from the slope, Ke from the intercept
+    for i, p in ((0, 1), (1, 0)):
+        for j, q in ((0, 1), (1, 0)):
+            T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ C[p, q] @ maps[j].T
+    return T
 
 
 def _uncertainty(X, residuals, dof, A_inv, B_inv, values, trial_cov=None):
+    """Covariance (6, 6) and 95 % intervals of the coefficients (module docstring).
+
+    The intervals use Student's t with ``n - 2`` degrees of freedom even where the
+    within-trial part dominates: the between-trial part is estimated from the
+    ``n - 2`` residual degrees of freedom, and with a handful of trials a moment
+    estimate of it is often zero by chance (what t with the many within-trial
+    degrees of freedom would then miss; measured: 85 % coverage at 3 N noise,
+    benchmarks/fit_coverage.py, against 98 % this way).
+    """
     nan6 = np.full((6, 6), np.nan)
     if dof < 1:
         ci = {name: (np.nan, np.nan) for name in COEFFICIENT_NAMES}
         return nan6, ci
     if trial_cov is None:
         trial_cov = np.zeros((X.shape[0], 3, 3))
-    C = _line_covariance(X, residuals, dof, trial_cov)    # [intercept, slope] x axes
-    T = np.zeros((6, 6))
-    maps = (A_inv, B_inv)                                 # Kc from the slope, Ke from the intercept
-    for i, p in ((0, 1), (1, 0)):
-        for j, q in ((0, 1), (1, 0)):
-            T[3 * i:3 * i + 3, 3 * j:3 * j + 3] = maps[i] @ C[p, q] @ maps[j].T
+    within, between = _line_covariance(X, residuals, dof, trial_cov)
+    T = _map_line(within + between, A_inv, B_inv)
     t = _student_t_quantile(0.975, dof)
     half = t * np.sqrt(np.clip(np.diag(T), 0.0, None))
     ci = {name: (float(v - h), float(v + h)) for name, v, h in zip(COEFFICIENT_NAMES, values, half)}
