@@ -13,12 +13,36 @@ then averaged (automatic window) and fitted. Prints, per coefficient and in
 all, the fraction of seeds whose 95 % interval holds the true value. The
 target of the issue is at least 90 % of all; this measures, it does not assert.
 
-Measured (2026-12-15, branch h1): 1300 rpm, 100 seeds: 77.7 % at 0.3 N noise,
-89.0 % at 3 N; 4300 rpm: 85.8 % and 90.3 %. Without runout (``--runout-mm 0``,
-40 seeds, 0.3 N) 95 %: the misses at low noise come from the runout bias (the
-averages of a slot with runout are not linear in feed, module docstring of
-``forcecoef.averaging``), which the intervals, built from the scatter about
-the line, do not include.
+Measured (2026-12-15), fraction of all 6 x 100 coefficients (seeds 0-99):
+
+=========  =======  ============  =============
+rpm        noise    before (h1)   after (h12)
+=========  =======  ============  =============
+1300       0.3 N    77.7 %        96.2 %
+1300       3 N      89.0 %        99.8 %
+2300       0.3 N    see report    94.5 %
+2300       3 N      see report    100.0 %
+3300       0.3 N    see report    99.3 %
+3300       3 N      see report    100.0 %
+4300       0.3 N    85.8 %        98.8 %
+4300       3 N      90.3 %        99.5 %
+=========  =======  ============  =============
+
+"After" = the per-revolution steady window (``forcecoef.averaging``) and
+intervals whose trial variances include the variation between revolutions and
+the removed baseline's uncertainty, with t at n - 2 degrees of freedom
+(``forcecoef.fit``). The lowest per coefficient: Kae 78 % at 2300 rpm and Kre
+88 % at 1300 rpm, 0.3 N -- the runout bias, which is no noise: with 3 um of
+runout a flute set back by it loses contact where ``c sin(phi)`` is smaller
+than its set-back, so its edge force there is lost and the averages gain a
+``1/c`` term that the straight line cannot follow
+(tests/forcecoef/test_coverage.py::test_runout_bias_is_the_lost_contact_of_the_edge_force).
+Without runout (``--runout-mm 0``) the averaging is exact and the misses are
+noise. At 3 N the intervals are conservative (99-100 %): t with n - 2 = 2
+degrees of freedom, kept because a moment estimate of the between-trial
+scatter from four trials is often zero by chance (with Welch-Satterthwaite
+degrees of freedom instead, 85 % at 1300 rpm, 3 N, 40 seeds, measured before the
+baseline variance was added).
 """
 
 from __future__ import annotations

@@ -38,8 +38,8 @@ def test_intervals_cover_on_realistic_recordings(rpm):
     """At least 90 % of the 6 x 15 true coefficients inside their 95 % intervals.
 
     15 seeds (0-14) per speed at the example's 0.3 N noise, where the runout bias is
-    largest relative to the intervals; measured 96 % (1300 rpm) and 98 % (4300 rpm) over
-    40 seeds. Tolerance: the issue's 90 %; for a true coverage of 95 % the fraction of 90
+    largest relative to the intervals; measured 96.2 % (1300 rpm) and 98.8 % (4300 rpm)
+    over 100 seeds. Tolerance: the issue's 90 %; for a true coverage of 95 % the fraction of 90
     would fall below 90 % with probability ~4 % if the coefficients were independent (they
     are correlated within a seed, so this is a rough guide; the slow test uses 100 seeds).
     """
