@@ -21,34 +21,49 @@ All averages are exact integrals of the piecewise-linear interpolant of the
 samples over the window (not sums of samples), so they do not depend on where
 the samples fall, only on the signal.
 
-Detection, in terms of the one-revolution moving mean ``M(t)`` of the three
-channels (which removes the tooth-passing oscillation and runout):
+Air cutting (:func:`estimate_baseline`), in terms of the one-revolution
+moving mean ``M(t)`` of the three channels (which removes the tooth-passing
+oscillation and runout): the stretch from the first sample over which ``M``
+stays within ``max(5 sigma_air, 0.2 % of max |M|)`` of its first value
+(``sigma_air``: noise of a one-revolution mean from the sample-to-sample
+scatter of the first revolution; a tight band because the exit fades out
+slowly, as the last thin-chip arcs leave the workpiece), and whose level is
+below 10 % of ``max |M|``; it ends one and a half revolutions before ``M``
+leaves that band (half a revolution is the moving window, one a margin);
+likewise at the end.
 
-* noise level ``sigma``: robust spread (90th percentile) of the second differences of
-  successive one-revolution means -- a straight ramp or drift has none --
-  taken where ``|M - baseline|`` is within ``max(5 %, 5 sigma_0)`` of its
-  plateau ``P`` (not on the entry/exit ramps, whose curvature is not noise;
-  ``sigma_0`` is the same measure over the cut, where ``|M| > P / 2``);
-* air cutting at the start: the stretch from the first sample over which
-  ``M`` stays within ``max(5 sigma_air, 0.2 % of max |M|)`` of its first
-  value (``sigma_air``: noise of a one-revolution mean from the sample-to-
-  sample scatter of the first revolution; a tight band because the exit
-  fades out slowly, as the last thin-chip arcs leave the workpiece), and
-  whose level is below 10 % of ``max |M|``; it ends one and a half
-  revolutions before ``M`` leaves that band (half a revolution is the moving
-  window, one a margin); likewise at the end;
-* plateau: ``P`` = 99th percentile of ``|M - baseline|``; steady where
-  ``|M - baseline| >= P - max(5 sigma, 0.2 % P)``; the longest such run
-  (gaps under one revolution bridged), trimmed by ``margin_revolutions``
-  (default 2) on each side, and centred whole revolutions inside it.
+Steady window (:func:`detect_steady_window`), from the **per-revolution
+means** (consecutive whole revolutions from the first sample, baseline
+removed) and their magnitude ``L_k``, so that it does not depend on the
+sensor noise (issue 11: with the old sample-noise threshold, 3 N of noise grew
+a window from 41 to 65 revolutions, into the entry and exit):
 
-Limitation: a noise-free simulated force with steps (a straight flute entering
-the cut with its edge force), sampled just off a whole number of samples per
-revolution, gives one-revolution means that drift slowly by up to
-``J dt / (2 T)`` (step J, sample interval dt, revolution T) as the samples slide
-past the step; the noise estimate cannot see a slow drift, and when it exceeds
-0.2 % of the plateau no window is found. Measured signals are band-limited and
-noisy, so this only concerns synthetic ones: give them start_s/end_s.
+* the cut: the longest run with ``L_k >= 50 %`` of the 90th percentile;
+* between-revolution scatter ``s``: robust (MAD) spread of the second
+  differences of ``L_k`` over the central half of the cut (a ramp has none);
+* the levels are smoothed by a centred moving median of ``w`` revolutions,
+  ``w`` the smallest odd width that brings its scatter (``1.25 s / sqrt(w)``)
+  to a quarter of the tolerance (at most a quarter of the cut). A median keeps
+  a monotone ramp and a step where they are, so this does not move the edges;
+* steady: the longest run whose smoothed level lies within the tolerance of
+  the plateau (the median level of the run, iterated to a fixed point from two
+  first guesses -- the median of the central revolutions, and the 90th
+  percentile of the smoothed cut, for cuts whose ramps hold most of the
+  revolutions -- the longer run is kept). The tolerance is
+  :data:`STEADY_RELATIVE_TOLERANCE` (0.5 %) of the plateau -- a fixed fraction,
+  not a multiple of the noise -- or :data:`WANDER_FACTOR` robust standard
+  deviations of the smoothed levels about the plateau inside the run if that
+  is larger (a real cut wanders slowly; the shared DynoWare exports by up to
+  0.6 % over tens of revolutions);
+* trimmed by ``margin_revolutions`` (default 2) on each side, and centred
+  whole revolutions inside it.
+
+Measured (tests/forcecoef/test_averaging.py): slots at 0.03 mm/tooth, 1300 and
+4300 rpm, 40 steady revolutions: the window at 3 N noise has the same number
+of revolutions as without noise, +-1, and lies within 3 revolutions of it; the
+0.5 % band lets in the last few revolutions of the entry (0.1-0.5 % below the
+plateau), which move a noise-free 20-revolution average by < 0.05 % (Fx, Fy)
+and < 0.12 % (the small axial Fz).
 """
 
 from __future__ import annotations
@@ -75,7 +90,9 @@ __all__ = [
     "average_trial",
     "NOISE_FACTOR",
     "STEADY_RELATIVE_TOLERANCE",
-    "PLATEAU_SEARCH_FRACTION",
+    "MEDIAN_NOISE_FACTOR",
+    "WANDER_FACTOR",
+    "CUT_LEVEL_FRACTION",
     "AIR_BAND_FRACTION",
     "AIR_LEVEL_FRACTION",
     "MIN_SAMPLES_PER_TOOTH",
@@ -86,15 +103,24 @@ __all__ = [
 
 #: Tolerances in units of the noise of one-revolution means.
 NOISE_FACTOR = 5.0
-#: Smallest tolerance of the plateau test, relative to the plateau level.
-STEADY_RELATIVE_TOLERANCE = 0.002
+#: Tolerance of the plateau test, relative to the plateau level: a revolution whose
+#: (median-smoothed) mean level is within it of the plateau is steady. Fixed, not
+#: scaled with the noise, so the window does not grow with it; the tail of a slot's
+#: entry inside 0.5 % moves a 20-revolution average by about 0.03 %.
+STEADY_RELATIVE_TOLERANCE = 0.005
+#: ...or this many robust standard deviations of the smoothed levels about the plateau
+#: inside the run, if larger: a real cut's per-revolution means wander slowly (by up to
+#: 0.6 % over tens of revolutions in the shared DynoWare set), a simulated one's do not.
+WANDER_FACTOR = 3.0
+#: The moving median must bring the noise to 1/MEDIAN_NOISE_FACTOR of the tolerance.
+MEDIAN_NOISE_FACTOR = 4.0
+#: A revolution is in the cut (not air) above this fraction of the 90th-percentile level.
+CUT_LEVEL_FRACTION = 0.5
 #: Smallest band of the air-cutting test, relative to the largest one-revolution mean.
 AIR_BAND_FRACTION = 0.002
 #: A flat stretch at an end is air cutting only if its level is below this
 #: fraction of the largest one-revolution mean (else it is steady cutting).
 AIR_LEVEL_FRACTION = 0.10
-#: First, generous pass of the plateau search (relative to the plateau level).
-PLATEAU_SEARCH_FRACTION = 0.05
 #: Fewest samples per tooth period accepted: below two the tooth-passing frequency
 #: lies above the Nyquist frequency and aliases to a slow oscillation, which a whole
 #: number of revolutions no longer cancels (the averages then depend on where the
@@ -182,6 +208,9 @@ class Baseline:
         Reference time. [s]
     segments_s : tuple of (float, float)
         Air-cutting stretches used. [s]
+    segment_variance_N2 : ndarray, shape (len(segments_s), 3)
+        Variance of each stretch's mean level from its sample noise (white noise:
+        sample variance / samples); zero rows when not measured. [N^2]
     """
 
     kind: str = "none"
@@ -189,17 +218,49 @@ class Baseline:
     slope_N_per_s: np.ndarray = field(default_factory=lambda: np.zeros(3))
     reference_s: float = 0.0
     segments_s: tuple[tuple[float, float], ...] = ()
+    segment_variance_N2: np.ndarray | None = None
 
     def __post_init__(self):
         for name in ("level_N", "slope_N_per_s"):
             value = np.array(getattr(self, name), dtype=float).reshape(3)
             value.flags.writeable = False
             object.__setattr__(self, name, value)
+        variance = (np.zeros((len(self.segments_s), 3)) if self.segment_variance_N2 is None
+                    else np.array(self.segment_variance_N2, dtype=float).reshape(-1, 3))
+        variance.flags.writeable = False
+        object.__setattr__(self, "segment_variance_N2", variance)
 
     def value(self, time_s) -> np.ndarray:
         """Baseline at ``time_s`` (shape (..., 3)). [N]"""
         t = np.asarray(time_s, dtype=float)[..., None]
         return self.level_N + self.slope_N_per_s * (t - self.reference_s)
+
+    def variance(self, time_s: float) -> np.ndarray:
+        """Variance of the baseline at ``time_s`` from the noise of its air stretches. [N^2]
+
+        One stretch: its level's variance; two: the straight line through their
+        mean levels, ``(1 - u)^2 v0 + u^2 v1`` with ``u`` the position between
+        their centres. (Drift that a single stretch cannot see is not included.)
+        """
+        v = self.segment_variance_N2
+        if v.shape[0] == 0:
+            return np.zeros(3)
+        if v.shape[0] == 1:
+            return v[0].copy()
+        c0, c1 = (0.5 * (a + b) for a, b in self.segments_s[:2])
+        u = (float(time_s) - c0) / (c1 - c0)
+        return (1.0 - u) ** 2 * v[0] + u**2 * v[1]
+
+
+def _segment_variance(recording: Recording, start_s: float, end_s: float) -> np.ndarray:
+    """Variance of the mean of the samples in [start, end], white noise assumed. [N^2]"""
+    inside = (recording.time_s >= start_s) & (recording.time_s <= end_s)
+    samples = recording.forces_N[inside]
+    if samples.shape[0] < 3:
+        return np.zeros(3)
+    step = np.diff(samples, axis=0)
+    sigma = 1.4826 * np.median(np.abs(step - np.median(step, axis=0)), axis=0) / np.sqrt(2.0)
+    return sigma**2 / samples.shape[0]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -248,6 +309,9 @@ class TrialAverage:
         Mean of each revolution, on the tool. [N]
     warnings : tuple of str
         Data-quality warnings of this recording (e.g. a low sampling rate).
+    baseline_variance_N2 : ndarray, shape (3,)
+        Variance that removing the baseline adds to ``mean_force_N`` (tool frame;
+        :meth:`Baseline.variance` at the window's centre). [N^2]
     """
 
     file: str
@@ -260,9 +324,10 @@ class TrialAverage:
     mean_force_N: np.ndarray
     revolution_means_N: np.ndarray
     warnings: tuple[str, ...] = ()
+    baseline_variance_N2: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
     def __post_init__(self):
-        for name in ("mean_force_N", "revolution_means_N"):
+        for name in ("mean_force_N", "revolution_means_N", "baseline_variance_N2"):
             value = np.array(getattr(self, name), dtype=float)
             value.flags.writeable = False
             object.__setattr__(self, name, value)
@@ -287,25 +352,6 @@ def _moving_mean(recording: Recording, period: float):
     upper = _integral_at(grid + 0.5 * period, recording.time_s, recording.forces_N, cumulative)
     lower = _integral_at(grid - 0.5 * period, recording.time_s, recording.forces_N, cumulative)
     return grid, (upper - lower) / period
-
-
-def _noise(moving_mean: np.ndarray) -> float:
-    """Noise of one-revolution means from the MAD of their second differences. [N]
-
-    ``moving_mean`` is the one-revolution moving mean on the grid; second
-    differences are taken one revolution apart from every grid point (so a
-    short recording still gives many, if correlated, values).
-    """
-    lag = _GRID_PER_REV
-    if moving_mean.shape[0] < 2 * lag + 5:
-        return 0.0
-    d2 = moving_mean[2 * lag:] - 2 * moving_mean[lag:-lag] + moving_mean[:-2 * lag]
-    # 90th percentile of |d2| (1.645 sigma for Gaussian noise; var(d2) = 6 var(mean)):
-    # robust to the few ramp points, but it sees sparse jitter (e.g. the sampling
-    # of a short single-flute cut) that a median would miss
-    spread = np.quantile(np.abs(d2 - np.median(d2, axis=0)), 0.9, axis=0)
-    sigma = spread / 1.645 / np.sqrt(6.0)
-    return float(np.sqrt(np.sum(sigma**2)))
 
 
 def _check_length(recording: Recording, rpm: float, revolutions: float, what: str) -> float:
@@ -365,12 +411,19 @@ def estimate_baseline(recording: Recording, *, rpm: float) -> Baseline:
         slope = np.zeros(3)
         kind = "air before" if segments[0] is not None else "air after"
     return Baseline(kind=kind, level_N=levels[0], slope_N_per_s=slope, reference_s=centres[0],
-                    segments_s=tuple((float(a), float(b)) for a, b in found))
+                    segments_s=tuple((float(a), float(b)) for a, b in found),
+                    segment_variance_N2=[_segment_variance(recording, a, b) for a, b in found])
 
 
 def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline | None = None,
                          margin_revolutions: float = 2.0) -> SteadyWindow:
     """Steady-cut window of whole revolutions, excluding entry and exit transients.
+
+    From the per-revolution means (module docstring, "Detection"): the level
+    of each revolution is compared with the plateau after a moving median
+    whose width grows with the between-revolution scatter, so the tolerance
+    (:data:`STEADY_RELATIVE_TOLERANCE` of the plateau) and hence the window do
+    not depend on the noise.
 
     Parameters
     ----------
@@ -395,25 +448,12 @@ def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline
                            "what automatic steady-window detection needs")
     if baseline is None:
         baseline = estimate_baseline(recording, rpm=rpm)
-    grid, mean = _moving_mean(recording, period)
-    corrected = mean - baseline.value(grid)
-    level = np.linalg.norm(corrected, axis=1)
-    plateau = float(np.quantile(level, 0.99))
-    # the noise is measured where the force is near its plateau, not on the
-    # entry/exit ramps (whose curvature is no noise): first over the cut (above
-    # half the plateau), then within max(5 %, 5 sigma) of the plateau
-    start, stop = _longest_run(level >= 0.5 * plateau, bridge=_GRID_PER_REV)
-    sigma = _noise(corrected[start:stop + 1])
-    band = max(PLATEAU_SEARCH_FRACTION * plateau, NOISE_FACTOR * sigma)
-    start, stop = _longest_run(level >= plateau - band, bridge=_GRID_PER_REV)
-    sigma = _noise(corrected[start:stop + 1])
-    tolerance = max(NOISE_FACTOR * sigma, STEADY_RELATIVE_TOLERANCE * plateau)
-    start, stop = _longest_run(level >= plateau - tolerance, bridge=_GRID_PER_REV)
-    # grid points are centres of one-revolution windows: the steady data span
-    # [g_start - T/2, g_stop + T/2]; trim the margin from both sides
-    lo = grid[start] - 0.5 * period + margin_revolutions * period
-    hi = grid[stop] + 0.5 * period - margin_revolutions * period
-    revolutions = int(np.floor((hi - lo) / period + 1e-9))
+    bounds, means = _revolution_tiles(recording, period)
+    level = np.linalg.norm(means - baseline.value(0.5 * (bounds[:-1] + bounds[1:])), axis=1)
+    start, stop = _steady_run(level)
+    lo = bounds[start] + margin_revolutions * period
+    hi = bounds[stop + 1] - margin_revolutions * period
+    revolutions = int(np.floor((hi - lo) / period + 1e-9)) if stop >= start else 0
     if revolutions < 1:
         raise InputFileError(
             f"{recording.source}: no steady cut of one whole revolution ({period:.6g} s at "
@@ -423,6 +463,95 @@ def detect_steady_window(recording: Recording, *, rpm: float, baseline: Baseline
     half = 0.5 * revolutions * period
     return SteadyWindow(start_s=float(centre - half), end_s=float(centre + half),
                         revolutions=revolutions, period_s=period, method="auto")
+
+
+def _steady_run(level: np.ndarray) -> tuple[int, int]:
+    """First and last revolution of the steady cut in per-revolution levels (module docstring)."""
+    if level.size == 0:
+        return 0, -1
+    cut = _longest_run(level >= CUT_LEVEL_FRACTION * np.quantile(level, 0.9), bridge=1)
+    inside = level[cut[0]:cut[1] + 1]
+    if inside.size < 3:
+        return 0, -1
+    quarter = inside.size // 4
+    scatter = _between_revolution_scatter(inside[quarter:inside.size - quarter])
+    fixed = STEADY_RELATIVE_TOLERANCE * float(np.median(inside))
+    width = _median_width(scatter, fixed, inside.size)
+    smooth = _moving_median(level, width)
+    # two first guesses of the plateau: the median of the central revolutions, and high
+    # in the smoothed cut (the entry and exit ramps may hold most of its revolutions, so
+    # that median may lie on a ramp); the longer steady run they lead to is taken
+    guesses = (float(np.median(inside[quarter:inside.size - quarter])),
+               float(np.quantile(smooth[cut[0]:cut[1] + 1], 0.9)))
+    runs = [_plateau_run(level, smooth, guess, scatter, width) for guess in guesses]
+    return max(runs, key=lambda run: run[1] - run[0])
+
+
+def _plateau_run(level, smooth, reference, scatter, width):
+    """Longest run within the tolerance of the plateau, iterated from a first guess of it."""
+    wander = 0.0
+    start, stop = 0, -1
+    for _ in range(6):                       # plateau <-> run <-> wander, to a fixed point
+        fixed = STEADY_RELATIVE_TOLERANCE * abs(reference)
+        tolerance = max(fixed, WANDER_FACTOR * wander,
+                        MEDIAN_NOISE_FACTOR * 1.2533 * scatter / np.sqrt(width))
+        start, stop = _longest_run(np.abs(smooth - reference) <= tolerance, bridge=1)
+        if stop < start:
+            return start, stop
+        reference = float(np.median(level[start:stop + 1]))
+        # a real cut wanders slowly about its plateau (the smoothed levels of the run
+        # spread), a simulated one at any noise does not once the median has smoothed it
+        wander = 1.4826 * float(np.median(np.abs(smooth[start:stop + 1] - reference)))
+    return start, stop
+
+
+def _median_width(scatter: float, tolerance: float, available: int) -> int:
+    """Odd moving-median width that brings its noise under the tolerance (capped). [rev]
+
+    The median of ``w`` independent values scatters by about ``1.2533 s / sqrt(w)``;
+    the width is capped at a quarter of the cut, beyond which the tolerance grows.
+    """
+    if tolerance <= 0 or scatter <= 0:
+        return 1
+    needed = (MEDIAN_NOISE_FACTOR * 1.2533 * scatter / tolerance) ** 2
+    width = int(np.ceil(needed))
+    width = min(width, max(1, available // 4))
+    return width + 1 - width % 2
+
+
+def _revolution_tiles(recording: Recording, period: float):
+    """Bounds and means of consecutive whole revolutions from the first sample. [s], [N]"""
+    t0 = float(recording.time_s[0])
+    count = int(np.floor((recording.time_s[-1] - t0) / period + 1e-9))
+    bounds = t0 + period * np.arange(count + 1)
+    return bounds, interval_means(recording.time_s, recording.forces_N, bounds[:-1], bounds[1:])
+
+
+def _moving_median(values: np.ndarray, width: int) -> np.ndarray:
+    """Centred moving median over ``width`` (odd) values, shrinking at the ends.
+
+    A median keeps a monotone ramp and a step exactly where they are (the
+    median of a monotone stretch is its centre value), so smoothing the noise
+    does not move the edges of the steady cut.
+    """
+    if width <= 1:
+        return values.copy()
+    half = width // 2
+    padded = np.pad(values, half, mode="constant", constant_values=np.nan)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, width)
+    return np.nanmedian(windows, axis=1)
+
+
+def _between_revolution_scatter(level: np.ndarray) -> float:
+    """Robust standard deviation of one revolution's mean level, from second differences. [N]
+
+    Second differences remove a slow ramp or drift; ``var(d2) = 6 var`` for
+    independent revolutions; the MAD makes a few outliers harmless.
+    """
+    if level.size < 5:
+        return 0.0
+    d2 = level[2:] - 2.0 * level[1:-1] + level[:-2]
+    return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0))
 
 
 def _longest_run(mask: np.ndarray, *, bridge: int) -> tuple[int, int]:
@@ -534,7 +663,8 @@ def air_window_baseline(recording: Recording, *, start_s: float, end_s: float) -
     start, end = max(start_s, t0), min(end_s, t1)
     level = interval_means(recording.time_s, recording.forces_N, [start], [end])[0]
     return Baseline(kind="given air window", level_N=level, reference_s=0.5 * (start + end),
-                    segments_s=((float(start), float(end)),))
+                    segments_s=((float(start), float(end)),),
+                    segment_variance_N2=[_segment_variance(recording, start, end)])
 
 
 def _baseline(trial, recording: Recording) -> Baseline:
@@ -575,4 +705,5 @@ def average_trial(trial, recording: Recording) -> TrialAverage:
     return TrialAverage(file=str(trial.file), group=trial.group, tool=trial.tool, cut=trial.cut,
                         dyno_axes=str(trial.dyno_axes), window=window, baseline=baseline,
                         mean_force_N=per_rev_tool.mean(axis=0), revolution_means_N=per_rev_tool,
-                        warnings=warnings)
+                        warnings=warnings, baseline_variance_N2=np.abs(trial.dyno_axes.to_tool(
+                            baseline.variance(0.5 * (window.start_s + window.end_s)))))
