@@ -48,7 +48,7 @@ def main(argv=None) -> int:
     print(f"serial:    {t_serial:6.2f} s ({t_serial / chunks:.2f} s per chunk)")
     for workers in (1, 2):
         start = time.perf_counter()
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                           env={"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}) as cluster, \
                 Client(cluster) as client:
             t_up = time.perf_counter() - start

@@ -166,7 +166,7 @@ def test_scheduler_address_runs_on_an_existing_cluster(capsys):
     distributed = pytest.importorskip("distributed")
     serial = lobes_json(capsys, *map_argv())
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         remote = lobes_json(capsys, *map_argv("--scheduler", cluster.scheduler_address))
     assert remote["results"] == serial["results"]
     assert remote["inputs"]["dask"]["scheduler"] == cluster.scheduler_address

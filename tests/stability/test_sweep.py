@@ -24,7 +24,7 @@ def test_chunked_serial_sweep_is_the_one_shot_computation():
 def test_dask_local_cluster_gives_the_serial_results_bit_for_bit():
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+                                  dashboard_address=":0") as cluster, distributed.Client(cluster) as client:
         radius = sweep_spectral_radius(P, WALL, RPM, DEPTH, steps=12, speeds_per_chunk=4, client=client)
         limit, kind = sweep_envelope(P, WALL, RPM, 5.0, n_depths=20, steps=12, speeds_per_chunk=5, client=client)
     assert np.array_equal(radius, spectral_radius(P, WALL, RPM, DEPTH, steps=12))

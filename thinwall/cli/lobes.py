@@ -474,7 +474,7 @@ class dask_client:  # noqa: N801 - a context manager used like a function
         if workers is not None:
             # one thread per worker process: the sdm chunks are numpy, and BLAS threads would fight
             self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, silence_logs=logging.ERROR)
+                                        dashboard_address=":0", silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
         else:
             try:
