@@ -107,7 +107,8 @@ def build_report(sections=None, *, progress: bool = False, dpi: int = DPI,
     sections : sequence of str or None
         Section keys (:func:`reports.sections.section_keys`); None = all. [-]
     progress : bool
-        Show a tqdm bar on stderr, one step per section. [-]
+        Report progress on stderr, one step per section: a tqdm bar when stderr is a
+        terminal, otherwise one line per finished section (quiet in a log). [-]
     dpi : int
         PNG resolution. [dots/inch]
     context : ReportContext or None
@@ -134,7 +135,8 @@ def build_report(sections=None, *, progress: bool = False, dpi: int = DPI,
         section_title(key)  # unknown keys fail before any work
     executor = start_prefetch(keys, context) if parallel else None
     bar = None
-    if progress:
+    log = progress and not _is_terminal(sys.stderr)
+    if progress and not log:
         from tqdm import tqdm
 
         bar = tqdm(total=len(keys), desc="thinwall report", unit="section", file=sys.stderr,
@@ -151,6 +153,10 @@ def build_report(sections=None, *, progress: bool = False, dpi: int = DPI,
             results.append(result)
             if bar is not None:
                 bar.update(1)
+            elif log:
+                print(f"thinwall report: [{len(results)}/{len(keys)}] {key} "
+                      f"{'ok' if result.available else 'not available'} ({timings[key]:.1f} s)",
+                      file=sys.stderr, flush=True)
     finally:
         if bar is not None:
             bar.close()
@@ -158,6 +164,13 @@ def build_report(sections=None, *, progress: bool = False, dpi: int = DPI,
             executor.shutdown(wait=True, cancel_futures=True)
     return _assemble(results, images, dpi=dpi, build_time_s=time.perf_counter() - start, timings=timings,
                      parallel=executor is not None)
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
 
 
 def report_from_sections(sections, *, dpi: int = DPI) -> BuiltReport:

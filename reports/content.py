@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
+from reports.citations import cite
+
 __all__ = ["ReportFigure", "ReportTable", "SectionResult", "SectionUnavailable", "slug"]
 
 _SLUG = re.compile(r"[^a-z0-9]+")
@@ -66,7 +68,7 @@ class ReportFigure:
     @property
     def full_caption(self) -> str:
         """Caption followed by the data source."""
-        return f"{self.caption.rstrip('.')}. Data: {self.source.rstrip('.')}."
+        return cite(f"{self.caption.rstrip('.')}. Data: {self.source.rstrip('.')}.")
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -101,7 +103,7 @@ class ReportTable:
 
     @property
     def full_caption(self) -> str:
-        return f"{self.caption.rstrip('.')}. Data: {self.source.rstrip('.')}."
+        return cite(f"{self.caption.rstrip('.')}. Data: {self.source.rstrip('.')}.")
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -116,6 +118,12 @@ class SectionResult:
         Heading. [-]
     intro : str
         A paragraph saying what the section reproduces and how. [-]
+    answer : str
+        The section's answer in one or two sentences, computed from its own
+        results; printed first, before the findings. [-]
+    undecided : tuple of str
+        What the section's data could not decide (one sentence each, with the
+        reason); collected into the report's opening summary. [-]
     figures, tables : tuple
         :class:`ReportFigure` / :class:`ReportTable` in display order. [-]
     notes : tuple of str
@@ -129,6 +137,8 @@ class SectionResult:
     key: str
     title: str
     intro: str = ""
+    answer: str = ""
+    undecided: tuple = ()
     figures: tuple = ()
     tables: tuple = ()
     notes: tuple = ()

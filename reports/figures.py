@@ -20,9 +20,9 @@ from matplotlib.figure import Figure  # noqa: E402
 __all__ = ["new_figure", "render", "render_png", "DPI", "REPORT_RC", "WALL_X_LABEL", "WALL_Y_LABEL", "contour_map",
            "mark_points", "style_axes", "COLORS"]
 
-#: Resolution of the PNGs: enough to read a 7-inch figure, small enough to keep the
-#: whole report build well under a minute (benchmarks/report_build.py). [dots/inch]
-DPI = 90
+#: Resolution of the PNGs: sharp when pasted into a document at its 7-inch size; the
+#: whole report build stays under a minute (benchmarks/report_build.py). [dots/inch]
+DPI = 150
 WALL_X_LABEL = "X_w along the wall [mm]"
 WALL_Y_LABEL = "Y_w down the height [mm]"
 #: Font sizes of every report figure, applied with ``matplotlib.rc_context`` while a
@@ -75,7 +75,7 @@ def render_png(fig, dpi: int = DPI) -> bytes:
     return render(fig, fmt="png", dpi=dpi)
 
 
-def contour_map(ax, x_mm, y_mm, values, *, label: str, levels: int = 14, log: bool = False):
+def contour_map(ax, x_mm, y_mm, values, *, label: str, levels=14, log: bool = False, colorbar: bool = True):
     """Filled contour plot of a field over the wall, with a colour bar.
 
     Parameters
@@ -87,11 +87,14 @@ def contour_map(ax, x_mm, y_mm, values, *, label: str, levels: int = 14, log: bo
         Field on the grid (e.g. stiffness [N/mm]); non-finite values are masked.
     label : str
         Colour-bar label with its unit, e.g. ``"stiffness [N/mm]"``.
-    levels : int
-        Number of contour levels. [-]
+    levels : int or array_like
+        Number of contour levels, or the levels themselves (in log10 units with ``log``): pass the
+        same array to maps compared side by side so they share one colour scale. [-]
     log : bool
         Contour log10 of the field (stiffness spans orders of magnitude down the
         height); the colour bar then reads ``log10 <label>``. [-]
+    colorbar : bool
+        Draw this panel's colour bar (False when one bar serves several panels). [-]
 
     Returns
     -------
@@ -103,9 +106,10 @@ def contour_map(ax, x_mm, y_mm, values, *, label: str, levels: int = 14, log: bo
             z = np.log10(np.where(z > 0, z, np.nan))
         label = f"log10 {label}"
     z = np.ma.masked_invalid(z)
-    cs = ax.contourf(x_mm, y_mm, z, levels=levels, cmap="viridis")
-    bar = ax.figure.colorbar(cs, ax=ax, shrink=0.9)
-    bar.set_label(label)
+    cs = ax.contourf(x_mm, y_mm, z, levels=levels, cmap="viridis", extend="neither")
+    if colorbar:
+        bar = ax.figure.colorbar(cs, ax=ax, shrink=0.9)
+        bar.set_label(label)
     ax.set_xlabel(WALL_X_LABEL)
     ax.set_ylabel(WALL_Y_LABEL)
     ax.set_aspect("equal", adjustable="box")

@@ -11,7 +11,9 @@ from __future__ import annotations
 import base64
 import html
 
-from reports.tables import frame_to_html
+from reports.citations import cite
+from reports.digest import digest_lines
+from reports.tables import frame_to_html, split_columns
 
 __all__ = ["render_html"]
 
@@ -26,8 +28,9 @@ nav ul { columns: 2; font-size: 0.95em; list-style: none; padding-left: 1em; }
 figure { margin: 1.5em 0; text-align: center; }
 figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: 0.9em; color: #333; text-align: left; margin-top: 0.4em; }
-table { border-collapse: collapse; font-size: 0.82em; margin: 0.5em 0 1.5em; display: block;
-        overflow-x: auto; max-width: 100%; }
+table { border-collapse: collapse; font-size: 0.82em; margin: 0.5em 0 1.5em; max-width: 100%; }
+td { overflow-wrap: anywhere; }
+.part { font-size: 0.8em; color: #555; margin: 0.6em 0 0; }
 th, td { border: 1px solid #ccc; padding: 2px 6px; vertical-align: top; }
 th { background: #eef; position: sticky; top: 0; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
@@ -36,6 +39,10 @@ tr:nth-child(even) td { background: #fafafc; }
 .notes li { margin-bottom: 0.4em; }
 .unavailable { background: #fff3cd; border: 1px solid #e0c36a; padding: 0.6em 1em; }
 .csv { font-size: 0.8em; color: #555; }
+.digest { background: #f4f7fb; border: 1px solid #ccd; padding: 0.6em 1.2em; }
+.digest dt { font-weight: bold; margin-top: 0.5em; }
+.digest dd { margin-left: 1.2em; }
+.answer { font-size: 1.02em; border-left: 4px solid #335; padding-left: 0.7em; }
 summary { cursor: pointer; color: #335; font-size: 0.9em; margin-bottom: 0.5em; }
 """
 
@@ -54,7 +61,9 @@ FOLD_ROWS = 40
 
 def _table_html(table) -> str:
     name = html.escape(table.name)
-    body = frame_to_html(table.frame, table.digits)
+    parts = split_columns(table.frame)
+    body = "\n".join((f'<p class="part">columns, part {i + 1} of {len(parts)}</p>\n' if len(parts) > 1 else "")
+                     + frame_to_html(part, table.digits) for i, part in enumerate(parts))
     if len(table.frame) > FOLD_ROWS:
         body = f"<details><summary>show all {len(table.frame)} rows</summary>\n{body}\n</details>"
     return (f'<p class="caption" id="{name}"><b>{name}:</b> {html.escape(table.full_caption)} '
@@ -66,10 +75,12 @@ def _section_html(section, images) -> str:
     if not section.available:
         parts.append(f'<p class="unavailable">not available: {html.escape(section.unavailable)}</p>')
         return "\n".join(parts)
+    if section.answer:
+        parts.append(f'<p class="answer"><b>Answer.</b> {html.escape(section.answer)}</p>')
     if section.intro:
         parts.append(f"<p>{html.escape(section.intro)}</p>")
     if section.notes:
-        items = "\n".join(f"<li>{html.escape(n)}</li>" for n in section.notes)
+        items = "\n".join(f"<li>{html.escape(cite(n))}</li>" for n in section.notes)
         parts.append(f'<h3>Findings and notes</h3>\n<ul class="notes">\n{items}\n</ul>')
     if section.figures:
         parts.append("<h3>Figures</h3>")
@@ -78,6 +89,12 @@ def _section_html(section, images) -> str:
         parts.append("<h3>Tables</h3>")
         parts.extend(_table_html(t) for t in section.tables)
     return "\n".join(parts)
+
+
+def _digest_html(sections) -> str:
+    items = "\n".join(f"<dt>{html.escape(label)}</dt><dd>{html.escape(text)}</dd>"
+                      for label, text in digest_lines(sections))
+    return f'<section class="digest" id="summary">\n<h2>Summary</h2>\n<dl>\n{items}\n</dl>\n</section>'
 
 
 def render_html(report) -> str:
@@ -103,6 +120,7 @@ tables (CSV in <code>tables/</code>, key numbers in <code>summary.json</code>)</
 <p>Every figure and table below is computed from the data shipped in <code>calibration_data</code>
 (the thesis's tables and the synthetic dynamometer recordings) with the toolkit's own models; captions
 name the data source. Units: mm, N, s, N/mm, N/mm&sup2;; SLE &gt; 0 is an undercut (material left).</p>
+{_digest_html(report.sections)}
 <nav><ul>
 {toc}
 </ul></nav>

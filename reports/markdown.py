@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from reports.tables import frame_to_markdown
+from reports.citations import cite
+from reports.digest import digest_lines
+from reports.tables import frame_to_markdown, split_columns
 
 __all__ = ["render_markdown"]
 
@@ -12,11 +14,13 @@ def _section_md(section) -> str:
     if not section.available:
         parts += [f"> **not available:** {section.unavailable}", ""]
         return "\n".join(parts)
+    if section.answer:
+        parts += [f"**Answer.** {section.answer}", ""]
     if section.intro:
         parts += [section.intro, ""]
     if section.notes:
         parts += ["### Findings and notes", ""]
-        parts += [f"- {note}" for note in section.notes]
+        parts += [f"- {cite(note)}" for note in section.notes]
         parts.append("")
     if section.figures:
         parts += ["### Figures", ""]
@@ -26,8 +30,12 @@ def _section_md(section) -> str:
     if section.tables:
         parts += ["### Tables", ""]
         for table in section.tables:
-            parts += [f"**{table.name}:** {table.full_caption} ([CSV](tables/{table.name}.csv))", "",
-                      frame_to_markdown(table.frame, table.digits), ""]
+            parts += [f"**{table.name}:** {table.full_caption} ([CSV](tables/{table.name}.csv))", ""]
+            pieces = split_columns(table.frame)
+            for i, piece in enumerate(pieces):
+                if len(pieces) > 1:
+                    parts += [f"*columns, part {i + 1} of {len(pieces)}*", ""]
+                parts += [frame_to_markdown(piece, table.digits), ""]
     return "\n".join(parts)
 
 
@@ -39,8 +47,10 @@ def render_markdown(report) -> str:
         f"thinwall {meta['thinwall_version']}, generated {meta['generated_utc']}, built in "
         f"{meta['build_time_s']:.1f} s from the shipped calibration data alone. Units: mm, N, s, N/mm, "
         "N/mm^2; SLE > 0 is an undercut (material left).", "",
-        "## Contents", "",
+        "## Summary", "",
     ]
+    head += [f"- **{label}:** {text}" for label, text in digest_lines(report.sections)]
+    head += ["", "## Contents", ""]
     head += [f"- [{s.title}](#{s.key}){'' if s.available else ' (not available)'}"
              for s in report.sections]
     head.append("")

@@ -14,9 +14,12 @@ import numbers
 import numpy as np
 import pandas as pd
 
-__all__ = ["format_value", "frame_to_html", "frame_to_markdown", "frame_to_csv"]
+__all__ = ["format_value", "frame_to_html", "frame_to_markdown", "frame_to_csv", "split_columns", "MAX_COLUMNS"]
 
 MISSING = "\u2013"
+#: Widest table shown in one piece (HTML and Markdown): wider ones are split into parts that each
+#: repeat the leading key columns, so a page never scrolls sideways. The CSV keeps every column. [-]
+MAX_COLUMNS = 8
 
 
 def format_value(value, digits: int = 4) -> str:
@@ -72,6 +75,28 @@ def frame_to_markdown(frame: pd.DataFrame, digits: int = 4) -> str:
     rule = "| " + " | ".join("---" for _ in frame.columns) + " |"
     rows = ["| " + " | ".join(_md_escape(t) for t in cells) + " |" for cells in _cells(frame, digits)]
     return "\n".join([header, rule, *rows])
+
+
+def _key_columns(frame: pd.DataFrame) -> list:
+    """Leading label columns (text or bool) that identify a row; at least the first column. [-]"""
+    keys = []
+    for c in frame.columns:
+        if pd.api.types.is_numeric_dtype(frame[c]) and not pd.api.types.is_bool_dtype(frame[c]) and keys:
+            break
+        keys.append(c)
+        if len(keys) >= 3:
+            break
+    return keys
+
+
+def split_columns(frame: pd.DataFrame, max_columns: int = MAX_COLUMNS) -> list[pd.DataFrame]:
+    """``frame`` cut into parts of at most ``max_columns`` columns, each repeating the key columns. [-]"""
+    if frame.shape[1] <= max_columns:
+        return [frame]
+    keys = _key_columns(frame)
+    rest = [c for c in frame.columns if c not in keys]
+    width = max(1, max_columns - len(keys))
+    return [frame[keys + rest[i:i + width]] for i in range(0, len(rest), width)]
 
 
 def frame_to_csv(frame: pd.DataFrame) -> str:

@@ -37,7 +37,9 @@ SECTIONS = (
     _Section("peripheral", "4. Peripheral milling with a support force", "reports.sections.peripheral"),
     _Section("benchmark", "5. SLE models against the measured form errors", "reports.sections.benchmark"),
     _Section("controllers", "6. Support-robot controllers in face milling", "reports.sections.controllers"),
-    _Section("notes", "7. Where the thesis contradicts itself; method and data", "reports.sections.notes"),
+    _Section("stability", "7. Chatter stability of the wall, with and without the support",
+             "reports.sections.stability"),
+    _Section("notes", "8. Where the thesis contradicts itself; method and data", "reports.sections.notes"),
 )
 
 

@@ -209,6 +209,8 @@ def build(context) -> SectionResult:
         "overall": overall.to_dict(orient="records"),
         "results": scores.to_dict(orient="records"),
         "table_6_5_max_abs_difference_N_per_mm": float(np.nanmax(np.abs(npm_table["difference_N_per_mm"]))),
+        **_ranking(overall, result.identified_models),
+        "measurements": int(len(points.drop_duplicates(["support_force_N", "x_mm"]))),
     }
     return SectionResult(
         key=KEY, title=section_title(KEY),
@@ -216,7 +218,49 @@ def build(context) -> SectionResult:
               "forces 0, 60, 120, 200, 280 N; Table 3.4 cut). Discrepancy = prediction - measurement (> 0: the "
               "model overestimates the undercut). Models identified from the measurements are also scored out "
               "of sample: leave one support force out, identify on the other four, predict the held-out one.",
+        answer=_answer(summary),
+        undecided=_undecided(scores, summary),
         figures=tuple(figures), tables=tuple(tables), notes=tuple(notes), summary=summary)
+
+
+def _ranking(overall, identified) -> dict:
+    """The leave-one-out RMS ranking: best, runner-up, and the best model's in-sample RMS. [mm]"""
+    loo = overall[overall["validation"] == "leave-one-out"].sort_values("rms_mm", kind="stable")
+    ins = overall[overall["validation"] == "in-sample"].set_index("model")["rms_mm"]
+    best, second = loo.iloc[0], loo.iloc[1] if len(loo) > 1 else None
+    return {
+        "best_out_of_sample_rms_mm": float(best["rms_mm"]),
+        "best_in_sample_rms_of_best_mm": float(ins[best["model"]]),
+        "runner_up_out_of_sample": None if second is None else str(second["model"]),
+        "runner_up_out_of_sample_rms_mm": None if second is None else float(second["rms_mm"]),
+        "identified_models": list(identified),
+    }
+
+
+def _answer(summary) -> str:
+    best, rms = summary["best_out_of_sample_rms"], summary["best_out_of_sample_rms_mm"]
+    text = (f"{best} predicts the measured form error best out of sample: RMS {rms:.4f} mm with each support force "
+            f"held out (in sample {summary['best_in_sample_rms_of_best_mm']:.4f} mm)")
+    if summary["runner_up_out_of_sample"]:
+        text += (f"; next {summary['runner_up_out_of_sample']} at "
+                 f"{summary['runner_up_out_of_sample_rms_mm']:.4f} mm")
+    return (text + f". No model gives an interval: these are point predictions scored against "
+            f"{summary['measurements']} measured values.")
+
+
+def _undecided(scores, summary) -> tuple:
+    """Whether the best model beats the runner-up on every held-out support force (a fold-by-fold count)."""
+    second = summary["runner_up_out_of_sample"]
+    if second is None:
+        return ()
+    loo = scores[scores["validation"] == "leave-one-out"].pivot(index="support_force_N", columns="model",
+                                                                   values="rms_mm")
+    best = summary["best_out_of_sample_rms"]
+    wins = int((loo[best] < loo[second]).sum())
+    if wins == len(loo):
+        return ()
+    return (f"Whether {best} or {second} predicts better out of sample: {best} wins on {wins} of the {len(loo)} "
+            "held-out support forces only.",)
 
 
 def _notes(result, overall, study, best_rms, best_max, npm_table):
@@ -247,5 +291,6 @@ def _notes(result, overall, study, best_rms, best_max, npm_table):
     notes.append(f"Table 6.5 is regenerated from Table 6.3 as ({reported_value('table_6_5_cutting_force'):g} N - Fs)"
                  "/SLE_fit(x) to within "
                  f"{np.nanmax(np.abs(npm_table['difference_N_per_mm'])):.3g} N/mm; Eq 5.10 as printed, "
-                 "k_s = Fc/(Fs/k0 + SLE), does not produce it (section 7).")
+                 "k_s = Fc/(Fs/k0 + SLE), does not produce it "
+                 f"(section {section_title('notes').split('.')[0]}).")
     return notes

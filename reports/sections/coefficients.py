@@ -19,6 +19,7 @@ import pandas as pd
 from reports.coefficient_figure import coefficient_fit_figure
 from reports.content import ReportFigure, ReportTable, SectionResult
 from reports.sections import section_title
+from reports.citations import cite
 from reports.thesis import table_source
 
 __all__ = ["build", "fit_shipped_recordings"]
@@ -75,7 +76,7 @@ def build(context) -> SectionResult:
     coefficients = _coefficient_table(result, truth)
     warnings = list(result.warnings)
     label = "SYNTHETIC recordings" if meta["synthetic"] else "recordings"
-    source = (f"{label} calibration_data/recordings/trials.csv ({meta['source']}); "
+    source = (f"{label} calibration_data/recordings/trials.csv ({cite(meta['source'])}); "
               f"truth {table_source('coefficients_face')}")
     r2 = pd.DataFrame([{"rpm": r.rpm, "group": r.group, "trials": len(r.diagnostics.files),
                         "R2_Fx": r.diagnostics.r2[0], "R2_Fy": r.diagnostics.r2[1], "R2_Fz": r.diagnostics.r2[2],
@@ -122,4 +123,11 @@ def build(context) -> SectionResult:
         intro="Cutting-force coefficients identified from the shipped dynamometer recordings of full-slot "
               "trials (3-flute D12 tool, helix 35 deg, a = 2 mm, four feeds at four spindle speeds), by "
               "Altintas' average-force method as in thesis section 3.2.2.2.",
+        answer=(f"The average-force fit recovers every Table 3.3 coefficient within "
+                f"{summary['max_abs_error_pct']:.1f} % ({summary['truth_in_ci95']} of {len(coefficients)} true "
+                f"values inside the 95 % intervals) from {label}"
+                + (", which checks the pipeline, not the thesis's experiments." if meta["synthetic"] else ".")),
+        undecided=(("Whether the thesis's Table 3.3 coefficients are right: the shipped dynamometer recordings are "
+                    "synthetic (made from those coefficients), so the fit can only check itself.",)
+                   if meta["synthetic"] else ()),
         figures=(figure,), tables=tables, notes=tuple(notes), summary=summary)

@@ -116,16 +116,24 @@ def _fig_4_18_closeup(case_runs):
     return fig
 
 
+#: Marker and size per controller in Fig 4.20, so curves that coincide (TCM and TCM with
+#: feedforward step alike) stay distinguishable: a large hollow square around a small cross.
+_MARKERS = {"fmm": ("o", 4), "tcm": ("s", 8), "fmm-gs": ("^", 5), "tcm-ff": ("x", 5)}
+
+
 def _fig_4_20(stiffness_table):
     frame = stiffness_table.frame
     fig, axes = new_figure(1, 2, width_in=8.5, height_in=3.3, sharey=True)
     for ax, metric, title in ((axes[0, 0], "rise_time_s", "rise time (10-90 %)"),
                               (axes[0, 1], "settling_time_s", "settling time (2 %)")):
         for controller, rows in frame.groupby("controller", sort=False):
+            if not np.isfinite(rows[metric].astype(float)).any():
+                continue  # no step response to time (named in the caption), so no legend entry
             color, style = _STYLE.get(controller, ("gray", "-"))
+            marker, size = _MARKERS.get(controller, ("o", 4))
             rows = rows.sort_values("stiffness_multiple")
-            ax.plot(rows.stiffness_multiple, rows[metric], style, marker="o", markersize=3.5, color=color,
-                    label=controller)
+            ax.plot(rows.stiffness_multiple, rows[metric], style, marker=marker, markersize=size, color=color,
+                    markerfacecolor="none" if marker in ("s", "D") else color, label=controller)
         thesis = frame.dropna(subset=[f"thesis_{metric}"])
         ax.plot(thesis.stiffness_multiple, thesis[f"thesis_{metric}"], "kx", markersize=8, label="thesis (Fig 4.7/4.10)")
         ax.set_xscale("log")
@@ -135,8 +143,15 @@ def _fig_4_20(stiffness_table):
         ax.set_xlabel("stiffness multiple of the measured profile [-]")
         ax.set_ylabel(f"{title} [s]")
         ax.set_title(f"{title} vs stiffness (like Fig 4.20)")
-    axes[0, 1].legend(fontsize=7)
+    axes[0, 1].legend(fontsize=7, loc="best")
     return fig
+
+
+def _untimed_controllers(stiffness_table) -> list[str]:
+    """Controllers of the stiffness study with no finite rise or settling time (nothing to draw)."""
+    frame = stiffness_table.frame
+    return [str(c) for c, rows in frame.groupby("controller", sort=False)
+            if not np.isfinite(rows[["rise_time_s", "settling_time_s"]].astype(float).to_numpy()).any()]
 
 
 def _fig_4_21(multiple_runs):
@@ -287,7 +302,12 @@ def build(context) -> SectionResult:
                             "controllers.studies stiffness",
                      caption="Rise and settling times of each controller's loop against the stiffness multiple "
                              "(Eq 4.4): TCM's do not change, FMM's shrink as the wall gets stiffer, the gain-"
-                             "scheduled FMM keeps its nominal speed"),
+                             "scheduled FMM keeps its nominal speed. Curves that coincide are told apart by their "
+                             "markers (TCM: hollow squares, TCM with feedforward: crosses, gain-scheduled FMM: "
+                             "triangles)"
+                             + (f". Not drawn: {', '.join(_untimed_controllers(studies['stiffness']))} (no step "
+                                "response to time: feedforward, the force follows the plan)"
+                                if _untimed_controllers(studies["stiffness"]) else "")),
         ReportFigure(name="fig_4_21_first_5mm", figure=_fig_4_21(multiple_runs),
                      source=f"{src_face}; measured map x 1/5, 1, 5; Case 1 error",
                      caption=f"Form error over the first {runs.FIRST_MM:g} mm at 1/5, 1 and 5 times the measured "
@@ -331,6 +351,8 @@ def build(context) -> SectionResult:
         "case1_support_force_N": {k: float(cases.loc[(1, k), "mean_support_force_N"]) for k in ("fmm", "tcm")},
         "fmm_contact_loss_threshold_pct": threshold,
         "studies": list(STUDY_NAMES),
+        "force_limit_N": float(limit),
+        "best_within_limit": _best_within_limit(studies["paths"].frame, limit),
     }
     return SectionResult(
         key=KEY, title=section_title(KEY),
@@ -338,7 +360,34 @@ def build(context) -> SectionResult:
               "-35 deg, full slot, a = 2 mm, 4300 rpm), with the PID gains of Eq 4.1/4.2 at a 10 ms period: the "
               "force-minimisation (FMM) and thickness-control (TCM) methods of the thesis and, beyond it, FMM "
               "gain-scheduled on k(x), TCM with feedforward and a feedforward planner.",
+        answer=_answer(summary),
+        undecided=("How the controllers compare under the thesis's own Case 2 position error: Fig 4.13 is drawn, not "
+                   "tabulated, so Case 2 here is a reconstruction within its stated bounds.",),
         figures=figures, tables=tuple(tables), notes=tuple(notes), summary=summary)
+
+
+def _best_within_limit(paths, limit_N) -> dict:
+    """Per path, the controller with the lowest mean SLE among the runs capped at ``limit_N`` [N]."""
+    capped = paths[np.isclose(paths["force_limit_N"].astype(float), limit_N)]
+    out = {}
+    for path, rows in capped.groupby("path", sort=False):
+        best = rows.loc[rows["mean_sle_mm"].abs().idxmin()]
+        out[str(path)] = {"controller": str(best["controller"]), "mean_sle_mm": float(best["mean_sle_mm"]),
+                          "improvement_pct": float(best["improvement_pct"]),
+                          "max_support_force_N": float(best["max_support_force_N"]),
+                          "contact_lost": bool(best["contact_lost"])}
+    return out
+
+
+def _answer(summary) -> str:
+    best = summary["best_within_limit"]
+    limit = summary["force_limit_N"]
+    parts = [f"on the {path} {b['controller']} (mean SLE {b['mean_sle_mm']:.3f} mm, {b['improvement_pct']:.0f} % "
+             "below the unsupported pass)" for path, b in best.items()]
+    case1 = summary["table_4_3_mean_sle_mm"]
+    return (f"Within the {limit:g} N safe-mode limit the best controller is " + "; ".join(parts) + ". Without a limit, "
+            f"TCM brings the Case 1 mean SLE from {case1['case1:none']:.3f} to {case1['case1:tcm']:.4f} mm (FMM "
+            f"{case1['case1:fmm']:.3f} mm); simulated, no interval.")
 
 
 def _notes(studies, threshold):

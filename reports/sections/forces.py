@@ -153,4 +153,8 @@ def build(context) -> SectionResult:
         intro="Forces on the tool from the mechanistic model (thesis Eq 3.1-3.8, Altintas' linear "
               "edge-force model) for the thesis's three simulation scenarios, with the shipped "
               "coefficients of Tables 3.2 and 3.3; the wall is rigid here.",
+        answer=(f"On a rigid wall the peripheral cut of Table 3.4 peaks at {summary['peripheral_max_Fy_rigid_N']:.0f} N "
+                f"normal to the wall; in face milling the mean axial force is {summary['face_mean_Fz_helix_minus35_N']:+.0f} N "
+                f"with the -35 deg helix (onto the support) and {summary['face_mean_Fz_helix_plus35_N']:+.0f} N with "
+                "+35 deg (away from it)."),
         figures=tuple(figures), tables=tuple(tables), notes=notes, summary=summary)

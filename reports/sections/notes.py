@@ -228,4 +228,6 @@ def build(context) -> SectionResult:
         key=KEY, title=section_title(KEY),
         intro="The places where the thesis's text, equations and tables disagree, with the numbers that show it and "
               "the choice thinwall makes; then the data and settings behind this report.",
+        answer=(f"{len(summary['contradictions'])} places where the thesis disagrees with itself "
+                f"({'; '.join(summary['contradictions'])}); each is resolved below with the numbers that decide it."),
         figures=(figure,), tables=tables, notes=notes, summary=summary)

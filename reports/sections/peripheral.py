@@ -46,7 +46,7 @@ FIG_4_5_FORCES_N = (0.0, 120.0, 280.0, 450.0, 600.0)
 def peripheral_study(context):
     """The thesis's section 4.2 runs via :func:`sle_models.reproduction.reproduce_peripheral_simulations`.
 
-    Memoised (section 7 reuses it). Returns the configuration table (thesis
+    Memoised (the notes section reuses it). Returns the configuration table (thesis
     numbers beside each configuration), the default configuration's sweep,
     null-mean force and SLE-nulling profile, the same profile within the
     safe-mode limit, and the profile the measurements alone imply.
@@ -73,6 +73,14 @@ def _safe_limit_N() -> float:
 
     gains, _ = calibration_data.load_parameters("controller_gains")
     return float(gains["safe_mode"]["force_limit_N"])
+
+
+def _max_measured_force_N() -> float:
+    """Largest support force of the measured SLE (Table 6.3). [N]"""
+    import calibration_data
+
+    table, _ = calibration_data.load_table("sle_measured")
+    return float(table["support_force_N"].max())
 
 
 def _by_force(sweep):
@@ -146,17 +154,22 @@ def _fig_profile(study, limit_N):
     by_force = _by_force(study["sweep"])
     fig, axes = new_figure(2, 1, width_in=7.0, height_in=6.2, sharex=True)
     ax_f, ax_s = axes[:, 0]
-    ax_f.plot(profile.x_mm, profile.support_force_N, color=COLORS[0], label=f"Fs(x) nulling the SLE ({MODEL})")
+    # The constant force is drawn first and wide, the profile on top as markers: when the profile
+    # is flat the two coincide and both stay visible.
+    ax_f.axhline(null_force, color=COLORS[1], linewidth=3.5, alpha=0.45,
+                 label=f"constant force nulling the mean SLE ({null_force:.0f} N), wide band")
+    ax_f.plot(profile.x_mm, profile.support_force_N, color=COLORS[0], marker="o", markersize=3.5,
+              markevery=2, linewidth=0.9, label=f"Fs(x) nulling the SLE ({MODEL}), circles")
     ax_f.plot(limited.x_mm, limited.support_force_N, color=COLORS[3], linestyle="--",
               label=f"Fs(x) within the {limit_N:g} N safe-mode limit")
-    ax_f.axhline(null_force, color=COLORS[1], linestyle=":", label=f"constant force nulling the mean SLE ({null_force:.0f} N)")
     ax_f.plot(measured["x_mm"], measured["null_support_force_N"], "s", color="black", markersize=4,
-              label="from the measurements alone (line SLE(Fs) per point, Table 6.3)")
+              label="from the measurements alone (Table 6.3), squares")
     ax_f.set_ylabel("support force [N]")
     ax_f.set_xlabel(WALL_X_LABEL)
     ax_f.set_title("Optimal support force along the wall (beyond the thesis: D.2's recommended profile)")
     fig.legend(*ax_f.get_legend_handles_labels(), loc="outside upper center", ncol=2)
-    ax_s.plot(profile.x_mm, profile.prediction.sle_mm, color=COLORS[0], label="with Fs(x)")
+    ax_s.plot(profile.x_mm, profile.prediction.sle_mm, color=COLORS[0], marker="o", markersize=3.5, markevery=2,
+              linewidth=0.9, label="with Fs(x), circles")
     ax_s.plot(limited.x_mm, limited.prediction.sle_mm, color=COLORS[3], linestyle="--",
               label=f"with Fs(x) <= {limit_N:g} N")
     for f, color in ((280.0, COLORS[2]), (450.0, COLORS[4])):
@@ -164,7 +177,7 @@ def _fig_profile(study, limit_N):
     ax_s.axhline(0.0, color="black", linewidth=0.6)
     ax_s.set_ylabel("SLE [mm]")
     ax_s.set_xlabel(WALL_X_LABEL)
-    ax_s.legend(fontsize=7, ncol=2)
+    ax_s.legend(fontsize=7, ncol=2, loc="best")
     return fig
 
 
@@ -201,10 +214,13 @@ def build(context) -> SectionResult:
                              "is overcut"),
         ReportFigure(name="optimal_support_profile", figure=_fig_profile(study, limit_N),
                      source=f"{source}; measured profile from sle_measured ({table_source('sle_measured')})",
-                     caption="The support-force profile Fs(x) that nulls the SLE at every position (solid), the "
+                     caption="The support-force profile Fs(x) that nulls the SLE at every position (circles), the "
                              f"same within the {limit_N:g} N safe-mode limit (dashed), the constant force that "
-                             "nulls the mean SLE, and the null force the measurements imply at each probing point; "
-                             "below, the SLE each choice leaves"),
+                             "nulls the mean SLE (wide pale band), and the null force the measurements imply at each "
+                             "probing point (squares); below, the SLE each choice leaves"
+                             + (f". With the EPM the profile is flat at {study['null_force_N']:.0f} N, so its circles "
+                                "lie on the constant-force band"
+                                if float(np.ptp(study["profile"].support_force_N)) < 1.0 else "")),
     )
     profile_frame = study["profile"].frame()[["x_mm", "support_force_N", "sle_mm", "peak_cutting_force_N",
                                                "support_deflection_mm"]]
@@ -263,13 +279,37 @@ def build(context) -> SectionResult:
         "profile_support_force_N": [float(study["profile"].support_force_N.min()),
                                     float(study["profile"].support_force_N.max())],
         "profile_limited_positions": int(study["limited_profile"].limited.sum()),
+        "safe_limit_N": float(limit_N),
+        "profile_max_abs_sle_mm": float(np.max(np.abs(study["profile"].prediction.sle_mm))),
+        "limited_profile_mean_sle_mm": float(np.mean(study["limited_profile"].prediction.sle_mm)),
+        "limited_profile_max_sle_mm": float(np.max(study["limited_profile"].prediction.sle_mm)),
+        "measured_null_support_force_N": [float(measured["null_support_force_N"].min()),
+                                          float(measured["null_support_force_N"].max())],
     }
     return SectionResult(
         key=KEY, title=section_title(KEY),
         intro="Peripheral milling of the wall (Table 3.4: 2-flute D20, a = 10 mm, b = 2 mm, c = 0.107 mm/tooth, "
               "7000 rpm, down milling) along the full pass at Y_w = -6 mm, with the thesis's early proposed model "
               f"(EPM) and the measured stiffness parabola, positions every {STEP_MM:g} mm.",
+        answer=_answer(summary),
+        undecided=(f"Whether the support force that nulls the form error is {summary['null_mean_support_force_N']:.0f} N "
+                   f"(EPM) or {summary['measured_null_support_force_N'][0]:.0f}-"
+                   f"{summary['measured_null_support_force_N'][1]:.0f} N (measurements): Table 6.3 was measured up to "
+                   f"{_max_measured_force_N():g} N, so both are extrapolations beyond the data.",),
         figures=figures, tables=tables, notes=notes, summary=summary)
+
+
+def _answer(summary) -> str:
+    """The support force to use, what it leaves, and where the measurements disagree."""
+    null_N, limit_N = summary["null_mean_support_force_N"], summary["safe_limit_N"]
+    lo, hi = summary["measured_null_support_force_N"]
+    text = (f"A support force of {null_N:.0f} N nulls the form error along the whole pass in the EPM "
+            f"(largest |SLE| {summary['profile_max_abs_sle_mm']:.4f} mm, no interval: the EPM is deterministic)")
+    if null_N > limit_N:
+        text += (f", above the {limit_N:g} N safe-mode limit: capped at {limit_N:g} N the EPM leaves a mean SLE of "
+                 f"{summary['limited_profile_mean_sle_mm']:.3f} mm (up to {summary['limited_profile_max_sle_mm']:.3f} mm)")
+    return (text + f". The measurements alone put the null force lower, at {lo:.0f}-{hi:.0f} N depending on the "
+            "position.")
 
 
 def _configuration_note(numbers) -> str:

@@ -136,7 +136,8 @@ def _grid(m):
 MAX_MARKED_QUERY_POINTS = 500
 
 
-def stiffness_map_panel(ax, smap, *, measured=None, paths=(), query=None, title=None) -> None:
+def stiffness_map_panel(ax, smap, *, measured=None, paths=(), query=None, title=None, levels=14,
+                        colorbar=True, grid=None):
     """One stiffness map over the wall face on ``ax``: log contour, measured points, paths, query points.
 
     Parameters
@@ -152,9 +153,19 @@ def stiffness_map_panel(ax, smap, *, measured=None, paths=(), query=None, title=
         Query points to mark with ``+`` (at most :data:`MAX_MARKED_QUERY_POINTS`). [mm]
     title : str or None
         Panel title (default: the map's name). [-]
+    levels : int or array_like
+        Contour levels in log10(N/mm) (one array shared by panels compared side by side). [-]
+    colorbar : bool
+        Draw the panel's own colour bar. [-]
+    grid : (xs, ys, k) or None
+        The map already evaluated on its grid (:func:`_grid`), to skip a second evaluation. [mm, N/mm]
+
+    Returns
+    -------
+    QuadContourSet
     """
-    xs, ys, k = _grid(smap)
-    contour_map(ax, xs, ys, k, label="stiffness [N/mm]", log=True)
+    xs, ys, k = _grid(smap) if grid is None else grid
+    cs = contour_map(ax, xs, ys, k, label="stiffness [N/mm]", log=True, levels=levels, colorbar=colorbar)
     if measured is not None:
         mark_points(ax, *measured, label="measured points")
     for path, style in paths:
@@ -162,6 +173,7 @@ def stiffness_map_panel(ax, smap, *, measured=None, paths=(), query=None, title=
     if query is not None and len(query[0]) <= MAX_MARKED_QUERY_POINTS:
         ax.plot(query[0], query[1], "+", color="tab:red", markersize=6, linestyle="none", label="query points")
     ax.set_title(smap.name if title is None else title, size=9)
+    return cs
 
 
 def stiffness_map_figure(smap, *, path=None, query=None):
@@ -199,17 +211,29 @@ def _fig_maps(context, maps):
     nrows = (len(names) + ncols - 1) // ncols
     fig, axes = new_figure(nrows, ncols, width_in=9.0, height_in=2.3 * nrows + 0.4)
     paths = [(path_by_name(path_name, 1.0), style) for path_name, style in (("rectangle", "w-"), ("circle", "w--"))]
+    grids = {name: _grid(maps[name]) for name in names}
+    levels = _shared_log_levels([g[2] for g in grids.values()])
     for ax, name in zip(axes.flat, names):
-        stiffness_map_panel(ax, maps[name], measured=(x, y), paths=paths, title=f"{name}")
+        cs = stiffness_map_panel(ax, maps[name], measured=(x, y), paths=paths, title=f"{name}", levels=levels,
+                                 colorbar=False, grid=grids[name])
     for ax in list(axes.flat)[len(names):]:
         ax.set_visible(False)
+    bar = fig.colorbar(cs, ax=[ax for ax in axes.flat if ax.get_visible()], shrink=0.8)
+    bar.set_label("log10 stiffness [N/mm], one scale for every panel")
     return ReportFigure(
         name="stiffness_maps", figure=fig,
-        caption="Static stiffness over the wall face for every model (log colour scale; the clamp is at "
+        caption="Static stiffness over the wall face for every model (one log colour scale shared by all panels; the clamp is at "
                 "Y_w = -101.6 mm, the free edge at 0), with the five measured points (red) and the "
                 "rectangle (solid) and circle (dashed) paths of section 4.3.4.2 (Fig 4.22)",
         source=f"stiffness.build_map({', '.join(names)}); measured points "
                f"{table_source('stiffness_measured')}; paths stiffness.path_by_name")
+
+
+def _shared_log_levels(fields, step: float = 0.25):
+    """Contour levels every ``step`` decades spanning every finite positive value of ``fields``. [log10 N/mm]"""
+    logs = [np.log10(f[np.isfinite(f) & (f > 0)]) for f in map(np.asarray, fields)]
+    lo, hi = min(float(v.min()) for v in logs), max(float(v.max()) for v in logs)
+    return np.arange(np.floor(lo / step) * step, np.ceil(hi / step) * step + step / 2, step)
 
 
 def _points_table(context, maps):
@@ -298,7 +322,25 @@ def build(context) -> SectionResult:
         intro="The static stiffness normal to the wall, k(X_w, Y_w), from the five measured points "
               "(paper D.2 Table 1) and from the finite-element and derived models of the stiffness "
               "package; every later simulation samples one of these maps.",
+        answer=_answer(summary["rms_error_pct_at_measured_points"]),
+        undecided=(f"The stiffness away from the {points['x_mm'].nunique()} measured points, all on one line "
+                   f"{abs(PROBING_LINE_Y_MM):g} mm below the free edge: there only the models speak, and they "
+                   f"already differ by {min(summary['rms_error_pct_at_measured_points'].values()):.0f}-"
+                   f"{max(summary['rms_error_pct_at_measured_points'].values()):.0f} % RMS at the points.",),
         figures=figures, tables=tables, notes=tuple(notes), summary=summary)
+
+
+def _answer(rms_pct: dict) -> str:
+    """Which map to trust: the models ranked by their RMS error at the five measured points."""
+    ranked = sorted(rms_pct, key=rms_pct.get)
+    models = [m for m in ranked if m != "measured"]
+    text = (f"Of the wall models, {models[0]} fits the five measured points best (RMS error "
+            f"{rms_pct[models[0]]:.1f} %, next {models[1]} {rms_pct[models[1]]:.1f} %)" if len(models) > 1 else "")
+    text = text.replace("the five measured points", "the measured points")
+    if "measured" in rms_pct:
+        text += (("; " if text else "") + f"the thesis's parabola through the points itself misses them by "
+                 f"{rms_pct['measured']:.1f} % RMS, so the points cannot tell maps apart below about that level")
+    return text + "."
 
 
 def _describe(m) -> str:
