@@ -97,7 +97,8 @@ def _fig_case(case_runs, case):
     for ax in axes[:, 0]:
         ax.set_xlabel(WALL_X_LABEL)
     ax_sle.set_title(f"Case {case}: form error, push and support force per 10 ms period")
-    ax_sle.legend(ncol=len(case_runs), loc="upper center")
+    # above the panels, not on them: the unsupported curve runs along the top of the SLE panel
+    fig.legend(*ax_sle.get_legend_handles_labels(), ncol=len(case_runs), loc="outside upper center")
     return fig
 
 
@@ -167,23 +168,26 @@ def _fig_4_21(multiple_runs):
     ax.set_xlabel(WALL_X_LABEL)
     ax.set_ylabel("SLE per 10 ms period [mm]")
     ax.set_title(f"First {runs.FIRST_MM:g} mm with the Case 1 error: TCM (solid) vs FMM (dashed) (like Fig 4.21)")
-    ax.legend(ncol=2, fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig
 
 
 def _fig_paths(path_runs, limit_N):
     fig, axes = new_figure(2, 1, width_in=7.5, height_in=5.6)
     for ax, name, thesis_fig in ((axes[0, 0], "rectangle", "Fig 6.4"), (axes[1, 0], "circle", "Fig 6.5")):
-        for label, color, style in (("tcm", COLORS[1], "-"), ("tcm_safe", COLORS[3], "-"),
-                                    ("fmm", COLORS[0], "-"), ("fmm_safe", COLORS[2], ":")):
+        # fmm_safe lies on fmm and tcm_safe on the limit line wherever the cap holds: markers keep them visible
+        for label, color, style, marker in (("tcm", COLORS[1], "-", None), ("tcm_safe", COLORS[3], "-", "s"),
+                                            ("fmm", COLORS[0], "-", None), ("fmm_safe", COLORS[2], ":", "o")):
             r = path_runs[(name, label)]
-            ax.plot(_period_mean(r, r.s_mm), _period_mean(r, r.support_force_N), style, color=color, label=label)
+            ax.plot(_period_mean(r, r.s_mm), _period_mean(r, r.support_force_N), style, color=color,
+                    label=label + (", squares" if marker == "s" else ", circles" if marker else ""),
+                    marker=marker, markevery=0.08, markersize=4, markerfacecolor="none")
         ax.axhline(limit_N, color="gray", linestyle="--", linewidth=0.8, label=f"{limit_N:g} N limit")
         ax.set_yscale("log")
         ax.set_xlabel("distance along the path [mm]")
         ax.set_ylabel("support force F_s [N]")
         ax.set_title(f"{name}: support force, normal and safe (like {thesis_fig})")
-        ax.legend(ncol=5, fontsize=7)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig
 
 
@@ -288,7 +292,9 @@ def build(context) -> SectionResult:
                      source=f"{src_face}; measured stiffness parabola; Case 1 = {case1_error:g} mm",
                      caption=f"Case 1 (constant {case1_error:g} mm position error), straight pass: SLE (Fig 4.15), robot push "
                              "(Fig 4.16) and support force (Fig 4.17) of the unsupported pass, FMM, TCM and two "
-                             "controllers beyond the thesis, as 10 ms period means"),
+                             "controllers beyond the thesis, as 10 ms period means. Where curves coincide (TCM, TCM "
+                             "with feedforward and the planner near zero SLE; TCM and TCM-ff in push and force) "
+                             "their line styles tell them apart: solid, dashed, dotted"),
         ReportFigure(name="fig_4_18_case2", figure=_fig_case(case2, 2),
                      source=f"{src_face}; measured stiffness parabola; Case 2 RECONSTRUCTED profile",
                      caption="Case 2 (time-varying position error), straight pass: SLE, push and support force per "
@@ -316,7 +322,9 @@ def build(context) -> SectionResult:
                      source=f"{src_face}; separable map; Case 2 RECONSTRUCTED; paths of section 4.3.4.2 (rectangle "
                             "corrected)",
                      caption=f"Support force along the rectangle and the circle, FMM and TCM, normal and safe "
-                             f"({limit:g} N cap), per 10 ms period, log scale (Fig 6.4, 6.5)"),
+                             f"({limit:g} N cap), per 10 ms period, log scale (Fig 6.4, 6.5). Overlapping curves: "
+                             "FMM_safe (dotted, circles) lies on FMM where FMM stays below the cap, TCM_safe "
+                             "(squares) on the cap line where it holds"),
         ReportFigure(name="fig_4_23_immersion_force", figure=_fig_4_23(immersion_runs),
                      source=f"{src_face} at reduced radial immersion; measured map",
                      caption="Cutting force on the tool over the first 10 ms of FMM at "
@@ -382,7 +390,7 @@ def _best_within_limit(paths, limit_N) -> dict:
 def _answer(summary) -> str:
     best = summary["best_within_limit"]
     limit = summary["force_limit_N"]
-    parts = [f"on the {path} {b['controller']} (mean SLE {b['mean_sle_mm']:.3f} mm, {b['improvement_pct']:.0f} % "
+    parts = [f"{b['controller']} on the {path} (mean SLE {b['mean_sle_mm']:.3f} mm, {b['improvement_pct']:.0f} % "
              "below the unsupported pass)" for path, b in best.items()]
     case1 = summary["table_4_3_mean_sle_mm"]
     return (f"Within the {limit:g} N safe-mode limit the best controller is " + "; ".join(parts) + ". Without a limit, "

@@ -128,12 +128,12 @@ def _fig_sweep(by_force, forces, thesis_fig):
     for ax in (ax_push, ax_force):
         ax.set_xlabel(WALL_X_LABEL)
     ax_push.set_title(f"Constant support forces {forces[0]:g}-{forces[-1]:g} N (like {thesis_fig})")
-    ax_push.legend(ncol=len(forces), loc="upper center")
+    fig.legend(*ax_push.get_legend_handles_labels(), ncol=len(forces), loc="outside upper center")
     return fig
 
 
 def _fig_configurations(study):
-    fig, axes = new_figure(width_in=7.0, height_in=3.2)
+    fig, axes = new_figure(width_in=7.0, height_in=4.0)
     ax = axes[0, 0]
     for color, (name, detail) in zip(COLORS, study["details"].items()):
         p0 = _by_force(detail["sweep"])[0.0]
@@ -144,7 +144,7 @@ def _fig_configurations(study):
     ax.set_xlabel(WALL_X_LABEL)
     ax.set_ylabel("SLE, unsupported [mm]")
     ax.set_title("Which stiffness parabola did the thesis use? (Fig 4.3)")
-    ax.legend(fontsize=6.5)
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=6.5, loc="outside lower center")
     return fig
 
 
@@ -295,7 +295,8 @@ def build(context) -> SectionResult:
         undecided=(f"Whether the support force that nulls the form error is {summary['null_mean_support_force_N']:.0f} N "
                    f"(EPM) or {summary['measured_null_support_force_N'][0]:.0f}-"
                    f"{summary['measured_null_support_force_N'][1]:.0f} N (measurements): Table 6.3 was measured up to "
-                   f"{_max_measured_force_N():g} N, so both are extrapolations beyond the data.",),
+                   f"{_max_measured_force_N():g} N, so the EPM's force lies beyond the data and the measured null "
+                   f"forces above {_max_measured_force_N():g} N are straight-line extrapolations.",),
         figures=figures, tables=tables, notes=notes, summary=summary)
 
 
@@ -304,7 +305,7 @@ def _answer(summary) -> str:
     null_N, limit_N = summary["null_mean_support_force_N"], summary["safe_limit_N"]
     lo, hi = summary["measured_null_support_force_N"]
     text = (f"A support force of {null_N:.0f} N nulls the form error along the whole pass in the EPM "
-            f"(largest |SLE| {summary['profile_max_abs_sle_mm']:.4f} mm, no interval: the EPM is deterministic)")
+            f"(largest |SLE| {summary['profile_max_abs_sle_mm']:.2g} mm, no interval: the EPM is deterministic)")
     if null_N > limit_N:
         text += (f", above the {limit_N:g} N safe-mode limit: capped at {limit_N:g} N the EPM leaves a mean SLE of "
                  f"{summary['limited_profile_mean_sle_mm']:.3f} mm (up to {summary['limited_profile_max_sle_mm']:.3f} mm)")

@@ -39,11 +39,11 @@ SUPPORT_FORCE_N = 120.0
 #: lower FRF amplitude with 120 N; benchmarks/stability_support_anchor.py). [N/mm], [N s/mm]
 CONTACT_K120_N_PER_MM, CONTACT_DAMPING_NS_PER_MM = 1e4, 0.3
 #: Spindle speeds of the lobes chart. [rpm]
-RPM = np.arange(5000.0, 20000.0 + 1.0, 150.0)
+RPM = np.arange(5000.0, 20000.0 + 1.0, 200.0)
 #: sdm resolution: depths in the grid, steps across the cut (coarser than the CLI's defaults, for speed). [-]
 DEPTHS, STEPS = 40, 20
 #: Table 5.1 check: depth grid top and size (the supported limit is far above 29.5 mm). [mm], [-]
-TABLE_5_1_DEPTH_MAX_MM, TABLE_5_1_DEPTHS = 400.0, 400
+TABLE_5_1_DEPTH_MAX_MM, TABLE_5_1_DEPTHS = 200.0, 200
 
 
 def _dynamics(context):

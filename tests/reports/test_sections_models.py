@@ -28,7 +28,9 @@ def test_peripheral_sweeps_have_one_line_per_force(section_results):
         assert [ax.get_ylabel() for ax in axes] == ["robot push F_s/k [mm]", "peak cutting force, Y [N]", "SLE [mm]"]
         for ax in axes:
             assert len(data_lines(ax)) == len(forces)
-        assert [t.get_text() for t in axes[0].get_legend().get_texts()][0] == "0 N (unsupported)"
+        # one legend for the three panels, above them (figure legend: it covers no curve)
+        (legend,) = figs[name].figure.legends
+        assert [t.get_text() for t in legend.get_texts()][0] == "0 N (unsupported)"
 
 
 def test_peripheral_comparison_uses_reported_values(section_results):

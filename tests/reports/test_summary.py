@@ -170,7 +170,7 @@ def test_stability_section_answers_table_5_1(built_report):
     t51 = {r["case"]: r for r in s.summary["table_5_1"]}
     # the report builds its inputs through the library as `thinwall lobes` does: the same limits as
     # README "thinwall lobes" / benchmarks/stability_support_anchor.py (9.8 / 66.7 mm at point 2, sdm,
-    # 20 steps, 400 depths to 400 mm); 1 % tolerance = the printed rounding plus the depth bisection)
+    # 20 steps; here 200 depths to 200 mm, then bisection); 1 % tolerance = the printed rounding plus the depth bisection)
     assert t51["unsupported"]["depth_limit_mm"] == pytest.approx(9.8, rel=0.01)
     assert t51["supported"]["depth_limit_mm"] == pytest.approx(66.7, rel=0.01)
     assert s.summary["verdict_table_5_1"] == "yes"
