@@ -10,8 +10,9 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "report", help="build the full HTML/Markdown report from the shipped calibration data",
         description="Fit the cutting-force coefficients from the shipped dynamometer recordings, build "
-        "the stiffness maps, run the peripheral simulations, the SLE-model benchmark and the "
-        "controller studies, and write index.html (self-contained), report.md, figures/*.png, "
+        "the stiffness maps, run the peripheral simulations, the SLE-model benchmark, the "
+        "controller studies and the stability lobes with and without the support, and write index.html "
+        "(self-contained, opening with a one-minute summary), report.md, figures/*.png (150 dpi), "
         "tables/*.csv and summary.json into the new folder --out. Everything is computed before "
         "anything is written; an existing folder is replaced only with --force.")
     parser.add_argument("--out", required=True, metavar="DIR",
@@ -20,7 +21,7 @@ def register(subparsers) -> None:
                         help="build only these comma-separated sections (default: all; an unknown key "
                              "lists the known ones)")
     parser.add_argument("--no-progress", action="store_true",
-                        help="no progress bar on stderr")
+                        help="no progress on stderr (default: a bar on a terminal, one line per section in a log)")
     parser.add_argument("--serial", action="store_true",
                         help="compute everything in this process (default: the controller studies run in "
                              "a second process while the other sections build; same results)")
@@ -55,8 +56,28 @@ def summary_lines(report, path) -> list[str]:
     return lines
 
 
+#: BLAS thread variables set to 1 for the report unless the user set them: the report's linear algebra
+#: is many small problems (the stability section's Floquet matrices above all), where BLAS threads
+#: only contend for the cores; measured on the 2-core machine, the stability lobes take 5 s
+#: single-threaded against 26 s with threads. The worker process inherits them.
+SINGLE_THREAD_BLAS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _single_thread_blas() -> None:
+    """Ask for single-threaded BLAS before numpy loads (no effect once it has)."""
+    import os
+    import sys
+
+    if "numpy" in sys.modules:
+        return
+    for name in SINGLE_THREAD_BLAS:
+        os.environ.setdefault(name, "1")
+
+
 def run(args) -> int:
     from pathlib import Path
+
+    _single_thread_blas()
 
     from reports import build_report, summary_of, write_report
     from thinwall_base.errors import OutputExistsError
@@ -68,7 +89,7 @@ def run(args) -> int:
         raise OutputExistsError(f"{out}: exists; pass --force to replace it")
     if not (out.parent if str(out.parent) else Path(".")).exists():
         raise OutputExistsError(f"{out}: folder {out.parent} does not exist")
-    # tqdm on stderr, stdout stays clean
+    # progress on stderr (a bar on a terminal, a line per section in a log), stdout stays clean
     report = build_report(keys, progress=not args.no_progress, parallel=not args.serial)
     path = write_report(report, out, force=args.force)
     summary = summary_of(report)
