@@ -300,12 +300,17 @@ def build(context) -> SectionResult:
         figures=figures, tables=tables, notes=notes, summary=summary)
 
 
+def _small_mm(value: float) -> str:
+    """A form error for a sentence: two digits, or "below 1e-6 mm" where it is numerically zero."""
+    return "below 1e-6 mm" if abs(value) < 1e-6 else f"{value:.2g} mm"
+
+
 def _answer(summary) -> str:
     """The support force to use, what it leaves, and where the measurements disagree."""
     null_N, limit_N = summary["null_mean_support_force_N"], summary["safe_limit_N"]
     lo, hi = summary["measured_null_support_force_N"]
     text = (f"A support force of {null_N:.0f} N nulls the form error along the whole pass in the EPM "
-            f"(largest |SLE| {summary['profile_max_abs_sle_mm']:.2g} mm, no interval: the EPM is deterministic)")
+            f"(largest |SLE| {_small_mm(summary['profile_max_abs_sle_mm'])}, no interval: the EPM is deterministic)")
     if null_N > limit_N:
         text += (f", above the {limit_N:g} N safe-mode limit: capped at {limit_N:g} N the EPM leaves a mean SLE of "
                  f"{summary['limited_profile_mean_sle_mm']:.3f} mm (up to {summary['limited_profile_max_sle_mm']:.3f} mm)")
