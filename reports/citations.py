@@ -1,19 +1,18 @@
 """How the report cites its sources: by author and title, never by a file name.
 
-``calibration_data`` names the thesis with the file it was transcribed from;
-the report replaces that with the full reference, so a caption pasted into a
-colleague's document points to the publication.
+``calibration_data`` cites the thesis by author and title (``calibration_data._catalog.THESIS``);
+:func:`cite` also rewrites the older form that named the file the tables were transcribed
+from, so a caption pasted into a colleague's document always points to the publication.
 """
 
 from __future__ import annotations
 
 import re
 
+from calibration_data._catalog import THESIS as THESIS_REFERENCE  # the thesis, as every table cites it
+
 __all__ = ["THESIS_REFERENCE", "PAPER_D2_REFERENCE", "cite"]
 
-#: The thesis every shipped table comes from.
-THESIS_REFERENCE = ('P. L. Fomo Kengne, "Active form error control during robotic assisted milling", '
-                    "PhD thesis")
 #: Paper D.2 of the thesis.
 PAPER_D2_REFERENCE = ('C. Sun, P. L. F. Kengne, A. Barrios, S. Mata, E. Ozturk, "Form error prediction in '
                       'robotic assisted milling", Procedia CIRP 82 (2019) 491-496')
