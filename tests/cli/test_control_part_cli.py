@@ -8,6 +8,10 @@ import pytest
 
 from thinwall.cli import main
 
+#: whole controller passes on the example part (10-30 s together): the slow run (CI) runs them;
+#: the default run keeps the pipeline's own tests (tests/pipelines/test_control_pipeline.py)
+pytestmark = pytest.mark.slow
+
 
 def run(capsys, *argv):
     code = main(list(argv))

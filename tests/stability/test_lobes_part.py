@@ -174,5 +174,6 @@ def test_scheduler_address_runs_on_an_existing_cluster(capsys):
 
 def test_unreachable_scheduler_is_one_clear_line(capsys):
     pytest.importorskip("distributed")
-    code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", RPM, *SMALL, "--scheduler", "tcp://127.0.0.1:9")
+    code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", RPM, *SMALL, "--scheduler", "tcp://127.0.0.1:9",
+                         "--scheduler-timeout", "1")
     assert code != 0 and "--scheduler tcp://127.0.0.1:9: cannot connect" in err

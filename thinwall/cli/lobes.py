@@ -91,6 +91,8 @@ def register(subparsers) -> None:
     par.add_argument("--workers", type=positive_int("--workers"),
                      help="run the sdm chunks on a local Dask cluster of this many worker processes")
     par.add_argument("--scheduler", metavar="ADDRESS", help="run them on an existing Dask cluster (tcp://host:port)")
+    par.add_argument("--scheduler-timeout", type=positive_float("--scheduler-timeout"), default=10.0,
+                     help="how long to wait for --scheduler to answer [s]")
     par.add_argument("--speeds-per-chunk", type=positive_int("--speeds-per-chunk"),
                      help="plain lobes: speeds per Dask task (default 25); lobes map: one position per task")
     out = parser.add_argument_group("output")
@@ -478,7 +480,8 @@ class dask_client:  # noqa: N801 - a context manager used like a function
             self.client = Client(self.cluster)
         else:
             try:
-                self.client = Client(address, timeout="10s")
+                timeout = getattr(self.args, "scheduler_timeout", 10.0)
+                self.client = Client(address, timeout=f"{timeout}s")
             except (OSError, TimeoutError, ValueError) as exc:
                 raise InvalidParameterError(f"--scheduler {address}: cannot connect ({exc})") from None
         return self.client
