@@ -120,7 +120,7 @@ tables (CSV in <code>tables/</code>, key numbers in <code>summary.json</code>)</
 <p>Every figure and table below is computed from the data shipped in <code>calibration_data</code>
 (the thesis's tables and the synthetic dynamometer recordings) with the toolkit's own models; captions
 name the data source. Units: mm, N, s, N/mm, N/mm&sup2;; SLE &gt; 0 is an undercut (material left).</p>
-{_digest_html(report.sections)}
+{"" if any(s.key == "summary" for s in report.sections) else _digest_html(report.sections)}
 <nav><ul>
 {toc}
 </ul></nav>

@@ -48,10 +48,12 @@ def render_markdown(report) -> str:
         f"{meta['build_time_s']:.1f} s from {meta.get('data', 'the shipped calibration data alone')}. "
         "Units: mm, N, s, N/mm, "
         "N/mm^2; SLE > 0 is an undercut (material left).", "",
-        "## Summary", "",
     ]
-    head += [f"- **{label}:** {text}" for label, text in digest_lines(report.sections)]
-    head += ["", "## Contents", ""]
+    if not any(s.key == "summary" for s in report.sections):  # a part report carries its own summary
+        head += ["## Summary", ""]
+        head += [f"- **{label}:** {text}" for label, text in digest_lines(report.sections)]
+        head += [""]
+    head += ["## Contents", ""]
     head += [f"- [{s.title}](#{s.key}){'' if s.available else ' (not available)'}"
              for s in report.sections]
     head.append("")
