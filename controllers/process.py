@@ -16,8 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from forcecoef.model import Cut, CuttingCoefficients, Tool
-from forcecoef.scenario import Scenario, load_scenario
+from forcecoef.scenario import HasScenario, Scenario, load_scenario
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
 from thinwall_base.units import RPM_TO_RAD_PER_S
 
@@ -28,7 +27,7 @@ OPERATIONS = {"face": ("axial", "Fz"), "peripheral": ("radial", "Fy")}
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class Process:
+class Process(HasScenario):
     """A cutting scenario and how the wall's deflection couples to it.
 
     Parameters
@@ -49,18 +48,6 @@ class Process:
         if self.operation not in OPERATIONS:
             raise UnknownModelError(
                 f"unknown operation {self.operation!r}; known: {', '.join(sorted(OPERATIONS))}")
-
-    @property
-    def tool(self) -> Tool:
-        return self.scenario.tool
-
-    @property
-    def cut(self) -> Cut:
-        return self.scenario.cut
-
-    @property
-    def coefficients(self) -> CuttingCoefficients:
-        return self.scenario.coefficients
 
     @property
     def source(self) -> str:

@@ -31,7 +31,7 @@ from forcecoef.model import (DEFAULT_DISC_HEIGHT_MM, MIN_DISCS, Cut, CuttingCoef
                              disc_count)
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-__all__ = ["Scenario", "load_scenario", "scenario_from_dict", "force_period_rad", "SCENARIO_NAMES", "COMPONENTS",
+__all__ = ["Scenario", "HasScenario", "load_scenario", "scenario_from_dict", "force_period_rad", "SCENARIO_NAMES", "COMPONENTS",
            "DEPTH_KINDS"]
 
 #: Force components on the tool (tool frame), in the order cutting_forces returns them.
@@ -46,6 +46,24 @@ _TOOL_KEYS = {"flutes", "diameter_mm", "helix_deg", "corner_radius_mm", "pitch_d
               "runout_angle_deg"}
 _CUT_KEYS = {"feed_mm_per_tooth", "rpm", "axial_depth_mm", "radial_depth_mm", "milling"}
 _COEFF_KEYS = {"ktc", "krc", "kac", "kte", "kre", "kae"}
+
+
+class HasScenario:
+    """Mixin of the records that hold a ``scenario``: its tool, cut and coefficients as attributes."""
+
+    __slots__ = ()
+
+    @property
+    def tool(self):
+        return self.scenario.tool
+
+    @property
+    def cut(self):
+        return self.scenario.cut
+
+    @property
+    def coefficients(self):
+        return self.scenario.coefficients
 
 
 @dataclass(frozen=True, slots=True)

@@ -28,8 +28,7 @@ import numpy as np
 import pandas as pd
 
 from calibration_data import PROBING_LINE_Y_MM
-from forcecoef.model import Cut, CuttingCoefficients, Tool
-from forcecoef.scenario import Scenario
+from forcecoef.scenario import HasScenario, Scenario
 from stiffness.frf import ModalFRF
 from stiffness.maps import StiffnessMap, Wall
 from thinwall_base.errors import InvalidParameterError
@@ -120,7 +119,7 @@ class MeasuredSLE:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class SLECase:
+class SLECase(HasScenario):
     """Everything an SLE prediction needs except the support force.
 
     Parameters
@@ -152,18 +151,6 @@ class SLECase:
     frf: ModalFRF | tuple[ModalFRF, ...] | None = None
     measured_sle: MeasuredSLE | None = None
     wall: Wall | None = None
-
-    @property
-    def tool(self) -> Tool:
-        return self.scenario.tool
-
-    @property
-    def cut(self) -> Cut:
-        return self.scenario.cut
-
-    @property
-    def coefficients(self) -> CuttingCoefficients:
-        return self.scenario.coefficients
 
     def __post_init__(self):
         if not isinstance(self.scenario, Scenario):
