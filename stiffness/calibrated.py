@@ -148,6 +148,8 @@ class CalibrationResult:
     n_evaluations: int
     fit_mesh_size_mm: float
     warnings: tuple = ()
+    #: One-sided 95 % upper limit of each parameter at its lower bound (linearised). [-]
+    upper_limit_95: dict = dataclasses.field(default_factory=dict)
 
     @property
     def residuals_N_per_mm(self) -> np.ndarray:
@@ -162,6 +164,7 @@ class CalibrationResult:
     def as_dict(self) -> dict:
         return {"parameters": dict(self.parameters), "free": list(self.free), "at_bound": list(self.at_bound),
                 "standard_deviation": dict(self.standard_deviation),
+                "upper_limit_95": dict(self.upper_limit_95),
                 "correlation": self.correlation.tolist(), "chi_square": self.chi_square,
                 "degrees_of_freedom": self.degrees_of_freedom,
                 "compliance_sigma_mm_per_N": np.asarray(self.compliance_sigma_mm_per_N).tolist(),
@@ -302,15 +305,15 @@ def calibrate_plate(wall: Wall = Wall(), x_mm=None, y_mm=None, stiffness_N_per_m
     lower = [_BOUNDS[n][0] for n in free]
     upper = [_BOUNDS[n][1] for n in free]
     x0 = np.clip([start[n] for n in free], np.array(lower) * 1.001, np.array(upper) * 0.999)
-    sol = scipy.optimize.least_squares(residual, x0, bounds=(lower, upper),
-                                       x_scale=0.1, diff_step=1e-4, xtol=1e-10, ftol=1e-12)
-    if not sol.success:
-        raise FitError(f"calibration did not converge: {sol.message}")
+    sol, at_bound_idx = _fit_with_bound_decision(residual, x0, np.array(lower), np.array(upper))
     params = full(sol.x)
     dof = int(x.size - len(free))
     # uncertainty of the parameters off their bounds (a parameter at a bound has no
-    # two-sided standard deviation: reported as NaN and listed in ``at_bound``)
-    interior = np.flatnonzero(sol.active_mask == 0)
+    # two-sided standard deviation: reported as NaN, listed in ``at_bound``, with a
+    # one-sided 95 % upper limit from the linearised sensitivity at the bound; the profile is
+    # curved, so the linearised limit is conservative: on pocketed_rib 0.037 where the
+    # profile's Delta chi^2 = 2.71 falls near 0.027)
+    interior = np.array([i for i in range(len(free)) if i not in at_bound_idx], dtype=int)
     std_free = np.full(len(free), np.nan)
     corr = np.full((len(free), len(free)), np.nan)
     if interior.size:
@@ -322,7 +325,15 @@ def calibrate_plate(wall: Wall = Wall(), x_mm=None, y_mm=None, stiffness_N_per_m
             corr[np.ix_(interior, interior)] = cov / np.outer(s_int, s_int)
         except np.linalg.LinAlgError:
             pass
-    at_bound = tuple(free[i] for i in np.flatnonzero(sol.active_mask != 0))
+    upper_limit = {}
+    if at_bound_idx:
+        try:
+            cov_all = np.linalg.inv(sol.jac.T @ sol.jac)
+            for i in at_bound_idx:
+                upper_limit[free[i]] = float(lower[i] + ONE_SIDED_95 * math.sqrt(abs(cov_all[i, i])))
+        except np.linalg.LinAlgError:
+            pass
+    at_bound = tuple(free[i] for i in at_bound_idx)
     std = dict.fromkeys(FREE_NAMES, 0.0)
     std.update(zip(free, std_free.tolist()))
     fitted = fast.map(params)
@@ -346,8 +357,107 @@ def calibrate_plate(wall: Wall = Wall(), x_mm=None, y_mm=None, stiffness_N_per_m
                              compliance_sigma_mm_per_N=sigma, uncertainty=uncertainty,
                              center_edge_ratio=ratio, message=str(sol.message),
                              n_evaluations=int(sol.nfev), fit_mesh_size_mm=float(fit_mesh_size_mm),
+                             upper_limit_95=upper_limit,
                              warnings=tuple(_identifiability_warnings(free, sol.jac, at_bound, y)
                                             + _misfit_warnings(float(np.sum(sol.fun**2)), dof, x, y, k, predicted)))
+
+
+#: z of a one-sided 95 % limit. [-]
+ONE_SIDED_95 = 1.6448536269514722
+#: A parameter near its lower bound stays there unless moving it off lowers the weighted residual
+#: along its direction by more than this (in units of the measurement sigma). The decision is
+#: made on the gradient at the bound (KKT), not on where the optimiser happened to stop: an
+#: optimiser's last step next to a bound flips with the BLAS kernel, thread count and CPU. [-]
+BOUND_GRADIENT_MARGIN = 1e-3
+#: Candidates for "at the bound": within this many of their own standard deviations of it. [-]
+_NEAR_BOUND_SIGMA = 0.1
+#: Forward step of the one-sided derivative at a bound (parameter units). [-]
+_BOUND_STEP = 1e-4
+
+
+@dataclass(frozen=True, slots=True)
+class _Solution:
+    x: np.ndarray
+    fun: np.ndarray
+    jac: np.ndarray          # weighted residual Jacobian over every free parameter
+    nfev: int
+    message: str
+
+
+def _least_squares(residual, x0, lower, upper):
+    sol = scipy.optimize.least_squares(residual, x0, bounds=(lower, upper),
+                                       x_scale=0.1, diff_step=1e-4, xtol=1e-10, ftol=1e-12)
+    if not sol.success:
+        raise FitError(f"calibration did not converge: {sol.message}")
+    return sol
+
+
+def _fit_with_bound_decision(residual, x0, lower, upper):
+    """Least squares with a deterministic decision on which parameters sit at their lower bound.
+
+    1. Fit every parameter within its bounds.
+    2. Parameters within ``_NEAR_BOUND_SIGMA`` of their own sigma from the lower bound are
+       candidates: fix them at the bound and refit the others.
+    3. Keep a candidate at the bound unless the one-sided derivative there says the fit improves
+       off it by more than :data:`BOUND_GRADIENT_MARGIN` (the KKT condition with a margin);
+       release those and refit.
+    Returns the solution (Jacobian over all parameters, one-sided at the bound) and the
+    indices at the bound.
+    """
+    n = len(x0)
+    sol = _least_squares(residual, x0, lower, upper)
+    x = np.array(sol.x, dtype=float)
+    nfev = int(sol.nfev)
+    jac = np.array(sol.jac, dtype=float)
+    try:
+        sigma = np.sqrt(np.abs(np.diag(np.linalg.inv(jac.T @ jac))))
+    except np.linalg.LinAlgError:
+        sigma = np.full(n, np.inf)
+    near = [i for i in range(n) if lower[i] == 0.0 and
+            (sol.active_mask[i] < 0 or x[i] - lower[i] <= _NEAR_BOUND_SIGMA * sigma[i])]
+    if not near:
+        return _Solution(x, np.asarray(sol.fun), jac, nfev, str(sol.message)), ()
+    at_bound = list(near)
+    while True:
+        fixed = np.array(at_bound, dtype=int)
+        rest = np.array([i for i in range(n) if i not in at_bound], dtype=int)
+        x_r = x.copy()
+        x_r[fixed] = lower[fixed]
+
+        def restricted(q, x_r=x_r, rest=rest):
+            z = x_r.copy()
+            z[rest] = q
+            return residual(z)
+
+        if rest.size:
+            sub = _least_squares(restricted, np.clip(x[rest], lower[rest], upper[rest]), lower[rest], upper[rest])
+            x_r[rest] = sub.x
+            nfev += int(sub.nfev)
+        r0 = residual(x_r)
+        nfev += 1
+        full_jac = np.empty((r0.size, n))
+        if rest.size:
+            full_jac[:, rest] = sub.jac
+        for i in fixed:   # one-sided derivative into the feasible side
+            z = x_r.copy()
+            z[i] += _BOUND_STEP
+            full_jac[:, i] = (residual(z) - r0) / _BOUND_STEP
+            nfev += 1
+        # d(chi^2/2)/dp_i = J_i . r; moving off the bound helps if it is negative
+        slope = np.array([full_jac[:, i] @ r0 / max(np.linalg.norm(full_jac[:, i]), 1e-300) for i in fixed])
+        release = [int(i) for i, g in zip(fixed, slope) if g < -BOUND_GRADIENT_MARGIN]
+        if not release:
+            message = f"{sol.message}; {len(fixed)} parameter(s) held at the lower bound by the one-sided gradient"
+            return _Solution(x_r, r0, full_jac, nfev, message), tuple(int(i) for i in fixed)
+        for i in release:
+            at_bound.remove(i)
+        # released parameters restart just off the bound; the others from the restricted fit
+        x = x_r.copy()
+        x[release] = lower[release] + np.maximum(sigma[release], 1e-3)
+        if not at_bound:
+            free_sol = _least_squares(residual, np.clip(x, lower, upper), lower, upper)
+            return (_Solution(np.asarray(free_sol.x), np.asarray(free_sol.fun), np.asarray(free_sol.jac),
+                              nfev + int(free_sol.nfev), str(free_sol.message)), ())
 
 
 def _compliance_sigma(k: np.ndarray, thesis_points: bool, relative: float | None, resolution: float | None):
@@ -429,8 +539,8 @@ def _identifiability_warnings(free, jac: np.ndarray, at_bound, y_mm: np.ndarray)
                                f"points{where}: correlation {r:.3f} > {CORRELATION_LIMIT}; fix one (e.g. fit "
                                f"modulus_scale alone) or add points at other heights")
     for name in at_bound:
-        out.append(f"{name} ended at its bound {_BOUNDS[name]}: the points do not constrain it there "
-                   f"(no two-sided uncertainty)")
+        out.append(f"{name} is held at its lower bound {_BOUNDS[name][0]:g}: moving it off would fit the points "
+                   f"worse (one-sided gradient), so it has no two-sided uncertainty, only a one-sided upper limit")
     return out
 
 

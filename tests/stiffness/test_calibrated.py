@@ -180,3 +180,56 @@ def test_calibrated_map_on_own_points_via_registry():
     assert meas.describe()["points"][0]["x_mm"] == -150.0
     with pytest.raises(Exception, match="look like metres"):
         build_map("measured", wall=OTHER, points=(x / 1000, y / 1000, k))
+
+
+# --- issue 20 item 1: the bound decision does not flip with floating-point details -----------------
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def rigid_clamp_points():
+    """Points of a rigid-clamp wall with 3 % noise (this draw, sign flipped, asks for a clamp stiffer
+    than rigid): the compliance fit sits at its bound 0. (With +3 % it is interior: 0.0067 +- 0.017.)"""
+    x = np.tile([-150.0, -90.0, -30.0], 2)
+    y = np.repeat([-5.0, -30.0], 3)
+    k = _synthetic(OTHER, (1.1, 0.0, 0.0), x, y, noise=-0.03)
+    return x, y, k
+
+
+def test_rigid_clamp_is_held_at_its_bound_with_a_one_sided_limit(rigid_clamp_points):
+    x, y, k = rigid_clamp_points
+    fit = calibrate_plate(OTHER, x, y, k)
+    assert fit.at_bound == ("clamp_compliance",)
+    assert fit.parameters["clamp_compliance"] == 0.0                # exactly the bound, not 8e-17
+    assert math.isnan(fit.standard_deviation["clamp_compliance"])
+    assert 0 < fit.upper_limit_95["clamp_compliance"] < 1.0
+    # with the compliance at 0, sigma(scale) is the scale-only fit's: the same numbers as free=("modulus_scale",)
+    alone = calibrate_plate(OTHER, x, y, k, free=("modulus_scale",))
+    assert fit.parameters["modulus_scale"] == pytest.approx(alone.parameters["modulus_scale"], rel=1e-7)
+    assert fit.standard_deviation["modulus_scale"] == pytest.approx(alone.standard_deviation["modulus_scale"],
+                                                                    rel=1e-6)
+
+
+@settings(max_examples=6, deadline=None)
+@given(st.lists(st.floats(-1e-7, 1e-7), min_size=6, max_size=6))
+def test_bound_decision_is_stable_under_round_off(rigid_clamp_points, eps):
+    """A relative perturbation of 1e-7 (far above BLAS round-off, far below any measurement) changes
+    neither the decision nor the reported sigma beyond its 4th digit. Before the one-sided-gradient
+    decision, the compliance ended at 8e-17 'at its bound' or at 1e-9 '+- 0.0004' by BLAS kernel."""
+    x, y, k = rigid_clamp_points
+    ref = calibrate_plate(OTHER, x, y, k)
+    fit = calibrate_plate(OTHER, x, y, k * (1.0 + np.asarray(eps)))
+    assert fit.at_bound == ref.at_bound
+    assert fit.standard_deviation["modulus_scale"] == pytest.approx(ref.standard_deviation["modulus_scale"],
+                                                                    rel=1e-4)
+
+
+def test_compliance_released_when_the_gradient_points_inside():
+    """A compliant clamp (0.3 H/D) is fitted off its bound even from a start next to it."""
+    x = np.tile([-150.0, -90.0, -30.0], 2)
+    y = np.repeat([-5.0, -30.0], 3)
+    k = _synthetic(OTHER, (1.0, 0.02, 0.02), x, y)
+    fit = calibrate_plate(OTHER, x, y, k)
+    assert fit.at_bound == ()
+    assert fit.parameters["clamp_compliance"] == pytest.approx(0.02, rel=1e-3)

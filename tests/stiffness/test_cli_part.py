@@ -103,7 +103,9 @@ def test_calibrated_fit_recovers_the_generators_modulus(capsys):
     """The generator used the nominal E (modulus scale 1) and a rigid clamp.
 
     Tolerance: the fit's own standard deviation (1 sigma; with 3 % noise on 8 points and the
-    5 % assumed uncertainty the fit states sigma ~ 1.9 %). Measured: 0.9937 +- 0.0188.
+    5 % assumed uncertainty the fit states sigma ~ 1.8 %). Measured: 0.9937 +- 0.0176, the same with
+    OPENBLAS_CORETYPE unset, Haswell and Prescott and 1 or 2 threads (issue 20 item 1: the compliance
+    is held at its bound by the one-sided gradient, not by where the optimiser's last step fell).
     """
     code, out, _ = run(capsys, "stiffness", "--part", RIB, "--model", "calibrated", "--points=-90,-6", "--json")
     assert code == 0
@@ -117,7 +119,11 @@ def test_calibrated_fit_recovers_the_generators_modulus(capsys):
     assert cal["degrees_of_freedom"] == 6 and 0 < cal["chi_square"] < 3 * cal["degrees_of_freedom"]
     assert len(cal["points"]) == 8
     assert max(abs(p["relative_residual"]) for p in cal["points"]) < 3 * 0.03   # 3 sigma of the noise
-    assert cal["parameters"]["clamp_compliance"] < 5 * cal["standard_deviation"]["clamp_compliance"] + 1e-9
+    # rigid clamp in the generator: the compliance is at its bound 0, with no two-sided sigma and a
+    # one-sided 95 % upper limit (linearised: 0.037 H/D)
+    assert cal["at_bound"] == ["clamp_compliance"]
+    assert cal["parameters"]["clamp_compliance"] == 0.0 and cal["standard_deviation"]["clamp_compliance"] is None
+    assert 0 < cal["upper_limit_95"]["clamp_compliance"] < 0.1
 
 
 def test_calibrated_text_prints_parameters_chi2_and_residuals(capsys):

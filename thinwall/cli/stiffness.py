@@ -269,6 +269,7 @@ def calibration_record(result) -> dict:
     return {"free": list(result.free), "at_bound": list(result.at_bound),
             "parameters": {n: result.parameters[n] for n in result.free},
             "standard_deviation": {n: result.standard_deviation[n] for n in result.free},
+            "upper_limit_95": {n: result.upper_limit_95[n] for n in result.at_bound if n in result.upper_limit_95},
             "chi_square": result.chi_square, "degrees_of_freedom": result.degrees_of_freedom,
             "uncertainty": result.uncertainty, "warnings": list(result.warnings),
             "points": [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(m),
@@ -283,12 +284,16 @@ def calibration_text(result, wall) -> str:
     lines = [f"calibration: {len(result.measured_N_per_mm)} probe points, uncertainty {result.uncertainty}"]
     for name in result.free:
         value, sigma = result.parameters[name], result.standard_deviation[name]
-        spread = "at its bound" if name in result.at_bound else f"+- {sigma:.3g}"
+        if name in result.at_bound:
+            limit = result.upper_limit_95.get(name)
+            spread = "at its bound" + (f" (< {limit:.2g}, one-sided 95 %)" if limit is not None else "")
+        else:
+            spread = f"+- {sigma:.3g}"
         note = (f"  (E = {value * wall.youngs_modulus_MPa:.5g} MPa)" if name == "modulus_scale"
                 else "  (rotational, in units of the plate's H/D)")
         # a value a thousandth of its sigma is zero within round-off (a rigid clamp): its digits
         # are the optimiser's, not the data's
-        shown = "0" if abs(value) < 1e-3 * sigma else f"{value:.4g}"
+        shown = "0" if name in result.at_bound or abs(value) < 1e-3 * sigma else f"{value:.4g}"
         lines.append(f"  {name} = {shown} {spread}{note}")
     dof = result.degrees_of_freedom
     lines.append(f"  chi^2/dof = {result.chi_square:.3g}/{dof} = {result.chi_square / dof:.3g}" if dof > 0 else
