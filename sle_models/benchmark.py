@@ -95,30 +95,50 @@ class BenchmarkResult:
     interval_points: pd.DataFrame | None = None
 
     def coverage(self) -> pd.DataFrame:
-        """Per (model, validation): fraction of measurements inside their 95 % interval, beside the errors.
+        """Per (model, validation): fraction of ALL scored measurements inside their interval, beside the errors.
 
-        Columns model, validation, n_points, n_with_interval, coverage (NaN
-        without intervals), mean_halfwidth_mm, rms_mm, max_abs_mm.
+        Columns model, validation, n_points, n_with_interval, n_inside,
+        coverage (n_inside / n_points: a point without an interval counts
+        as not covered), label (what the interval may be called:
+        :func:`sle_models.intervals.interval_label` of the leave-one-out
+        coverage, "95 %" only when >= 90 %), mean_halfwidth_mm (over the
+        points with an interval), rms_mm, max_abs_mm.
 
         Raises
         ------
         InvalidParameterError
             The benchmark ran without ``intervals=True``.
         """
+        from sle_models.intervals import interval_label
+
         if self.interval_points is None:
             raise InvalidParameterError("coverage: run the benchmark with intervals=True")
         overall = self.overall().set_index(["model", "validation"])
         rows = []
         for (model, validation), pts in self.interval_points.groupby(["model", "validation"], sort=False):
             known = np.isfinite(pts.sle_low_mm.to_numpy()) & np.isfinite(pts.sle_high_mm.to_numpy())
+            inside = int(np.sum(pts.inside.to_numpy() & known))
+            coverage = inside / len(pts) if known.any() else float("nan")
             rows.append({"model": model, "validation": validation, "n_points": int(len(pts)),
-                         "n_with_interval": int(known.sum()),
-                         "coverage": float(pts.inside[known].mean()) if known.any() else float("nan"),
+                         "n_with_interval": int(known.sum()), "n_inside": inside, "coverage": coverage,
                          "mean_halfwidth_mm": float(np.mean((pts.sle_high_mm - pts.sle_low_mm)[known]) / 2)
                          if known.any() else float("nan"),
                          "rms_mm": float(overall.loc[(model, validation), "rms_mm"]),
                          "max_abs_mm": float(overall.loc[(model, validation), "max_abs_mm"])})
-        return pd.DataFrame(rows)
+        table = pd.DataFrame(rows)
+        # the name comes from the out-of-sample coverage (in-sample coverage says nothing about a new force)
+        loo = {r.model: (r.coverage, r.n_points) for r in table.itertuples() if r.validation == "leave-one-out"}
+        table["label"] = [interval_label(*loo.get(r.model, (float("nan"), 0))) if r.n_with_interval else
+                          "no interval" for r in table.itertuples()]
+        return table
+
+    def interval_label(self, model: str) -> str:
+        """The label of ``model``'s interval from its leave-one-out coverage (see :meth:`coverage`)."""
+        table = self.coverage()
+        row = table[table.model == model]
+        if row.empty:
+            raise InvalidParameterError(f"interval_label: model {model!r} was not scored")
+        return str(row.iloc[-1].label)
 
     def overall(self) -> pd.DataFrame:
         """Per (model, validation) over all forces: largest |error|, mean of the per-force maxima, RMS."""
@@ -231,16 +251,25 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
     score_rows, point_frames, interval_frames = [], [], []
     refused: dict[tuple[str, str], list[str]] = {}
     if intervals:
-        from sle_models.intervals import predict_with_interval
+        from sle_models.intervals import physics_residuals_mm, predict_with_interval
     for spec in specs:
         identified = "measured_sle" in spec.requires
+        residuals = None
+        if intervals and not identified:  # the discrepancy band's calibration points, every force once
+            try:
+                residuals, _ = physics_residuals_mm(spec.name, case, options=options.get(spec.name), by_force=True)
+            except (FitError, InvalidParameterError):
+                residuals = None
         for validation in validations:
             for force in forces:
                 training = training_case(case, force, validation, identified)
                 try:
                     if intervals:
+                        calibration = None if residuals is None else np.concatenate(
+                            [r for f, r in residuals.items() if validation == "in-sample" or f != float(force)])
                         pred = predict_with_interval(spec.name, training, float(force),
-                                                     options=options.get(spec.name), uncertainty=uncertainty)
+                                                     options=options.get(spec.name), uncertainty=uncertainty,
+                                                     residuals_mm=calibration)
                     else:
                         pred = predict_sle(spec.name, training, float(force), options=options.get(spec.name))
                 except (FitError, InvalidParameterError) as exc:

@@ -1,7 +1,41 @@
-"""95 % intervals of the SLE predictions (issue 10 §2).
+"""Intervals of the SLE predictions (issue 10 §2, issue 20 §2).
 
-Two kinds, both by first-order linearisation (finite differences of the
-model itself, one model call per uncertain input; no sampling):
+**Default (issue 20 §2): intervals that cover a support force not measured.**
+
+- *Identified models* (every model that ``requires`` ``measured_sle``: NPM,
+  NPM-m, ours-shape): the **group jackknife+** of Barber, Candes, Ramdas &
+  Tibshirani, "Predictive inference with the jackknife+", Ann. Statist. 49(1),
+  2021, Eq. (3), with the support-force columns as the exchangeable units
+  (a prediction at a new force is what must be covered, so a column is left
+  out, not a point). For every training force g the model is identified
+  without g and predicts (a) the new positions, mu_-g(x), and (b) g's own
+  measurements, residuals R_gi = |y_gi - mu_-g(x_gi)|. Over all N residuals::
+
+      low  = the floor(alpha (N + 1))-th smallest of  mu_-g(x) - R_gi
+      high = the ceil((1 - alpha)(N + 1))-th smallest of  mu_-g(x) + R_gi
+
+  so the interval contains the error of the model's rule between support
+  forces (interpolating k_s, or extrapolating to the end forces) as it
+  happened inside the training forces. Barber et al. guarantee 1 - 2 alpha
+  for exchangeable units; with 4 training columns that guarantee is loose,
+  which is why the benchmark's leave-one-out coverage is shown beside it.
+- *Physics models* (static, frequency, hybrid, EPM) with a measured table:
+  a **discrepancy band calibrated on the measured table**: the prediction
+  plus the median of measured - predicted (the bias) +- the split-conformal
+  order statistic of the centred |residuals| (Vovk et al. 2005; Lei et al.,
+  JASA 113, 2018, §2.2; :func:`discrepancy_band`). The band is the model's observed bias and
+  scatter on this part, not an input uncertainty; it is labelled as such.
+  Without a measured table a physics model gets the input band below,
+  labelled "coverage not measured".
+
+Nothing is called a "95 %" interval in tables unless its leave-one-out
+coverage on the data at hand is at least 90 % (:func:`interval_label`).
+
+**Parametric variants** (``method="parametric"`` / ``"inputs"``, kept for
+comparison; their leave-one-force-out coverage on Table 6.3 is 48 % (NPM)
+and 0-77 % (physics), see the README). Two kinds, both by first-order
+linearisation (finite differences of the model itself, one model call per
+uncertain input; no sampling):
 
 **Identified models** (``npm``, ``npm-m`` with ``cutting_force="identification"``):
 a *prediction interval for a new measurement* from the identification's own
@@ -55,15 +89,20 @@ import numpy as np
 from sle_models._registry import predict_sle, sle_model_spec
 from sle_models.npm import identify_npm, npm_sle_from_identification, select_npm_stiffness
 from sle_models.prediction import MeasuredSLE, SLECase, SLEPrediction
-from thinwall_base.errors import InvalidParameterError
+from thinwall_base.errors import FitError, InvalidParameterError
 
-__all__ = ["InputUncertainty", "t_quantile", "predict_with_interval", "identified_halfwidth_mm",
+__all__ = ["InputUncertainty", "interval_label", "jackknife_plus_interval", "discrepancy_band",
+           "INTERVAL_METHODS", "NOMINAL_MIN_COVERAGE", "t_quantile", "predict_with_interval", "identified_halfwidth_mm",
            "physics_halfwidth_mm", "map_relative_halfwidth", "column_fit_covariance", "IDENTIFIED_MODELS"]
 
 #: Models whose interval is the identification's prediction interval.
 IDENTIFIED_MODELS = ("npm", "npm-m")
 #: Default relative band on every natural frequency (issue 10 §2). [-]
 FREQUENCY_BAND = 0.10
+#: Interval methods of :func:`predict_with_interval`. [-]
+INTERVAL_METHODS = ("default", "parametric", "inputs")
+#: Smallest leave-one-out coverage for an interval to carry its nominal level's name. [-]
+NOMINAL_MIN_COVERAGE = 0.90
 #: Relative step of the finite differences (the models are smooth in their inputs). [-]
 _STEP = 1e-4
 
@@ -314,30 +353,172 @@ def physics_halfwidth_mm(model: str, case: SLECase, support_force_N, base: SLEPr
     return np.sqrt(np.sum(np.square(parts), axis=0)), text
 
 
+# ----------------------------------------------------------------------------- coverage-calibrated
+
+def interval_label(coverage: float, n_points: int, level: float = 0.95) -> str:
+    """What an interval may be called, given its leave-one-out coverage on the data at hand.
+
+    "95 %" only when the coverage is at least :data:`NOMINAL_MIN_COVERAGE`;
+    otherwise its measured coverage, e.g. "covers 77 % of 60 (nominal 95 %)".
+    """
+    if not (n_points > 0 and math.isfinite(coverage)):
+        return f"nominal {100 * level:g} %, coverage not measured"
+    if coverage >= NOMINAL_MIN_COVERAGE:
+        return f"{100 * level:g} % (covers {100 * coverage:.0f} % of {n_points} held out)"
+    return f"covers {100 * coverage:.0f} % of {n_points} held out (nominal {100 * level:g} %)"
+
+
+def _order_statistics(low_candidates, high_candidates, level: float):
+    """Jackknife+ bounds: the floor(a(N+1))-th smallest low and ceil((1-a)(N+1))-th smallest high."""
+    n = low_candidates.shape[0]
+    alpha = 1.0 - level
+    i_low, i_high = math.floor(alpha * (n + 1)), math.ceil((1 - alpha) * (n + 1))
+    if i_low < 1 or i_high > n:
+        return None
+    low = np.partition(low_candidates, i_low - 1, axis=0)[i_low - 1]
+    high = np.partition(high_candidates, i_high - 1, axis=0)[i_high - 1]
+    return low, high
+
+
+def _with_points(case: SLECase, x_mm, measured):
+    """``case`` at other positions (per-position FRFs dropped: identified models do not use them)."""
+    frf = None if isinstance(case.frf, tuple) else case.frf
+    return dataclasses.replace(case, x_mm=x_mm, frf=frf, measured_sle=measured)
+
+
+def jackknife_plus_interval(model: str, case: SLECase, support_force_N, *, options: Mapping | None = None,
+                            level: float = 0.95):
+    """Group jackknife+ interval of an identified model (module doc; Barber et al. 2021). [mm]
+
+    Returns
+    -------
+    low_mm, high_mm : ndarray
+        Bounds at ``case.x_mm`` (NaN where the method cannot give one). [mm]
+    text : str
+    """
+    measured = case.measured_sle
+    n = case.x_mm.size
+    fs = np.broadcast_to(np.asarray(support_force_N, dtype=float), (n,))
+    forces = measured.forces_N
+    nan = np.full(n, np.nan)
+    if forces.size < 2:
+        return nan, nan, f"no interval: jackknife+ needs >= 2 measured support forces, have {forces.size}"
+    lows, highs = [], []
+    for g in forces:
+        xg, yg = measured.column(g)
+        inner = _with_points(case, np.r_[case.x_mm, xg], measured.without(g))
+        try:
+            mu = predict_sle(model, inner, np.r_[fs, np.full(xg.size, g)], options=options).sle_mm
+        except (FitError, InvalidParameterError) as exc:
+            return nan, nan, f"no interval: {model} cannot be identified without {g:g} N ({exc})"
+        residual = np.abs(yg - mu[n:])
+        lows.append(mu[None, :n] - residual[:, None])
+        highs.append(mu[None, :n] + residual[:, None])
+    bounds = _order_statistics(np.concatenate(lows), np.concatenate(highs), level)
+    n_res = sum(a.shape[0] for a in lows)
+    if bounds is None:
+        return nan, nan, (f"no interval: {n_res} jackknife residuals are too few for a {100 * level:g} % "
+                          f"jackknife+ interval")
+    return bounds[0], bounds[1], (
+        f"group jackknife+ (Barber et al. 2021) over {forces.size} support-force columns, {n_res} "
+        f"leave-one-force-out residuals: contains the error of the model's rule between forces")
+
+
+def discrepancy_band(predicted_mm, residuals_mm, *, level: float = 0.95, source: str = ""):
+    """Prediction + the model's bias + a split-conformal half-width, from measured - predicted. [mm]
+
+    c = median(r) (the model's bias on the table), q = the ceil(level (N + 1))-th
+    smallest |r - c|; band = predicted + c +- q. (The median is taken on the
+    calibration points themselves, which the exact split-conformal guarantee
+    does not cover; its effect is of order 1/N.)
+
+    Returns
+    -------
+    low_mm, high_mm : ndarray
+    text : str
+    """
+    r = np.asarray(residuals_mm, dtype=float).reshape(-1)
+    pred = np.asarray(predicted_mm, dtype=float)
+    c = float(np.median(r)) if r.size else float("nan")
+    rank = math.ceil(level * (r.size + 1))
+    if rank > r.size:
+        nan = np.full(pred.shape, np.nan)
+        return nan, nan, (f"no interval: {r.size} measured points are too few for a {100 * level:g} % "
+                          f"discrepancy band (needs {math.ceil(level / (1 - level))})")
+    q = float(np.partition(np.abs(r - c), rank - 1)[rank - 1])
+    return pred + c - q, pred + c + q, (f"discrepancy band calibrated on the measured table ({r.size} points"
+                                        f"{', ' + source if source else ''}): bias {c * 1e3:+.1f} um +- "
+                                        f"{q * 1e3:.1f} um; the model's observed bias and scatter, not an "
+                                        f"input uncertainty")
+
+
+def physics_residuals_mm(model: str, case: SLECase, *, options: Mapping | None = None, by_force: bool = False):
+    """measured - predicted of a physics model at every measured point, or None (with the reason).
+
+    The case's positions must hold the measured ones (per-position FRFs are the case's).
+    ``by_force=True`` returns a dict support force -> residuals instead of one array.
+    """
+    measured = case.measured_sle
+    order = np.argsort(case.x_mm)
+    xs = case.x_mm[order]
+    out = []
+    for force in measured.forces_N:
+        xm, ym = measured.column(force)
+        idx = np.clip(np.searchsorted(xs, xm), 0, xs.size - 1)
+        left = np.clip(idx - 1, 0, xs.size - 1)
+        idx = np.where(np.abs(xs[left] - xm) < np.abs(xs[idx] - xm), left, idx)
+        if np.any(np.abs(xs[idx] - xm) > 1e-6 * max(1.0, float(np.max(np.abs(xs))))):
+            return None, "the case's positions lack measured ones"
+        pred = predict_sle(model, dataclasses.replace(case, measured_sle=None), float(force), options=options)
+        out.append(ym - pred.sle_mm[order[idx]])
+    if by_force:
+        return dict(zip((float(f) for f in measured.forces_N), out)), ""
+    return np.concatenate(out), f"forces {', '.join(f'{f:g}' for f in measured.forces_N)} N"
+
+
 # ----------------------------------------------------------------------------- dispatcher
 
 def predict_with_interval(model: str, case: SLECase, support_force_N=0.0, *, options: Mapping | None = None,
-                          uncertainty: InputUncertainty | None = None) -> SLEPrediction:
-    """:func:`sle_models.predict_sle` plus the 95 % interval (``sle_low_mm``, ``sle_high_mm``, ``interval``).
+                          uncertainty: InputUncertainty | None = None, method: str = "default",
+                          residuals_mm=None) -> SLEPrediction:
+    """:func:`sle_models.predict_sle` plus an interval (``sle_low_mm``, ``sle_high_mm``, ``interval``).
 
     Parameters
     ----------
     model, case, support_force_N, options
         As :func:`sle_models.predict_sle`.
     uncertainty : InputUncertainty, optional
-        Input uncertainty of the physics models and the level; default: no
-        coefficient intervals, the map's own uncertainty, +-10 % frequencies, 95 %.
+        Level, and the input uncertainty of the physics models' input band;
+        default: no coefficient intervals, the map's own uncertainty, +-10 %
+        frequencies, 95 %.
+    method : str
+        ``"default"`` (module doc: jackknife+ for identified models, the
+        discrepancy band for physics models with a measured table, else the
+        input band), ``"parametric"`` (identified models' linearised interval)
+        or ``"inputs"`` (physics models' input band). [-]
+    residuals_mm : array_like, optional
+        Physics models, default method: measured - predicted on the
+        calibration points, if already known (the benchmark passes those of
+        the training forces). [mm]
 
     Returns
     -------
     SLEPrediction
         NaN bounds where no interval is known; ``interval`` says why.
     """
+    if method not in INTERVAL_METHODS:
+        raise InvalidParameterError(f"interval method must be one of {', '.join(INTERVAL_METHODS)}, got {method!r}")
     uncertainty = uncertainty if uncertainty is not None else InputUncertainty()
     options = dict(options or {})
     base = predict_sle(model, case, support_force_N, options=options)
-    name = sle_model_spec(model).name
-    if "measured_sle" in sle_model_spec(model).requires:
+    spec = sle_model_spec(model)
+    name = spec.name
+    identified = "measured_sle" in spec.requires
+    low = high = None
+    if identified and method == "default":
+        low, high, text = jackknife_plus_interval(name, case, base.support_force_N, options=options,
+                                                  level=uncertainty.level)
+    elif identified:
         if name in IDENTIFIED_MODELS and options.get("cutting_force", "identification") == "identification":
             hw, text = identified_halfwidth_mm(case, base.support_force_N, mean_supported=(name == "npm-m"),
                                                level=uncertainty.level,
@@ -345,10 +526,23 @@ def predict_with_interval(model: str, case: SLECase, support_force_N=0.0, *, opt
                                                degree=options.get("degree", 2))
         else:
             hw, text = interval_of_identified_model(name, case, base, options, uncertainty)
+    elif method == "default" and (residuals_mm is not None or case.measured_sle is not None):
+        source = "calibration points given"
+        if residuals_mm is None:
+            residuals_mm, source = physics_residuals_mm(name, case, options=options)
+        if residuals_mm is None:
+            n = case.x_mm.size
+            low, high, text = np.full(n, np.nan), np.full(n, np.nan), f"no interval: {source}"
+        else:
+            low, high, text = discrepancy_band(base.sle_mm, residuals_mm, level=uncertainty.level, source=source)
     else:
         hw, text = physics_halfwidth_mm(name, case, base.support_force_N, base, options=options,
                                         uncertainty=uncertainty)
-    return dataclasses.replace(base, sle_low_mm=base.sle_mm - hw, sle_high_mm=base.sle_mm + hw, interval=text)
+        if method == "default":
+            text = "input band, coverage not measured (no measured table): " + text
+    if low is None:
+        low, high = base.sle_mm - hw, base.sle_mm + hw
+    return dataclasses.replace(base, sle_low_mm=low, sle_high_mm=high, interval=text)
 
 
 #: Interval functions of further identified models (name -> f(case, base, options, uncertainty) -> (hw, text)).

@@ -38,7 +38,7 @@ def benchmark_study(context):
 
     def run():
         case = thesis_case()
-        result = bench.run_benchmark(case)
+        result = bench.run_benchmark(case, intervals=True)
         return {"case": case, "result": result, "d2": bench.compare_with_d2(result),
                 "claims": bench.thesis_claims(result),
                 "npm_table": npm_stiffness_table(case.measured_sle),
@@ -173,6 +173,12 @@ def build(context) -> SectionResult:
     best_rms = result.best("leave-one-out", "rms_mm")
     best_max = result.best("leave-one-out", "max_abs_mm")
     tables = [
+        ReportTable(name="benchmark_interval_coverage", frame=result.coverage(),
+                    caption="Intervals and their coverage over all scored points (n_inside / n_points; a point "
+                            "without an interval counts as outside): identified models group jackknife+ "
+                            "(Barber et al. 2021), physics models a discrepancy band calibrated on the training "
+                            "forces' measured points; 'label' is 95 % only where the leave-one-out coverage "
+                            "is >= 90 %", source="sle_models.benchmark.BenchmarkResult.coverage"),
         ReportTable(name="benchmark_overall", frame=overall,
                     caption="Every model over all five support forces: largest |error|, mean of the per-force "
                             "maxima, mean signed error and RMS, in-sample and leave-one-out",
@@ -211,6 +217,7 @@ def build(context) -> SectionResult:
         "table_6_5_max_abs_difference_N_per_mm": float(np.nanmax(np.abs(npm_table["difference_N_per_mm"]))),
         **_ranking(overall, result.identified_models),
         "measurements": int(len(points.drop_duplicates(["support_force_N", "x_mm"]))),
+        "coverage": result.coverage().to_dict(orient="records"),
     }
     return SectionResult(
         key=KEY, title=section_title(KEY),
@@ -244,8 +251,15 @@ def _answer(summary) -> str:
     if summary["runner_up_out_of_sample"]:
         text += (f"; next {summary['runner_up_out_of_sample']} at "
                  f"{summary['runner_up_out_of_sample_rms_mm']:.4f} mm")
-    return (text + f". No model gives an interval: these are point predictions scored against "
-            f"{summary['measurements']} measured values.")
+    cov = {r["model"]: r for r in summary["coverage"] if r["validation"] == "leave-one-out"}
+    row = cov.get(best)
+    if row is None or not row["n_with_interval"]:
+        return text + f"; {best} gives no interval ({summary['measurements']} measured values)."
+    kind = ("jackknife+ over the support forces" if best in summary["identified_models"]
+            else "discrepancy band calibrated on the measured table")
+    return (text + f". Its interval ({kind}) is {row['label']}: "
+            f"{row['n_inside']} of {row['n_points']} held-out points inside, mean half-width "
+            f"{1e3 * row['mean_halfwidth_mm']:.0f} um.")
 
 
 def _undecided(scores, summary) -> tuple:

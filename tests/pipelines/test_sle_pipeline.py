@@ -160,7 +160,7 @@ def test_coefficient_intervals_of_the_fit_json_widen_the_physics_band(tmp_path):
     from sle_models.intervals import predict_with_interval
 
     only_ktc = replace(inputs.uncertainty, stiffness_relative_halfwidth=0.0)
-    pred = predict_with_interval("static", inputs.case, 20.0, uncertainty=only_ktc)
+    pred = predict_with_interval("static", inputs.case, 20.0, uncertainty=only_ktc, method="inputs")
     c = inputs.case.coefficients
     bumped = replace(inputs.case, scenario=replace(inputs.case.scenario, coefficients=replace(c, ktc=c.ktc + 50.0)))
     by_hand = np.abs(predict_sle("static", bumped, 20.0).sle_mm - predict_sle("static", inputs.case, 20.0).sle_mm)

@@ -57,7 +57,10 @@ def test_benchmark_json_shape(capsys, tmp_path):
     code, out, _ = run(capsys, "benchmark", "--models", "static,npm", "--json", "--csv", str(tmp_path / "p.csv"))
     assert code == 0
     payload = json.loads(out)
-    assert list(payload) == ["results", "warnings", "inputs", "validation", "forces_N"]
+    assert list(payload) == ["results", "warnings", "inputs", "validation", "forces_N", "coverage"]
+    # the same coverage records as `sle benchmark --part` (issue 20 §2: CLI, JSON and reports agree)
+    npm = next(c for c in payload["coverage"] if c["model"] == "npm" and c["validation"] == "leave-one-out")
+    assert npm["n_points"] == 60 and npm["n_with_interval"] == 60 and npm["label"].startswith("95 %")
     assert {tuple(r) for r in payload["results"]} == {
         ("model", "validation", "support_force_N", "max_abs_mm", "max_signed_mm", "mean_mm", "rms_mm")}
     assert len(pd.read_csv(tmp_path / "p.csv")) == 2 * 2 * 5 * 12

@@ -27,7 +27,7 @@ def test_t_quantile_is_students_t():
 
 def test_in_sample_npm_interval_is_the_polynomial_prediction_interval(probe_case, table_6_3):
     """With one column per force and Fs identified, SLE = parabola: var = s^2 (1 + v (V^T V)^-1 v)."""
-    pred = predict_with_interval("npm", probe_case, 120.0)
+    pred = predict_with_interval("npm", probe_case, 120.0, method="parametric")
     s2, dof, inv = column_fit_covariance(table_6_3, 2)
     i = list(table_6_3.forces_N).index(120.0)
     v = np.vander(probe_case.x_mm, 3)
@@ -39,7 +39,7 @@ def test_in_sample_npm_interval_is_the_polynomial_prediction_interval(probe_case
 
 
 def test_ours_shape_interval_is_the_linear_prediction_interval(probe_case, table_6_3):
-    pred = predict_with_interval("ours-shape", probe_case, 200.0)
+    pred = predict_with_interval("ours-shape", probe_case, 200.0, method="parametric")
     k = probe_case.stiffness.stiffness_N_per_mm(table_6_3.x_mm, -6.0)
     X = np.column_stack([1 / k, -table_6_3.support_force_N / k])
     theta = np.linalg.lstsq(X, table_6_3.sle_mm, rcond=None)[0]
@@ -53,7 +53,7 @@ def test_ours_shape_interval_is_the_linear_prediction_interval(probe_case, table
 
 
 def test_models_without_interval_are_nan_and_say_why(probe_case):
-    pred = predict_with_interval("npm", probe_case, 120.0, options={"cutting_force": "epm"})
+    pred = predict_with_interval("npm", probe_case, 120.0, options={"cutting_force": "epm"}, method="parametric")
     assert np.all(np.isnan(pred.sle_low_mm)) and "no interval" in pred.interval
     plain = predict_sle("static", probe_case, 0.0)
     assert np.all(np.isnan(plain.sle_low_mm)) and not plain.has_interval
@@ -62,16 +62,16 @@ def test_models_without_interval_are_nan_and_say_why(probe_case):
 
 def test_physics_band_grows_with_the_coefficient_uncertainty(probe_case):
     """The static force is linear in the coefficients: the band is |d SLE/d Ktc| times the half-width."""
-    a = predict_with_interval("static", probe_case, 60.0, uncertainty=InputUncertainty(
+    a = predict_with_interval("static", probe_case, 60.0, method="inputs", uncertainty=InputUncertainty(
         coefficient_halfwidth={"ktc": 10.0}, stiffness_relative_halfwidth=0.0))
-    b = predict_with_interval("static", probe_case, 60.0, uncertainty=InputUncertainty(
+    b = predict_with_interval("static", probe_case, 60.0, method="inputs", uncertainty=InputUncertainty(
         coefficient_halfwidth={"ktc": 20.0}, stiffness_relative_halfwidth=0.0))
     np.testing.assert_allclose(b.sle_high_mm - b.sle_mm, 2 * (a.sle_high_mm - a.sle_mm), rtol=1e-6)
     assert "ktc" in a.interval
 
 
 def test_frequency_band_contains_the_shifted_prediction(probe_case_frf):
-    pred = predict_with_interval("frequency", probe_case_frf, 120.0,
+    pred = predict_with_interval("frequency", probe_case_frf, 120.0, method="inputs",
                                  uncertainty=InputUncertainty(stiffness_relative_halfwidth=0.0))
     shifted = replace(probe_case_frf, frf=tuple(replace(f, natural_frequency_Hz=f.natural_frequency_Hz * 1.1)
                                                 for f in probe_case_frf.frf))
@@ -147,8 +147,8 @@ def test_intervals_widen_as_measurements_are_removed(probe_case, table_6_3, mode
         on_fit = (theta[0] - theta[1] * fx) / k
     more = MeasuredSLE(x_mm=np.r_[table_6_3.x_mm, xx], support_force_N=np.r_[table_6_3.support_force_N, fx],
                        sle_mm=np.r_[table_6_3.sle_mm, on_fit])
-    full = predict_with_interval(model, replace(probe_case, measured_sle=more), force)
-    fewer = predict_with_interval(model, probe_case, force)
+    full = predict_with_interval(model, replace(probe_case, measured_sle=more), force, method="parametric")
+    fewer = predict_with_interval(model, probe_case, force, method="parametric")
     np.testing.assert_allclose(full.sle_mm, fewer.sle_mm, atol=1e-12)
     assert np.all(fewer.sle_high_mm - fewer.sle_mm >= full.sle_high_mm - full.sle_mm - 1e-12)
 
@@ -204,7 +204,7 @@ def test_ours_shape_leave_one_out_coverage_on_data_from_its_own_model(probe_case
         held = rng.choice(forces)
         case = replace(probe_case, measured_sle=table.without(held))
         j = rng.integers(x.size)
-        pred = predict_with_interval("ours-shape", case, held)
+        pred = predict_with_interval("ours-shape", case, held, method="parametric")
         new = (80 - 0.7 * held) / k[j] + sd * rng.standard_normal()
         inside += pred.sle_low_mm[j] <= new <= pred.sle_high_mm[j]
     assert abs(inside / OURS_TRIALS - 0.95) <= _coverage_tolerance(OURS_TRIALS)
@@ -240,15 +240,13 @@ def test_repeat_rows_are_scored_one_by_one(probe_case, table_6_3):
 def test_coverage_sits_beside_the_errors(probe_case):
     result = run_benchmark(probe_case, models=["static", "npm"], intervals=True)
     cov = result.coverage()
-    assert set(cov.columns) >= {"coverage", "rms_mm", "max_abs_mm", "mean_halfwidth_mm"}
+    assert set(cov.columns) >= {"coverage", "rms_mm", "max_abs_mm", "mean_halfwidth_mm", "n_inside", "label"}
     pts = result.interval_points
     sel = pts[(pts.model == "npm") & (pts.validation == "leave-one-out")]
     row = cov[(cov.model == "npm") & (cov.validation == "leave-one-out")].iloc[0]
-    known = np.isfinite(sel.sle_low_mm)
-    # held-out 0 N: NPM falls back to the unsupported map there, which has no identified interval
-    assert (~known).sum() == 12 and set(sel.support_force_N[~known]) == {0.0}
+    # the jackknife+ gives NPM an interval also where it falls back to the unsupported map (held-out 0 N)
+    assert row.n_with_interval == 60 == row.n_points
     inside = (sel.measured_mm >= sel.sle_low_mm) & (sel.measured_mm <= sel.sle_high_mm)
-    assert row.coverage == pytest.approx(inside[known].mean())
-    assert row.n_with_interval == 48
+    assert row.coverage == pytest.approx(inside.sum() / len(sel))
     assert "coverage" in result.to_json_payload(coverage=True)
     assert "coverage" not in result.to_json_payload()

@@ -244,8 +244,8 @@ def run_predict_part(args) -> int:
         atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
     lines = [f"{pred.model} on part {part.name}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N"]
     lines += [f"  used: {note}" for note in inputs.notes]
-    lines.append(f"95 % interval: {pred.interval}")
-    lines.append(f"{'x_mm':>8}{'sle_mm':>10}{'95 % interval [mm]':>21}{'Fc_N':>9}{'k_N/mm':>10}")
+    lines.append(wrap(f"interval: {pred.interval}"))
+    lines.append(f"{'x_mm':>8}{'sle_mm':>10}{'interval [mm]':>21}{'Fc_N':>9}{'k_N/mm':>10}")
     for x, v, lo, hi, fc, k in zip(pred.x_mm, pred.sle_mm, pred.sle_low_mm, pred.sle_high_mm,
                                     pred.cutting_force_N, pred.stiffness_N_per_mm):
         lines.append(f"{x:8.1f}{v:10.4f} {_interval_text(lo, hi):>20}{fc:9.1f}{k:10.0f}")
@@ -273,7 +273,7 @@ def run_sweep_part(args) -> int:
     lines = [f"{spec.name} on part {part.name}: support-force sweep over {frame.x_mm.nunique()} positions "
              f"at Yw = {inputs.case.y_mm:g} mm"]
     lines += [f"  used: {note}" for note in inputs.notes]
-    lines.append(f"{'Fs_N':>7}{'SLE_mean':>10}{'SLE_min':>10}{'SLE_max':>10}{'95 % band of the mean [mm]':>28}")
+    lines.append(f"{'Fs_N':>7}{'SLE_mean':>10}{'SLE_min':>10}{'SLE_max':>10}{'band of the mean [mm]':>28}")
     for force, g in frame.groupby("support_force_N", sort=False):
         lo, hi = float(g.sle_low_mm.mean()), float(g.sle_high_mm.mean())
         lines.append(f"{force:7.0f}{g.sle_mm.mean():10.4f}{g.sle_mm.min():10.4f}{g.sle_mm.max():10.4f}"
@@ -416,8 +416,8 @@ def run_benchmark(args) -> int:
         check_writable(args.csv, force=args.force)
     case = _case(args, None, need_frf=_needs_frf(models))
     options = {m: _model_options(args, m) for m in models}
-    result = bench(case, models=models, options={m: o for m, o in options.items() if o})
-    payload = result.to_json_payload()   # {"validation", "forces_N", "results"}
+    result = bench(case, models=models, options={m: o for m, o in options.items() if o}, intervals=True)
+    payload = result.to_json_payload(coverage=True)   # {"validation", "forces_N", "results", "coverage", ...}
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(result.points), force=args.force)
     overall = result.overall()
@@ -431,6 +431,10 @@ def run_benchmark(args) -> int:
         lines.append(f"{r.model:10}{r.validation:>15}  max_abs {r.max_abs_mm:.4f}  rms {r.rms_mm:.4f} mm")
     if "leave-one-out" in result.validations:
         lines.append(f"best out-of-sample (RMS): {result.best('leave-one-out')}")
+    from thinwall.pipelines.sle import coverage_lines
+
+    lines.append("intervals, coverage over all held-out points:")
+    lines += coverage_lines(result)
     d2 = compare_with_d2(result).dropna()
     if not d2.empty:
         lines.append("D.2 Table 2 max error vs ours (in-sample):")

@@ -149,7 +149,7 @@ def _sle_section(part, state: dict):
     best = result.best(validation)
     row = coverage[(coverage.model == best) & (coverage.validation == validation)].iloc[0]
     state.update(best_model=best, best_validation=validation, best_rms_mm=float(row.rms_mm),
-                 best_coverage=float(row.coverage), sle_warnings=list(result.warnings))
+                 best_coverage=float(row.coverage), best_label=str(row.label), sle_warnings=list(result.warnings))
     measured = part.measured_sle()
     predictions = {}
     for force in sorted(measured.support_force_N.unique()):
@@ -159,8 +159,10 @@ def _sle_section(part, state: dict):
     state["sle_by_force"] = {f: float(np.max(np.abs(v[1]))) for f, v in predictions.items()}
     figure = measured_vs_predicted_figure(measured, predictions,
                                           title=f"{part.name}: measured SLE and {best} ({validation} best)")
-    cov_text = ("no interval" if not math.isfinite(row.coverage) else f"{row.coverage:.0%} of the held-out "
-                "measurements inside its 95 % interval")
+    cov_text = ("no interval" if not row.n_with_interval else
+                f"{row.n_inside} of {row.n_points} {'held-out ' if validation == 'leave-one-out' else ''}"
+                f"measurements inside its interval ({row.n_points - row.n_with_interval} without one): "
+                f"{row.label}")
     intro = (f"Best model {validation}: **{best}**, RMS error {1e3 * row.rms_mm:.1f} µm, largest "
              f"{1e3 * row.max_abs_mm:.1f} µm; {cov_text}.")
     if validation == "in-sample":
@@ -168,10 +170,12 @@ def _sle_section(part, state: dict):
     return SectionResult(key="sle", title=title, intro=intro,
                          figures=(ReportFigure(name="part_sle_measured_vs_model", figure=figure,
                                                caption=f"Measured SLE per support force and the {best} model with "
-                                                       "its 95 % interval",
+                                                       f"its interval ({row.label})",
                                                source=_source(part)),),
                          tables=(ReportTable(name="part_sle_coverage", frame=coverage,
-                                             caption="Errors and 95 % interval coverage per model and validation",
+                                             caption="Errors and interval coverage per model and validation "
+                                                     "(over all scored points; 'label': 95 % only where the "
+                                                     "leave-one-out coverage is >= 90 %)",
                                              source=_source(part)),
                                  ReportTable(name="part_sle_scores", frame=result.scores,
                                              caption="Errors per model, validation and support force",
@@ -427,7 +431,7 @@ def _summary_section(part, state: dict, built: dict):
                      f"{state['force_limit_N']:g} N limit (the loop's prediction: no interval).")
     if "best_model" in state:
         cov = state["best_coverage"]
-        cov_text = "no interval" if not math.isfinite(cov) else f"{cov:.0%} interval coverage"
+        cov_text = "no interval" if not math.isfinite(cov) else f"interval {state['best_label']}"
         lines.append(f"Best form-error model {state['best_validation']}: **{state['best_model']}**, RMS "
                      f"{1e3 * state['best_rms_mm']:.1f} µm ({cov_text}).")
         if state["best_validation"] == "in-sample":

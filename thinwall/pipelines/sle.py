@@ -286,8 +286,8 @@ def _needs_frf(models) -> bool:
 
 
 def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, options: Mapping | None = None,
-                     intervals: bool = True):
-    """One model's SLE along the part's probe line, with its 95 % interval.
+                     intervals: bool = True, label=None):
+    """One model's SLE along the part's probe line, with its interval (labelled by its coverage).
 
     Parameters
     ----------
@@ -302,10 +302,13 @@ def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, option
         Model options (override the part's). [-]
     intervals : bool
         Compute the interval (``sle_low_mm``, ``sle_high_mm``). [-]
+    label : tuple, optional
+        :func:`interval_calibration_for_part` of this model, if already known. [-]
 
     Returns
     -------
     prediction : SLEPrediction
+        ``interval`` starts with the label (what the interval may be called).
     inputs : PartSLEInputs
     """
     from sle_models import predict_sle
@@ -313,12 +316,48 @@ def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, option
 
     inputs = _inputs(part, _needs_frf([model]), x_mm)
     opts = inputs.model_options(model, options)
-    if intervals:
-        pred = predict_with_interval(model, inputs.case, support_force_N, options=opts,
-                                     uncertainty=inputs.uncertainty)
-    else:
-        pred = predict_sle(model, inputs.case, support_force_N, options=opts)
+    if not intervals:
+        return predict_sle(model, inputs.case, support_force_N, options=opts), inputs
+    label, residuals = interval_calibration_for_part(inputs, model, options) if label is None else label
+    pred = predict_with_interval(model, inputs.case, support_force_N, options=opts, uncertainty=inputs.uncertainty,
+                                 residuals_mm=residuals)
+    if pred.has_interval:
+        pred = dataclasses.replace(pred, interval=f"{label}; {pred.interval}")
     return pred, inputs
+
+
+def interval_calibration_for_part(inputs, model: str, options: Mapping | None = None):
+    """The label of ``model``'s interval on the part and a physics model's calibration residuals.
+
+    The label comes from the model's leave-one-support-force-out coverage on
+    the part's measured table (:func:`sle_models.intervals.interval_label`:
+    "95 %" only when >= 90 %); the residuals (measured - predicted, all
+    measured points) calibrate a physics model's discrepancy band whatever the
+    positions asked for.
+
+    Returns
+    -------
+    label : str
+    residuals_mm : ndarray or None
+        None for an identified model or without a measured table. [mm]
+    """
+    from sle_models import sle_model_spec
+    from sle_models.benchmark import MIN_FORCES_LEAVE_ONE_OUT
+
+    measured = inputs.case.measured_sle
+    if measured is None:
+        return "coverage not measured (no measured SLE table)", None
+    identified = "measured_sle" in sle_model_spec(model).requires
+    if not np.all(np.isin(measured.x_mm, inputs.case.x_mm)):
+        inputs = _inputs(inputs.part, _needs_frf([model]), None)
+    validations = ["in-sample"] + (["leave-one-out"] if measured.forces_N.size >= MIN_FORCES_LEAVE_ONE_OUT else [])
+    result, _ = benchmark_part(inputs, models=[model], options={model: dict(options or {})},
+                               validations=validations, intervals="leave-one-out" in validations)
+    label = (result.interval_label(model) if result.interval_points is not None
+             else "coverage not measured (fewer than three support forces)")
+    points = result.points[result.points.validation == "in-sample"]
+    residuals = None if identified else -points.error_mm.to_numpy()
+    return label, residuals
 
 
 def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, options: Mapping | None = None,
@@ -338,9 +377,10 @@ def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, op
     if forces.size == 0:
         raise InvalidParameterError("sweep_for_part: no support forces given")
     inputs = _inputs(part, _needs_frf([model]), x_mm)
+    label = interval_calibration_for_part(inputs, model, options) if intervals else None
     frames = []
     for force in forces:  # one model call per force, each vectorised over positions
-        pred, _ = predict_for_part(inputs, model, float(force), options=options, intervals=intervals)
+        pred, _ = predict_for_part(inputs, model, float(force), options=options, intervals=intervals, label=label)
         frames.append(pd.DataFrame({"support_force_N": float(force), "x_mm": pred.x_mm, "sle_mm": pred.sle_mm,
                                     "sle_low_mm": pred.sle_low_mm, "sle_high_mm": pred.sle_high_mm,
                                     "stiffness_N_per_mm": pred.stiffness_N_per_mm,
@@ -349,7 +389,7 @@ def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, op
 
 
 def benchmark_part(part, *, models: Sequence[str] | None = None, options: Mapping[str, Mapping] | None = None,
-                   intervals: bool = True):
+                   intervals: bool = True, validations: Sequence[str] | None = None):
     """Score every model against the part's measured SLE, in-sample and leave-one-support-force-out.
 
     With fewer than three measured support forces only in-sample scores are
@@ -375,8 +415,9 @@ def benchmark_part(part, *, models: Sequence[str] | None = None, options: Mappin
         raise InputFileError(f"{inputs.part.label}: measurements.sle: not given; the benchmark scores the models "
                              "against it (x_mm,support_force_N,sle_mm)")
     opts = {m: inputs.model_options(m, (options or {}).get(m)) for m in models}
+    extra = {} if validations is None else {"validations": validations}
     result = run_benchmark(inputs.case, models=models, options={m: o for m, o in opts.items() if o},
-                           intervals=intervals, uncertainty=inputs.uncertainty)
+                           intervals=intervals, uncertainty=inputs.uncertainty, **extra)
     return result, inputs
 
 
@@ -420,18 +461,36 @@ def benchmark_payload(result, inputs: PartSLEInputs) -> dict:
     return payload
 
 
+def coverage_lines(result) -> list[str]:
+    """Errors, coverage over all scored points (n, points without an interval) and the interval's label.
+
+    One table for ``sle benchmark`` with and without ``--part`` (issue 20 §2).
+    """
+    lines = [f"{'model':12}{'validation':>15}{'max_abs':>9}{'rms':>9}{'inside':>10}{'no int.':>8}"
+             f"{'half-width':>11}  interval"]
+    for r in result.coverage().itertuples(index=False):
+        inside = "n/a" if not r.n_with_interval else f"{r.n_inside}/{r.n_points}"
+        hw = "n/a" if not np.isfinite(r.mean_halfwidth_mm) else f"{r.mean_halfwidth_mm:.4f}"
+        lines.append(f"{r.model:12}{r.validation:>15}{r.max_abs_mm:9.4f}{r.rms_mm:9.4f}{inside:>10}"
+                     f"{r.n_points - r.n_with_interval:>8}{hw:>11}  {r.label if r.validation == 'leave-one-out' else ''}"
+                     .rstrip())
+    import textwrap
+
+    lines += textwrap.wrap("intervals: identified models group jackknife+ (Barber et al. 2021) over the "
+                           "training forces; physics models a discrepancy band calibrated on the training "
+                           "forces' measured points; 'inside' counts every scored point, one without an "
+                           "interval as outside; '95 %' only where the leave-one-out coverage is >= 90 %",
+                           width=100, subsequent_indent="  ", break_on_hyphens=False)
+    return lines
+
+
 def benchmark_lines(result, inputs: PartSLEInputs) -> list[str]:
     """The text of ``thinwall sle benchmark --part P``: per model and validation, errors and coverage."""
     lines = [f"SLE models against {inputs.part.name}'s measured SLE ({result.settings['measured']}); "
              "error = predicted - measured [mm]"]
     lines += [f"  used: {note}" for note in inputs.notes]
     if result.interval_points is not None:
-        table = result.coverage()
-        lines.append(f"{'model':12}{'validation':>15}{'max_abs':>9}{'rms':>9}{'coverage':>10}{'half-width':>12}")
-        for r in table.itertuples(index=False):
-            cov = "n/a" if not np.isfinite(r.coverage) else f"{100 * r.coverage:.0f} %"
-            hw = "n/a" if not np.isfinite(r.mean_halfwidth_mm) else f"{r.mean_halfwidth_mm:.4f}"
-            lines.append(f"{r.model:12}{r.validation:>15}{r.max_abs_mm:9.4f}{r.rms_mm:9.4f}{cov:>10}{hw:>12}")
+        lines += coverage_lines(result)
     else:
         for r in result.overall().itertuples(index=False):
             lines.append(f"{r.model:12}{r.validation:>15}{r.max_abs_mm:9.4f}{r.rms_mm:9.4f}")
