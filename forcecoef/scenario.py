@@ -153,9 +153,17 @@ def _check_kind(depth_kind: str) -> str:
     return depth_kind
 
 
-def scenario_from_dict(params: dict, source: str) -> Scenario:
-    """Build a :class:`Scenario` from parsed TOML; errors name ``source`` and the key."""
+def scenario_from_dict(params: dict, source: str, *, coefficients_optional: bool = False) -> Scenario:
+    """Build a :class:`Scenario` from parsed TOML; errors name ``source`` and the key.
+
+    ``coefficients_optional``: a missing [coefficients] section is allowed (the
+    caller supplies the coefficients, e.g. a part file); they are then zero
+    placeholders and ``source`` says so.
+    """
     sections = {}
+    if coefficients_optional and "coefficients" not in params:
+        params = {**params, "coefficients": {"ktc": 0.0, "krc": 0.0}}
+        source = f"{source} (no [coefficients]: supplied by the caller)"
     for section, allowed in (("tool", _TOOL_KEYS), ("cut", _CUT_KEYS), ("coefficients", _COEFF_KEYS)):
         values = params.get(section)
         if not isinstance(values, dict):
@@ -179,8 +187,8 @@ def scenario_from_dict(params: dict, source: str) -> Scenario:
     return Scenario(tool, cut, coefficients, source)
 
 
-def load_scenario(name_or_path: str | Path) -> Scenario:
-    """Load a shipped scenario by name, or a TOML file by path."""
+def load_scenario(name_or_path: str | Path, *, coefficients_optional: bool = False) -> Scenario:
+    """Load a shipped scenario by name, or a TOML file by path (see :func:`scenario_from_dict`)."""
     text = str(name_or_path)
     path = Path(text)
     if path.suffix.lower() == ".toml" or path.exists():
@@ -190,7 +198,7 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
             raise InputFileError(f"{path}: no such scenario file") from None
         except tomllib.TOMLDecodeError as exc:
             raise InputFileError(f"{path}: not valid TOML ({exc})") from None
-        return scenario_from_dict(params, str(path))
+        return scenario_from_dict(params, str(path), coefficients_optional=coefficients_optional)
     import calibration_data
 
     params, meta = calibration_data.load_parameters(text)

@@ -117,6 +117,11 @@ CASES = [
      "missing column displacement_mm"),
     (None, None, {"sle.csv": "x_mm,support_force_N,sle_mm\n-10,-50,0.05\n"}, "measurements.sle",
      "must be >= 0 N"),
+    # issue 20 §3: a table in um (190 "mm" on a 5 mm wall) is refused, not only warned about
+    (None, None, {"sle.csv": "x_mm,support_force_N,sle_mm\n-10,0,190\n-90,0,30\n"}, "measurements.sle",
+     "more than the wall's thickness_mm = 5 mm; are the values in um?"),
+    ('scenario = "scenario_peripheral"', 'scenario = "scenario_peripheral"\nprobe_y_mm = 6.0', None,
+     "process.probe_y_mm", "6 mm is not on the wall"),
     (None, None, {"sle.csv": "x_mm,force_N,sle_mm\n-10,50,0.05\n"}, "measurements.sle",
      "did you mean 'support_force_N'"),
     (None, None, {"taps.csv": "x_mm,y_mm,file\n-90,-6,missing.csv\n"}, "measurements.frf row 1",
@@ -188,3 +193,39 @@ def test_not_valid_toml_names_the_file(tmp_path):
     path = write_part(tmp_path, BASE + "\n[wall\n")
     with pytest.raises(InputFileError, match=f"{path}: not valid TOML"):
         load_part(path)
+
+
+def test_a_material_name_is_a_label_when_its_values_are_given(tmp_path):
+    """issue 20 §3: "Al 7075-T6" with E, nu, rho given is not refused for missing from Table 3.1."""
+    text = BASE.replace('name = "Al 6082-T6"', 'name = "Al 7075-T6"\nE_MPa = 71700.0\npoisson = 0.33\n'
+                                                'density_t_per_mm3 = 2.81e-9')
+    part = load_part(write_part(tmp_path, text))
+    assert part.material.name == "Al 7075-T6" and part.material.E_MPa == 71700.0
+    assert part.material.from_table == ()
+    with pytest.raises(InputFileError, match="material.name.*unknown material"):  # name alone still looked up
+        load_part(write_part(tmp_path, BASE.replace('name = "Al 6082-T6"', 'name = "Al 7075-T6"')))
+
+
+SCENARIO_WITHOUT_COEFFICIENTS = """[tool]
+flutes = 2
+diameter_mm = 20.0
+helix_deg = 25.0
+[cut]
+feed_mm_per_tooth = 0.107
+axial_depth_mm = 10.0
+radial_depth_mm = 2.0
+rpm = 7000.0
+milling = "down"
+"""
+
+
+def test_a_user_scenario_takes_the_part_files_coefficients(tmp_path):
+    """issue 20 §3: the part's inline coefficients stand in for the scenario's missing [coefficients]."""
+    text = BASE.replace('scenario = "scenario_peripheral"', 'scenario = "cut.toml"\nKtc_N_per_mm2 = 900.0\n'
+                                                             'Krc_N_per_mm2 = 300.0')
+    part = load_part(write_part(tmp_path, text, {"cut.toml": SCENARIO_WITHOUT_COEFFICIENTS}))
+    scenario = part.scenario()
+    assert scenario.coefficients.ktc == 900.0 and scenario.coefficients.krc == 300.0
+    with pytest.raises(InputFileError, match=r"process.scenario.*missing section \[coefficients\]"):
+        load_part(write_part(tmp_path, BASE.replace('scenario = "scenario_peripheral"', 'scenario = "cut.toml"'),
+                             {"cut.toml": SCENARIO_WITHOUT_COEFFICIENTS}))

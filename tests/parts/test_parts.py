@@ -197,7 +197,9 @@ def test_show_and_list(capsys):
 
 
 def test_sle_in_micrometres_gets_a_warning(tmp_path):
-    (tmp_path / "sle.csv").write_text("x_mm,support_force_N,sle_mm\n-10,0,50\n-50,0,30\n")
+    """Above 1 mm but within the wall's thickness: a warning (above the thickness it is refused,
+    tests/parts/test_part_errors.py)."""
+    (tmp_path / "sle.csv").write_text("x_mm,support_force_N,sle_mm\n-10,0,3\n-50,0,2\n")
     path = tmp_path / "p.toml"
     path.write_text('name = "n"\n[wall]\nlength_mm = 100.0\nheight_mm = 50.0\nthickness_mm = 4.0\n'
                     '[material]\nname = "Al 6082-T6"\n[measurements]\nsle = "sle.csv"\n')

@@ -132,7 +132,7 @@ def build_scenario(part):
     proc = part.process
     if proc.scenario is None:
         raise InputFileError(f"{part.label}: process.scenario: not given in this part file")
-    scenario = load_scenario(proc.scenario)
+    scenario = load_scenario(proc.scenario, coefficients_optional=proc.inline_coefficients is not None)
     if proc.inline_coefficients is None:
         return scenario
     values = dict(proc.inline_coefficients)

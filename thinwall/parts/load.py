@@ -87,6 +87,10 @@ def load_part(path, *, label: str | None = None, shipped: str | None = None) -> 
     wall = _wall(table(doc["wall"], "wall", problem), base, problem, defaults)
     material = _material(table(doc["material"], "material", problem), problem, defaults)
     process = _process(table(doc.get("process", {}), "process", problem), base, problem, defaults)
+    if not -wall.height_mm <= process.probe_y_mm <= 0:
+        raise problem("process.probe_y_mm", f"{process.probe_y_mm:g} mm is not on the wall: the workpiece frame "
+                                            f"runs from y = 0 (top edge) down to -{wall.height_mm:g} mm "
+                                            "(wall.height_mm); a probe line below the top edge is negative")
     support = _support(table(doc.get("support", {}), "support", problem), base, wall, problem, defaults)
     measurements, warnings = _measurements(table(doc.get("measurements", {}), "measurements", problem),
                                            base, wall, process, problem)
@@ -266,7 +270,10 @@ def _lookup_material(name: str, problem: Problem) -> tuple[str, dict]:
 def _material(section: dict, problem: Problem, defaults: set) -> MaterialSpec:
     check_keys(section, _known("material"), "material", problem)
     table_name, from_table = None, {}
-    if "name" in section:
+    given = all(k in section for k in ("E_MPa", "poisson", "density_t_per_mm3"))
+    if "name" in section and given:  # every value given: the name is only a label (need not be in the table)
+        table_name = string(section["name"], "material.name", problem)
+    elif "name" in section:
         table_name, from_table = _lookup_material(string(section["name"], "material.name", problem), problem)
     values = {}
     for key in ("E_MPa", "poisson", "density_t_per_mm3"):
@@ -304,10 +311,11 @@ def _material(section: dict, problem: Problem, defaults: set) -> MaterialSpec:
 def _process(section: dict, base: Path, problem: Problem, defaults: set) -> ProcessSpec:
     check_keys(section, _known("process"), "process", problem)
     scenario = None
-    if "scenario" in section:
-        scenario = _scenario(string(section["scenario"], "process.scenario", problem), base, problem)
     inline = {k: number(section[k], f"process.{k}", problem, u)
               for k, u in COEFFICIENT_KEYS.items() if k in section}
+    if "scenario" in section:  # the part's coefficients (JSON or inline) stand in for a missing [coefficients]
+        scenario = _scenario(string(section["scenario"], "process.scenario", problem), base, problem,
+                             coefficients_given=bool(inline) or "coefficients" in section)
     coefficients, group = None, section.get("group")
     if group is not None and "coefficients" not in section:
         raise problem("process.group", "only applies to process.coefficients (a `thinwall fit` JSON)")
@@ -335,8 +343,11 @@ def _process(section: dict, base: Path, problem: Problem, defaults: set) -> Proc
                        probe_y_mm=probe_y, tolerance_mm=tolerance)
 
 
-def _scenario(text: str, base: Path, problem: Problem):
-    """A shipped scenario name, or a TOML file relative to the part; checked by loading it."""
+def _scenario(text: str, base: Path, problem: Problem, *, coefficients_given: bool = False):
+    """A shipped scenario name, or a TOML file relative to the part; checked by loading it.
+
+    With ``coefficients_given`` (the part supplies them) the file may lack [coefficients].
+    """
     from forcecoef.scenario import SCENARIO_NAMES, load_scenario
 
     if text in SCENARIO_NAMES:
@@ -348,7 +359,7 @@ def _scenario(text: str, base: Path, problem: Problem):
                                               f"({', '.join(SCENARIO_NAMES)}) nor a TOML file "
                                               f"({target} does not exist)")
     try:
-        load_scenario(target)
+        load_scenario(target, coefficients_optional=coefficients_given)
     except ThinwallError as exc:
         raise problem("process.scenario", str(exc)) from None
     return target
@@ -504,7 +515,11 @@ def _measurements(section: dict, base: Path, wall: WallSpec, process: ProcessSpe
         tables["sle"] = frame
         thickness = wall.thickness_mm if wall.thickness_mm is not None else math.inf
         biggest = float(frame["sle_mm"].abs().max())
-        if biggest > min(1.0, thickness):
+        if biggest > thickness:  # a form error deeper than the wall is a unit slip, not a measurement
+            raise problem("measurements.sle", f"({sle}): column 'sle_mm' reaches {biggest:g} mm, more than the "
+                                              f"wall's thickness_mm = {thickness:g} mm; are the values in um? "
+                                              f"({biggest:g} um = {biggest / 1000:g} mm)")
+        if biggest > 1.0:
             warnings.append(f"measurements.sle ({sle}): form errors up to {biggest:g} mm; "
                             "are they in um? the column is sle_mm")
         if frame["support_force_N"].nunique() < 3:
