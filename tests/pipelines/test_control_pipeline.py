@@ -136,6 +136,15 @@ def test_refuses_a_force_limit_below_contact(rib, csvs):
     assert prepare_pass(rib, path=csvs["segment"], safe=True).force_limit_N == 350.0
 
 
+def test_the_parts_force_limit_applies_by_default(rib, csvs):
+    """issue 20 §3: support.force_limit_N applies without --safe; --no-limit (safe=False) lifts it."""
+    from thinwall.cli import main
+
+    assert prepare_pass(rib, path=csvs["segment"]).force_limit_N == 350.0
+    assert prepare_pass(rib, path=csvs["segment"], safe=False).force_limit_N is None
+    assert main(["control", "--controller", "tcm", "--no-limit"]) == 2  # refused without --part
+
+
 def test_contact_force_with_contact_stiffness():
     from controllers.process import peripheral_process
 

@@ -86,7 +86,10 @@ def register(subparsers) -> None:
                         help="multiple of the stiffness map (Eq 4.4)")
     parser.add_argument("--force-limit", type=positive_float("--force-limit"),
                         help="safe mode: cap the support force [N]")
-    parser.add_argument("--safe", action="store_true", help="safe mode at the thesis's 350 N limit")
+    parser.add_argument("--safe", action="store_true", help="safe mode at the thesis's 350 N limit (with --part "
+                        "the part's support.force_limit_N applies anyway)")
+    parser.add_argument("--no-limit", action="store_true",
+                        help="with --part: lift the part's support.force_limit_N (applied by default)")
     parser.add_argument("--radial-immersion", type=_immersion, default=100.0,
                         help="radial immersion b/D of the face cut, in (0, 100] [%%]")
     parser.add_argument("--target-force", type=nonnegative_float("--target-force"), help="FCM set-point (default 120 N) [N]")
@@ -116,7 +119,9 @@ def register(subparsers) -> None:
                        help="with --part: comma-separated controller names")
     sweep.add_argument("--paths", help="with --part: comma-separated paths (names or CSV); default the part's")
     sweep.add_argument("--position-error", metavar="CSV|CASE", help="with --part: as for thinwall control")
-    sweep.add_argument("--safe", action="store_true", help="with --part: cap the support force at the part's limit")
+    sweep.add_argument("--safe", action="store_true", help="with --part: the part's limit (the default anyway)")
+    sweep.add_argument("--no-limit", action="store_true",
+                       help="with --part: lift the part's support.force_limit_N (applied by default)")
     _add_numerics(sweep)
     sweep.add_argument("--csv", metavar="FILE", help="write the study's table")
     add_common_options(sweep)
@@ -245,12 +250,14 @@ def run_part(args) -> int:
     if args.stiffness_multiple != 1.0 or args.radial_immersion != 100.0 or args.operation != "face":
         raise InvalidParameterError("--stiffness-multiple/--radial-immersion/--operation: not with --part "
                                     "(the part's map and cut are used)")
+    if args.no_limit and (args.safe or args.force_limit is not None):
+        raise InvalidParameterError("--no-limit: not with --safe or --force-limit")
     if args.csv:
         check_writable(args.csv, force=args.force)
     part = resolve_part(args.part)
     run = run_controller_for_part(part, args.controller, path=args.path,
                                   position_error=_position_error(args.position_error),
-                                  safe=args.safe, force_limit_N=args.force_limit,
+                                  safe=not args.no_limit, force_limit_N=args.force_limit,
                                   gains="tuned" if args.gains == "tuned" else _gains(args, args.controller),
                                   target_force_N=args.target_force, position_error_estimate=args.estimate,
                                   settings=_settings(args))
@@ -276,6 +283,10 @@ def run(args) -> int:
         from thinwall_base.errors import InvalidParameterError
 
         raise InvalidParameterError("--position-error: needs --part (without it, use --case)")
+    if args.no_limit:
+        from thinwall_base.errors import InvalidParameterError
+
+        raise InvalidParameterError("--no-limit: needs --part (without it no limit applies unless --safe)")
     args.case = 0 if args.case is None else args.case
     args.path = "straight" if args.path is None else args.path
     _check_names(args)
@@ -310,6 +321,8 @@ def run_sweep_part(args) -> int:
 
     if args.name is not None:
         raise InvalidParameterError(f"control sweep: give a study NAME or --part, not both (got {args.name!r})")
+    if args.no_limit and args.safe:
+        raise InvalidParameterError("--no-limit: not with --safe")
     if args.csv:
         check_writable(args.csv, force=args.force)
     part = resolve_part(args.part)
@@ -322,7 +335,7 @@ def run_sweep_part(args) -> int:
     progress, close = progress_steps(f"control sweep --part {args.part}", unit="run")
     try:
         sweep = sweep_for_part(part, controllers, paths, position_error=_position_error(args.position_error),
-                               safe=args.safe, settings=_settings(args), progress=progress)
+                               safe=not args.no_limit, settings=_settings(args), progress=progress)
     finally:
         close()
     payload = sweep.payload()

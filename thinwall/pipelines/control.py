@@ -332,11 +332,12 @@ class PartPass:
         return float(self.stiffness_N_per_mm.min()), float(self.stiffness_N_per_mm.max())
 
 
-def prepare_pass(part, *, path=None, position_error=None, safe: bool = False, force_limit_N: float | None = None,
+def prepare_pass(part, *, path=None, position_error=None, safe: bool = True, force_limit_N: float | None = None,
                  operation: str | None = None, settings=None) -> PartPass:
     """Build and check the inputs of a pass on ``part`` (module docstring); refuse what cannot run.
 
-    ``safe`` uses ``support.force_limit_N``; ``force_limit_N`` [N] overrides it (and implies safe mode).
+    ``safe`` (default, issue 20 §3) uses ``support.force_limit_N``; ``force_limit_N`` [N] overrides it
+    (and implies safe mode); ``safe=False`` lifts the limit (CLI ``--no-limit``).
     """
     from controllers.config import SimulationSettings
 
@@ -529,7 +530,7 @@ def _run(prepared: PartPass, controller: str, settings, *, gains=None, target_fo
                           gains_origin=origin)
 
 
-def run_controller_for_part(part, controller: str = "none", *, path=None, position_error=None, safe: bool = False,
+def run_controller_for_part(part, controller: str = "none", *, path=None, position_error=None, safe: bool = True,
                             force_limit_N: float | None = None, gains=None, target_force_N: float | None = None,
                             operation: str | None = None, position_error_estimate: str = "mean",
                             settings=None) -> PartControlRun:
@@ -544,7 +545,7 @@ def run_controller_for_part(part, controller: str = "none", *, path=None, positi
     path, position_error
         See :func:`part_path` and :func:`part_position_error` (None: the part's first). [-]
     safe : bool
-        Limit the support force to ``support.force_limit_N``. [-]
+        Limit the support force to ``support.force_limit_N`` (default; False lifts it). [-]
     force_limit_N : float or None
         Another limit (implies safe mode). [N]
     gains : PIDGains, "tuned" or None
@@ -595,7 +596,7 @@ class PartSweep:
 
 
 def sweep_for_part(part, controllers=DEFAULT_SWEEP_CONTROLLERS, paths=None, *, position_error=None,
-                   safe: bool = False, force_limit_N: float | None = None, gains=None, operation: str | None = None,
+                   safe: bool = True, force_limit_N: float | None = None, gains=None, operation: str | None = None,
                    settings=None, progress=None) -> PartSweep:
     """Every controller on every path of ``part`` (default: ``support.paths``), one baseline per path.
 
