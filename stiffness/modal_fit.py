@@ -51,6 +51,8 @@ __all__ = ["ModalFit", "fit_modal", "peak_pick", "comparison_frame"]
 
 _RESIDUALS = ("upper", "both", "none")
 _ZETA_BOUNDS = (1e-5, 0.5)
+#: A fitted damping ratio above this is not a clamped metal wall's (0.5-5 % typical): flagged. [-]
+ZETA_PLAUSIBLE_MAX = 0.15
 #: a relative fit error this small is exact (rounding): more modes cannot improve on it
 _ERROR_FLOOR = 1e-6
 
@@ -244,6 +246,34 @@ def _residual_start(freq_Hz, h, fitted, residuals):
     return float(freq_Hz[i]), float(np.median(z))
 
 
+#: Relative half-separations of the close pairs one fitted mode is split into (multi-start). [-]
+_SPLITS = (0.015, 0.03)
+
+
+def _extra_mode_starts(previous, misfit_start, peak_start=None):
+    """Starts for one more mode: the next resolved peak, the misfit's maximum, the nearest fitted mode split.
+
+    Two modes closer than their half-power bandwidth make one peak; a single
+    start at the misfit maximum then often lands on that peak too and the two
+    poles collapse (or one goes negative). Splitting the merged mode f into
+    f (1 -+ d) with half its damping starts on either side of the truth.
+    """
+    candidates = ([previous + [peak_start]] if peak_start is not None else []) + [previous + [misfit_start]]
+    if previous:
+        r = int(np.argmin([abs(fr - misfit_start[0]) for fr, _ in previous]))
+        fr, zr = previous[r]
+        rest = previous[:r] + previous[r + 1:]
+        for d in _SPLITS:
+            candidates.append(rest + [(fr * (1 - d), max(zr / 2, _ZETA_BOUNDS[0])),
+                                      (fr * (1 + d), max(zr / 2, _ZETA_BOUNDS[0]))])
+    return candidates
+
+
+def _best_start(freq_Hz, h, candidates, residuals):
+    """The fit of lowest error among the starts (a transfer FRF's negative A_r is kept: it is data)."""
+    return min((_fit_poles(freq_Hz, h, c, residuals) for c in candidates), key=lambda fit: fit[3])
+
+
 def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 6,
               residuals: str = "upper", fmin_Hz: float | None = None, fmax_Hz: float | None = None,
               tolerance: float = 0.1, prominence: float = 1.5) -> ModalFit:
@@ -305,10 +335,14 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
     target = int(n_modes) if n_modes is not None else int(max_modes)
     fits = {}
     for n in range(1, target + 1):
-        new = peaks[n - 1] if n <= len(peaks) else _residual_start(f, h, fits[n - 1], residuals)
         previous = list(zip(*fits[n - 1][:2])) if n > 1 else []
+        if n == 1:
+            candidates = [[peaks[0]]]
+        else:  # multi-start: the next peak, the misfit's maximum, or a fitted mode split into a close pair
+            candidates = _extra_mode_starts(previous, _residual_start(f, h, fits[n - 1], residuals),
+                                            peaks[n - 1] if n <= len(peaks) else None)
         with blas_threads(1):  # small products: BLAS threads only thrash on the shared machine
-            fits[n] = _fit_poles(f, h, previous + [new], residuals)
+            fits[n] = _best_start(f, h, candidates, residuals)
         if n_modes is None and n > 1 and (fits[n - 1][3] <= _ERROR_FLOOR
                                           or fits[n][3] > (1.0 - tolerance) * fits[n - 1][3]):
             break  # one more mode no longer pays (or the fit is already exact): stop adding
@@ -337,6 +371,11 @@ def _build(frf, fn, z, lin, err, converged, residuals, band, n_points, errors):
     for r in np.flatnonzero((z <= _ZETA_BOUNDS[0] * 1.01) | (z >= _ZETA_BOUNDS[1] * 0.99)):
         notes.append(f"{frf.source}: mode {r + 1} ({fn[r]:.1f} Hz) damping {z[r]:.3g} hit its bound: "
                      "the mode is not resolved by the data (frequency resolution, band edge)")
+    for r in np.flatnonzero((z > ZETA_PLAUSIBLE_MAX) & (z < _ZETA_BOUNDS[1] * 0.99)):
+        notes.append(f"{frf.source}: mode {r + 1} ({fn[r]:.1f} Hz) damping ratio {z[r]:.3g} is implausible for a "
+                     f"metal wall (0.005-0.05 typical, flagged above {ZETA_PLAUSIBLE_MAX:g}): a band edge, a noise "
+                     "floor or several modes fitted as one; narrow the band (fmin_Hz/fmax_Hz, CLI --fmin-Hz/"
+                     "--fmax-Hz) or set the mode count")
     if err > 0.2:
         notes.append(f"{frf.source}: fit error {100 * err:.0f} % of |H|: the modal model does not describe "
                      "this FRF (missing modes, noise, a non-collocated or nonlinear measurement)")

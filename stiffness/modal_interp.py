@@ -28,7 +28,8 @@ import numpy as np
 from stiffness.frf import ModalFRF
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
-__all__ = ["interpolate_modal", "static_limit_ratio"]
+__all__ = ["interpolate_modal", "static_limit_ratio", "static_limit_warning", "first_mode_warning",
+           "STATIC_RATIO_FACTOR", "MODE_RATIO_FACTOR"]
 
 _STATIC_FROM = ("frfs", "map")
 
@@ -57,10 +58,11 @@ def _weights(points, x, y, extrapolate):
     def outside(why):
         if not extrapolate:
             raise OutOfDomainError(f"point ({x:g}, {y:g}) mm lies outside the tapped points ({span}): {why}; "
-                                   "pass extrapolate=True to use the nearest tapped point")
+                                   "pass extrapolate=True (CLI: --extrapolate) to use the nearest tapped point")
+        distance = float(np.hypot(*(points[nearest] - [x, y])))
         warnings.warn(f"interpolate_modal: ({x:g}, {y:g}) mm is outside the tapped points ({span}); "
-                      f"using the nearest one ({points[nearest, 0]:g}, {points[nearest, 1]:g}) mm", UserWarning,
-                      stacklevel=3)
+                      f"using the nearest one ({points[nearest, 0]:g}, {points[nearest, 1]:g}) mm, "
+                      f"{distance:.1f} mm away", UserWarning, stacklevel=3)
         return w_near
 
     if rank == 1:
@@ -142,6 +144,41 @@ def interpolate_modal(frfs_at_points, x_mm: float, y_mm: float, *, static_from: 
         raise InvalidParameterError(f"cannot scale to the map at ({x_mm:g}, {y_mm:g}) mm: k = {k:g} N/mm, "
                                     f"interpolated H(0) = {h0:g} mm/N")
     return out.scaled_compliance(1.0 / (k * h0))
+
+
+#: H(0)·k beyond this factor either way is not the tap test's known factor of about 2 but a unit slip
+#: (m/N labelled mm/N: 1e-3) or the wrong point. [-]
+STATIC_RATIO_FACTOR = 3.0
+
+
+def static_limit_warning(frf: ModalFRF, stiffness_N_per_mm: float, where: str) -> str | None:
+    """A warning when an FRF's static limit H(0) is more than a factor 3 off 1/k of the map, else None."""
+    ratio = static_limit_ratio(frf, stiffness_N_per_mm)
+    if 1.0 / STATIC_RATIO_FACTOR <= ratio <= STATIC_RATIO_FACTOR:
+        return None
+    hint = (" (m/N labelled mm/N gives 1e-3, um/N gives 1e3)" if ratio < 1e-2 or ratio > 1e2 else "")
+    return (f"{where}: static limit H(0)*k = {ratio:.3g}, beyond a factor {STATIC_RATIO_FACTOR:g} of the "
+            f"stiffness map's 1/k at the tapped point ({stiffness_N_per_mm:.4g} N/mm): a unit slip in the FRF "
+            f"file{hint}, the wrong point, or a wrong map")
+
+
+#: The FE model's first natural frequency beyond this factor of the tap tests' lowest is flagged. [-]
+MODE_RATIO_FACTOR = 1.25
+
+
+def first_mode_warning(fe_first_Hz: float, tapped_Hz, where: str) -> str | None:
+    """A warning when the FE model's first mode is more than 25 % off the tap tests' lowest fitted mode."""
+    tapped = np.asarray(tapped_Hz, dtype=float)
+    if tapped.size == 0 or not np.isfinite(fe_first_Hz):
+        return None
+    lowest = float(tapped.min())
+    ratio = fe_first_Hz / lowest
+    if 1.0 / MODE_RATIO_FACTOR <= ratio <= MODE_RATIO_FACTOR:
+        return None
+    return (f"{where}: the FE model's first mode {fe_first_Hz:.0f} Hz is {ratio:.2f} x the tap tests' lowest "
+            f"fitted mode {lowest:.0f} Hz (beyond a factor {MODE_RATIO_FACTOR:g}): the model's mass, thickness or "
+            "clamping differs from the part (or every tapped point sits on a node of the first mode); the "
+            "frequency-domain models use the tap tests")
 
 
 def static_limit_ratio(frf: ModalFRF, stiffness_N_per_mm: float) -> float:

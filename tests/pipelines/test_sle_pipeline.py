@@ -184,3 +184,20 @@ def test_json_documents_follow_the_convention(rib):
     pred, _ = predict_for_part(rib, "static", 30.0)
     record = prediction_payload(pred, inputs)["results"][0]
     assert {"x_mm", "sle_mm", "sle_low_mm", "sle_high_mm", "support_force_N"} <= set(record)
+
+
+def test_frfs_outside_the_tapped_span_say_how_far_and_an_frf_in_metres_is_flagged(rib, tmp_path):
+    """issue 20 §3: the warning is whole and gives the distance; an FRF in mm/N relabelled m/N (so read
+    1000 x too large: H(0)*k = 1e3) is flagged against the map beyond a factor 3."""
+    outside = [w for w in rib.warnings if "outside the tapped span" in w]
+    assert len(outside) == 1
+    assert "up to 15 mm away (x = -15 mm takes the FRF at -30 mm)" in outside[0]
+    assert not any("static limit H(0)*k" in w for w in rib.warnings)
+    part = _copy_part(tmp_path)
+    tap1 = part.file.parent / "tap1.csv"
+    tap1.write_text(tap1.read_text().replace("re_mm_per_N", "re_m_per_N").replace("im_mm_per_N", "im_m_per_N"))
+    warned = [w for w in sle_inputs_for_part(load_part(part.file)).warnings if "static limit H(0)*k" in w]
+    assert len(warned) == 1 and "tap1.csv" in warned[0] and "unit slip" in warned[0]
+    import re
+
+    assert re.search(r"H\(0\)\*k = (9\d\d|1\.0\de\+03)", warned[0]), warned[0]  # 0.993 x 1000

@@ -297,3 +297,76 @@ def test_fit_recovers_the_plate_fe_modes_in_a_band(plate10):
     np.testing.assert_allclose(fit.modes.natural_frequency_Hz, fe.natural_frequency_Hz[in_band], rtol=0.005)
     np.testing.assert_allclose(fit.modes.damping_ratio, 0.02, rtol=0.10)
     assert fit.modes.static_compliance_mm_per_N == pytest.approx(fe.static_compliance_mm_per_N, rel=0.02)
+
+
+# ----------------------------------------------------------------------------- close modes (issue 20 §5)
+
+CLOSE_PAIR = ModalFRF(natural_frequency_Hz=[1000.0, 1050.0], damping_ratio=[0.02, 0.02],
+                      modal_compliance_mm_per_N=[1e-4, 6e-5], residual_mm_per_N=5e-6)
+
+
+def _pair_under_a_noise_floor(seed, step_Hz=2.0):
+    """Two modes 5 % apart (their half-power bands overlap: one peak of |H|) plus additive complex
+    noise at 1 % of max|H| (a noise floor, which makes spurious peaks away from the modes)."""
+    f = np.arange(0.0, 2500.0, step_Hz)
+    rng = np.random.default_rng(seed)
+    h = CLOSE_PAIR.receptance_mm_per_N(f)
+    h = h + 0.01 * np.abs(h).max() * (rng.standard_normal(f.size) + 1j * rng.standard_normal(f.size)) / np.sqrt(2)
+    return MeasuredFRF(freq_Hz=f, receptance_mm_per_N=h, source=f"seed {seed}")
+
+
+def test_a_close_pair_under_a_noise_floor_is_recovered_with_a_given_count():
+    """Before the multi-start the second pole collapsed onto the first (10 of 10 seeds); tolerance 2.3 %
+    on the frequencies (the issue's), 10 % on the damping."""
+    fit = fit_modal(_pair_under_a_noise_floor(0, step_Hz=5.0), n_modes=2)
+    df, dz, _ = relative_errors(fit, CLOSE_PAIR)
+    assert np.max(np.abs(df)) < 0.023 and np.max(np.abs(dz)) < 0.10
+    assert fit.warnings == ()
+
+
+@pytest.mark.slow  # about 30 s: ten seeds, mode count chosen automatically
+@pytest.mark.parametrize("seed", range(10))
+def test_a_close_pair_under_a_noise_floor_is_recovered_for_every_seed(seed):
+    fit = fit_modal(_pair_under_a_noise_floor(seed))
+    assert fit.n_modes == 2, fit.errors_by_count
+    df, dz, _ = relative_errors(fit, CLOSE_PAIR)
+    assert np.max(np.abs(df)) < 0.023 and np.max(np.abs(dz)) < 0.10
+
+
+# ----------------------------------------------------------------------------- plausibility (issue 20 §3)
+
+def test_an_implausible_damping_ratio_is_flagged():
+    wide = ModalFRF(natural_frequency_Hz=[900.0], damping_ratio=[0.3], modal_compliance_mm_per_N=[1e-4])
+    fit = fit_modal(noisy(wide, 0.01, 0, np.arange(0.0, 2500.0, 5.0)), n_modes=1)
+    assert fit.modes.damping_ratio[0] == pytest.approx(0.3, rel=0.1)
+    assert any("damping ratio" in w and "implausible" in w and "fmax" in w for w in fit.warnings)
+    assert not any("implausible" in w for w in fit_modal(noisy(TWO, 0.01, 0)).warnings)
+
+
+def test_a_static_limit_a_thousand_times_off_the_map_is_a_unit_slip():
+    from stiffness.modal_interp import static_limit_warning
+
+    tap = ModalFRF(natural_frequency_Hz=[800.0], damping_ratio=[0.03], modal_compliance_mm_per_N=[2.0 / 2500.0])
+    assert static_limit_warning(tap, 2500.0, "tap1.csv") is None            # the tap test's usual factor 2
+    in_metres = ModalFRF(natural_frequency_Hz=[800.0], damping_ratio=[0.03],
+                         modal_compliance_mm_per_N=[1e-3 / 2500.0])          # m/N read as mm/N
+    text = static_limit_warning(in_metres, 2500.0, "tap1.csv")
+    assert text.startswith("tap1.csv: static limit H(0)*k = 0.001") and "m/N labelled mm/N" in text
+    assert static_limit_warning(tap, 2500.0 * 3.5, "t") is not None          # beyond a factor 3 either way
+
+
+def test_an_fe_first_mode_far_from_the_taps_is_flagged():
+    from stiffness.modal_interp import first_mode_warning
+
+    assert first_mode_warning(1183.0, [1187.0, 1926.0], "calibrated map") is None
+    text = first_mode_warning(429.0, [640.0, 1500.0], "calibrated map")
+    assert "first mode 429 Hz is 0.67 x the tap tests' lowest fitted mode 640 Hz" in text
+
+
+def test_extrapolating_outside_the_taps_gives_the_distance_and_the_cli_option():
+    taps = [ModalFRF(natural_frequency_Hz=[800.0], damping_ratio=[0.02], modal_compliance_mm_per_N=[1e-4],
+                     x_mm=x, y_mm=-6.0) for x in (-150.0, -30.0)]
+    with pytest.raises(OutOfDomainError, match="--extrapolate"):
+        interpolate_modal(taps, -270.0, -6.0)
+    with pytest.warns(UserWarning, match=r"\(-150, -6\) mm, 120.0 mm away"):
+        interpolate_modal(taps, -270.0, -6.0, extrapolate=True)

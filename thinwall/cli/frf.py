@@ -67,6 +67,11 @@ def register(subparsers) -> None:
                           help="fit the part's tap tests (measurements.frf) or use its measurements.modes")
     measured.add_argument("--fmin-Hz", dest="fmin_Hz", type=nonnegative_float("--fmin-Hz"),
                           help="trim the measured FRFs below this frequency [Hz]")
+    measured.add_argument("--fmax-Hz", dest="fmax_Hz", type=positive_float("--fmax-Hz"),
+                          help="fit only up to this frequency [Hz] (the band's upper limit)")
+    measured.add_argument("--extrapolate", action="store_true",
+                          help="--point outside the tapped points: use the nearest tapped point's modes "
+                               "(with a warning giving the distance) instead of refusing")
     measured.add_argument("--coherence-min", type=float, default=0.8,
                           help="trim points of lower coherence (0 keeps all) [-]")
     measured.add_argument("--n-modes", type=positive_int("--n-modes"),
@@ -198,6 +203,7 @@ def run_measured(args) -> int:
     import numpy as np
 
     from stiffness import ModalFRF, fit_modal, interpolate_modal
+    from stiffness.modal_interp import static_limit_warning
     from thinwall.cli.stiffness import part_inputs
     from thinwall.parts import resolve_part
     from thinwall_base.outputs import atomic_write_bytes, check_writable
@@ -206,7 +212,9 @@ def run_measured(args) -> int:
         raise InvalidParameterError("--csv writes an FE FRF; with --measured use --json (fitted modes) or --png")
     if args.fmax is not None or args.modes is not None:
         raise InvalidParameterError("--fmax and --modes apply to FE FRFs; with --measured use --fmin-Hz, "
-                                    "--coherence-min and --n-modes")
+                                    "--fmax-Hz, --coherence-min and --n-modes")
+    if args.fmax_Hz is not None and args.fmin_Hz is not None and args.fmax_Hz <= args.fmin_Hz:
+        raise InvalidParameterError(f"--fmax-Hz {args.fmax_Hz:g} must exceed --fmin-Hz {args.fmin_Hz:g}")
     if not 0.0 <= args.coherence_min < 1.0:
         raise InvalidParameterError(f"--coherence-min must lie in [0, 1), got {args.coherence_min!r}")
     if args.png:
@@ -236,7 +244,7 @@ def run_measured(args) -> int:
         if isinstance(item.frf, ModalFRF):          # an inline single mode: nothing to fit
             modes, fit, notes = item.frf, None, ()
         else:
-            fit = fit_modal(item.frf, n_modes=args.n_modes)
+            fit = fit_modal(item.frf, n_modes=args.n_modes, fmax_Hz=args.fmax_Hz)
             modes, notes = fit.modes, item.frf.notes
             warnings += [w if w.startswith(item.frf.source) else f"{name}: {w}" for w in fit.warnings]
             f = np.asarray(item.frf.freq_Hz)
@@ -246,6 +254,9 @@ def run_measured(args) -> int:
         all_modes.append(modes)
         h0 = float(modes.static_compliance_mm_per_N)
         ratio = h0 * float(k)
+        slip = static_limit_warning(modes, float(k), name)
+        if slip:
+            warnings.append(slip)
         record = {"x_mm": item.x_mm, "y_mm": item.y_mm, "source": name, "n_modes": int(modes.natural_frequency_Hz.size),
                   "modes": _modes_records(modes), "upper_residual_mm_per_N": float(modes.residual_mm_per_N),
                   "static_compliance_mm_per_N": h0, "map_compliance_mm_per_N": 1.0 / float(k),
@@ -266,9 +277,27 @@ def run_measured(args) -> int:
         lines.append(f"  H(0) {h0:.4g} mm/N (upper residual {modes.residual_mm_per_N:.3g} mm/N)")
         lines.append(f"  {smap.name} map: k {k:.5g} N/mm, 1/k {1 / k:.4g} mm/N; H(0)*k = {ratio:.3g}")
     extra = {"map_model": smap.name}
+    fitted = [f for m in all_modes for f in np.asarray(m.natural_frequency_Hz)]
+    if fitted and hasattr(smap, "fe_matrices"):  # the FE model's first mode against the taps (issue 20 §3)
+        from stiffness.modal import modal_analysis
+        from stiffness.modal_interp import first_mode_warning
+
+        fe_first = float(modal_analysis(smap, 1).natural_frequency_Hz[0])
+        extra["fe_first_mode_Hz"] = fe_first
+        lines += ["", f"{smap.name} FE model: first mode {fe_first:.1f} Hz; tap tests' lowest fitted "
+                      f"{min(fitted):.1f} Hz"]
+        mismatch = first_mode_warning(fe_first, fitted, f"{smap.name} map")
+        if mismatch:
+            warnings.append(mismatch)
     if query is not None:
         qx, qy = query
-        interpolated = interpolate_modal(all_modes, qx, qy, static_from=args.static_from, stiffness_map=smap)
+        import warnings as _w
+
+        with _w.catch_warnings(record=True) as caught:
+            _w.simplefilter("always")
+            interpolated = interpolate_modal(all_modes, qx, qy, static_from=args.static_from, stiffness_map=smap,
+                                             extrapolate=args.extrapolate)
+        warnings += [str(c.message).replace("interpolate_modal: ", "--point: ") for c in caught]
         warnings += smap.warnings_for(qx, qy)
         k_q = float(smap.stiffness_N_per_mm(qx, qy))
         extra["interpolated"] = {"x_mm": qx, "y_mm": qy, "static_from": args.static_from,

@@ -142,11 +142,24 @@ def part_frfs(part, x_mm, y_mm: float, stiffness_map, wall) -> tuple[tuple, str,
         one = dataclasses.replace(modal[0], x_mm=float("nan"), y_mm=float("nan"))
         warnings_.append(f"one FRF ({taps[0].source}) used at every position")
         return tuple(one for _ in np.asarray(x_mm)), text, warnings_
+    from stiffness.modal_interp import static_limit_warning
+
+    for t, m in zip(taps, modal):  # a unit slip in an FRF file shows as H(0) far off the map's 1/k
+        w = static_limit_warning(m, float(stiffness_map.stiffness_N_per_mm(t.x_mm, t.y_mm)), t.source)
+        if w:
+            warnings_.append(w)
     taps_x = np.array([m.x_mm for m in modal])
-    outside = (np.asarray(x_mm) < taps_x.min()) | (np.asarray(x_mm) > taps_x.max())
+    xq = np.asarray(x_mm, dtype=float)
+    outside = (xq < taps_x.min()) | (xq > taps_x.max())
     if np.any(outside):
+        gap = np.where(xq < taps_x.min(), taps_x.min() - xq, xq - taps_x.max())[outside]
+        far = int(np.argmax(gap))
+        xf = xq[outside][far]
+        near = taps_x.min() if xf < taps_x.min() else taps_x.max()
         warnings_.append(f"FRFs at {int(outside.sum())} position(s) outside the tapped span "
-                         f"{taps_x.min():g}..{taps_x.max():g} mm take the nearest tapped point's")
+                         f"{taps_x.min():g}..{taps_x.max():g} mm use the nearest tapped point's FRF, up to "
+                         f"{gap.max():.0f} mm away (x = {xf:g} mm takes the FRF at {near:g} mm); tap closer "
+                         "to the ends for the frequency-domain models there")
     import warnings as _w
 
     with _w.catch_warnings():
