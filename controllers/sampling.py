@@ -19,6 +19,9 @@ from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["PassSamples", "sample_pass", "period_reduce", "generating_samples", "MEASUREMENTS"]
 
+#: Spacing along the path of the stiffness evaluations, interpolated (as compliance) to the samples:
+#: an FE map costs one forward solve per point, and a pass has ~10^5 samples on ~10^3 such points. [mm]
+STIFFNESS_GRID_MM = 0.1
 #: Period measurement: the mean of the signal over the period's samples, or its value at the start.
 MEASUREMENTS = ("mean", "instant")
 #: A sample within this fraction of a period (or a tooth) of a boundary belongs to the later one:
@@ -82,13 +85,32 @@ def sample_pass(process: Process, path, stiffness_map, position_error: PositionE
     s = np.minimum(t * speed, path.length_mm)
     x = np.interp(s, path.s_mm, path.x_mm)
     y = np.interp(s, path.s_mm, path.y_mm)
-    k = np.asarray(stiffness_map.stiffness_N_per_mm(x, y), dtype=float)
+    k = _stiffness_along(stiffness_map, path, s, x, y)
     delta = np.zeros(n) if position_error is None else position_error.at(s)
     period = np.floor(t / period_s + _BOUNDARY_ROUNDING).astype(np.intp)
     starts = np.flatnonzero(np.r_[True, np.diff(period) > 0])
     counts = np.diff(np.r_[starts, n])
     period = np.repeat(np.arange(starts.size), counts)   # renumber: periods without samples are impossible
     return PassSamples(t, s, x, y, k, delta, omega * t, period, starts, counts)
+
+
+def _stiffness_along(stiffness_map, path, s, x, y) -> np.ndarray:
+    """k at the samples: from a grid every STIFFNESS_GRID_MM along the path (and its vertices), compliance
+    interpolated linearly in s, when the samples outnumber that grid; else at the samples themselves.
+
+    Between grid points the samples lie on the path's straight segment, and 1/k of the maps (a
+    polynomial, or the FE plate's smooth Hermite field) changes by O(h^2 k'') over h = 0.1 mm: below
+    1e-6 relative on the thesis and part maps (tests/controllers/test_sampling_grid.py).
+    """
+    grid = np.union1d(np.linspace(0.0, path.length_mm, int(math.ceil(path.length_mm / STIFFNESS_GRID_MM)) + 1),
+                      np.clip(path.s_mm, 0.0, path.length_mm))
+    if grid.size >= s.size:
+        return np.asarray(stiffness_map.stiffness_N_per_mm(x, y), dtype=float)
+    kg = np.asarray(stiffness_map.stiffness_N_per_mm(np.interp(grid, path.s_mm, path.x_mm),
+                                                     np.interp(grid, path.s_mm, path.y_mm)), dtype=float)
+    with np.errstate(divide="ignore"):
+        compliance = np.interp(s, grid, 1.0 / kg)
+        return 1.0 / compliance
 
 
 def period_reduce(values: np.ndarray, samples: PassSamples, how: str,

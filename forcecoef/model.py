@@ -44,6 +44,7 @@ __all__ = [
     "DEFAULT_DISC_HEIGHT_MM",
     "MIN_DISCS",
     "cutting_forces",
+    "AXIAL_METHODS",
     "simulate_forces",
     "average_force_matrices",
     "average_forces",
@@ -369,14 +370,23 @@ class _DiscWeights:
                    radius_height=radius_dz / height, mid_sin_k=mid_sin_k)
 
 
+#: Axial integrations of :func:`cutting_forces`. [-]
+AXIAL_METHODS = ("discs", "closed-form")
+
+
 def cutting_forces(phi_rad, *, tool: Tool, coefficients: CuttingCoefficients,
                    feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, milling: str,
-                   n_discs: int | None = None):
+                   n_discs: int | None = None, axial: str = "discs"):
     """Instantaneous forces on the tool at rotation angles ``phi_rad``.
 
     ``feed_mm_per_tooth``, ``axial_depth_mm`` and ``radial_depth_mm`` may be
     scalars or arrays broadcastable to ``phi_rad``, which is how the SLE and
     controller models feed a time-varying depth of cut.
+
+    ``axial="closed-form"`` (flat end mill without runout only) integrates
+    the linear model over the axial depth exactly, per flute and engagement
+    interval (:func:`_closed_form_forces`): the continuous model the discs
+    approximate, with no disc count.
 
     Returns
     -------
@@ -426,6 +436,16 @@ def cutting_forces(phi_rad, *, tool: Tool, coefficients: CuttingCoefficients,
     the engaged set is not a range; a dense mask times the table is used.
     :func:`_forces_direct` is the plain element-wise reference.)
     """
+    if axial not in AXIAL_METHODS:
+        raise InvalidParameterError(f"axial must be one of {', '.join(AXIAL_METHODS)}, got {axial!r}")
+    if axial == "closed-form":
+        if tool.corner_radius_mm > 0 or tool.runout_mm > 0:
+            raise InvalidParameterError("axial='closed-form' needs a flat end mill without runout (corner radius "
+                                        f"{tool.corner_radius_mm:g} mm, runout {tool.runout_mm:g} mm): use the discs")
+        phi, feed, depth, radial, shape, _, _ = _prepare(phi_rad, feed_mm_per_tooth, axial_depth_mm,
+                                                         radial_depth_mm, 1)
+        out = _closed_form_forces(phi, feed, depth, radial, tool, coefficients, milling)
+        return tuple(component.reshape(shape) for component in out)
     phi, feed, depth, radial, shape, n_discs, dz = _prepare(
         phi_rad, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, n_discs)
     columns = _FluteDiscTable(tool, coefficients, n_discs, dz)
@@ -446,6 +466,94 @@ def cutting_forces(phi_rad, *, tool: Tool, coefficients: CuttingCoefficients,
             sums = _engaged_sums_ranges(phi[sl], feed[sl], depth[sl], radial[sl], tool, milling, columns)
             out[:, sl] = _combine(sums, phi[sl], feed[sl])
     return tuple(component.reshape(shape) for component in out)
+
+
+def _closed_form_forces(phi, feed, depth, radial, tool: Tool, c: CuttingCoefficients, milling: str):
+    """Exact axial integral of the flat end mill's linear model, per flute and engagement interval.
+
+    On a flat end mill (kappa = 90 deg, no runout) the element forces per unit
+    height at immersion p = phi + theta_j - k z (k = 2 tan(beta)/D) are
+    trigonometric polynomials of degree 2 in p (h = c_j sin p)::
+
+        dFx/dz = -Ktc c sin p cos p - Kte cos p - Krc c sin^2 p - Kre sin p
+        dFy/dz = +Ktc c sin^2 p + Kte sin p - Krc c sin p cos p - Kre cos p
+        dFz/dz = -(s Kac c sin p + Kae),    dT/dz = R (Ktc c sin p + Kte)
+
+    so over each z-interval where flute j is engaged (st + 2 pi m < p <= ex +
+    2 pi m, clipped to [0, a]) the integral is (G(p(z_lo)) - G(p(z_hi))) / k
+    with G the antiderivative in p (a k = 0 flute: the integrand times the
+    engaged depth). Work O(samples x flutes x helix wraps), no discs.
+
+    Returns
+    -------
+    ndarray, shape (4, samples)
+        Fx, Fy, Fz [N], torque [N mm].
+    """
+    n_flutes, n = tool.flutes, phi.size
+    kac = helix_sign(tool.helix_deg) * c.kac
+    k = 2.0 * math.tan(math.radians(tool.helix_deg)) / tool.diameter_mm
+    a_max = float(np.max(depth)) if depth.size else 0.0
+    if abs(k) * a_max < 1e-12:
+        k = 0.0
+    if radial.size and np.all(radial == radial[0]):  # the usual constant immersion: scalar arc
+        st, ex = (float(np.reshape(v, -1)[0]) for v in immersion_angles(radial[:1], tool.diameter_mm, milling))
+    else:
+        start, exit_ = immersion_angles(radial, tool.diameter_mm, milling)
+        st, ex = start[:, None], exit_[:, None]
+    # immersion of each flute's bottom, in [0, 2 pi): one conditional subtraction instead of a mod
+    phi0 = np.mod(phi, TWO_PI)[:, None] + tool.flute_angles_rad()[None, :]
+    phi0 -= TWO_PI * (phi0 >= TWO_PI)
+    load = tool.chip_load_factors()
+    out = np.zeros((4, n))
+    if k == 0.0:  # straight flutes: the whole depth at one immersion
+        on = (phi0 > st) & (phi0 <= ex)
+        sample, flute = np.nonzero(on)
+        p0 = phi0[sample, flute]
+        chip, s1, c1 = feed[sample] * load[flute], np.sin(phi0[sample, flute]), np.cos(p0)
+        per = (-(c.ktc * chip * s1 + c.kte) * c1 - (c.krc * chip * s1 + c.kre) * s1,
+               (c.ktc * chip * s1 + c.kte) * s1 - (c.krc * chip * s1 + c.kre) * c1,
+               -(kac * chip * s1 + c.kae), tool.radius_mm * (c.ktc * chip * s1 + c.kte))
+        for i in range(4):
+            out[i] = np.bincount(sample, weights=per[i] * depth[sample], minlength=n)
+        return out
+    # pairs whose immersion range over the depth meets the arc (mod 2 pi) at all: a few in ten
+    reach = (ex - st) + abs(k) * (depth[:, None] if np.ndim(st) else a_max)
+    offset = phi0 - st if k > 0 else ex - phi0
+    offset += TWO_PI * (offset < 0)
+    sample, flute = np.nonzero(offset < reach)
+    p0_all = phi0[sample, flute]
+    st_all = st if not np.ndim(st) else st[sample, 0]
+    ex_all = ex if not np.ndim(ex) else ex[sample, 0]
+    a_all, chip_all = depth[sample], feed[sample] * load[flute]
+    m_min = math.floor((-max(k, 0.0) * a_max - math.pi) / TWO_PI)
+    m_max = math.ceil((TWO_PI + max(-k, 0.0) * a_max) / TWO_PI)
+    for m in range(m_min, m_max + 1):   # one z-interval per 2 pi wrap of the helix lag
+        z1 = (p0_all - st_all - TWO_PI * m) / k
+        z2 = (p0_all - ex_all - TWO_PI * m) / k
+        lo = np.clip(np.minimum(z1, z2), 0.0, a_all)
+        hi = np.clip(np.maximum(z1, z2), 0.0, a_all)
+        idx = np.flatnonzero(hi > lo)
+        if idx.size == 0:
+            continue
+        p0, cj = p0_all[idx], chip_all[idx]
+        g_lo = _flat_antiderivative(p0 - k * lo[idx], cj, c, kac, tool.radius_mm)
+        g_hi = _flat_antiderivative(p0 - k * hi[idx], cj, c, kac, tool.radius_mm)
+        where = sample[idx]
+        for i in range(4):
+            out[i] += np.bincount(where, weights=(g_lo[i] - g_hi[i]) / k, minlength=n)
+    return out
+
+
+def _flat_antiderivative(p, chip, c: CuttingCoefficients, kac: float, radius_mm: float):
+    """G(p) of (Fx, Fy, Fz, T) per unit height of a flat end mill, integrated in p (_closed_form_forces)."""
+    s1, c1 = np.sin(p), np.cos(p)
+    ssq = 0.5 * p - 0.5 * s1 * c1                # int sin^2 = p/2 - sin(2p)/4
+    sc = 0.5 * s1 * s1                            # int sin cos
+    fx = -c.ktc * chip * sc - c.kte * s1 - c.krc * chip * ssq + c.kre * c1
+    fy = c.ktc * chip * ssq - c.kte * c1 - c.krc * chip * sc - c.kre * s1
+    fz = kac * chip * c1 - c.kae * p
+    torque = radius_mm * (-c.ktc * chip * c1 + c.kte * p)
+    return fx, fy, fz, torque
 
 
 def _prepare(phi_rad, feed_mm_per_tooth, axial_depth_mm, radial_depth_mm, n_discs):
