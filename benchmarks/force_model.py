@@ -84,6 +84,17 @@ def main() -> None:
     print(f"250 mm peripheral pass at 1 deg: {hist.time_s.size} angles ({pass_revs:.0f} rev, "
           f"{hist.time_s[-1]:.2f} s of cutting), {pass_evals:.3e} evaluations in {t_pass:.3f} s "
           f"({pass_evals / t_pass:.3e}/s); the loop would take ~{pass_evals / (evals / t_loop):.0f} s")
+    # issue 20 §4: the same pass at 0.1 deg, discs against the closed-form axial integral
+    phi_fine = np.arange(int(round(pass_revs * 3600))) * (2 * math.pi / 3600)
+    kw = dict(tool=TOOL, coefficients=COEFFS, feed_mm_per_tooth=CUT.feed_mm_per_tooth,
+              axial_depth_mm=CUT.axial_depth_mm, radial_depth_mm=CUT.radial_depth_mm, milling=CUT.milling)
+    t_discs, discs = best_of(lambda: cutting_forces(phi_fine, n_discs=DISCS, **kw), repeat=2)
+    t_closed, closed = best_of(lambda: cutting_forces(phi_fine, axial="closed-form", **kw), repeat=2)
+    gap = np.abs(np.array(discs[:3]) - np.array(closed[:3])).max() / np.abs(np.array(closed[:3])).max()
+    loop_s = phi_fine.size * TOOL.flutes * DISCS / (evals / t_loop)
+    print(f"250 mm pass at 0.1 deg ({phi_fine.size} angles): discs {t_discs:.2f} s ({loop_s / t_discs:.0f}x the "
+          f"loop), closed-form axial integral {t_closed:.2f} s ({loop_s / t_closed:.0f}x the loop, "
+          f"{t_discs / t_closed:.1f}x the discs); 100 discs differ from it by {100 * gap:.2f} % of the peak")
 
 
 if __name__ == "__main__":

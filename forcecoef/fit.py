@@ -317,6 +317,17 @@ def fit_joint(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
         half = student_t_quantile(0.975, dof) * np.sqrt(np.clip(np.diag(covariance), 0, None))
     else:
         covariance, half = np.full((6, 6), np.nan), np.full(6, np.nan)
+    exact = () if dof >= 1 else (
+        f"group {group}: exactly determined: {len(items)} trials give {y.size} equations for the 6 "
+        f"coefficients, zero residual degrees of freedom: R^2 = 1 by construction, no intervals; add trials",)
+    corner = ()
+    if np.unique(feeds).size == 1 and any(a.tool.corner_radius_mm > 0 for a in items):
+        # a flat end mill's depth series at one feed fixes only a (Kc c + Ke); the corner radius's
+        # edge (db = dz / sin(kappa)) grows differently from the chip area, which is all that separates them
+        corner = (f"group {group}: all trials at one feed ({feeds[0]:g} mm/tooth): Kc and Ke are separated only "
+                  f"by the corner radius's geometry (its edge length and chip area grow differently with the "
+                  f"depth; condition number of the design {np.linalg.cond(M):.3g}); vary the feed to separate "
+                  f"them by the chip thickness",)
     ci95 = {n: (float(v - h), float(v + h)) for n, v, h in zip(COEFFICIENT_NAMES, k, half)}
     coefficients = CuttingCoefficients(ktc=k[0], krc=k[1], kac=k[2], kte=k[3], kre=k[4], kae=k[5])
     A, B = matrices[0]
@@ -324,7 +335,7 @@ def fit_joint(averages: Sequence[TrialAverage]) -> tuple[CuttingCoefficients, Fi
     warnings = (f"group {group}: joint fit of {len(items)} trials over {designs} depth/immersion "
                 f"designs with shared coefficients; no per-axis line in feed, so no linearity "
                 f"check",)
-    warnings += _quality_warnings(group, items, np.linalg.inv(B), coefficients, ci95)
+    warnings += exact + corner + _quality_warnings(group, items, np.linalg.inv(B), coefficients, ci95)
     rpms = {a.cut.rpm for a in items}
     nan3 = np.full(3, np.nan)
     diagnostics = FitDiagnostics(
@@ -515,7 +526,10 @@ def _warnings(group, r2, curvature_p, curvature_fraction, n_distinct, items):
     out = []
     if n_distinct < 3:
         out.append(f"group {group}: only {n_distinct} distinct feeds: linearity in feed cannot be "
-                   f"checked" + ("" if len(items) > 2 else " and no confidence interval exists"))
+                   f"checked" + ("" if len(items) > 2 else
+                                 f" and no confidence interval exists: {len(items)} trials fix the two "
+                                 f"parameters of each axis's line exactly (zero residual degrees of freedom, "
+                                 f"so R^2 = 1 by construction and says nothing)"))
     for axis, value in zip(AXES, r2):
         if np.isfinite(value) and value < R2_WARNING and n_distinct >= 3:
             out.append(f"group {group}: {axis}: R^2 = {value:.3f} < {R2_WARNING}: the mean force "

@@ -48,7 +48,16 @@ __all__ = [
     "simulate_forces",
     "average_force_matrices",
     "average_forces",
+    "edge_coefficients_per_helical_length",
+    "EDGE_CONVENTION_NOTE",
 ]
+
+#: How the edge coefficients are defined here, and how to take them to another code.
+EDGE_CONVENTION_NOTE = (
+    "Kte, Kre, Kae are per unit of meridian edge length db = dz / sin(kappa) (dz on a flat end mill); a code "
+    "that takes the helical edge length ds = db / cos(beta) (e.g. leekunhwee/ForceCalculation) needs them "
+    "times cos(beta) (forcecoef.edge_coefficients_per_helical_length), so coefficients are not portable as "
+    "they stand")
 
 TWO_PI = 2.0 * math.pi
 #: Elements (angle x flute x disc) evaluated per chunk: small enough to stay in
@@ -919,6 +928,21 @@ def _corner_average_matrices(tool: Tool, cut: Cut) -> tuple[np.ndarray, np.ndarr
                -span(math.cos), height, ss_db, sc_db, helix_sign(tool.helix_deg))
     B = matrix(span(math.sin), -span(math.cos), exit_ - start, length, height, cos_db, 1.0)
     return A, B
+
+
+def edge_coefficients_per_helical_length(coefficients: CuttingCoefficients, helix_deg: float) -> CuttingCoefficients:
+    """The same edge forces per unit *helical* edge length ds = db / cos(beta): Ke cos(beta). [N/mm]
+
+    Here an element of height dz carries Ke db (db = dz / sin(kappa), the
+    meridian edge length); a model that writes Ke' ds over the helical edge
+    gives the same force when Ke' = Ke cos(beta). The cutting coefficients
+    multiply the chip area h db and are returned unchanged (convert them the
+    same way only if the other code also takes ds as the chip width).
+    """
+    scale = math.cos(math.radians(float(helix_deg)))
+    return CuttingCoefficients(ktc=coefficients.ktc, krc=coefficients.krc, kac=coefficients.kac,
+                               kte=coefficients.kte * scale, kre=coefficients.kre * scale,
+                               kae=coefficients.kae * scale)
 
 
 def average_forces(tool: Tool, cut: Cut, coefficients: CuttingCoefficients) -> np.ndarray:

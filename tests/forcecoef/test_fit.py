@@ -390,7 +390,43 @@ def test_two_feeds_fit_but_warn_and_give_no_interval():
     np.testing.assert_allclose(as_vector(c), as_vector(k), rtol=1e-9)
     assert np.isnan(d.ci95["Ktc"][0]) and d.dof == 0
     assert d.warnings[0] == ("group g: only 2 distinct feeds: linearity in feed cannot be checked "
-                             "and no confidence interval exists")
+                             "and no confidence interval exists: 2 trials fix the two parameters of each "
+                             "axis's line exactly (zero residual degrees of freedom, so R^2 = 1 by "
+                             "construction and says nothing)")
+
+
+def test_an_exactly_determined_joint_fit_says_it_has_no_residual_dof():
+    """issue 20 §3: two trials of different depths give 6 equations for 6 coefficients."""
+    k = table_3_3()[1300]
+    tool = Tool(flutes=3, diameter_mm=12.0, helix_deg=35.0)
+    cuts = [Cut(feed_mm_per_tooth=f, axial_depth_mm=a, radial_depth_mm=r, rpm=1300.0)
+            for f, a, r in ((0.05, 2.0, 12.0), (0.2, 3.0, 4.0))]
+    averages = [replace(t, cut=c) for t, c in zip(fabricated([average_forces(tool, c, k) for c in cuts],
+                                                             (0.05, 0.2)), cuts)]
+    c, d = fit_group(averages)
+    assert d.dof == 0
+    assert any("exactly determined" in w and "zero residual degrees of freedom" in w for w in d.warnings)
+
+
+def test_a_depth_series_at_one_feed_with_a_corner_radius_says_what_separates_kc_and_ke():
+    k = table_3_3()[1300]
+    tool = Tool(flutes=3, diameter_mm=12.0, helix_deg=35.0, corner_radius_mm=1.0)
+    cuts = [Cut(feed_mm_per_tooth=0.1, axial_depth_mm=a, radial_depth_mm=12.0, rpm=1300.0) for a in (0.5, 1.0, 2.0, 3.0)]
+    averages = [replace(t, cut=c) for t, c in zip(fabricated([average_forces(tool, c, k) for c in cuts],
+                                                             (0.1,) * 4, tool=tool), cuts)]
+    c, d = fit_group(averages)
+    assert any("separated only by the corner radius's geometry" in w and "condition number" in w
+               for w in d.warnings)
+
+
+def test_edge_coefficients_per_helical_length_give_the_same_force():
+    """Ke db = Ke' ds with ds = db / cos(beta): Ke' = Ke cos(beta); Kc unchanged."""
+    from forcecoef.model import edge_coefficients_per_helical_length
+
+    k = table_3_3()[1300]
+    other = edge_coefficients_per_helical_length(k, 35.0)
+    assert other.kte == pytest.approx(k.kte * np.cos(np.radians(35.0))) and other.ktc == k.ktc
+    assert other.kae / other.kre == pytest.approx(k.kae / k.kre)
 
 
 def test_fewer_than_two_feeds_is_refused():

@@ -19,7 +19,7 @@ import os
 import sys
 from pathlib import Path
 
-from thinwall.cli._common import add_common_options, emit, to_jsonable
+from thinwall.cli._common import add_common_options, emit, to_jsonable, wrap
 from thinwall_base.errors import InvalidParameterError, OutputExistsError
 
 __all__ = ["register", "run", "build_payload", "format_table", "format_kienzle_table",
@@ -238,7 +238,16 @@ def format_table(result) -> str:
         cells = [_cell(values[n], *d.ci95[n]) for n in COEFFICIENT_NAMES]
         cells += _r2_cells(d.r2) + _trial_cells(d)
         columns.append([_column_title(group)] + cells)
-    return "\n".join(head + _grid(labels, columns) + _warning_lines(result.warnings))
+    return "\n".join(head + _grid(labels, columns) + _edge_note(result) + _warning_lines(result.warnings))
+
+
+def _edge_note(result) -> list[str]:
+    """The edge-length convention of Ke and the factor to another code's (issue 20 §3)."""
+    from forcecoef.model import EDGE_CONVENTION_NOTE
+
+    helices = sorted({t.tool.helix_deg for t in result.trials})
+    factors = ", ".join(f"cos({h:g} deg) = {math.cos(math.radians(h)):.4f}" for h in helices)
+    return ["", wrap(f"note: {EDGE_CONVENTION_NOTE}: {factors}", subsequent="  ")]
 
 
 def format_kienzle_table(result) -> str:

@@ -1,0 +1,69 @@
+"""Whole-process wall and CPU time of the part commands and the thesis report (issue 20 §4).
+
+Each command runs as a fresh subprocess (start-up and imports included), ``--repeat`` times;
+the fastest and the median wall time and the CPU time (user + system of the child) are
+printed beside the issue's target. Not a test: the numbers depend on the machine and its load
+(README, "Performance").
+
+    python benchmarks/part_commands.py [--repeat 1] [--only control-pass,tcm-case-2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+#: (key, argv after ``thinwall``, target [s] whole process)
+COMMANDS = (
+    ("tcm-case-2", ["control", "--controller", "tcm", "--case", "2"], 0.6),
+    ("control-pass", ["control", "--part", "pocketed_rib", "--controller", "tcm"], 2.0),
+    ("control-sweep", ["control", "sweep", "--part", "pocketed_rib"], 10.0),
+    ("report-part", ["report", "--part", "pocketed_rib", "--out", "{tmp}/part-report"], 30.0),
+    ("report-thesis", ["report", "--out", "{tmp}/thesis-report"], 20.0),
+)
+
+
+def _thinwall() -> list[str]:
+    script = Path(sys.executable).with_name("thinwall")
+    return [str(script)] if script.exists() else [sys.executable, "-m", "thinwall"]
+
+
+def _once(argv: list[str]) -> tuple[float, float]:
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--only", help="comma-separated keys: " + ", ".join(k for k, _, _ in COMMANDS))
+    args = parser.parse_args()
+    keys = None if args.only is None else set(args.only.split(","))
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"{'command':16}{'wall min':>10}{'median':>9}{'CPU':>8}{'target':>8}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for key, argv, target in COMMANDS:
+            if keys is not None and key not in keys:
+                continue
+            runs = []
+            for i in range(args.repeat):
+                concrete = [a.replace("{tmp}", f"{tmp}/{i}") for a in argv]
+                runs.append(_once(_thinwall() + concrete))
+            walls = [w for w, _ in runs]
+            print(f"{key:16}{min(walls):9.2f}s{statistics.median(walls):8.2f}s"
+                  f"{min(c for _, c in runs):7.2f}s{target:7.1f}s")
+
+
+if __name__ == "__main__":
+    main()
