@@ -59,6 +59,9 @@ def test_support_raises_the_limits_and_both_are_reported(capsys, tmp_path):
     (["--rpm", "1000:2000:100", "--mode", "800,0.02,3000", "--x", "-10", "--y", "-6"], "either"),
     (["--rpm", "1000:2000:100", "--mode", "800,0.02,3000", "--scenario", "nope.toml"], "nope.toml"),
     (["--rpm", "1000:2000:100", "--mode", "800,0.02,3000", "--radial-immersion", "1.5"], "radial-immersion"),
+    # issue 20 §3: checked before the lobes are computed, naming the option (it was y_mm after 30 s)
+    (["--rpm", "1000:200000:10", "--mode", "800,0.02,3000", "--sle-depth", "1"], "--sle-height -6 mm must lie"),
+    (["--rpm", "1000:200000:10", "--mode", "800,0.02,3000", "--tolerance-mm", "0.01"], "needs --sle-depth"),
 ])
 def test_bad_options_are_one_line_errors(capsys, argv, match, tmp_path):
     code, out, err = run(capsys, *argv, "--csv", str(tmp_path / "x.csv"))

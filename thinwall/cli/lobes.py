@@ -254,6 +254,20 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None, frf=None) -> LobesI
     return got
 
 
+def check_sle_arguments(args, got) -> None:
+    """Refuse --sle-depth/--sle-height/--tolerance-mm that cannot work, naming the options (issue 20 §3)."""
+    if args.tolerance_mm is not None and args.sle_depth is None:
+        raise InvalidParameterError("--tolerance-mm needs --sle-depth")
+    if args.sle_depth is None:
+        return
+    if got.frf is None:
+        raise InvalidParameterError("--sle-depth needs the wall's FRF (--mode or --x/--y)")
+    if not -args.sle_depth <= args.sle_height <= 0:
+        raise InvalidParameterError(f"--sle-height {args.sle_height:g} mm must lie inside the cut of --sle-depth "
+                                    f"{args.sle_depth:g} mm: between {-args.sle_depth:g} and 0 mm (Yw, the top "
+                                    "edge at 0)")
+
+
 def sle_lobes(got, rpm, depth_mm: float, *, height_mm: float, support_force_N: float):
     """Frequency-domain SLE at each speed for one axial depth (the unsupported wall's FRF). [mm]
 
@@ -350,6 +364,7 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
     rpm = parse_rpm_range(args.rpm)
     got = part_got if part_got is not None else resolve_inputs(args, scenario=scenario, dynamics_at=dynamics_at,
                                                               frf=frf)
+    check_sle_arguments(args, got)  # before the lobes: a bad --sle-* fails at once, not after the sweep
     kw = dict(method=args.method, depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps,
               client=client, speeds_per_chunk=args.speeds_per_chunk)
     bare = stability_lobes(got.process, got.unsupported, rpm, **kw)
