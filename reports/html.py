@@ -76,11 +76,11 @@ def _section_html(section, images) -> str:
         parts.append(f'<p class="unavailable">not available: {html.escape(section.unavailable)}</p>')
         return "\n".join(parts)
     if section.answer:
-        parts.append(f'<p class="answer"><b>Answer.</b> {html.escape(section.answer)}</p>')
+        parts.append(f'<p class="answer"><b>Answer.</b> {inline(section.answer)}</p>')
     if section.intro:
-        parts.append(f"<p>{html.escape(section.intro)}</p>")
+        parts.append(f"<p>{inline(section.intro)}</p>")
     if section.notes:
-        items = "\n".join(f"<li>{html.escape(cite(n))}</li>" for n in section.notes)
+        items = "\n".join(f"<li>{inline(cite(n))}</li>" for n in section.notes)
         parts.append(f'<h3>Findings and notes</h3>\n<ul class="notes">\n{items}\n</ul>')
     if section.figures:
         parts.append("<h3>Figures</h3>")
@@ -95,6 +95,21 @@ def _digest_html(sections) -> str:
     items = "\n".join(f"<dt>{html.escape(label)}</dt><dd>{html.escape(text)}</dd>"
                       for label, text in digest_lines(sections))
     return f'<section class="digest" id="summary">\n<h2>Summary</h2>\n<dl>\n{items}\n</dl>\n</section>'
+
+
+def _data_sentence(meta) -> str:
+    """What the report is computed from: the shipped data, or (a part report) the part file's."""
+    if "data" in meta:
+        return html.escape(meta["data"])
+    return ("the data shipped in <code>calibration_data</code> (the thesis's tables and the synthetic "
+            "dynamometer recordings)")
+
+
+def inline(text: str) -> str:
+    """Escaped text with Markdown **bold** rendered as <b> (the summaries are written for both outputs)."""
+    import re
+
+    return re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", html.escape(text))
 
 
 def render_html(report) -> str:
@@ -117,9 +132,8 @@ def render_html(report) -> str:
 {html.escape(meta['generated_utc'])} &middot; built in {meta['build_time_s']:.1f} s from
 {html.escape(meta.get('data', 'the shipped calibration data alone'))} &middot; {len(report.images)} figures, {sum(len(s.tables) for s in report.sections)}
 tables (CSV in <code>tables/</code>, key numbers in <code>summary.json</code>)</p>
-<p>Every figure and table below is computed from the data shipped in <code>calibration_data</code>
-(the thesis's tables and the synthetic dynamometer recordings) with the toolkit's own models; captions
-name the data source. Units: mm, N, s, N/mm, N/mm&sup2;; SLE &gt; 0 is an undercut (material left).</p>
+<p>Every figure and table below is computed from {_data_sentence(meta)} with the toolkit's own models;
+captions name the data source. Units: mm, N, s, N/mm, N/mm&sup2;; SLE &gt; 0 is an undercut (material left).</p>
 {"" if any(s.key == "summary" for s in report.sections) else _digest_html(report.sections)}
 <nav><ul>
 {toc}

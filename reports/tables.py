@@ -43,6 +43,10 @@ def format_value(value, digits: int = 4) -> str:
         return text
     if isinstance(value, float) and math.isnan(value):
         return MISSING
+    if isinstance(value, dict):  # a nested record (gains, contact): "key value; ..." not a Python repr
+        return "; ".join(f"{k} {format_value(v, digits)}" for k, v in value.items()) or MISSING
+    if isinstance(value, (list, tuple)):
+        return ", ".join(format_value(v, digits) for v in value) or MISSING
     text = str(value)
     return text if text != "nan" else MISSING
 

@@ -186,7 +186,7 @@ def sle_case(x_mm=None, *, stiffness="measured", scenario="scenario_peripheral",
 
 def predict_sle(model: str, support_force_N: float = 0.0, *, x_mm=None, stiffness: str = "measured",
                 scenario: str = "scenario_peripheral", frf_source: str = "plate", frf_scaling: str = "measured",
-                y_mm: float = MEASUREMENT_HEIGHT_MM, options: dict | None = None) -> SLEResult:
+                y_mm: float = MEASUREMENT_HEIGHT_MM, options: dict | None = None, part=None) -> SLEResult:
     """SLE (form error, > 0 undercut) along the wall for one model and a constant support force.
 
     Parameters
@@ -199,6 +199,10 @@ def predict_sle(model: str, support_force_N: float = 0.0, *, x_mm=None, stiffnes
         The inputs, as :func:`sle_case`. [mm, -]
     options : dict or None
         Model options (``n_discs``, ``generating_force``, ``cutting_force``). [-]
+    part : str, path or thinwall.parts.Part, optional
+        Run on a part instead (``thinwall sle predict --part``): its map, FRFs, process, probe line
+        and measured SLE; the records carry the interval (sle_low_mm, sle_high_mm), ``inputs``
+        its label. ``stiffness``, ``scenario``, ``frf_*`` and ``y_mm`` must then keep their defaults.
 
     Returns
     -------
@@ -209,6 +213,9 @@ def predict_sle(model: str, support_force_N: float = 0.0, *, x_mm=None, stiffnes
     from sle_models import sle_model_spec
 
     spec = sle_model_spec(model)
+    if part is not None:
+        return _predict_sle_on_part(part, spec.name, support_force_N, x_mm=x_mm, options=options,
+                                    thesis_inputs=(stiffness, scenario, frf_source, frf_scaling, y_mm))
     case = sle_case(x_mm, stiffness=stiffness, scenario=scenario, frf_source=frf_source, frf_scaling=frf_scaling,
                     y_mm=y_mm, need_frf="frf" in spec.requires)
     prediction = predict(spec.name, case, support_force_N, options=options or {})
@@ -219,7 +226,27 @@ def predict_sle(model: str, support_force_N: float = 0.0, *, x_mm=None, stiffnes
                      prediction=prediction)
 
 
-def run_controller(controller: str = "none", case: int = 0, *, settings=None, **spec) -> ControllerResult:
+def _resolve(part):
+    from thinwall.parts import resolve_part
+
+    return resolve_part(str(part)) if not hasattr(part, "wall_spec") else part
+
+
+def _predict_sle_on_part(part, model, support_force_N, *, x_mm, options, thesis_inputs) -> SLEResult:
+    from thinwall.pipelines.sle import predict_for_part, prediction_payload
+    from thinwall_base.errors import InvalidParameterError
+
+    if thesis_inputs != ("measured", "scenario_peripheral", "plate", "measured", MEASUREMENT_HEIGHT_MM):
+        raise InvalidParameterError("predict_sle(part=...): stiffness, scenario, frf_source, frf_scaling and y_mm "
+                                    "come from the part file; leave them at their defaults")
+    prediction, inputs = predict_for_part(_resolve(part), model, support_force_N, x_mm=x_mm, options=options)
+    payload = prediction_payload(prediction, inputs)
+    return SLEResult(results=payload["results"], warnings=payload["warnings"], inputs=payload["inputs"],
+                     prediction=prediction)
+
+
+def run_controller(controller: str = "none", case: int = 0, *, settings=None, part=None,
+                   **spec) -> ControllerResult:
     """One closed-loop face-milling pass of a support controller, and its unsupported baseline.
 
     Parameters
@@ -230,6 +257,11 @@ def run_controller(controller: str = "none", case: int = 0, *, settings=None, **
         Robot position-error case of §4.3.3 (2 is a RECONSTRUCTED profile). [-]
     settings : controllers.SimulationSettings or None
         Loop numerics (period, integrator, delay, angle step); None = the thesis's. [-]
+    part : str, path or thinwall.parts.Part, optional
+        Run on a part instead (``thinwall control --part``): its calibrated map, cut, paths and
+        force limit; ``case`` must stay 0 and ``spec`` takes the keywords of
+        :func:`thinwall.pipelines.control.run_controller_for_part` (``path``, ``position_error``,
+        ``safe``, ``force_limit_N``, ``gains``, ``target_force_N``, ``position_error_estimate``). [-]
     **spec
         Further fields of :class:`controllers.runs.RunSpec`: ``path``, ``stiffness_model``,
         ``stiffness_multiple``, ``force_limit_N``, ``radial_immersion_pct``, ``target_force_N``,
@@ -244,6 +276,18 @@ def run_controller(controller: str = "none", case: int = 0, *, settings=None, **
     from controllers.runs import RunSpec
     from controllers.runs import run_controller as run
 
+    if part is not None:
+        from thinwall.pipelines.control import run_controller_for_part
+        from thinwall_base.errors import InvalidParameterError
+
+        if case != 0:
+            raise InvalidParameterError("run_controller(part=...): give position_error=, not case= (the part's "
+                                        "own error profile or a thesis case name 'case1')")
+        part_run = run_controller_for_part(_resolve(part), controller, settings=settings, **spec)
+        payload = part_run.payload()
+        return ControllerResult(results=payload["results"], warnings=payload["warnings"],
+                                inputs=payload.get("inputs", {}), run=part_run,
+                                details={k: v for k, v in payload.items() if k not in ("results", "warnings", "inputs")})
     run_spec = RunSpec(controller=controller, case=case, **spec)
     control_run = run(run_spec, settings if settings is not None else SimulationSettings())
     payload = control_run.payload()

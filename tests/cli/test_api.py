@@ -70,3 +70,23 @@ def test_the_readme_python_example_runs(tmp_path, monkeypatch, capsys):
     exec(compile(_python_api_example(), "README.md (Python API)", "exec"), {"__name__": "readme_example"})
     out = capsys.readouterr().out
     assert "StiffnessResult(" in out and "SLEResult(" in out and "ControllerResult(" in out
+
+
+def test_the_api_takes_a_part_file():
+    """issue 20 §3: predict_sle(part=...) runs the part pipeline (its map, probe line, measured SLE)
+    and carries the interval with its label; thesis-only inputs are refused with part=."""
+    import pytest
+
+    import thinwall
+    from thinwall.parts import shipped_part_file
+    from thinwall_base.errors import InvalidParameterError
+
+    result = thinwall.predict_sle("ours-shape", 100.0, part=shipped_part_file("pocketed_rib"))
+    frame = result.to_frame()
+    assert {"sle_mm", "sle_low_mm", "sle_high_mm"} <= set(frame.columns)
+    assert (frame.sle_low_mm <= frame.sle_mm).all() and (frame.sle_mm <= frame.sle_high_mm).all()
+    assert result.inputs["part"].startswith("pocketed rib") and "held out" in result.inputs["interval"]
+    with pytest.raises(InvalidParameterError, match="come from the part file"):
+        thinwall.predict_sle("ours-shape", 100.0, part="pocketed_rib", stiffness="plate")
+    with pytest.raises(InvalidParameterError, match="position_error="):
+        thinwall.run_controller("tcm", case=2, part="pocketed_rib")

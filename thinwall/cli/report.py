@@ -120,9 +120,9 @@ def _part_report(args):
 
     part = resolve_part(args.part)
 
-    def progress(key):
+    def progress(line):
         if not args.no_progress:
-            print(f"thinwall report --part {args.part}: {key}", file=sys.stderr, flush=True)
+            print(f"thinwall report: {line}", file=sys.stderr, flush=True)
     return build_part_report(part, progress=progress)
 
 

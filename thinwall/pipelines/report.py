@@ -455,7 +455,7 @@ def _summary_section(part, state: dict, built: dict):
 def build_part_report(part, *, progress=None, dpi: int | None = None):
     """The report of ``part`` (a :class:`thinwall.parts.Part`) as a ``reports.build.BuiltReport``.
 
-    ``progress`` (callable taking a label) is called as each section starts. A section whose
+    ``progress`` (callable taking a line) is called as each section ends, with "[k/n] key ok (t s)". A section whose
     data are missing, or whose inputs the models refuse, says so instead of failing the report.
     """
     from reports.build import report_from_sections
@@ -469,15 +469,16 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     builders = {"stiffness": _stiffness_section, "frf": _frf_section, "sle": _sle_section,
                 "controllers": _controller_section, "stability": _stability_section}
     built = {}
-    for key, builder in builders.items():
-        if progress is not None:
-            progress(key)
+    for i, (key, builder) in enumerate(builders.items(), start=1):
         begun = time.perf_counter()
         try:
             built[key] = builder(part, state)
         except ThinwallError as exc:   # an input the model refuses: say it in the report, go on
             built[key] = _missing(key, key, str(exc))
         timings[key] = time.perf_counter() - begun
+        if progress is not None:  # the thesis report's "[k/n] key ok (t s)" line
+            progress(f"[{i}/{len(builders)}] {key} {'ok' if built[key].available else 'not available'} "
+                     f"({timings[key]:.1f} s)")
     summary = _summary_section(part, state, built)
     timings["summary"] = 0.0
     report = report_from_sections([summary, *built.values()], dpi=PART_DPI if dpi is None else dpi)
