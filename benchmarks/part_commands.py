@@ -58,6 +58,7 @@ def main() -> None:
                 continue
             runs = []
             for i in range(args.repeat):
+                Path(tmp, str(i)).mkdir(exist_ok=True)
                 concrete = [a.replace("{tmp}", f"{tmp}/{i}") for a in argv]
                 runs.append(_once(_thinwall() + concrete))
             walls = [w for w, _ in runs]

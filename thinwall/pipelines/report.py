@@ -137,7 +137,7 @@ def _frf_section(part, state: dict):
 def _sle_section(part, state: dict):
     from reports.content import ReportFigure, ReportTable, SectionResult
     from reports.figures_part_report import measured_vs_predicted_figure
-    from thinwall.pipelines.sle import benchmark_part, predict_for_part
+    from thinwall.pipelines.sle import benchmark_part, interval_calibration_for_part, predict_for_part
 
     title = "3. Form-error (SLE) models against the part's measurements"
     if "sle" not in part.measurements.tables:
@@ -152,9 +152,10 @@ def _sle_section(part, state: dict):
                  best_coverage=float(row.coverage), best_label=str(row.label), sle_warnings=list(result.warnings))
     measured = part.measured_sle()
     predictions = {}
+    calibration = interval_calibration_for_part(inputs, best, result=result)  # once, from the benchmark
     for force in sorted(measured.support_force_N.unique()):
         x = np.sort(measured.x_mm.unique())
-        pred, _ = predict_for_part(inputs, best, float(force), x_mm=x)
+        pred, _ = predict_for_part(inputs, best, float(force), x_mm=x, label=calibration)
         predictions[float(force)] = (pred.x_mm, pred.sle_mm, pred.sle_low_mm, pred.sle_high_mm)
     state["sle_by_force"] = {f: float(np.max(np.abs(v[1]))) for f, v in predictions.items()}
     figure = measured_vs_predicted_figure(measured, predictions,

@@ -339,7 +339,7 @@ def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, option
     return pred, inputs
 
 
-def interval_calibration_for_part(inputs, model: str, options: Mapping | None = None):
+def interval_calibration_for_part(inputs, model: str, options: Mapping | None = None, *, result=None):
     """The label of ``model``'s interval on the part and a physics model's calibration residuals.
 
     The label comes from the model's leave-one-support-force-out coverage on
@@ -347,6 +347,8 @@ def interval_calibration_for_part(inputs, model: str, options: Mapping | None = 
     "95 %" only when >= 90 %); the residuals (measured - predicted, all
     measured points) calibrate a physics model's discrepancy band whatever the
     positions asked for.
+
+    ``result``: a :func:`benchmark_part` result (with intervals) that scored ``model`` already.
 
     Returns
     -------
@@ -364,11 +366,13 @@ def interval_calibration_for_part(inputs, model: str, options: Mapping | None = 
     if not np.all(np.isin(measured.x_mm, inputs.case.x_mm)):
         inputs = _inputs(inputs.part, _needs_frf([model]), None)
     validations = ["in-sample"] + (["leave-one-out"] if measured.forces_N.size >= MIN_FORCES_LEAVE_ONE_OUT else [])
-    result, _ = benchmark_part(inputs, models=[model], options={model: dict(options or {})},
-                               validations=validations, intervals="leave-one-out" in validations)
+    if result is None or result.interval_points is None or "in-sample" not in result.validations:
+        result, _ = benchmark_part(inputs, models=[model], options={model: dict(options or {})},
+                                   validations=validations, intervals="leave-one-out" in validations)
     label = (result.interval_label(model) if result.interval_points is not None
+             and "leave-one-out" in result.validations
              else "coverage not measured (fewer than three support forces)")
-    points = result.points[result.points.validation == "in-sample"]
+    points = result.points[(result.points.validation == "in-sample") & (result.points.model == model)]
     residuals = None if identified else -points.error_mm.to_numpy()
     return label, residuals
 
