@@ -530,26 +530,30 @@ def _closed_form_forces(phi, feed, depth, radial, tool: Tool, c: CuttingCoeffici
     offset = phi0 - st if k > 0 else ex - phi0
     offset += TWO_PI * (offset < 0)
     sample, flute = np.nonzero(offset < reach)
-    p0_all = phi0[sample, flute]
-    st_all = st if not np.ndim(st) else st[sample, 0]
-    ex_all = ex if not np.ndim(ex) else ex[sample, 0]
-    a_all, chip_all = depth[sample], feed[sample] * load[flute]
-    m_min = math.floor((-max(k, 0.0) * a_max - math.pi) / TWO_PI)
-    m_max = math.ceil((TWO_PI + max(-k, 0.0) * a_max) / TWO_PI)
-    for m in range(m_min, m_max + 1):   # one z-interval per 2 pi wrap of the helix lag
-        z1 = (p0_all - st_all - TWO_PI * m) / k
-        z2 = (p0_all - ex_all - TWO_PI * m) / k
-        lo = np.clip(np.minimum(z1, z2), 0.0, a_all)
-        hi = np.clip(np.maximum(z1, z2), 0.0, a_all)
-        idx = np.flatnonzero(hi > lo)
+    p0 = phi0[sample, flute]
+    off = offset[sample, flute]
+    arc = (ex - st) if not np.ndim(st) else (ex - st)[sample, 0]
+    span = abs(k) * depth[sample]            # the immersion swept along the depth [rad]
+    chip = feed[sample] * load[flute]
+    # the arc window nearest the bottom's immersion in the direction of the lag, then one more
+    # 2 pi away while any pair still reaches it (only when arc + |k| a exceeds 2 pi)
+    if k > 0:   # p runs from p0 (z = 0) down to p0 - k a
+        window_start, low_end, high_end = p0 - off, p0 - span, p0
+    else:       # p runs from p0 up to p0 + |k| a
+        window_start, low_end, high_end = p0 + off - arc, p0, p0 + span
+    shift = -TWO_PI if k > 0 else TWO_PI
+    for wrap in range(int(math.ceil((float(np.max(reach)) if np.size(reach) else 0.0) / TWO_PI)) + 1):
+        p_lo = np.maximum(window_start + wrap * shift, low_end)
+        p_hi = np.minimum(window_start + wrap * shift + arc, high_end)
+        idx = np.flatnonzero(p_hi > p_lo)
         if idx.size == 0:
-            continue
-        p0, cj = p0_all[idx], chip_all[idx]
-        g_lo = _flat_antiderivative(p0 - k * lo[idx], cj, c, kac, tool.radius_mm)
-        g_hi = _flat_antiderivative(p0 - k * hi[idx], cj, c, kac, tool.radius_mm)
+            break
+        cj = chip[idx]
+        g_hi = _flat_antiderivative(p_hi[idx], cj, c, kac, tool.radius_mm)
+        g_lo = _flat_antiderivative(p_lo[idx], cj, c, kac, tool.radius_mm)
         where = sample[idx]
-        for i in range(4):
-            out[i] += np.bincount(where, weights=(g_lo[i] - g_hi[i]) / k, minlength=n)
+        for i in range(4):   # int over z of g(p(z)) dz = int g dp / |k|
+            out[i] += np.bincount(where, weights=(g_hi[i] - g_lo[i]) / abs(k), minlength=n)
     return out
 
 
