@@ -78,7 +78,8 @@ def test_unsupported_sle_is_force_over_stiffness_minus_error(rib, csvs):
 
 
 def test_tcm_steady_state_cancels_sle(rib, csvs):
-    run = run_controller_for_part(rib, "tcm", path=csvs["segment"], position_error=csvs["error"])
+    # without the part's 350 N limit (applied by default since issue 20): the push TCM needs exceeds it
+    run = run_controller_for_part(rib, "tcm", path=csvs["segment"], position_error=csvs["error"], safe=False)
     r = run.result
     unsupported = float(run.unsupported.surface_sle_mm.mean())
     surface = _second_half(run, np.where(r.generating, r.sle_mm, np.nan))
@@ -202,7 +203,8 @@ def test_thesis_part_gives_todays_numbers():
     from controllers.runs import RunSpec, run_controller
 
     today = run_controller(RunSpec(controller="tcm", case=1)).payload()
-    part = run_controller_for_part(resolve_part("thesis"), "tcm", position_error="case1").record()
+    # the thesis runs have no limit unless --safe; the part's limit applies by default: lift it (--no-limit)
+    part = run_controller_for_part(resolve_part("thesis"), "tcm", position_error="case1", safe=False).record()
     for key in ("mean_sle_mm", "mean_support_force_N", "max_support_force_N", "settling_time_s", "improvement_pct"):
         assert part[key] == today[key]
     assert part["operation"] == "face" and part["stiffness_model"] == "measured"
