@@ -78,7 +78,8 @@ def test_unsupported_sle_is_force_over_stiffness_minus_error(rib, csvs):
 
 
 def test_tcm_steady_state_cancels_sle(rib, csvs):
-    run = run_controller_for_part(rib, "tcm", path=csvs["segment"], position_error=csvs["error"])
+    # without the part's 350 N limit (applied by default since issue 20): the push TCM needs exceeds it
+    run = run_controller_for_part(rib, "tcm", path=csvs["segment"], position_error=csvs["error"], safe=False)
     r = run.result
     unsupported = float(run.unsupported.surface_sle_mm.mean())
     surface = _second_half(run, np.where(r.generating, r.sle_mm, np.nan))
@@ -134,6 +135,15 @@ def test_refuses_a_force_limit_below_contact(rib, csvs):
     with pytest.raises(InvalidParameterError, match=rf"below the {prep.contact_force_needed_N:.1f} N"):
         prepare_pass(rib, path=csvs["segment"], force_limit_N=50.0)
     assert prepare_pass(rib, path=csvs["segment"], safe=True).force_limit_N == 350.0
+
+
+def test_the_parts_force_limit_applies_by_default(rib, csvs):
+    """issue 20 §3: support.force_limit_N applies without --safe; --no-limit (safe=False) lifts it."""
+    from thinwall.cli import main
+
+    assert prepare_pass(rib, path=csvs["segment"]).force_limit_N == 350.0
+    assert prepare_pass(rib, path=csvs["segment"], safe=False).force_limit_N is None
+    assert main(["control", "--controller", "tcm", "--no-limit"]) == 2  # refused without --part
 
 
 def test_contact_force_with_contact_stiffness():
@@ -193,7 +203,8 @@ def test_thesis_part_gives_todays_numbers():
     from controllers.runs import RunSpec, run_controller
 
     today = run_controller(RunSpec(controller="tcm", case=1)).payload()
-    part = run_controller_for_part(resolve_part("thesis"), "tcm", position_error="case1").record()
+    # the thesis runs have no limit unless --safe; the part's limit applies by default: lift it (--no-limit)
+    part = run_controller_for_part(resolve_part("thesis"), "tcm", position_error="case1", safe=False).record()
     for key in ("mean_sle_mm", "mean_support_force_N", "max_support_force_N", "settling_time_s", "improvement_pct"):
         assert part[key] == today[key]
     assert part["operation"] == "face" and part["stiffness_model"] == "measured"

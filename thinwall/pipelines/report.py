@@ -137,7 +137,7 @@ def _frf_section(part, state: dict):
 def _sle_section(part, state: dict):
     from reports.content import ReportFigure, ReportTable, SectionResult
     from reports.figures_part_report import measured_vs_predicted_figure
-    from thinwall.pipelines.sle import benchmark_part, predict_for_part
+    from thinwall.pipelines.sle import benchmark_part, interval_calibration_for_part, predict_for_part
 
     title = "3. Form-error (SLE) models against the part's measurements"
     if "sle" not in part.measurements.tables:
@@ -149,18 +149,21 @@ def _sle_section(part, state: dict):
     best = result.best(validation)
     row = coverage[(coverage.model == best) & (coverage.validation == validation)].iloc[0]
     state.update(best_model=best, best_validation=validation, best_rms_mm=float(row.rms_mm),
-                 best_coverage=float(row.coverage), sle_warnings=list(result.warnings))
+                 best_coverage=float(row.coverage), best_label=str(row.label), sle_warnings=list(result.warnings))
     measured = part.measured_sle()
     predictions = {}
+    calibration = interval_calibration_for_part(inputs, best, result=result)  # once, from the benchmark
     for force in sorted(measured.support_force_N.unique()):
         x = np.sort(measured.x_mm.unique())
-        pred, _ = predict_for_part(inputs, best, float(force), x_mm=x)
+        pred, _ = predict_for_part(inputs, best, float(force), x_mm=x, label=calibration)
         predictions[float(force)] = (pred.x_mm, pred.sle_mm, pred.sle_low_mm, pred.sle_high_mm)
     state["sle_by_force"] = {f: float(np.max(np.abs(v[1]))) for f, v in predictions.items()}
     figure = measured_vs_predicted_figure(measured, predictions,
                                           title=f"{part.name}: measured SLE and {best} ({validation} best)")
-    cov_text = ("no interval" if not math.isfinite(row.coverage) else f"{row.coverage:.0%} of the held-out "
-                "measurements inside its 95 % interval")
+    cov_text = ("no interval" if not row.n_with_interval else
+                f"{row.n_inside} of {row.n_points} {'held-out ' if validation == 'leave-one-out' else ''}"
+                f"measurements inside its interval ({row.n_points - row.n_with_interval} without one): "
+                f"{row.label}")
     intro = (f"Best model {validation}: **{best}**, RMS error {1e3 * row.rms_mm:.1f} µm, largest "
              f"{1e3 * row.max_abs_mm:.1f} µm; {cov_text}.")
     if validation == "in-sample":
@@ -168,10 +171,12 @@ def _sle_section(part, state: dict):
     return SectionResult(key="sle", title=title, intro=intro,
                          figures=(ReportFigure(name="part_sle_measured_vs_model", figure=figure,
                                                caption=f"Measured SLE per support force and the {best} model with "
-                                                       "its 95 % interval",
+                                                       f"its interval ({row.label})",
                                                source=_source(part)),),
                          tables=(ReportTable(name="part_sle_coverage", frame=coverage,
-                                             caption="Errors and 95 % interval coverage per model and validation",
+                                             caption="Errors and interval coverage per model and validation "
+                                                     "(over all scored points; 'label': 95 % only where the "
+                                                     "leave-one-out coverage is >= 90 %)",
                                              source=_source(part)),
                                  ReportTable(name="part_sle_scores", frame=result.scores,
                                              caption="Errors per model, validation and support force",
@@ -427,7 +432,7 @@ def _summary_section(part, state: dict, built: dict):
                      f"{state['force_limit_N']:g} N limit (the loop's prediction: no interval).")
     if "best_model" in state:
         cov = state["best_coverage"]
-        cov_text = "no interval" if not math.isfinite(cov) else f"{cov:.0%} interval coverage"
+        cov_text = "no interval" if not math.isfinite(cov) else f"interval {state['best_label']}"
         lines.append(f"Best form-error model {state['best_validation']}: **{state['best_model']}**, RMS "
                      f"{1e3 * state['best_rms_mm']:.1f} µm ({cov_text}).")
         if state["best_validation"] == "in-sample":
@@ -451,7 +456,7 @@ def _summary_section(part, state: dict, built: dict):
 def build_part_report(part, *, progress=None, dpi: int | None = None):
     """The report of ``part`` (a :class:`thinwall.parts.Part`) as a ``reports.build.BuiltReport``.
 
-    ``progress`` (callable taking a label) is called as each section starts. A section whose
+    ``progress`` (callable taking a line) is called as each section ends, with "[k/n] key ok (t s)". A section whose
     data are missing, or whose inputs the models refuse, says so instead of failing the report.
     """
     from reports.build import report_from_sections
@@ -465,15 +470,16 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     builders = {"stiffness": _stiffness_section, "frf": _frf_section, "sle": _sle_section,
                 "controllers": _controller_section, "stability": _stability_section}
     built = {}
-    for key, builder in builders.items():
-        if progress is not None:
-            progress(key)
+    for i, (key, builder) in enumerate(builders.items(), start=1):
         begun = time.perf_counter()
         try:
             built[key] = builder(part, state)
         except ThinwallError as exc:   # an input the model refuses: say it in the report, go on
             built[key] = _missing(key, key, str(exc))
         timings[key] = time.perf_counter() - begun
+        if progress is not None:  # the thesis report's "[k/n] key ok (t s)" line
+            progress(f"[{i}/{len(builders)}] {key} {'ok' if built[key].available else 'not available'} "
+                     f"({timings[key]:.1f} s)")
     summary = _summary_section(part, state, built)
     timings["summary"] = 0.0
     report = report_from_sections([summary, *built.values()], dpi=PART_DPI if dpi is None else dpi)
