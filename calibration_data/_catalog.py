@@ -266,6 +266,31 @@ _SPECS = (
               "[assumed_coefficients_app_b2] is NOT measured: App. B.2 uses these values while "
               "section 5.2.2 says no coefficients were identified for Al 7075-T6.",
     ),
+    _params(
+        "pocket_part", "tables/pocket_part.toml",
+        "The eight-pocket Al 7075-T6 L-profile of the pocket-milling trials (dimensions, pockets)",
+        f"{PAPER_D1}, Table 1 and sections 3.1, 3.2, 4.1, 4.2; {THESIS}, section 5.2.2",
+        {"material": TEXT, "length_mm": "mm", "width_mm": "mm", "height_mm": "mm",
+         "pocket_length_mm": "mm", "pocket_width_mm": "mm", "pocket_depth_mm": "mm",
+         "floor_thickness_mm": "mm", "wall_thickness_mm": "mm", "pockets": "1",
+         "closed_pockets": "1", "open_pockets": "1", "probe_points_per_floor": "1",
+         "support_force_N": "N"},
+        notes="The seed gives neither the layout of the pockets in the L, nor the legs, fillets, "
+              "clamping (Fig 5.17 is a photograph) or the pad's size and rubber: the shipped part "
+              "pocket_profile chooses them and says so.",
+    ),
+    _params(
+        "coefficients_al7075", "tables/coefficients_al7075.toml",
+        "Published linear edge-force coefficients of Al 7075-T6 (carbide end mill, dry)",
+        "Milling Force Model for Aviation Aluminum Alloy: Academic Insight and Perspective "
+        "Analysis, Chinese Journal of Mechanical Engineering 34 (2021), "
+        "doi:10.1186/s10033-021-00536-9, Table 5, row of its reference [190]",
+        {"material": TEXT, "ktc": "N/mm^2", "krc": "N/mm^2", "kac": "N/mm^2",
+         "kte": "N/mm", "kre": "N/mm", "kae": "N/mm"},
+        notes="NOT measured in the thesis (section 5.2.2: no coefficients for Al 7075-T6). A "
+              "published set from a review table; its original reference was not checked. A "
+              "user's `thinwall fit --out` coefficients.json replaces it.",
+    ),
     _table(
         "sle_measured", "tables/sle_measured.csv",
         "Measured peripheral-milling SLE along the wall at 0, 60, 120, 200 and 280 N support",
