@@ -75,6 +75,8 @@ def modal_analysis(stiffness_map, n_modes: int = 10) -> ModalBasis:
             f"modal analysis needs an FE model (beam, plate, calibrated), got {getattr(stiffness_map, 'name', stiffness_map)!r}")
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise InvalidParameterError(f"n_modes must be an integer >= 1, got {n_modes!r}")
+    if hasattr(stiffness_map, "modal_basis"):   # the solid: modes from its disk cache
+        return stiffness_map.modal_basis(int(n_modes))
     K, M = stiffness_map.fe_matrices()
     n = K.shape[0]
     k = int(min(n_modes, n))
@@ -138,10 +140,11 @@ def point_frf(stiffness_map, x_mm: float, y_mm: float, *, n_modes: int = 20, dam
         raise InvalidParameterError(f"damping_ratio must be >= 0, got {damping_ratio!r}")
     basis = modes if modes is not None else modal_analysis(stiffness_map, n_modes)
     b = stiffness_map.load_vector(x_mm, y_mm)
-    static = float(b @ stiffness_map.solve(b))
+    # the solid reads the displacement at the patch centre (r), not as the load's work-conjugate (b)
+    r = stiffness_map.readout_vector(x_mm, y_mm) if hasattr(stiffness_map, "readout_vector") else b
+    static = float(r @ stiffness_map.solve(b))
     omega2 = (2.0 * math.pi * basis.natural_frequency_Hz) ** 2
-    participation = basis.shapes.T @ b
-    modal_compliance = participation**2 / omega2
+    modal_compliance = (basis.shapes.T @ b) * (basis.shapes.T @ r) / omega2
     residual = static - float(modal_compliance.sum())
     if residual < -1e-9 * static:
         raise InvalidParameterError("modal compliances exceed the static compliance; the modes are inconsistent")

@@ -24,6 +24,10 @@ MAP_OPTIONS = {
     "reference_y_mm": "height where the separable map's height ratio is 1 [mm]",
     "mesh_size_mm": "plate element size [mm]",
     "thickness": "thickness: a ThicknessField over the wall (plate, beam) or per-element values (beam) [mm]",
+    "solid": "the 3-D part (structure.SolidPart: geometry, material, clamps, mesh options); default the wall as a box",
+    "patch_mm": "side of the solid's square load patch [mm]",
+    "read_face": "where the solid's displacement is read: front (loaded face), back (opposite face), patch (mean)",
+    "machined_normal": "outward normal of the solid's machined face, (0, 0, 1) or (0, 0, -1) [-]",
     "points": "the wall's own measured points (x_mm, y_mm, stiffness_N_per_mm); default D.2 Table 1 [mm, mm, N/mm]",
 }
 
@@ -49,6 +53,10 @@ _REGISTRY = {
     "calibrated": _Entry("stiffness.calibrated", "_build_calibrated", ("mesh_size_mm", "thickness", "points"),
                          "plate with fitted modulus scale (and bottom-clamp compliance), fitted to the measured "
                          "points (D.2 Table 1)"),
+    "solid": _Entry("stiffness.solid_map", "_build_solid", ("solid", "patch_mm", "read_face", "mesh_size_mm",
+                                                            "machined_normal"),
+                    "3-D solid (quadratic tetrahedra, gmsh + scikit-fem) of the part's geometry, clamped on its "
+                    "[[clamp]] faces, 1 N on a 4 x 4 mm patch: the model of record for 3-D parts"),
 }
 
 
@@ -73,16 +81,18 @@ def _lookup(name: str) -> _Entry:
 def build_map(name: str, *, wall: Wall | None = None, n_elements: int | None = None,
               base_stiffness_N_per_mm: float | None = None, degree: int | None = None,
               reference_y_mm: float | None = None, mesh_size_mm: float | None = None,
-              thickness=None, points=None) -> StiffnessMap:
+              thickness=None, points=None, solid=None, patch_mm: float | None = None,
+              read_face: str | None = None, machined_normal=None) -> StiffnessMap:
     """Build a stiffness map by model name.
 
     Parameters
     ----------
     name : str
-        One of :func:`available_maps` ("beam", "calibrated", "measured", "plate", "separable").
+        One of :func:`available_maps` ("beam", "calibrated", "measured", "plate", "separable", "solid").
     wall : Wall or None
         The wall; None = the thesis's T-profile wall. [-]
-    n_elements, base_stiffness_N_per_mm, degree, reference_y_mm, mesh_size_mm, thickness, points
+    n_elements, base_stiffness_N_per_mm, degree, reference_y_mm, mesh_size_mm, thickness, points,
+    solid, patch_mm, read_face, machined_normal
         Model options (see :data:`MAP_OPTIONS`); None = the model's default. Giving an
         option the model does not take raises. [see MAP_OPTIONS]
 
@@ -100,7 +110,8 @@ def build_map(name: str, *, wall: Wall | None = None, n_elements: int | None = N
     entry = _lookup(name)
     given = {"n_elements": n_elements, "base_stiffness_N_per_mm": base_stiffness_N_per_mm, "degree": degree,
              "reference_y_mm": reference_y_mm, "mesh_size_mm": mesh_size_mm, "thickness": thickness,
-             "points": points}
+             "points": points, "solid": solid, "patch_mm": patch_mm, "read_face": read_face,
+             "machined_normal": machined_normal}
     given = {k: v for k, v in given.items() if v is not None}
     extra = sorted(set(given) - set(entry.options))
     if extra:

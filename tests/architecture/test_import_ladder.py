@@ -21,6 +21,7 @@ RUNG = {
     "thinwall_base": 0,
     "calibration_data": 1,
     "forcecoef": 2,
+    "structure": 1.5,
     "stiffness": 2,
     "sle_models": 3,
     "stability": 3,

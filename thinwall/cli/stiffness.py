@@ -13,7 +13,7 @@ from thinwall.cli._common import (add_common_options, emit, parse_float_list, pa
 from thinwall.parts import add_part_option
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-MODELS = ("beam", "calibrated", "measured", "plate", "separable")  # checked against the registry in run()
+MODELS = ("beam", "calibrated", "measured", "plate", "separable", "solid")  # checked against the registry in run()
 PATHS = ("straight", "rectangle", "circle")
 #: Most query points one call evaluates (a guard against --grid or --path-spacing typos exhausting memory). [-]
 MAX_QUERY_POINTS = 1_000_000
@@ -40,7 +40,8 @@ def register(subparsers) -> None:
     where = parser.add_argument_group("where (exactly one)")
     where.add_argument("--points", metavar="X1,Y1;X2,Y2;...",
                        help="query points, workpiece frame [mm], e.g. --points '-10,-6;-125,-6' (quote the ';' "
-                       "for the shell)")
+                       "for the shell); --model solid also takes X,Y,Z (a point on any face; X,Y alone is on the "
+                       "machined face)")
     where.add_argument("--grid", metavar="NX,NY", help="NX x NY grid over the whole wall, edges included")
     where.add_argument("--path", choices=PATHS, help="a §4.3.4.2 tool path (straight = Yw -6 mm, X-250 to X0)")
     where.add_argument("--path-spacing", type=positive_float("--path-spacing"), default=0.5,
@@ -60,6 +61,8 @@ def register(subparsers) -> None:
                        "wall, by ray casting, replaces the uniform thickness (plate, calibrated, beam)")
     model.add_argument("--thickness-grid", type=positive_float("--thickness-grid"), default=2.0,
                        help="spacing of the ray-casting grid for --geometry [mm]")
+    from thinwall.cli._solid import add_solid_options
+    add_solid_options(model)
     out = parser.add_argument_group("output")
     out.add_argument("--csv", metavar="FILE", help="write x_mm,y_mm,stiffness_N_per_mm")
     out.add_argument("--png", metavar="FILE", help="contour plot of the map with the measured points")
@@ -186,6 +189,9 @@ def run(args) -> int:
         raise InvalidParameterError(f"--csv, --png and --mesh-out must name different files, got {', '.join(outputs)}")
     for path in outputs:
         check_writable(path, force=args.force)
+    if args.model == "solid":
+        from thinwall.cli._solid import run_solid
+        return run_solid(args, part, part_inputs(part))
     if args.png and not args.png.lower().endswith(".png"):
         raise InvalidParameterError(f"--png: {args.png}: file name must end in .png")
     if args.mesh_out and not args.mesh_out.lower().endswith((".ply", ".glb")):

@@ -88,10 +88,12 @@ def load_part(path, *, label: str | None = None, shipped: str | None = None) -> 
     material = _material(table(doc["material"], "material", problem), problem, defaults)
     process = _process(table(doc.get("process", {}), "process", problem), base, problem, defaults)
     support = _support(table(doc.get("support", {}), "support", problem), base, wall, problem, defaults)
+    from thinwall.parts.solid_spec import read_solid_spec
+    solid_spec = read_solid_spec(doc, base, problem)
     measurements, warnings = _measurements(table(doc.get("measurements", {}), "measurements", problem),
                                            base, wall, process, problem)
     return Part(name=name, file=path, label=problem.label, shipped=shipped, note=note,
-                synthetic=synthetic, wall_spec=wall, material=material, measurements=measurements,
+                synthetic=synthetic, wall_spec=wall, material=material, solid_spec=solid_spec, measurements=measurements,
                 process=process, support=support, defaults=frozenset(defaults),
                 warnings=tuple(warnings))
 

@@ -121,6 +121,8 @@ class Part:
     synthetic: bool
     wall_spec: WallSpec
     material: MaterialSpec
+    #: the solid's [geometry], [[clamp]] and [machined] sections as read (thinwall.parts.solid_spec), or None
+    solid_spec: object = None
     measurements: Measurements
     process: ProcessSpec
     support: SupportSpec
@@ -152,6 +154,13 @@ class Part:
         from thinwall.parts import adapters
 
         return adapters.build_thickness(self)
+
+    def solid(self, **mesh_options):
+        """The ``structure.SolidPart`` of this part: [geometry] (or the wall as a box with its pockets),
+        [[clamp]] (or the clamped edges), the material; ``mesh_options`` go to ``structure.MeshOptions``."""
+        from thinwall.parts.solid_spec import build_solid
+
+        return build_solid(self, **mesh_options)
 
     def probe_points(self) -> pd.DataFrame:
         """Measured probe stiffness: columns point, x_mm, y_mm, stiffness_N_per_mm (a copy)."""

@@ -61,6 +61,23 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "probe_y_mm": ("mm", -6.0, "line (Yw) on which the form error is measured"),
         "tolerance_mm": ("mm", None, "form tolerance of the finished wall (|SLE|): the report's speed windows"),
     },
+    "geometry": {
+        "file": ("", None, "STEP/IGES or STL/PLY/OBJ file of the 3-D part (the solid model's geometry)"),
+        "scale": ("", 1.0, "factor from file units to mm (1000 for metres, 25.4 for inches)"),
+        "offset_mm": ("mm", [0.0, 0.0, 0.0], "translation after scaling and rotating"),
+        "rotation_deg": ("deg", [0.0, 0.0, 0.0], "rotations about x, then y, then z of the workpiece frame"),
+        "box": ("", [], "[[geometry.box]] corners_mm = [[x0, y0, z0], [x1, y1, z1]]: the part is their union"),
+        "cut": ("", [], "[[geometry.cut]] corners_mm = [[x0, y0, z0], [x1, y1, z1]]: removed from the union"),
+        "write": ("", None, "also write the built solid to this .step or .stl file (parametric parts)"),
+    },
+    "clamp": {
+        "plane": ("", None, "x | y | z: every boundary face on the plane plane = at_mm is fixed"),
+        "at_mm": ("mm", None, "position of the clamp plane"),
+        "box_mm": ("mm", None, "or: every boundary face inside this box [[x0, y0, z0], [x1, y1, z1]]"),
+    },
+    "machined": {
+        "normal": ("", [0.0, 0.0, 1.0], "outward normal of the face the tool finishes (the solid map's face)"),
+    },
     "support": {
         "force_limit_N": ("N", 350.0, "support-force limit (the thesis's ball caster: 350 N)"),
         "paths": ("", ["straight"], "named paths or CSV polylines x_mm,y_mm"),
@@ -89,6 +106,9 @@ USED_BY = {
     "process": "forces, sle, control, lobes, report",
     "process.probe_y_mm": "sle, control (straight path)",
     "support": "control, lobes, report",
+    "geometry": "stiffness/frf --model solid, part show",
+    "clamp": "stiffness/frf --model solid",
+    "machined": "stiffness/frf --model solid",
     "process.tolerance_mm": "lobes, report (speed windows)",
     "support.contact_stiffness_N_per_mm": "lobes, report (support coupling)",
     "support.contact_damping_Ns_per_mm": "lobes, report (support coupling)",

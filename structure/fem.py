@@ -1,0 +1,245 @@
+"""Linear elasticity on quadratic tetrahedra (scikit-fem) and the sparse solvers that factorise it once.
+
+Elements: ``ElementVector(ElementTetP2())`` on the gmsh mesh; stiffness with
+scikit-fem's ``linear_elasticity`` form (2nd-order quadrature, exact on
+straight tetrahedra), consistent mass with 4th order.
+
+Solvers, fastest first (:func:`factorise`): MKL PARDISO through pypardiso,
+CHOLMOD through scikit-sparse, scipy's SuperLU; above ``ITERATIVE_DOFS``
+free DOFs pyamg's smoothed-aggregation multigrid preconditions a conjugate-
+gradient solve (no factor to store). ``Solver.name`` says which one ran.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
+
+from thinwall_base.errors import InvalidParameterError
+
+__all__ = ["Material", "Assembly", "assemble", "scalar_basis", "Solver", "factorise", "ITERATIVE_DOFS", "available_solvers"]
+
+#: Above this many free DOFs the direct factor outgrows memory; use AMG-preconditioned CG. [-]
+ITERATIVE_DOFS = 3_000_000
+
+
+@dataclass(frozen=True, slots=True)
+class Material:
+    """Isotropic linear-elastic material, mm-N-s units."""
+
+    E_MPa: float = 70_000.0
+    poisson: float = 0.33
+    density_t_per_mm3: float = 2.70e-9
+
+    def __post_init__(self):
+        if not (math.isfinite(self.E_MPa) and self.E_MPa > 0):
+            raise InvalidParameterError(f"Young's modulus must be > 0 MPa, got {self.E_MPa!r}")
+        if not -1.0 < self.poisson < 0.5:
+            raise InvalidParameterError(f"Poisson's ratio must lie in (-1, 0.5), got {self.poisson!r}")
+        if not (math.isfinite(self.density_t_per_mm3) and self.density_t_per_mm3 > 0):
+            raise InvalidParameterError(f"density must be > 0 t/mm^3, got {self.density_t_per_mm3!r}")
+
+    @property
+    def lame(self) -> tuple[float, float]:
+        E, nu = self.E_MPa, self.poisson
+        return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+
+@dataclass(eq=False)
+class Assembly:
+    """The global matrices of one mesh: ``K`` [N/mm], ``M`` [t], the scikit-fem basis, timings [s]."""
+
+    basis: object
+    K: scipy.sparse.csr_matrix
+    M: scipy.sparse.csr_matrix | None
+    times_s: dict
+
+
+def scalar_basis(points: np.ndarray, tets: np.ndarray, intorder: int = 2):
+    """scikit-fem's scalar P2 basis on the mesh; vector DOF ``3 * scalar_dof + component``."""
+    import skfem
+
+    mesh = skfem.MeshTet(np.ascontiguousarray(points.T, dtype=float), np.ascontiguousarray(tets.T))
+    return skfem.Basis(mesh, skfem.ElementTetP2(), intorder=intorder)
+
+
+#: Elements per chunk of the element-matrix contraction (bounds its memory). [-]
+_CHUNK = 20_000
+
+
+def assemble(points: np.ndarray, tets: np.ndarray, material: Material, *, mass: bool = True) -> Assembly:
+    """Stiffness (and mass) of the mesh with quadratic tetrahedra. [N/mm], [t]
+
+    scikit-fem's basis gives the P2 shape functions, their gradients and the quadrature weights
+    on every element; the elasticity form is contracted over them in one einsum per chunk of
+    elements (scikit-fem's own ``asm(linear_elasticity)`` gives the same matrix, checked in
+    tests/structure, but evaluates the form once per pair of the 30 basis functions and took
+    5.6 s instead of about 1 s for 12 600 elements here). The mass uses the reference element's
+    exact P2 mass matrix times each element's volume (straight-sided tetrahedra).
+    """
+    t0 = time.perf_counter()
+    basis = scalar_basis(points, tets, 2)
+    t1 = time.perf_counter()
+    lam, mu = material.lame
+    dofs = basis.element_dofs                      # (10, nel) scalar DOFs
+    nel = dofs.shape[1]
+    vdofs = (3 * dofs.T[:, :, None] + np.arange(3)).reshape(nel, 30)   # element -> vector DOFs
+    G = np.stack([basis.basis[a][0].grad for a in range(10)], axis=0)  # (10, 3, nel, nq)
+    dx = basis.dx                                                       # (nel, nq)
+    n = 3 * basis.N
+    blocks = []
+    for s in range(0, nel, _CHUNK):
+        # X[e, (a i), q] = d_i N_a at quadrature point q; A = X w X^T: a batched matrix product
+        X = G[:, :, s:s + _CHUNK].transpose(2, 0, 1, 3).reshape(-1, 30, G.shape[-1])
+        A = np.matmul(X * dx[s:s + _CHUNK, None, :], X.transpose(0, 2, 1)).reshape(-1, 10, 3, 10, 3)
+        # K_(a i),(b j) = int lam d_i N_a d_j N_b + mu (d_j N_a d_i N_b + delta_ij grad N_a . grad N_b)
+        Ke = lam * A + mu * A.transpose(0, 1, 4, 3, 2)
+        lap = np.einsum("eaibi->eab", A)
+        for i in range(3):
+            Ke[:, :, i, :, i] += mu * lap
+        blocks.append(Ke.reshape(-1, 30, 30))
+    pattern = _Pattern(dofs, basis.N)
+    K = pattern.matrix(np.concatenate(blocks))
+    t2 = time.perf_counter()
+    M = None
+    if mass:
+        M = _mass(basis, pattern, material.density_t_per_mm3)
+    t3 = time.perf_counter()
+    return Assembly(basis=basis, K=K, M=M, times_s={"basis_s": t1 - t0, "stiffness_s": t2 - t1, "mass_s": t3 - t2})
+
+
+class _Pattern:
+    """The sparse pattern of element matrices in 3 x 3 blocks (one per pair of P2 nodes), built once.
+
+    Element matrices are (elements, 10, 3, 10, 3); sorting the 100 node pairs per element
+    instead of the 900 DOF pairs makes building the pattern nine times cheaper.
+    """
+
+    def __init__(self, dofs: np.ndarray, n_nodes: int):
+        nel = dofs.shape[1]
+        rows = np.repeat(dofs.T, 10, axis=1).reshape(-1).astype(np.int64)
+        cols = np.tile(dofs.T, (1, 10)).reshape(-1).astype(np.int64)
+        keys, self.inverse = np.unique(rows * n_nodes + cols, return_inverse=True)
+        self.indices = (keys % n_nodes).astype(np.int32)
+        self.indptr = np.searchsorted(keys // n_nodes, np.arange(n_nodes + 1)).astype(np.int32)
+        self.n_nodes = n_nodes
+        self.nel = nel
+
+    def matrix(self, element_matrices: np.ndarray) -> scipy.sparse.csr_matrix:
+        blocks = element_matrices.reshape(self.nel, 10, 3, 10, 3).transpose(0, 1, 3, 2, 4).reshape(-1, 9)
+        data = np.stack([np.bincount(self.inverse, weights=blocks[:, c], minlength=self.indices.size)
+                         for c in range(9)], axis=1).reshape(-1, 3, 3)
+        n = 3 * self.n_nodes
+        return scipy.sparse.bsr_matrix((data, self.indices, self.indptr), shape=(n, n)).tocsr()
+
+
+def _mass(basis, pattern, rho):
+    """Consistent mass: the P2 reference mass (exact, 4th-order rule) times each element's volume. [t]"""
+    import skfem
+
+    unit = skfem.MeshTet(np.array([[0.0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.array([[0], [1], [2], [3]]))
+    ref = skfem.Basis(unit, skfem.ElementTetP2(), intorder=4)
+    m_ref = skfem.asm(skfem.BilinearForm(lambda u, v, w: u * v), ref).toarray()   # volume 1/6
+    order = ref.element_dofs[:, 0]
+    m_ref = m_ref[np.ix_(order, order)] * 6.0                                    # per unit volume
+    vol = basis.dx.sum(axis=1)                                                  # (nel,)
+    me = np.kron(m_ref, np.eye(3))                                              # (30, 30), DOF (a, i)
+    return pattern.matrix(rho * vol[:, None, None] * me[None])
+
+
+class Solver:
+    """Solves ``A x = b`` for one SPD matrix, factorised once; ``name`` is the library that ran."""
+
+    def __init__(self, A: scipy.sparse.spmatrix, prefer: str | None = None):
+        A = scipy.sparse.csr_matrix(A)
+        self.shape = A.shape
+        self.A = A
+        order = [prefer] if prefer else list(available_solvers())
+        if A.shape[0] > ITERATIVE_DOFS and prefer is None:
+            order = ["pyamg"] + order
+        t0 = time.perf_counter()
+        last = None
+        for name in order:
+            try:
+                self._solve = getattr(self, f"_setup_{name}")(A)
+                self.name = name
+                break
+            except (ImportError, OSError, RuntimeError) as exc:  # a missing or broken library: try the next
+                last = exc
+        else:
+            raise InvalidParameterError(f"no sparse solver could factorise the matrix ({last})")
+        self.factor_s = time.perf_counter() - t0
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        b = np.asarray(b, dtype=float)
+        return self._solve(b)
+
+    __call__ = solve
+
+    # --- back ends -----------------------------------------------------------------------------------
+    @staticmethod
+    def _setup_pardiso(A):
+        import pypardiso
+
+        solver = pypardiso.PyPardisoSolver(mtype=2)  # real symmetric positive definite: upper triangle
+        upper = scipy.sparse.triu(A, format="csr")
+        upper.sort_indices()
+        solver.factorize(upper)
+
+        def solve(b):
+            x = solver.solve(upper, np.asfortranarray(b))
+            return x.reshape(b.shape)
+        solve._keep = solver
+        return solve
+
+    @staticmethod
+    def _setup_cholmod(A):
+        from sksparse.cholmod import cholesky
+
+        factor = cholesky(scipy.sparse.csc_matrix(A))
+        return factor
+
+    @staticmethod
+    def _setup_splu(A):
+        lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
+        return lu.solve
+
+    @staticmethod
+    def _setup_pyamg(A):
+        import pyamg
+
+        ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
+        M = ml.aspreconditioner()
+
+        def solve(b):
+            cols = b.reshape(b.shape[0], -1)
+            out = np.empty_like(cols)
+            for j in range(cols.shape[1]):
+                x, info = scipy.sparse.linalg.cg(A, cols[:, j], M=M, rtol=1e-10, maxiter=2000)
+                if info:
+                    raise InvalidParameterError(f"pyamg-preconditioned CG did not converge ({info})")
+                out[:, j] = x
+            return out.reshape(b.shape)
+        return solve
+
+
+def available_solvers() -> tuple[str, ...]:
+    """Direct solvers that import here, fastest first: pardiso, cholmod, splu. [-]"""
+    names = []
+    for name, module in (("pardiso", "pypardiso"), ("cholmod", "sksparse.cholmod")):
+        try:
+            __import__(module)
+            names.append(name)
+        except (ImportError, OSError):
+            pass
+    return tuple(names) + ("splu",)
+
+
+def factorise(A, prefer: str | None = None) -> Solver:
+    """Factorise the SPD matrix once (see the module doc for the order of solvers)."""
+    return Solver(A, prefer)

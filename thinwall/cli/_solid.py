@@ -1,0 +1,130 @@
+"""``--model solid`` for ``thinwall stiffness``: 3-D points, load direction, patch, read face, mesh check."""
+
+from __future__ import annotations
+
+import sys
+
+from thinwall.cli._common import emit, parse_float_list
+from thinwall_base.errors import InvalidParameterError
+
+__all__ = ["add_solid_options", "run_solid", "solid_map_for", "parse_points_3d", "REFINE_MAX_POINTS"]
+
+#: Up to this many query points the mesh is refined at each (patch / 2); more use the thickness field alone. [-]
+REFINE_MAX_POINTS = 100
+
+
+def add_solid_options(group) -> None:
+    group.add_argument("--patch-mm", type=float, default=4.0,
+                       help="solid: side of the square load patch (1 N uniform pressure) [mm]")
+    group.add_argument("--read", choices=("front", "back", "patch"), default="front",
+                       help="solid: read the displacement at the patch centre on the loaded face (front), on the "
+                       "opposite face (back), or as the patch mean (patch)")
+    group.add_argument("--direction", metavar="DX,DY,DZ",
+                       help="solid: load direction (default: into the surface, along its inward normal)")
+    group.add_argument("--check-mesh", action="store_true",
+                       help="solid: solve again on a mesh refined by 2 and print the change at each point")
+
+
+def parse_points_3d(text: str):
+    """``"x,y[,z];..."`` -> (n, 3) array with NaN where z is not given. [mm]"""
+    import numpy as np
+
+    rows = [r for r in text.split(";") if r.strip()]
+    if not rows:
+        raise InvalidParameterError("--points: no points given")
+    out = []
+    for r in rows:
+        n = len(r.split(","))
+        if n not in (2, 3):
+            raise InvalidParameterError(f"--points: expected X,Y or X,Y,Z [mm], got {r.strip()!r}")
+        v = parse_float_list(r, option="--points", count=n)
+        out.append(list(v) + ([float("nan")] if n == 2 else []))
+    return np.array(out, dtype=float)
+
+
+def solid_map_for(part, args, refine_points=None):
+    """The part's SolidStiffnessMap with the command's patch and read face."""
+    from stiffness.registry import build_map
+    from thinwall.parts.solid_spec import machined_normal
+
+    options = {}
+    if refine_points is not None and len(refine_points) <= REFINE_MAX_POINTS:
+        options = {"refine_points_mm": tuple(map(tuple, refine_points)),
+                   "refine_size_mm": getattr(args, "patch_mm", 4.0) / 2}
+    if getattr(args, "mesh_size", None) is not None:
+        options["max_size_mm"] = args.mesh_size
+    if getattr(args, "patch_mm", 4.0) <= 0:
+        raise InvalidParameterError(f"--patch-mm must be > 0 mm, got {args.patch_mm!r}")
+    return build_map("solid", wall=part.wall(), solid=part.solid(**options), patch_mm=getattr(args, "patch_mm", 4.0),
+                     read_face=getattr(args, "read", "front"), machined_normal=machined_normal(part))
+
+
+def run_solid(args, part, inputs: dict) -> int:
+    import numpy as np
+
+    from structure import stiffness_at
+
+    if args.png or args.mesh_out:
+        raise InvalidParameterError("--png and --mesh-out are not available for --model solid yet; use --csv or --json")
+    if args.grid is not None or args.path is not None:
+        if args.points is not None:
+            raise InvalidParameterError("give exactly one of --points, --grid, --path")
+        from thinwall.cli.stiffness import _query_points
+        x, y, _ = _query_points(args, part.wall())
+        pts = np.column_stack([x, y, np.full(x.size, np.nan)])
+    elif args.points is not None:
+        pts = parse_points_3d(args.points)
+    else:
+        raise InvalidParameterError("give exactly one of --points, --grid, --path")
+    direction = None
+    if args.direction:
+        direction = parse_float_list(args.direction, option="--direction", count=3)
+    coarse = solid_map_for(part, args)          # lifts X,Y onto the machined face (no mesh needed)
+    flat = np.isnan(pts[:, 2])
+    if flat.any():
+        pts[flat] = coarse.face_points(pts[flat, 0], pts[flat, 1])
+    smap = solid_map_for(part, args, refine_points=pts)
+    k, info = stiffness_at(smap.part, pts, direction=direction, patch_mm=args.patch_mm, read=args.read)
+    desc = info["model"]
+    warnings = list(part.warnings)
+    check = None
+    if args.check_mesh:
+        fine = smap.part.with_mesh(smap.part.mesh.refined(0.5))
+        k2, info2 = stiffness_at(fine, pts, direction=direction, patch_mm=args.patch_mm, read=args.read)
+        check = {"dofs_refined": info2["model"]["dofs"], "change_pct": (100 * (k2 / k - 1)).tolist()}
+        worst = float(np.max(np.abs(k2 / k - 1)))
+        if worst > 0.02:
+            warnings.append(f"--check-mesh: the refined mesh changes the stiffness by up to {100 * worst:.2g} % "
+                            f"(more than 2 %); give a smaller --mesh-size")
+    results = [{"x_mm": float(p[0]), "y_mm": float(p[1]), "z_mm": float(p[2]), "stiffness_N_per_mm": float(v),
+                "read_face": args.read, "model": "solid"} for p, v in zip(pts, k)]
+    if check is not None:
+        for r, c in zip(results, check["change_pct"]):
+            r["refined_change_pct"] = c
+    if args.csv:
+        from thinwall_base.outputs import atomic_write_text, check_writable
+        check_writable(args.csv, force=args.force)
+        lines = ["x_mm,y_mm,z_mm,stiffness_N_per_mm"] + [f"{p[0]:.6g},{p[1]:.6g},{p[2]:.6g},{v:.8g}"
+                                                         for p, v in zip(pts, k)]
+        atomic_write_text(args.csv, "\n".join(lines) + "\n", force=args.force)
+    mesh = {key: desc.get(key) for key in ("nodes", "elements", "dofs", "solver", "thinnest_mm", "max_size_mm",
+                                          "elements_through")}
+    if not args.json:
+        for w in warnings:
+            print(f"warning: {w}", file=sys.stderr)
+    lines = [f"model: solid (3-D quadratic tetrahedra, {mesh['dofs']} DOFs, solver {mesh['solver'] or 'cached'}; "
+             f"the model of record for 3-D parts, valid up to the clamps)",
+             f"load: 1 N on a {args.patch_mm:g} x {args.patch_mm:g} mm patch, "
+             f"{'along ' + args.direction if args.direction else 'into the surface'}; read: {args.read}",
+             f"clamps: {'; '.join(c.describe() for c in smap.part.clamps)}"]
+    if len(k) <= 50:
+        head = f"{'x_mm':>10} {'y_mm':>10} {'z_mm':>8} {'stiffness_N_per_mm':>20}"
+        lines.append(head + ("  refined_change_pct" if check else ""))
+        for i, (p, v) in enumerate(zip(pts, k)):
+            lines.append(f"{p[0]:10.3f} {p[1]:10.3f} {p[2]:8.3f} {v:20.6g}"
+                         + (f"  {check['change_pct'][i]:18.2f}" if check else ""))
+    lines.append(f"min {k.min():.6g}  max {k.max():.6g} N/mm")
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, results, "\n".join(lines), warnings=warnings, inputs=inputs, mesh=mesh)
+    return 0
