@@ -19,6 +19,9 @@ def gmsh_session(threads: int = 0):
         if not gmsh.isInitialized():
             # interruptible=False: gmsh must not install its own SIGINT handler in a library
             gmsh.initialize(readConfigFiles=False, interruptible=False)
+        # options and the size callback outlive gmsh.clear(): start every use from gmsh's defaults
+        gmsh.option.restoreDefaults()
+        gmsh.model.mesh.removeSizeCallback()
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.Verbosity", 2)
         gmsh.option.setNumber("General.NumThreads", threads)

@@ -322,6 +322,11 @@ def check_surface_mesh(mesh, name: str) -> None:
     if not mesh.is_winding_consistent:
         raise InputFileError(f"{name}: the triangles' orientation is inconsistent (a flipped or "
                              f"self-intersecting surface); repair the mesh (e.g. re-export the solid)")
+    crossing = _edge_piercing_a_face(mesh)
+    if crossing is not None:
+        raise InputFileError(f"{name}: the surface intersects itself near ({crossing[0]:.4g}, {crossing[1]:.4g}, "
+                             f"{crossing[2]:.4g}) mm; repair the mesh (remove the overlapping faces, or re-export "
+                             f"the solid from the CAD program)")
     size = float(np.max(mesh.extents))
     if size < MIN_PART_SIZE_MM:
         guess = "metres (scale = 1000)" if size < 1.0 else "inches (scale = 25.4)"
@@ -332,6 +337,27 @@ def check_surface_mesh(mesh, name: str) -> None:
                              f"a scale applied twice; set geometry.scale so that the part is in mm")
     if mesh.volume <= 0:
         raise InputFileError(f"{name}: the surface encloses no volume (inside-out normals); flip the normals")
+
+
+def _edge_piercing_a_face(mesh) -> np.ndarray | None:
+    """A point where an edge of the surface passes through a triangle it does not belong to, or None.
+
+    Two crossing triangles always have an edge of one piercing the other (coplanar overlaps
+    aside), so casting each edge as a ray against the surface finds self-intersections.
+    """
+    v = mesh.vertices
+    e = mesh.edges_unique
+    d = v[e[:, 1]] - v[e[:, 0]]
+    length = np.linalg.norm(d, axis=1)
+    locs, ray, tri = mesh.ray.intersects_location(v[e[:, 0]], d / length[:, None], multiple_hits=True)
+    if len(ray) == 0:
+        return None
+    t = np.linalg.norm(locs - v[e[ray, 0]], axis=1)
+    tol = 1e-7 * float(np.max(mesh.extents))
+    faces = mesh.faces[tri]
+    own = np.any(faces == e[ray, 0][:, None], axis=1) | np.any(faces == e[ray, 1][:, None], axis=1)
+    bad = (~own) & (t > tol) & (t < length[ray] - tol)
+    return locs[np.flatnonzero(bad)[0]] if np.any(bad) else None
 
 
 _INTERSECTION = re.compile(r"intersect\w*.*?\(\s*([-\d.eE+]+)\s*,\s*([-\d.eE+]+)\s*,\s*([-\d.eE+]+)\s*\)")
