@@ -72,8 +72,9 @@ class PocketPartModel:
         if self.clamps:
             return self.clamps
         p = self.profile
-        return (((0.0, p.width_mm, 0.0), (p.length_mm, p.width_mm, p.height_mm)),
-                ((0.0, p.pocketed_width_mm, 0.0), (p.length_mm, p.width_mm, 0.0)))
+        # boxes 1 mm thick about the clamped faces (a box selects the boundary faces inside it)
+        return (((0.0, p.width_mm - 0.5, 0.0), (p.length_mm, p.width_mm + 0.5, p.height_mm)),
+                ((0.0, p.pocketed_width_mm, -0.5), (p.length_mm, p.width_mm, 0.5)))
 
 
 class PocketSolver:

@@ -25,8 +25,6 @@ Down milling everywhere (the seed does not say; CHOSEN).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-
 import numpy as np
 
 from forcecoef.model import Cut, CuttingCoefficients, Tool, average_forces, simulate_forces
@@ -82,15 +80,12 @@ def pocket_tool() -> Tool:
                 corner_radius_mm=t["corner_radius_mm"])
 
 
-def published_coefficients(path: str | Path | None = None, group: str | None = None) -> tuple[CuttingCoefficients, str]:
-    """Al 7075-T6 coefficients: a ``thinwall fit --out`` coefficients.json if given, else the published set.
+def published_coefficients() -> tuple[CuttingCoefficients, str]:
+    """The published Al 7075-T6 set (calibration_data ``coefficients_al7075``) and its one-line source.
 
-    Returns the coefficients and a one-line source.
+    A user's ``thinwall fit --out`` coefficients.json replaces it at the command line
+    (``thinwall pocket --coefficients``), read by the reader every other command uses.
     """
-    if path is not None:
-        from thinwall.parts.load import read_fit_coefficients  # noqa: the reader of every other command
-        name, coefficients = read_fit_coefficients(path, group, option="--coefficients")
-        return coefficients, f"{path} (group {name})"
     import calibration_data
 
     d, meta = calibration_data.load_parameters("coefficients_al7075")

@@ -25,6 +25,7 @@ RUNG = {
     "stiffness": 2,
     "sle_models": 3,
     "stability": 3,
+    "pocket_milling": 3.5,
     "controllers": 4,
     "reports": 5,
     "thinwall": 6,

@@ -78,6 +78,23 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
     "machined": {
         "normal": ("", [0.0, 0.0, 1.0], "outward normal of the face the tool finishes (the solid map's face)"),
     },
+    "pocket": {
+        "length_mm": ("mm", None, "pocket-milling parts (thinwall pocket): overall length of the L-profile"),
+        "width_mm": ("mm", None, "overall width of the L-profile"),
+        "height_mm": ("mm", None, "overall height of the L-profile (its standing leg)"),
+        "pocket_length_mm": ("mm", None, "pocket length (along x)"),
+        "pocket_width_mm": ("mm", None, "pocket width (along y)"),
+        "pocket_depth_mm": ("mm", None, "pocket depth"),
+        "floor_mm": ("mm", None, "floor thickness"),
+        "wall_mm": ("mm", None, "side-wall and rib thickness"),
+        "columns": ("1", 4, "pockets per row along x"),
+        "rows": ("1", 2, "rows of pockets along y"),
+        "pad_size_mm": ("mm", 40.0, "side of the square rubber support pad under the floor being cut"),
+        "pad_stiffness_N_per_mm3": ("N/mm^3", 0.88, "pad stiffness per unit area (spring bed)"),
+        "pad_damping_Ns_per_mm3": ("N*s/mm^3", 2.1e-5, "pad damping per unit area"),
+        "support_force_N": ("N", 60.0, "force the pad is pressed with"),
+        "element_mm": ("mm", 12.0, "in-plane element edge of the pocket solid"),
+    },
     "support": {
         "force_limit_N": ("N", 350.0, "support-force limit (the thesis's ball caster: 350 N)"),
         "paths": ("", ["straight"], "named paths or CSV polylines x_mm,y_mm"),
@@ -113,6 +130,7 @@ USED_BY = {
     "support.contact_stiffness_N_per_mm": "lobes, report (support coupling)",
     "support.contact_damping_Ns_per_mm": "lobes, report (support coupling)",
     "support.gains": "control (gains of the part's loop)",
+    "pocket": "pocket (floor and wall stiffness, form error, cycle time of pocketed L-profiles)",
 }
 #: Sections checked but read by no command (none today).
 NOT_YET_USED: tuple[str, ...] = ()
