@@ -1,0 +1,288 @@
+"""``thinwall pocket``: the pocket-milling study of thesis §5.2.2 / paper D.1 on a pocketed L-profile part.
+
+Points are given in the pockets' own coordinates: a floor point is
+``--pocket N --uv U,V`` (u along x from the pocket's low-x edge, v along y,
+[mm]); a side-wall point ``--pocket N --wall x0|x1|y0|y1 --sh S,H`` (s along
+the wall from its low end, h up from the floor's top face, [mm]). Several
+points: ``--uv '10,20;61,44'``.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from thinwall.cli._common import add_common_options, emit, format_table, positive_float
+from thinwall_base.errors import InvalidParameterError
+
+_DEFAULT_PART = "pocket_profile"
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "pocket", help="pocket milling of the eight-pocket L-profile: floor/wall stiffness with and without "
+        "the pad, form error of AU/AS/CU against D.1, forces, cycle time",
+        description=__doc__.split("\n\n")[1].replace("\n", " "))
+    sub = parser.add_subparsers(dest="pocket_command", metavar="WHAT")
+    sub.required = True
+    show = sub.add_parser("show", help="the pockets: number, extent, open side, the 9 probe points")
+    _part_options(show, solver=False)
+    show.set_defaults(func=run_show)
+    st = sub.add_parser("stiffness", help="static stiffness at floor or side-wall points, without and with the pad",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(st)
+    st.add_argument("--pocket", type=int, required=True, help="pocket number 1..8")
+    st.add_argument("--uv", metavar="U,V[;U,V...]", help="floor points in the pocket's coordinates [mm] "
+                    "(default: the 9 probe points)")
+    st.add_argument("--wall", choices=("x0", "x1", "y0", "y1"), help="side-wall points instead: the wall")
+    st.add_argument("--sh", metavar="S,H[;S,H...]", help="side-wall points: along the wall, up from the floor [mm]")
+    st.set_defaults(func=run_stiffness)
+    fe = sub.add_parser("form-error", help="static floor and side-wall form error of AU, AS and CU next to D.1",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(fe)
+    fe.add_argument("--pockets", default="1-8", help="pockets to compute, e.g. 1-8 or 1,4")
+    _coefficient_options(fe)
+    fe.set_defaults(func=run_form_error)
+    fo = sub.add_parser("forces", help="mean and peak forces of the Table 5.1 cuts (corner-radius model)")
+    _coefficient_options(fo)
+    add_common_options(fo, force=False)
+    fo.set_defaults(func=run_forces)
+    ct = sub.add_parser("cycle-time", help="cycle time and MRR per closed pocket from the feeds, next to D.1 Table 2")
+    _part_options(ct, solver=False)
+    ct.set_defaults(func=run_cycle_time)
+
+
+def _part_options(parser, *, solver: bool = True) -> None:
+    parser.add_argument("--part", metavar="NAME|FILE", default=_DEFAULT_PART,
+                        help="a pocketed part (shipped name or part file with a [pocket] section)")
+    if solver:
+        parser.add_argument("--pad-stiffness", type=positive_float("--pad-stiffness"),
+                            help="pad stiffness per unit area k_a (default: the part's) [N/mm^3]")
+        parser.add_argument("--pad-size", type=positive_float("--pad-size"),
+                            help="side of the square pad (default: the part's) [mm]")
+        parser.add_argument("--support-force", type=float, help="force pressing the pad (default: the part's) [N]")
+        parser.add_argument("--element-mm", type=positive_float("--element-mm"),
+                            help="in-plane element edge of the solid (default: the part's) [mm]")
+    add_common_options(parser, force=False)
+
+
+def _coefficient_options(parser) -> None:
+    parser.add_argument("--coefficients", metavar="FILE",
+                        help="coefficients.json of `thinwall fit --out` (default: the published Al 7075-T6 set)")
+    parser.add_argument("--group", help="group of --coefficients")
+
+
+def _coefficients(args):
+    from pocket_milling.process import published_coefficients
+    if getattr(args, "coefficients", None):
+        from thinwall.parts.load import read_fit_coefficients
+        name, coefficients = read_fit_coefficients(args.coefficients, args.group)
+        return coefficients, f"{args.coefficients} (group {name})"
+    return published_coefficients()
+
+
+def _setup(args, *, solver: bool = True):
+    """The part's profile, pad and (optionally) solver from its [pocket] section and [[clamp]]s."""
+    import tomllib
+
+    from pocket_milling.layout import PocketProfile
+    from pocket_milling.model import Pad, PocketPartModel, PocketSolver
+    from thinwall.parts import resolve_part
+
+    part = resolve_part(args.part)
+    doc = tomllib.loads(part.file.read_text(encoding="utf-8"))
+    if "pocket" not in doc:
+        raise InvalidParameterError(f"--part {args.part}: no [pocket] section; `thinwall pocket` needs a pocketed "
+                                    "L-profile part (e.g. the shipped pocket_profile)")
+    p = doc["pocket"]
+    keys = ("length_mm", "width_mm", "height_mm", "pocket_length_mm", "pocket_width_mm", "pocket_depth_mm",
+            "floor_mm", "wall_mm")
+    missing = [k for k in keys if k not in p]
+    if missing:
+        raise InvalidParameterError(f"--part {args.part}: [pocket] lacks {', '.join(missing)}")
+    profile = PocketProfile(**{k: float(p[k]) for k in keys}, columns=int(p.get("columns", 4)),
+                            rows=int(p.get("rows", 2)))
+    pad = Pad(size_mm=_pick(args, "pad_size", p, "pad_size_mm", 40.0),
+              stiffness_N_per_mm3=_pick(args, "pad_stiffness", p, "pad_stiffness_N_per_mm3", 0.88),
+              damping_N_s_per_mm3=float(p.get("pad_damping_Ns_per_mm3", Pad().damping_N_s_per_mm3)),
+              force_N=_pick(args, "support_force", p, "support_force_N", 60.0))
+    if not solver:
+        return part, profile, pad, None
+    clamps = tuple((c.box.lo_mm, c.box.hi_mm) for c in part.solid_spec.clamps if getattr(c, "box", None) is not None) \
+        if part.solid_spec is not None else ()
+    model = PocketPartModel(profile=profile, element_mm=_pick(args, "element_mm", p, "element_mm", 12.0),
+                            youngs_modulus_MPa=part.material.youngs_modulus_MPa,
+                            poisson_ratio=part.material.poisson_ratio, clamps=clamps)
+    return part, profile, pad, PocketSolver(model)
+
+
+def _pick(args, option, section, key, default):
+    value = getattr(args, option, None)
+    return float(section.get(key, default) if value is None else value)
+
+
+def _pairs(text: str, option: str) -> list[tuple[float, float]]:
+    out = []
+    for chunk in text.split(";"):
+        parts = [c for c in chunk.split(",") if c.strip()]
+        try:
+            a, b = (float(c) for c in parts)
+        except ValueError:
+            raise InvalidParameterError(f"{option}: expected 'A,B;A,B' numbers [mm], got {text!r}") from None
+        out.append((a, b))
+    return out
+
+
+def run_show(args) -> None:
+    part, profile, pad, _ = _setup(args, solver=False)
+    records = []
+    for q in profile.pockets():
+        records.append({"pocket": q.number, "x0_mm": q.x_mm[0], "x1_mm": q.x_mm[1], "y0_mm": q.y_mm[0],
+                        "y1_mm": q.y_mm[1], "floor_mm": q.floor_mm, "depth_mm": q.top_mm - q.floor_mm,
+                        "open_side": q.open_side or "-"})
+    uv = profile.pockets()[0].probe_points_uv()
+    text = (f"{part.label}: L-profile {profile.length_mm:g} x {profile.width_mm:g} x {profile.height_mm:g} mm, "
+            f"{len(records)} pockets\n" + format_table(records) +
+            "\nprobe points (u, v) [mm], every pocket: " + "; ".join(f"{u:g},{v:g}" for u, v in uv) +
+            f"\npad: {pad.size_mm:g} x {pad.size_mm:g} mm, k_a = {pad.stiffness_N_per_mm3:g} N/mm^3, "
+            f"pressed with {pad.force_N:g} N under the floor being cut")
+    emit(args, records, text, probe_points_uv_mm=uv.tolist())
+
+
+def run_stiffness(args) -> None:
+    _, profile, pad, solver = _setup(args)
+    pocket = profile.pocket(args.pocket)
+    if args.wall is not None or args.sh is not None:
+        if args.wall is None or args.sh is None:
+            raise InvalidParameterError("--wall and --sh go together (side-wall points)")
+        points = [(args.wall, s, h) for s, h in _pairs(args.sh, "--sh")]
+        patches = [solver.wall_patch(args.pocket, w, s, h) for w, s, h in points]
+        coords = [{"wall": w, "s_mm": s, "h_mm": h} for w, s, h in points]
+    else:
+        uv = pocket.probe_points_uv() if args.uv is None else _pairs(args.uv, "--uv")
+        patches = [solver.floor_patch(args.pocket, u, v) for u, v in uv]
+        coords = [{"u_mm": float(u), "v_mm": float(v)} for u, v in uv]
+    k0 = solver.stiffness(patches)
+    k1 = solver.stiffness(patches, pad_pocket=args.pocket, pad=pad)
+    records = [{"pocket": args.pocket, **c, "stiffness_N_per_mm": float(a), "stiffness_pad_N_per_mm": float(b),
+                "pad_gain_pct": float(100 * (b / a - 1)), "model": "pocket-solid (hex27 grid)"}
+               for c, a, b in zip(coords, k0, k1)]
+    text = (f"pocket {args.pocket}: static stiffness, {solver.model.patch_mm:g} mm patch, solid of "
+            f"{solver.dofs} DOFs; pad {pad.size_mm:g} mm, k_a = {pad.stiffness_N_per_mm3:g} N/mm^3 under this "
+            f"pocket's floor\n" + format_table(records))
+    emit(args, records, text)
+
+
+def _pocket_list(text: str, n: int) -> list[int]:
+    out = []
+    for chunk in text.split(","):
+        if "-" in chunk:
+            a, b = (int(c) for c in chunk.split("-"))
+            out += list(range(a, b + 1))
+        else:
+            out.append(int(chunk))
+    if not out or any(not 1 <= p <= n for p in out):
+        raise InvalidParameterError(f"--pockets: pocket numbers 1..{n}, got {text!r}")
+    return out
+
+
+def run_form_error(args) -> None:
+    import numpy as np
+
+    from pocket_milling.process import pocket_tool
+    from pocket_milling.study import d1_comparison, pocket_study
+
+    _, profile, pad, solver = _setup(args)
+    coefficients, source = _coefficients(args)
+    pockets = _pocket_list(args.pockets, len(profile.pockets()))
+    study = pocket_study(solver, pocket_tool(), coefficients, pad, pockets=pockets)
+    records = []
+    for f in study["floors"]:
+        for (u, v), e0, eh, ec, k0, ks in zip(f.uv_mm, f.unsupported_mm, f.pad_held_mm, f.pad_force_controlled_mm,
+                                              f.stiffness_unsupported_N_per_mm, f.stiffness_pad_N_per_mm):
+            records.append({"pocket": f.pocket, "where": "floor", "u_or_s_mm": float(u), "v_or_h_mm": float(v),
+                            "CU_AU_mm": float(e0), "AS_force_controlled_mm": float(ec), "AS_pad_held_mm": float(eh),
+                            "stiffness_N_per_mm": float(k0), "stiffness_pad_N_per_mm": float(ks)})
+    for w in study["walls"]:
+        for (wall, s, h), e0, es, k0, ks in zip(w.points, w.unsupported_mm, w.pad_mm, w.stiffness_unsupported_N_per_mm,
+                                                w.stiffness_pad_N_per_mm):
+            records.append({"pocket": w.pocket, "where": f"wall {wall}", "u_or_s_mm": float(s), "v_or_h_mm": float(h),
+                            "CU_AU_mm": float(e0), "AS_force_controlled_mm": float(e0), "AS_pad_held_mm": float(es),
+                            "stiffness_N_per_mm": float(k0), "stiffness_pad_N_per_mm": float(ks)})
+    comparison = d1_comparison(study)
+    lines = [f"static form error (SLE > 0 = undercut) [mm]; coefficients: {source}",
+             f"floor-finishing force Fz = {study['floors'][0].floor_force_N:.1f} N (mean, on the tool); "
+             f"pad {pad.size_mm:g} mm, k_a = {pad.stiffness_N_per_mm3:g} N/mm^3, {pad.force_N:g} N"]
+    worst = {}
+    for r in records:
+        key = (r["pocket"], r["where"].split()[0])
+        worst[key] = max(worst.get(key, 0.0), abs(r["CU_AU_mm"]))
+    per_pocket = []
+    for p in pockets:
+        fl = [r for r in records if r["pocket"] == p and r["where"] == "floor"]
+        wl = [r for r in records if r["pocket"] == p and r["where"] != "floor"]
+        per_pocket.append({"pocket": p, "floor_CU_max_mm": max(abs(r["CU_AU_mm"]) for r in fl),
+                           "floor_AS_fc_max_mm": max(abs(r["AS_force_controlled_mm"]) for r in fl),
+                           "floor_AS_held_max_mm": max(abs(r["AS_pad_held_mm"]) for r in fl),
+                           "wall_AU_max_mm": max(abs(r["CU_AU_mm"]) for r in wl),
+                           "wall_AS_max_mm": max(abs(r["AS_pad_held_mm"]) for r in wl)})
+    lines.append(format_table(per_pocket))
+    lines.append("against D.1 (thesis 5.2.2):")
+    lines.append(format_table([{k: r[k] for k in ("quantity", "unit", "model", "d1")} for r in comparison]))
+    lines.append("AU = CU in every static model: both parts finish at 0.075 mm/tooth (Table 5.1); D.1's "
+                 "AU/CU difference is not in a model of the finishing pass.")
+    emit(args, records, "\n".join(lines), warnings=[], d1_comparison=comparison, per_pocket=per_pocket,
+         inputs={"coefficients_source": source, "pad_size_mm": pad.size_mm,
+                 "pad_stiffness_N_per_mm3": pad.stiffness_N_per_mm3, "support_force_N": pad.force_N,
+                 "element_mm": solver.model.element_mm, "dofs": solver.dofs})
+    del np
+
+
+def run_forces(args) -> None:
+    from pocket_milling.process import CONDITIONS, cut_forces, load_process, pocket_cuts, pocket_tool
+
+    coefficients, source = _coefficients(args)
+    tool = pocket_tool()
+    records = []
+    for condition in CONDITIONS:
+        for name, cut in pocket_cuts(load_process(condition)).items():
+            f = cut_forces(tool, cut, coefficients)
+            records.append({"condition": condition, "cut": name, "feed_mm_per_tooth": cut.feed_mm_per_tooth,
+                            "axial_mm": cut.axial_depth_mm, "radial_mm": cut.radial_depth_mm,
+                            "Fx_mean_N": f["mean_N"][0], "Fy_mean_N": f["mean_N"][1], "Fz_mean_N": f["mean_N"][2],
+                            "Fy_max_abs_N": f["max_abs_N"][1], "Fz_max_abs_N": f["max_abs_N"][2]})
+    text = (f"Table 5.1 cuts, tool 3 flutes D16 r4 helix 30 deg, down milling, 4000 rpm; force on the tool, tool "
+            f"frame (Z = tool axis: the floor-normal force)\ncoefficients: {source}\n" + format_table(records))
+    emit(args, records, text, inputs={"coefficients_source": source})
+
+
+def run_cycle_time(args) -> None:
+    from pocket_milling.cycle_time import identify_overheads, material_removal_rate_mm3_per_min, nominal_cycle_time
+    from pocket_milling.process import CONDITIONS, load_process, pocket_tool
+    import calibration_data
+
+    _, profile, _, _ = _setup(args, solver=False)
+    d, _ = calibration_data.load_parameters("pocket_conditions")
+    d1 = d["cycle_time"]
+    records = []
+    for condition in CONDITIONS:
+        ct = nominal_cycle_time(profile, load_process(condition), pocket_tool())
+        t_d1 = d1[f"{condition}_machining_time_min"]
+        records.append({"condition": condition, "roughing_min": ct.roughing_min,
+                        "floor_finishing_min": ct.floor_finishing_min, "wall_finishing_min": ct.wall_finishing_min,
+                        "total_min": ct.total_min, "mrr_mm3_per_min": ct.material_removal_rate_mm3_per_min,
+                        "d1_total_min": t_d1,
+                        "d1_mrr_mm3_per_min": d1[f"{condition}_material_removal_rate_mm3_per_min"],
+                        "volume_over_d1_time_mm3_per_min": material_removal_rate_mm3_per_min(ct.pocket_volume_mm3,
+                                                                                             t_d1)})
+    split = identify_overheads(d1["aggressive_machining_time_min"], d1["conservative_machining_time_min"])
+    saved_model = 100 * (1 - records[0]["total_min"] / records[1]["total_min"])
+    saved_d1 = 100 * (1 - records[0]["d1_total_min"] / records[1]["d1_total_min"])
+    text = (f"one closed pocket, {profile.pocket_length_mm:g} x {profile.pocket_width_mm:g} x "
+            f"{profile.pocket_depth_mm:g} mm = {profile.pocket_volume_mm3():.0f} mm^3; nominal path, no air moves\n"
+            + format_table(records) +
+            f"\ntime saved aggressive vs conservative: model {saved_model:.1f} %, D.1 {saved_d1:.1f} % (the 37 %)"
+            f"\nfrom D.1's two times (only the roughing feed differs): roughing {split['roughing_aggressive_min']:.2f} / "
+            f"{split['roughing_conservative_min']:.2f} min, finishing + air {split['finishing_and_air_min']:.2f} min; "
+            f"the nominal roughing takes {records[0]['roughing_min']:.2f} min: the real path removed "
+            f"{100 * records[0]['roughing_min'] / split['roughing_aggressive_min']:.0f} % of the nominal rate")
+    emit(args, records, text, d1_split=split)
