@@ -39,7 +39,9 @@ SECTIONS = (
     _Section("controllers", "6. Support-robot controllers in face milling", "reports.sections.controllers"),
     _Section("stability", "7. Chatter stability of the wall, with and without the support",
              "reports.sections.stability"),
-    _Section("notes", "8. Where the thesis contradicts itself; method and data", "reports.sections.notes"),
+    _Section("pocket", "8. Pocket milling of the eight-pocket L-profile (Table 5.1, paper D.1)",
+             "reports.sections.pocket"),
+    _Section("notes", "9. Where the thesis contradicts itself; method and data", "reports.sections.notes"),
 )
 
 

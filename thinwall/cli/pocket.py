@@ -107,12 +107,26 @@ def _setup(args, *, solver: bool = True):
               force_N=_pick(args, "support_force", p, "support_force_N", 60.0))
     if not solver:
         return part, profile, pad, None
-    clamps = tuple((c.box.lo_mm, c.box.hi_mm) for c in part.solid_spec.clamps if getattr(c, "box", None) is not None) \
-        if part.solid_spec is not None else ()
     model = PocketPartModel(profile=profile, element_mm=_pick(args, "element_mm", p, "element_mm", 12.0),
-                            youngs_modulus_MPa=part.material.youngs_modulus_MPa,
-                            poisson_ratio=part.material.poisson_ratio, clamps=clamps)
+                            youngs_modulus_MPa=part.material.E_MPa, poisson_ratio=part.material.poisson,
+                            clamps=_clamp_boxes(part))
     return part, profile, pad, PocketSolver(model)
+
+
+def _clamp_boxes(part) -> tuple:
+    """The part's [[clamp]]s as closed boxes (a plane becomes a box 2 tolerances thick). [mm]"""
+    if part.solid_spec is None:
+        return ()
+    out = []
+    for c in part.solid_spec.clamps:
+        if c.box is not None:
+            out.append((c.box.lo_mm, c.box.hi_mm))
+        else:
+            axis = "xyz".index(c.plane)
+            lo, hi = [-1e9] * 3, [1e9] * 3
+            lo[axis], hi[axis] = c.at_mm - c.tolerance_mm, c.at_mm + c.tolerance_mm
+            out.append((tuple(lo), tuple(hi)))
+    return tuple(out)
 
 
 def _pick(args, option, section, key, default):
@@ -186,8 +200,6 @@ def _pocket_list(text: str, n: int) -> list[int]:
 
 
 def run_form_error(args) -> None:
-    import numpy as np
-
     from pocket_milling.process import pocket_tool
     from pocket_milling.study import d1_comparison, pocket_study
 
@@ -234,7 +246,6 @@ def run_form_error(args) -> None:
          inputs={"coefficients_source": source, "pad_size_mm": pad.size_mm,
                  "pad_stiffness_N_per_mm3": pad.stiffness_N_per_mm3, "support_force_N": pad.force_N,
                  "element_mm": solver.model.element_mm, "dofs": solver.dofs})
-    del np
 
 
 def run_forces(args) -> None:
