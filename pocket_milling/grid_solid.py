@@ -300,3 +300,33 @@ class Factorization:
 def factorize(solid: GridSolid, extra=None) -> Factorization:
     """Factorise K (+ extra, e.g. a pad's spring bed) once on the free DOFs."""
     return Factorization(solid, extra)
+
+
+def _hex27_mass_scalar(hx: float, hy: float, hz: float) -> np.ndarray:
+    """Consistent scalar mass of a box hex27 per unit density, 3x3x3 Gauss (exact for the quadratics' product: 5th order). [mm^3]"""
+    l, _ = _lagrange2(_GX)
+    N = np.einsum("pa,qb,rc->pqrabc", l, l, l).reshape(27, 27)        # (qp, node)
+    w = np.einsum("p,q,r->pqr", _GW, _GW, _GW).reshape(27) * hx * hy * hz
+    return np.einsum("q,qa,qb->ab", w, N, N)
+
+
+def mass_matrix(solid: GridSolid, density_t_per_mm3: float) -> scipy.sparse.csr_matrix:
+    """Consistent mass matrix over all grid DOFs. [t]"""
+    xs, ys, zs = solid.lines
+    I, J, K = np.nonzero(solid.material)
+    Nx, Ny, Nz = solid.node_shape
+    a = np.arange(3)
+    node = (((2 * I[:, None, None, None] + a[None, :, None, None]) * Ny
+             + 2 * J[:, None, None, None] + a[None, None, :, None]) * Nz
+            + 2 * K[:, None, None, None] + a[None, None, None, :]).reshape(-1, 27)
+    hx, hy, hz = np.diff(xs)[I], np.diff(ys)[J], np.diff(zs)[K]
+    classes, inverse = np.unique(np.round(np.column_stack([hx, hy, hz]), 9), axis=0, return_inverse=True)
+    blocks = np.stack([density_t_per_mm3 * _hex27_mass_scalar(*c) for c in classes])[inverse.reshape(-1)]
+    rows, cols, vals = [], [], []
+    for d in range(3):   # the same scalar block on each displacement component
+        dofs = 3 * node + d
+        rows.append(np.repeat(dofs, 27, axis=1).reshape(-1))
+        cols.append(np.tile(dofs, (1, 27)).reshape(-1))
+        vals.append(blocks.reshape(-1))
+    n = solid.n_dofs
+    return scipy.sparse.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))

@@ -127,3 +127,19 @@ def test_the_floor_pad_barely_stiffens_a_side_wall(small):
     k1 = 1 / np.diag(small.compliance([floor, wall], pad_pocket=1, pad=pad))
     assert k1[0] / k0[0] > 1.5          # the floor over the pad: much stiffer
     assert k1[1] / k0[1] < 1.10         # the wall top: within 10 %
+
+
+def test_modes_are_positive_the_pad_raises_them_and_truncated_modes_stay_below_the_static_compliance(tiny):
+    from pocket_milling.dynamics import part_modes, point_dynamics
+
+    pad = Pad(size_mm=16.0, stiffness_N_per_mm3=5.0)
+    f0, v0 = part_modes(tiny, 2.81e-9, 4)
+    f1, v1 = part_modes(tiny, 2.81e-9, 4, pad_pocket=1, pad=pad)
+    assert np.all(f0 > 0) and np.all(np.diff(f0) >= 0)
+    assert np.all(f1 >= f0 * (1 - 1e-9))           # a bed adds stiffness, never mass (Rayleigh)
+    patch = tiny.floor_patch(1, 20, 15)
+    dyn = point_dynamics(tiny, patch, f0, v0, damping_ratio=0.02)
+    modal = np.sum(dyn.shape_at_cut ** 2 / (2 * np.pi * f0) ** 2)
+    assert 0 < modal <= tiny.compliance([patch])[0, 0] * (1 + 1e-9)
+    damped = point_dynamics(tiny, patch, f1, v1, damping_ratio=0.02, pad_pocket=1, pad=pad)
+    assert np.all(damped.damping_ratio >= 0.02)

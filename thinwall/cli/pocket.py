@@ -46,6 +46,17 @@ def register(subparsers) -> None:
     _coefficient_options(fo)
     add_common_options(fo, force=False)
     fo.set_defaults(func=run_forces)
+    lo = sub.add_parser("lobes", help="chatter limit of the 29.5 x 2 mm roughing cut on a side wall, without and "
+                        "with the pad (zero-order approximation on the part's modes)",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(lo)
+    lo.add_argument("--pocket", type=int, required=True, help="pocket number 1..8")
+    lo.add_argument("--wall", choices=("x0", "x1", "y0", "y1"), required=True, help="the side wall")
+    lo.add_argument("--sh", metavar="S,H[;S,H...]", required=True, help="points on the wall [mm]")
+    lo.add_argument("--rpm", default="3000,4000,5000,6000", help="spindle speeds [rpm]")
+    lo.add_argument("--modes", type=int, default=12, help="modes of the part kept")
+    _coefficient_options(lo)
+    lo.set_defaults(func=run_lobes)
     ct = sub.add_parser("cycle-time", help="cycle time and MRR per closed pocket from the feeds, next to D.1 Table 2")
     _part_options(ct, solver=False)
     ct.set_defaults(func=run_cycle_time)
@@ -297,3 +308,38 @@ def run_cycle_time(args) -> None:
             f"the nominal roughing takes {records[0]['roughing_min']:.2f} min: the real path removed "
             f"{100 * records[0]['roughing_min'] / split['roughing_aggressive_min']:.0f} % of the nominal rate")
     emit(args, records, text, d1_split=split)
+
+
+def run_lobes(args) -> None:
+    import numpy as np
+
+    from pocket_milling.dynamics import part_modes, point_dynamics
+    from stability.lobes import stability_lobes
+    from stability.process import CuttingProcess
+    from thinwall.cli._common import parse_float_list
+
+    part, profile, pad, solver = _setup(args)
+    coefficients, source = _coefficients(args)
+    rpm = np.array(parse_float_list(args.rpm, option="--rpm"))
+    process = CuttingProcess(flutes=3, ktc_N_per_mm2=coefficients.ktc, krc_N_per_mm2=coefficients.krc,
+                             radial_immersion=2.0 / 16.0, milling="down", helix_deg=30.0)
+    density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
+    f0, v0 = part_modes(solver, density, args.modes)
+    f1, v1 = part_modes(solver, density, args.modes, pad_pocket=args.pocket, pad=pad)
+    records, warnings = [], []
+    for s, h in _pairs(args.sh, "--sh"):
+        patch = solver.wall_patch(args.pocket, args.wall, s, h)
+        for label, f, v, pp in (("without pad", f0, v0, None), ("with pad", f1, v1, args.pocket)):
+            dyn = point_dynamics(solver, patch, f, v, damping_ratio=zeta, pad_pocket=pp, pad=pad)
+            lobes = stability_lobes(process, dyn, rpm, method="zoa")
+            warnings += [w for w in lobes.warnings if w not in warnings]
+            for n, limit in zip(rpm, lobes.depth_limit_mm):
+                records.append({"pocket": args.pocket, "wall": args.wall, "s_mm": s, "h_mm": h, "support": label,
+                                "rpm": float(n), "depth_limit_mm": float(limit),
+                                "roughing_29_5_mm_stable": bool(limit >= 29.5)})
+    text = (f"roughing a = 29.5 mm, b = 2 mm, 3 flutes, down milling, on pocket {args.pocket} wall {args.wall}; "
+            f"{args.modes} modes of the part (lowest {f0[0]:.0f} Hz, {f1[0]:.0f} Hz with the pad); coefficients: "
+            f"{source}\n" + format_table(records) +
+            "\nthe feed (0.30 vs 0.15 mm/tooth) does not enter linear stability: it doubles the chip-thickness "
+            "force and the static error, not the limiting depth")
+    emit(args, records, text, warnings=warnings, frequencies_Hz=f0.tolist(), frequencies_pad_Hz=f1.tolist())
