@@ -12,7 +12,7 @@ from thinwall.cli._common import (add_common_options, emit, nonnegative_float, p
 from thinwall.parts import add_part_option
 from thinwall_base.errors import InputFileError, InvalidParameterError
 
-MODELS = ("beam", "calibrated", "plate")
+MODELS = ("beam", "calibrated", "plate", "solid")
 #: Modes are added until the highest exceeds this multiple of --fmax (the rest is static correction).
 MODE_MARGIN = 2.0
 MAX_MODES = 400

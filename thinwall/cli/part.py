@@ -113,8 +113,29 @@ def _run_show(args) -> int:
     payload = {"results": [{"name": part.name, "shipped": part.shipped, "synthetic": part.synthetic,
                             "file": str(part.file), "text": text}],
                "warnings": list(part.warnings), "inputs": {"part": args.part}}
-    emit(args, payload, f"# {part.label}\n{text}")
+    shown = f"# {part.label}\n{text}"
+    if part.solid_spec is not None:      # a part with solid sections: what the solid model found
+        solid = _solid_summary(part)
+        payload["results"][0]["solid"] = solid
+        lo, hi = solid["bounding_box_mm"]
+        shown += (f"\n# solid: bounding box x {lo[0]:g}..{hi[0]:g}, y {lo[1]:g}..{hi[1]:g}, z {lo[2]:g}..{hi[2]:g} mm; "
+                  f"clamps: {'; '.join(solid['clamps'])}\n# largest flat faces:\n"
+                  + "\n".join(f"#   {f}" for f in solid["faces"]))
+    emit(args, payload, shown)
     return 0
+
+
+def _solid_summary(part) -> dict:
+    """Bounding box, largest flat faces and clamps of the part's solid (workpiece frame). [mm]"""
+    from structure import flat_faces, surface_of
+
+    solid = part.solid()
+    surface = surface_of(solid.geometry)
+    faces = flat_faces(surface.vertices, surface.faces, surface.face_normals, limit=8)
+    return {"bounding_box_mm": surface.bounds.tolist(), "faces": [f.describe() for f in faces],
+            "face_records": [{"plane": f.plane, "at_mm": f.at_mm, "normal_sign": f.normal_sign,
+                              "area_mm2": f.area_mm2} for f in faces],
+            "clamps": [c.describe() for c in solid.clamps]}
 
 
 def _run_list(args) -> int:
