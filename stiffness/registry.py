@@ -38,6 +38,8 @@ class _Entry:
     factory: str
     options: tuple[str, ...]
     description: str
+    #: a model that meshes and factorises a 3-D part (tens of seconds): left out of the all-model loops
+    heavy: bool = False
 
 
 _REGISTRY = {
@@ -56,13 +58,17 @@ _REGISTRY = {
     "solid": _Entry("stiffness.solid_map", "_build_solid", ("solid", "patch_mm", "read_face", "mesh_size_mm",
                                                             "machined_normal"),
                     "3-D solid (quadratic tetrahedra, gmsh + scikit-fem) of the part's geometry, clamped on its "
-                    "[[clamp]] faces, 1 N on a 4 x 4 mm patch: the model of record for 3-D parts"),
+                    "[[clamp]] faces, 1 N on a 4 x 4 mm patch: the model of record for 3-D parts", heavy=True),
 }
 
 
-def available_maps() -> list[str]:
-    """Names accepted by :func:`build_map`, sorted."""
-    return sorted(_REGISTRY)
+def available_maps(*, include_heavy: bool = False) -> list[str]:
+    """Names accepted by :func:`build_map`, sorted.
+
+    ``include_heavy=False`` (the default, what the reports' all-model figures loop over) leaves out
+    the 3-D solid, which meshes and factorises the part (tens of seconds); it is built by name. [-]
+    """
+    return sorted(k for k, e in _REGISTRY.items() if include_heavy or not e.heavy)
 
 
 def map_options(name: str) -> tuple[str, ...]:
@@ -75,7 +81,7 @@ def _lookup(name: str) -> _Entry:
         return _REGISTRY[name]
     except (KeyError, TypeError):
         raise UnknownModelError(
-            f"unknown stiffness model {name!r}; known models: {', '.join(available_maps())}") from None
+            f"unknown stiffness model {name!r}; known models: {', '.join(available_maps(include_heavy=True))}") from None
 
 
 def build_map(name: str, *, wall: Wall | None = None, n_elements: int | None = None,

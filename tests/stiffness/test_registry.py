@@ -23,7 +23,7 @@ def test_names():
 
 
 def test_unknown_name_lists_known():
-    with pytest.raises(UnknownModelError, match="known models: beam, calibrated, measured, plate, separable"):
+    with pytest.raises(UnknownModelError, match="known models: beam, calibrated, measured, plate, separable, solid"):
         build_map("shell")
 
 
@@ -88,3 +88,10 @@ def test_beam_thickness_field_is_averaged_over_the_given_wall():
     assert np.all(thinned < 9.0)
     untouched = build_map("beam", thickness=field).model.thickness_mm
     assert np.allclose(untouched, 9.5)
+
+
+def test_the_solid_is_registered_but_left_out_of_the_all_model_loops():
+    # the reports draw every map of available_maps(); the solid meshes a 3-D part, so it is built by name
+    assert available_maps(include_heavy=True) == ["beam", "calibrated", "measured", "plate", "separable", "solid"]
+    with pytest.raises(InvalidParameterError, match="'solid' does not take n_elements"):
+        build_map("solid", n_elements=3)

@@ -21,6 +21,9 @@ def add_solid_options(group) -> None:
                        "opposite face (back), or as the patch mean (patch)")
     group.add_argument("--direction", metavar="DX,DY,DZ",
                        help="solid: load direction (default: into the surface, along its inward normal)")
+    group.add_argument("--elements-through", type=int, default=2,
+                       help="solid: quadratic tetrahedra through every thin section (the element size is the local "
+                       "thickness over this)")
     group.add_argument("--check-mesh", action="store_true",
                        help="solid: solve again on a mesh refined by 2 and print the change at each point")
 
@@ -53,6 +56,10 @@ def solid_map_for(part, args, refine_points=None):
                    "refine_size_mm": getattr(args, "patch_mm", 4.0) / 2}
     if getattr(args, "mesh_size", None) is not None:
         options["max_size_mm"] = args.mesh_size
+    through = getattr(args, "elements_through", 2)
+    if not (isinstance(through, int) and through >= 1):
+        raise InvalidParameterError(f"--elements-through must be an integer >= 1, got {through!r}")
+    options["elements_through"] = through
     if getattr(args, "patch_mm", 4.0) <= 0:
         raise InvalidParameterError(f"--patch-mm must be > 0 mm, got {args.patch_mm!r}")
     return build_map("solid", wall=part.wall(), solid=part.solid(**options), patch_mm=getattr(args, "patch_mm", 4.0),

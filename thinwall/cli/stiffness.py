@@ -143,8 +143,9 @@ def build_map_from_args(args, wall, part=None):
     """
     from stiffness.registry import available_maps, build_map, map_options
 
-    if args.model not in available_maps():  # the choices list above must follow the registry
-        raise InvalidParameterError(f"--model {args.model!r} is not registered; known: {', '.join(available_maps())}")
+    if args.model not in available_maps(include_heavy=True):  # the choices list above must follow the registry
+        raise InvalidParameterError(f"--model {args.model!r} is not registered; known: "
+                                    f"{', '.join(available_maps(include_heavy=True))}")
     if args.model == "solid" and part is not None:   # the part's own geometry, clamps and machined face
         from thinwall.cli._solid import solid_map_for
         return solid_map_for(part, args)
