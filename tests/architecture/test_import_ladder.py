@@ -1,6 +1,6 @@
 """The import ladder: every import of one thinwall package runs down, never up or sideways.
 
-ground (``thinwall_base``) -> ``calibration_data`` -> ``forcecoef``, ``stiffness``
+ground (``thinwall_base``) -> ``calibration_data`` -> ``structure`` (3-D solids) -> ``forcecoef``, ``stiffness``
 -> ``sle_models``, ``stability`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
 The walk reads every ``import``/``from`` statement (module level and inside
 functions) and every ``importlib.import_module("...")`` with a literal name,
