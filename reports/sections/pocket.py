@@ -118,9 +118,10 @@ def build(context) -> SectionResult:
         f"between the sets, so D.1's two times give the real roughing time at 0.30 mm/tooth, "
         f"{split['roughing_aggressive_min']:.2f} min, and {split['finishing_and_air_min']:.2f} min of finishing and "
         "air; the 37 % is the time saved, 1 - 6.14/9.75.",
-        "Not modelled here: the chatter stability of the 29.5 x 2 mm roughing cut on the pocket walls and floors "
-        "(the stability package's inputs from this solid's modes are not built yet), the FRF with the pad's damping, "
-        "and the machining sequence (every pocket is computed on the finished part).",
+        "Not in this section: the chatter limit of the 29.5 x 2 mm roughing cut on a wall (`thinwall pocket lobes`, "
+        "zero-order approximation on this solid's modes, with and without the pad; too slow for the report), the "
+        "floors' chatter along the tool axis (outside the lateral stability model), and the machining sequence "
+        "(every pocket is computed on the finished part).",
     )
     return SectionResult(
         key=KEY, title=section_title(KEY),
