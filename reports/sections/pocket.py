@@ -53,8 +53,11 @@ def _maps_figure(model, study):
     for ax, (label, errs) in zip(axes, values.items()):
         for f, e in zip(floors, errs):
             q = profile.pocket(f.pocket)
+            # cells centred on the probe points at 1/4, 1/2, 3/4 of the floor
+            lx, ly = q.length_mm / 8, q.width_mm / 8
             image = ax.imshow((e * _UM).reshape(3, 3), origin="lower", cmap="RdBu_r", vmin=-vmax, vmax=vmax,
-                              extent=(q.x_mm[0], q.x_mm[1], q.y_mm[0], q.y_mm[1]))
+                              extent=(q.x_mm[0] + lx, q.x_mm[1] - lx, q.y_mm[0] + ly, q.y_mm[1] - ly))
+            ax.add_patch(plt.Rectangle((q.x_mm[0], q.y_mm[0]), q.length_mm, q.width_mm, fill=False, lw=0.6))
             ax.text(q.x_mm[0] + 3, q.y_mm[1] - 12, str(f.pocket), fontsize=8)
         ax.set_xlim(0, profile.length_mm)
         ax.set_ylim(0, profile.width_mm)
