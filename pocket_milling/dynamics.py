@@ -40,11 +40,12 @@ def part_modes(solver: PocketSolver, density_t_per_mm3: float, n_modes: int = 12
     if pad_pocket is not None and pad is not None and pad.stiffness_N_per_mm3 > 0:
         beds.append(solver.bed_matrix(solver.pad_patch(pad_pocket, pad), pad))
     n = solver.solid.n_dofs
+    update = solver.bed_update(beds)        # the bed's m solves once, not per Lanczos step
 
     def inverse(x):
         full = np.zeros((n,) + np.shape(x)[1:])
         full[free] = x
-        return solver.solve(full, beds=beds)
+        return solver.solve(full, update=update)
 
     op = scipy.sparse.linalg.LinearOperator((free.size, free.size), matvec=inverse, matmat=inverse, dtype=float)
     K = solver.solid.K[free][:, free]

@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg
 
 from pocket_milling.grid_solid import FacePatch, build_grid_solid, factorize, patch_vector, spring_bed_matrix
 from pocket_milling.layout import WALLS, PocketProfile, default_profile
@@ -118,30 +119,37 @@ class PocketSolver:
     def bed_matrix(self, pad_patch: FacePatch, pad: Pad):
         return spring_bed_matrix(self.solid, pad_patch, pad.stiffness_N_per_mm3)
 
-    def solve(self, F: np.ndarray, *, beds=()) -> np.ndarray:
-        """Free-DOF displacements under loads F (full-length columns), with spring beds added to K.
-
-        One factorisation of the unsupported K serves every support state: a bed touches only
-        the m DOFs under its patch, so (K + B)^-1 follows from K^-1 by the Woodbury identity
-        with m extra solves, exactly (tests compare it with factorising K + B).
-        """
+    def bed_update(self, beds=()):
+        """The Woodbury terms of spring beds added to K: (dofs, K^-1 E, factor of I + B K^-1 E, B_pp), or None."""
         fac = self._unsupported()
-        U0 = fac.solve(F)
         B = None
         for bed in beds:
             B = bed if B is None else B + bed
         if B is None or B.nnz == 0:
-            return U0
+            return None
         Bf = B[fac.free][:, fac.free].tocsr()
         dofs = np.unique(Bf.nonzero()[0])
-        E = np.zeros((fac.free.size, dofs.size))
-        E[dofs, np.arange(dofs.size)] = 1.0
         full = np.zeros((self.solid.n_dofs, dofs.size))
-        full[fac.free] = E
+        full[fac.free[dofs], np.arange(dofs.size)] = 1.0
         X = fac.solve(full)                      # K^-1 E, (n_free, m)
         Bpp = Bf[dofs][:, dofs].toarray()
-        small = np.eye(dofs.size) + Bpp @ X[dofs]
-        return U0 - X @ np.linalg.solve(small, Bpp @ U0[dofs])
+        return dofs, X, scipy.linalg.lu_factor(np.eye(dofs.size) + Bpp @ X[dofs]), Bpp
+
+    def solve(self, F: np.ndarray, *, beds=(), update=None) -> np.ndarray:
+        """Free-DOF displacements under loads F (full-length columns), with spring beds added to K.
+
+        One factorisation of the unsupported K serves every support state: a bed touches only
+        the m DOFs under its patch, so (K + B)^-1 follows from K^-1 by the Woodbury identity
+        with m extra solves, exactly (tests compare it with factorising K + B). Pass ``update``
+        (:meth:`bed_update`) to reuse those m solves across calls.
+        """
+        U0 = self._unsupported().solve(F)
+        if update is None:
+            update = self.bed_update(beds)
+        if update is None:
+            return U0
+        dofs, X, small, Bpp = update
+        return U0 - X @ scipy.linalg.lu_solve(small, Bpp @ U0[dofs])
 
     def compliance(self, patches, *, pad_pocket: int | None = None, pad: Pad | None = None,
                    extra_beds=()) -> np.ndarray:
