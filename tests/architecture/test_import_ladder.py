@@ -1,6 +1,6 @@
 """The import ladder: every import of one thinwall package runs down, never up or sideways.
 
-ground (``thinwall_base``) -> ``calibration_data`` -> ``forcecoef``, ``stiffness``
+ground (``thinwall_base``) -> ``calibration_data`` -> ``structure`` (3-D solids) -> ``forcecoef``, ``stiffness``
 -> ``sle_models``, ``stability`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
 The walk reads every ``import``/``from`` statement (module level and inside
 functions) and every ``importlib.import_module("...")`` with a literal name,
@@ -21,9 +21,11 @@ RUNG = {
     "thinwall_base": 0,
     "calibration_data": 1,
     "forcecoef": 2,
+    "structure": 1.5,
     "stiffness": 2,
     "sle_models": 3,
     "stability": 3,
+    "pocket_milling": 3.5,
     "controllers": 4,
     "reports": 5,
     "thinwall": 6,
