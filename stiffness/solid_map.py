@@ -17,7 +17,7 @@ import numpy as np
 from stiffness.maps import StiffnessMap, Wall
 from thinwall_base.errors import InvalidParameterError, OutOfDomainError
 
-__all__ = ["SolidStiffnessMap", "wall_solid"]
+__all__ = ["SolidStiffnessMap", "wall_solid", "calibrate_solid_modulus"]
 
 
 def wall_solid(wall: Wall, *, max_size_mm: float | None = None):
@@ -128,3 +128,33 @@ def _build_solid(wall, *, solid=None, patch_mm=None, read_face=None, mesh_size_m
     return SolidStiffnessMap(wall, solid, patch_mm=4.0 if patch_mm is None else patch_mm,
                              read_face="front" if read_face is None else read_face,
                              machined_normal=(0.0, 0.0, 1.0) if machined_normal is None else machined_normal)
+
+
+def calibrate_solid_modulus(smap: SolidStiffnessMap, x_mm, y_mm, measured_N_per_mm, *,
+                            uncertainty: float = 0.05) -> dict:
+    """Fit a modulus scale s to probe points: the solid's stiffness is linear in E (Poisson fixed).
+
+    Minimises chi^2 = sum(((s k_i - m_i) / (uncertainty m_i))^2) over s in closed form,
+    s = sum(r_i) / sum(r_i^2) with r_i = k_i / m_i; sigma_s = 1 / sqrt(sum((k_i / (uncertainty
+    m_i))^2)). One parameter is identified by any point; clamp compliance (boundary springs) is
+    not fitted here. [-]
+
+    Returns
+    -------
+    dict
+        ``modulus_scale``, ``standard_deviation``, ``chi_square``, ``degrees_of_freedom``,
+        ``predicted_N_per_mm`` (calibrated), ``relative_residuals``, ``E_MPa``.
+    """
+    m = np.asarray(measured_N_per_mm, dtype=float).reshape(-1)
+    if m.size == 0 or np.any(~np.isfinite(m)) or np.any(m <= 0):
+        raise InvalidParameterError("calibration: measured stiffness must be finite and > 0 N/mm")
+    k = np.asarray(smap.stiffness_N_per_mm(x_mm, y_mm), dtype=float).reshape(-1)
+    r = k / m
+    s = float(r.sum() / (r * r).sum())
+    predicted = s * k
+    chi2 = float(np.sum(((predicted - m) / (uncertainty * m)) ** 2))
+    sigma = float(1.0 / np.sqrt(np.sum((k / (uncertainty * m)) ** 2)))
+    return {"modulus_scale": s, "standard_deviation": sigma, "chi_square": chi2,
+            "degrees_of_freedom": int(m.size - 1), "predicted_N_per_mm": predicted.tolist(),
+            "relative_residuals": (predicted / m - 1).tolist(),
+            "E_MPa": s * smap.part.material.E_MPa, "uncertainty": uncertainty}

@@ -46,10 +46,16 @@ def _mesh(key: str, part):
     return mesh_geometry(part.geometry, part.mesh)
 
 
+def mesh_key(part) -> str:
+    """Digest of what the mesh depends on: geometry (file contents) and mesh options, not material or clamps."""
+    import hashlib
+    return hashlib.sha256(repr((part.geometry.cache_key(), part.mesh)).encode()).hexdigest()[:24]
+
+
 @lru_cache(maxsize=4)
 def _model(key: str, part, require_clamps: bool):
     from structure.solid import SolidModel
-    return SolidModel(part, _cached(_mesh, key, part=part), require_clamps=require_clamps)
+    return SolidModel(part, _cached(_mesh, mesh_key(part), part=part), require_clamps=require_clamps)
 
 
 def solid_model(part, *, require_clamps: bool = True):

@@ -68,3 +68,20 @@ def test_stiffness_solid_json_records(tmp_path, capsys):
     assert r[0]["z_mm"] == pytest.approx(3.0) and r[0]["model"] == "solid" and r[0]["read_face"] == "front"
     assert np.all(np.array([x["stiffness_N_per_mm"] for x in r]) > 0)
     assert out["mesh"]["dofs"] > 0
+
+
+def test_modulus_calibration_recovers_a_known_scale():
+    """Points made by the solid with E x 1.2 give a modulus scale of 1.2 and chi^2 = 0 (k is linear in E)."""
+    from stiffness.maps import Wall
+    from stiffness.solid_map import SolidStiffnessMap, calibrate_solid_modulus
+    from structure import Box, Clamp, Geometry, MeshOptions, SolidPart
+
+    part = SolidPart(geometry=Geometry(boxes=(Box((-60, -30, 0), (0, 0, 3)),)), clamps=(Clamp(plane="y", at_mm=-30.0),),
+                     mesh=MeshOptions(size_mm=3.0))
+    wall = Wall(length_mm=60, height_mm=30, thickness_mm=3)
+    x, y = np.array([-10.0, -30.0, -50.0]), np.array([-5.0, -10.0, -5.0])
+    stiff = SolidStiffnessMap(wall, part.with_modulus_scale(1.2)).stiffness_N_per_mm(x, y)
+    result = calibrate_solid_modulus(SolidStiffnessMap(wall, part), x, y, stiff)
+    assert result["modulus_scale"] == pytest.approx(1.2, rel=1e-9)
+    assert result["chi_square"] == pytest.approx(0.0, abs=1e-12)
+    assert result["E_MPa"] == pytest.approx(1.2 * part.material.E_MPa)

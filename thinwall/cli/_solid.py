@@ -24,6 +24,9 @@ def add_solid_options(group) -> None:
     group.add_argument("--elements-through", type=int, default=2,
                        help="solid: quadratic tetrahedra through every thin section (the element size is the local "
                        "thickness over this)")
+    group.add_argument("--calibrate", action="store_true",
+                       help="solid: fit a modulus scale to the part's probe points (measurements.stiffness) first "
+                       "and report the calibrated stiffness (chi^2 with 5 %% point uncertainty)")
     group.add_argument("--check-mesh", action="store_true",
                        help="solid: solve again on a mesh refined by 2 and print the change at each point")
 
@@ -90,7 +93,18 @@ def run_solid(args, part, inputs: dict) -> int:
     flat = np.isnan(pts[:, 2])
     if flat.any():
         pts[flat] = coarse.face_points(pts[flat, 0], pts[flat, 1])
+    calibration = None
+    if getattr(args, "calibrate", False):
+        from stiffness.solid_map import calibrate_solid_modulus
+        if "stiffness" not in part.measurements.tables:
+            raise InvalidParameterError(f"--calibrate: {part.label}: measurements.stiffness is not given")
+        px, py, pk = part.probe_point_arrays()
+        calibration = calibrate_solid_modulus(coarse, px, py, pk)
+        calibration["points"] = [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(c)}
+                                 for a, b, c in zip(px, py, pk)]
     smap = solid_map_for(part, args, refine_points=pts)
+    if calibration is not None:
+        smap.part = smap.part.with_modulus_scale(calibration["modulus_scale"])
     k, info = stiffness_at(smap.part, pts, direction=direction, patch_mm=args.patch_mm, read=args.read)
     desc = info["model"]
     warnings = list(part.warnings)
@@ -131,7 +145,17 @@ def run_solid(args, part, inputs: dict) -> int:
             lines.append(f"{p[0]:10.3f} {p[1]:10.3f} {p[2]:8.3f} {v:20.6g}"
                          + (f"  {check['change_pct'][i]:18.2f}" if check else ""))
     lines.append(f"min {k.min():.6g}  max {k.max():.6g} N/mm")
+    extra = {}
+    if calibration is not None:
+        c = calibration
+        extra["calibration"] = c
+        lines.append(f"calibration: modulus scale {c['modulus_scale']:.4g} +- {c['standard_deviation']:.2g} "
+                     f"(E = {c['E_MPa']:.5g} MPa) from {len(c['points'])} probe points, chi^2/dof = "
+                     f"{c['chi_square']:.3g}/{c['degrees_of_freedom']}")
+        lines += [f"  ({p['x_mm']:g}, {p['y_mm']:g}) mm: measured {p['measured_N_per_mm']:.5g}, calibrated "
+                  f"{q:.5g} N/mm ({100 * rr:+.2f} %)" for p, q, rr in zip(c["points"], c["predicted_N_per_mm"],
+                                                                         c["relative_residuals"])]
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, results, "\n".join(lines), warnings=warnings, inputs=inputs, mesh=mesh)
+    emit(args, results, "\n".join(lines), warnings=warnings, inputs=inputs, mesh=mesh, **extra)
     return 0
