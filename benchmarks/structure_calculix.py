@@ -29,6 +29,7 @@ def main():
     ap.add_argument("--part", default="ribbed_wall")
     ap.add_argument("--through", type=int, default=1)
     ap.add_argument("--point", default="-100,-10")
+    ap.add_argument("--keep", help="copy the CalculiX deck and output to this folder")
     a = ap.parse_args()
     ccx = shutil.which("ccx")
     if ccx is None:
@@ -75,6 +76,9 @@ def main():
         r = subprocess.run([ccx, "-i", "part"], cwd=tmp, capture_output=True, text=True)
         ccx_s = time.perf_counter() - t1
         dat = (Path(tmp) / "part.dat").read_text()
+        (Path(tmp) / "ccx_stdout.txt").write_text(r.stdout)
+        if a.keep:
+            shutil.copytree(tmp, a.keep, dirs_exist_ok=True)
     if r.returncode:
         raise SystemExit(r.stdout[-2000:])
     disp = np.zeros((basis.N, 3))
@@ -86,7 +90,7 @@ def main():
     ccx_c = float(full @ disp.reshape(-1))
     eig = re.findall(r"^\s+(\d+)\s+([-\d.E+]+)\s+([-\d.E+]+)\s+([-\d.E+]+)\s+([-\d.E+]+)\s*$",
                      dat.split("E I G E N V A L U E   O U T P U T")[1], flags=re.M) if "E I G E N V A L U E" in dat else []
-    ccx_f = [float(e[4]) for e in eig[:6]]
+    ccx_f = [float(e[3]) for e in eig[:6]]   # columns: mode, eigenvalue, rad/time, cycles/time, imaginary
     print(json.dumps({"part": a.part, "dofs": int(model.free.size), "point_mm": pts[0].tolist(),
                       "compliance_ours_mm_per_N": ours_c, "compliance_ccx_mm_per_N": ccx_c,
                       "compliance_diff_pct": 100 * (ours_c / ccx_c - 1),

@@ -11,7 +11,7 @@ _LOCK = threading.Lock()
 
 
 @contextlib.contextmanager
-def gmsh_session(threads: int = 0):
+def gmsh_session(threads: int = 1):
     """Context with an empty gmsh model (gmsh is one global state: a lock serialises users)."""
     import gmsh
 
@@ -25,6 +25,8 @@ def gmsh_session(threads: int = 0):
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.Verbosity", 2)
         gmsh.option.setNumber("General.NumThreads", threads)
+        gmsh.option.setNumber("Mesh.MaxNumThreads3D", 1)   # one thread: the same mesh on every run (a cache key)
+        gmsh.option.setNumber("Mesh.MaxNumThreads2D", 1)
         gmsh.clear()
         try:
             yield gmsh
