@@ -85,7 +85,9 @@ def main():
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "THINWALL_CACHE_DIR": cache}
         cold = run(STAGE, a.points, a.max_size, env=env)
+        print(json.dumps({"cold": cold, "load_average": os.getloadavg()}), flush=True)
         warm = run(STAGE, a.points, a.max_size, env=env)
+        print(json.dumps({"cached_process_s": warm["process_s"], "load_average": os.getloadavg()}), flush=True)
         report = {"load_average": os.getloadavg(), "cold": cold, "cached": {"process_s": warm["process_s"]}}
         if a.refined_size:
             fine = run(STAGE, 10, a.refined_size, env=env)
@@ -94,6 +96,7 @@ def main():
     if not a.no_accuracy:
         with tempfile.TemporaryDirectory() as cache:
             report["accuracy_vs_hex27"] = run(ACCURACY, env={**os.environ, "THINWALL_CACHE_DIR": cache})
+            print(json.dumps({"accuracy_vs_hex27": report["accuracy_vs_hex27"]}), flush=True)
     print(json.dumps(report, indent=1))
 
 
