@@ -145,7 +145,9 @@ def _run_list(args) -> int:
     parts = [resolve_part(name) for name in shipped_parts()]
     records = [{"name": name, "title": p.name, "synthetic": p.synthetic, "file": str(p.file)}
                for name, p in zip(shipped_parts(), parts)]
-    rows = [[r["name"], "synthetic" if r["synthetic"] else "measured", r["title"]] for r in records]
+    measured = [bool(p.measurements.tables or p.measurements.modes) for p in parts]
+    rows = [[r["name"], "synthetic" if r["synthetic"] else ("measured" if m else "none"), r["title"]]
+            for r, m in zip(records, measured)]
     emit(args, {"results": records, "warnings": [], "inputs": {}},
          _format_rows(["name", "data", "part"], rows))
     return 0
