@@ -49,7 +49,8 @@ cases = {"thesis wall": (Wall(), ()),
 for name, (wall, pockets) in cases.items():
     pts = np.array([[-wall.length_mm / 2, -6.0], [-12.0, -6.0], [-wall.length_mm / 2, -wall.height_mm / 2],
                     [-wall.length_mm / 2, -wall.height_mm + 1.5 * wall.thickness_mm]])
-    ref = solid_stiffness_N_per_mm(Hex(wall=wall, pockets=pockets, mesh_size_mm=2.0, layers=2, patch_mm=4.0),
+    ref = solid_stiffness_N_per_mm(Hex(wall=wall, pockets=pockets, mesh_size_mm=2.5 if not pockets else 3.0,
+                                       layers=2, patch_mm=4.0),
                                    pts[:, 0], pts[:, 1])
     t = wall.thickness_mm
     cuts = tuple(Box((p.x_mm[0], p.y_mm[0], -1.0), (p.x_mm[1], p.y_mm[1], t - p.floor_mm)) for p in pockets)
