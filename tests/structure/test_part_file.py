@@ -56,6 +56,7 @@ def test_bad_solid_sections_are_one_line_errors(tmp_path, text, message):
         load_part(path)
 
 
+@pytest.mark.slow   # meshes and refines at the two points: ~17 s on the loaded 2-core machine
 def test_stiffness_solid_json_records(tmp_path, capsys):
     path = tmp_path / "part.toml"
     path.write_text(SMALL)
