@@ -49,7 +49,8 @@ cases = {"thesis wall": (Wall(), ()),
 for name, (wall, pockets) in cases.items():
     pts = np.array([[-wall.length_mm / 2, -6.0], [-12.0, -6.0], [-wall.length_mm / 2, -wall.height_mm / 2],
                     [-wall.length_mm / 2, -wall.height_mm + 1.5 * wall.thickness_mm]])
-    ref = solid_stiffness_N_per_mm(Hex(wall=wall, pockets=pockets, mesh_size_mm=2.0, layers=2, patch_mm=4.0),
+    ref = solid_stiffness_N_per_mm(Hex(wall=wall, pockets=pockets, mesh_size_mm=2.5 if not pockets else 3.0,
+                                       layers=2, patch_mm=4.0),
                                    pts[:, 0], pts[:, 1])
     t = wall.thickness_mm
     cuts = tuple(Box((p.x_mm[0], p.y_mm[0], -1.0), (p.x_mm[1], p.y_mm[1], t - p.floor_mm)) for p in pockets)
@@ -85,7 +86,9 @@ def main():
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "THINWALL_CACHE_DIR": cache}
         cold = run(STAGE, a.points, a.max_size, env=env)
+        print(json.dumps({"cold": cold, "load_average": os.getloadavg()}), flush=True)
         warm = run(STAGE, a.points, a.max_size, env=env)
+        print(json.dumps({"cached_process_s": warm["process_s"], "load_average": os.getloadavg()}), flush=True)
         report = {"load_average": os.getloadavg(), "cold": cold, "cached": {"process_s": warm["process_s"]}}
         if a.refined_size:
             fine = run(STAGE, 10, a.refined_size, env=env)
@@ -94,6 +97,7 @@ def main():
     if not a.no_accuracy:
         with tempfile.TemporaryDirectory() as cache:
             report["accuracy_vs_hex27"] = run(ACCURACY, env={**os.environ, "THINWALL_CACHE_DIR": cache})
+            print(json.dumps({"accuracy_vs_hex27": report["accuracy_vs_hex27"]}), flush=True)
     print(json.dumps(report, indent=1))
 
 
