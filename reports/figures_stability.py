@@ -6,10 +6,12 @@ import numpy as np
 
 from reports.figures import COLORS, new_figure, render_png, style_axes
 
-__all__ = ["lobes_figure", "lobes_png", "lobes_map_figure", "lobes_map_png"]
+__all__ = ["lobes_figure", "lobes_png", "lobes_map_figure", "lobes_map_png", "stability_probability_figure",
+           "stability_probability_png"]
 
 
-def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, sle=None, log_depth: bool = False):
+def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, sle=None, log_depth: bool = False,
+                 overlays=None):
     """Lobe envelopes; flip (period-doubling) speeds marked; optionally the SLE lobes below.
 
     Parameters
@@ -30,6 +32,12 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, 
     log_depth : bool
         Logarithmic depth axis, for curves an order of magnitude apart (a supported and an unsupported
         wall): both stay readable. [-]
+
+    overlays : dict or None
+        Extra items on the lobes: ``curves`` (list of {label, rpm, depth_mm}: e.g. the spindle's power and
+        torque limit, dashed), ``bands`` (list of {label, rpm, low_mm, high_mm}: a credible band, shaded)
+        and ``points`` (list of {label, rpm, depth_mm, marker}: the operating point, the recommendation,
+        cuts made). [rpm], [mm]
 
     Legends sit outside the axes (right), so they never cover a lobe.
 
@@ -67,6 +75,7 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, 
     ax.set_title(title or "stability lobes (stable below the curve)")
     if sle is not None:
         ax.axhline(sle["depth_mm"], color="k", lw=0.8, ls="--", label=f"SLE depth {sle['depth_mm']:g} mm")
+    _overlays(ax, overlays or {}, len(series))
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     style_axes(ax)
     if sle is not None:
@@ -85,6 +94,19 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, 
         style_axes(low)
         ax.set_xlabel("")
     return fig
+
+
+def _overlays(ax, overlays, used):
+    for i, band in enumerate(overlays.get("bands", [])):
+        ax.fill_between(band["rpm"], band["low_mm"], band["high_mm"], color=COLORS[(used + i) % len(COLORS)],
+                        alpha=0.25, lw=0, label=band["label"])
+    for i, curve in enumerate(overlays.get("curves", [])):
+        ax.plot(curve["rpm"], curve["depth_mm"], color="0.3", lw=1.0, ls=("--", "-.", ":")[i % 3],
+                label=curve["label"])
+    for point in overlays.get("points", []):
+        ax.plot(np.atleast_1d(point["rpm"]), np.atleast_1d(point["depth_mm"]), ls="none",
+                marker=point.get("marker", "o"), ms=7, mfc=point.get("face", "none"), mec="k",
+                label=point["label"])
 
 
 def lobes_png(series, **kwargs) -> bytes:
@@ -143,3 +165,39 @@ def lobes_map_figure(x_mm, rpm, depth_limit_mm, kind, *, title: str = "", depth_
 def lobes_map_png(x_mm, rpm, depth_limit_mm, kind, **kwargs) -> bytes:
     """:func:`lobes_map_figure` as PNG bytes."""
     return render_png(lobes_map_figure(x_mm, rpm, depth_limit_mm, kind, **kwargs))
+
+
+def stability_probability_figure(rpm, depth_mm, probability, band, prior_band, cuts=None, *, title: str = ""):
+    """P(stable) over (speed, depth) with the posterior's 5/50/95 % lobes, the prior's band and the cuts.
+
+    ``probability`` (S, D); ``band`` and ``prior_band`` (3, S) limiting depths at 5, 50, 95 %; ``cuts``
+    a ``stability.cuts.Cuts`` (stable: open circles, chatter: crosses). [rpm], [mm], [-]
+    """
+    r = np.asarray(rpm, dtype=float)
+    d = np.asarray(depth_mm, dtype=float)
+    fig, axes = new_figure(1, 1, width_in=7.0, height_in=4.8)
+    ax = axes[0, 0]
+    mesh = ax.pcolormesh(r, d, np.asarray(probability).T, shading="nearest", cmap="RdYlGn", vmin=0.0, vmax=1.0)
+    fig.colorbar(mesh, ax=ax, label="P(stable), posterior")
+    ax.plot(r, band[1], color="k", lw=1.2, label="posterior median lobe")
+    ax.plot(r, band[0], color="k", lw=0.8, ls="--", label="posterior 5-95 %")
+    ax.plot(r, band[2], color="k", lw=0.8, ls="--")
+    ax.plot(r, prior_band[1], color="0.4", lw=1.0, ls=":", label="prior median lobe")
+    if cuts is not None and len(cuts):
+        s = np.asarray(cuts.stable)
+        if np.any(s):
+            ax.plot(cuts.rpm[s], cuts.axial_depth_mm[s], "o", mfc="none", mec="b", ms=7, label="cut: stable")
+        if np.any(~s):
+            ax.plot(cuts.rpm[~s], cuts.axial_depth_mm[~s], "x", color="m", ms=7, label="cut: chatter")
+    ax.set_ylim(0, float(d.max()))
+    ax.set_xlim(float(r.min()), float(r.max()))
+    ax.set_xlabel("spindle speed [rpm]")
+    ax.set_ylabel("axial depth [mm]")
+    ax.set_title(title or "probability of stability")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=3, borderaxespad=0.0, fontsize=7)
+    return fig
+
+
+def stability_probability_png(*args, **kwargs) -> bytes:
+    """:func:`stability_probability_figure` as PNG bytes."""
+    return render_png(stability_probability_figure(*args, **kwargs))

@@ -40,6 +40,9 @@ class StabilityLobes:
     curves: list = field(default_factory=list)
     depth_max_mm: float = math.inf
     steps: int = 0
+    #: chatter frequency at the limit (zoa: its own; sdm: from the critical multiplier, the member of its
+    #: family nearest the zero-order one), nan where unknown. [Hz]
+    chatter_frequency_Hz: np.ndarray | None = None
 
     def stable_at(self, depth_mm: float) -> np.ndarray:
         """True at each speed where ``depth_mm`` lies below the limit. [-]
@@ -52,8 +55,10 @@ class StabilityLobes:
 
     def records(self) -> list[dict]:
         """One record per speed: rpm, depth_limit_mm (None where unbounded or undefined), kind."""
-        return [{"rpm": float(r), "depth_limit_mm": float(d) if np.isfinite(d) else None, "kind": str(k)}
-                for r, d, k in zip(self.rpm, self.depth_limit_mm, self.kind)]
+        freq = self.chatter_frequency_Hz if self.chatter_frequency_Hz is not None else np.full(self.rpm.shape, np.nan)
+        return [{"rpm": float(r), "depth_limit_mm": float(d) if np.isfinite(d) else None, "kind": str(k),
+                 "chatter_frequency_Hz": float(f) if np.isfinite(f) and np.isfinite(d) else None}
+                for r, d, k, f in zip(self.rpm, self.depth_limit_mm, self.kind, freq)]
 
 
 def _check_rpm(rpm) -> np.ndarray:
@@ -65,7 +70,8 @@ def _check_rpm(rpm) -> np.ndarray:
 
 def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm: float | None = None,
                     n_depths: int = 200, steps: int = sdm.DEFAULT_STEPS, bisections: int = 12,
-                    client=None, speeds_per_chunk: int | None = None) -> StabilityLobes:
+                    client=None, speeds_per_chunk: int | None = None,
+                    axial_discs: int | None = None) -> StabilityLobes:
     """Limiting axial depth at each spindle speed.
 
     Parameters
@@ -87,6 +93,9 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         the result is identical to the serial one. [-]
     speeds_per_chunk : int or None
         sdm with ``client``: speeds per task (default ``stability.sweep.DEFAULT_SPEEDS_PER_CHUNK``). [-]
+    axial_discs : int or None
+        sdm: resolve the helix with this many axial discs (``stability.sdm_helix``; serial, ``client``
+        unused); None takes the helix as zero, with a warning. [-]
 
     Returns
     -------
@@ -96,8 +105,11 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         raise InvalidParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     rpm = _check_rpm(rpm)
     warnings = []
-    if process.helix_deg != 0:
-        warnings.append(f"helix {process.helix_deg:g} deg taken as 0 (straight flutes), as both methods assume")
+    helix = axial_discs is not None and process.helix_deg != 0 and method == "sdm"
+    if process.helix_deg != 0 and not helix:
+        warnings.append(f"helix {process.helix_deg:g} deg taken as 0 (straight flutes)"
+                        + (": the zero-order solution cannot see it" if method == "zoa" else
+                           "; --axial-discs N resolves it (stability.sdm_helix)"))
     h0 = process.ktc_N_per_mm2 * process.directional_factor
     if h0 <= 0:
         warnings.append(f"the mean specific force is {h0:.3g} N/mm^2 (<= 0) for this immersion: the zero-order "
@@ -106,13 +118,19 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     if method == "zoa":
         depth = zero["depth_limit_mm"]
         kind = np.where(np.isfinite(depth), "hopf", "none")
-        return StabilityLobes(rpm, depth, kind, method, warnings, zero["curves"])
+        return StabilityLobes(rpm, depth, kind, method, warnings, zero["curves"],
+                              chatter_frequency_Hz=zero["chatter_frequency_Hz"])
     if depth_max_mm is None:
         lowest = np.nanmin(zero["depth_limit_mm"]) if np.any(np.isfinite(zero["depth_limit_mm"])) else math.nan
         if not math.isfinite(lowest):
             raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
         depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
-    if client is None:
+    if helix:
+        from stability.sdm_helix import helix_envelope
+
+        env = helix_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
+                             discs=int(axial_discs), bisections=bisections)
+    elif client is None:
         env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
                                bisections=bisections)
     else:
@@ -130,5 +148,13 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     if np.any(first_cell):
         warnings.append(f"{int(first_cell.sum())} speed(s) unstable already in the first depth cell "
                         f"({depth_max_mm / n_depths:.3g} mm): refine the depth grid")
+    freq = np.full(rpm.shape, np.nan)
+    if "multiplier" in env:
+        from stability.spindle import chatter_frequency_Hz
+
+        reference = np.where(np.isfinite(zero["chatter_frequency_Hz"]), zero["chatter_frequency_Hz"],
+                             dynamics.natural_frequency_Hz[np.argmax(dynamics.shape_at_cut**2
+                                                                     / dynamics.natural_frequency_Hz**2)])
+        freq = chatter_frequency_Hz(process, rpm, env["multiplier"], reference)
     return StabilityLobes(rpm, env["depth_limit_mm"], env["kind"], method, warnings,
-                          depth_max_mm=float(depth_max_mm), steps=int(steps))
+                          depth_max_mm=float(depth_max_mm), steps=int(steps), chatter_frequency_Hz=freq)

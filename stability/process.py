@@ -52,7 +52,10 @@ class CuttingProcess:
     milling : {"down", "up"}
         Down (climb) or up (conventional) milling. [-]
     helix_deg : float
-        Kept for the record only: both methods take the helix as zero (see the module). [deg]
+        Helix angle; the zero-order solution and the plain sdm take it as zero (see the module),
+        ``stability.sdm_helix`` resolves it with axial discs. [deg]
+    diameter_mm : float or None
+        Tool diameter D, needed for the helix lag 2 tan(beta) / D per mm of depth. [mm]
     """
 
     flutes: int
@@ -61,6 +64,7 @@ class CuttingProcess:
     radial_immersion: float
     milling: str = "down"
     helix_deg: float = 0.0
+    diameter_mm: float | None = None
 
     def __post_init__(self):
         if isinstance(self.flutes, bool) or not isinstance(self.flutes, (int, np.integer)) or self.flutes < 1:
@@ -73,6 +77,8 @@ class CuttingProcess:
         if not 0.0 < self.radial_immersion <= 1.0:
             raise InvalidParameterError(
                 f"CuttingProcess.radial_immersion (b/D) must lie in (0, 1], got {self.radial_immersion!r}")
+        if self.diameter_mm is not None and not (math.isfinite(float(self.diameter_mm)) and self.diameter_mm > 0):
+            raise InvalidParameterError(f"CuttingProcess.diameter_mm must be finite and > 0 mm, got {self.diameter_mm!r}")
         if self.milling not in ("up", "down"):
             raise InvalidParameterError(f"CuttingProcess.milling must be 'up' or 'down', got {self.milling!r}")
 
@@ -133,7 +139,17 @@ class CuttingProcess:
         return {"flutes": self.flutes, "ktc_N_per_mm2": self.ktc_N_per_mm2, "krc_N_per_mm2": self.krc_N_per_mm2,
                 "radial_immersion": self.radial_immersion, "milling": self.milling,
                 "engagement_deg": [math.degrees(start), math.degrees(exit_)],
-                "directional_factor": self.directional_factor, "helix_deg_ignored": self.helix_deg}
+                "directional_factor": self.directional_factor, "helix_deg": self.helix_deg,
+                "diameter_mm": self.diameter_mm}
+
+    @property
+    def helix_lag_rad_per_mm(self) -> float:
+        """Angle by which a flute's edge lags per mm up the tool axis, 2 tan(beta) / D. [rad/mm]"""
+        if self.helix_deg == 0:
+            return 0.0
+        if self.diameter_mm is None:
+            raise InvalidParameterError("the helix lag needs the tool diameter (CuttingProcess.diameter_mm)")
+        return 2.0 * math.tan(math.radians(self.helix_deg)) / float(self.diameter_mm)
 
 
 def process_from_scenario(scenario, *, radial_immersion: float | None = None,
@@ -157,4 +173,5 @@ def process_from_scenario(scenario, *, radial_immersion: float | None = None,
     immersion = cut.radial_depth_mm / tool.diameter_mm if radial_immersion is None else radial_immersion
     return CuttingProcess(flutes=int(tool.flutes), ktc_N_per_mm2=float(coefficients.ktc),
                           krc_N_per_mm2=float(coefficients.krc), radial_immersion=float(immersion),
-                          milling=milling or cut.milling, helix_deg=float(tool.helix_deg))
+                          milling=milling or cut.milling, helix_deg=float(tool.helix_deg),
+                          diameter_mm=float(tool.diameter_mm))

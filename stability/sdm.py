@@ -98,9 +98,18 @@ def discrete_matrices(A, b, dt_s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _period_matrices(process, dynamics, rpm, steps):
     """Per speed and step: Phi0, p, q, and per step h_bar and a node-type index."""
-    A, b, c = dynamics.state_space()
     dphi, h_bar = step_grid(process, steps)
-    lengths, kind = np.unique(np.round(dphi, 14), return_inverse=True)
+    return step_matrices(dynamics, rpm, dphi, h_bar)
+
+
+def step_matrices(dynamics, rpm, dphi_rad, h_bar):
+    """The period's step matrices for steps of rotation ``dphi_rad`` (m,) and specific forces ``h_bar``.
+
+    ``h_bar`` is (m,), or (D, m) for a specific force that depends on the depth (the helix,
+    ``stability.sdm_helix``); :func:`_monodromy` then pairs row d with the d-th depth.
+    """
+    A, b, c = dynamics.state_space()
+    lengths, kind = np.unique(np.round(dphi_rad, 14), return_inverse=True)
     omega = 2.0 * math.pi * np.asarray(rpm, dtype=float) / 60.0
     dt = lengths[None, :] / omega[:, None]  # (speeds, step types)
     phi0, p, q = discrete_matrices(A, b, dt)
@@ -127,7 +136,7 @@ def _monodromy(mats, depth) -> np.ndarray:
     all its depths and state columns at once.
     """
     phi0, p, q, h_bar, kind, c = mats
-    n, m = c.size, h_bar.size
+    n, m = c.size, h_bar.shape[-1]
     size = n + m
     S, Dn = depth.shape
     beta = -depth[..., None] * h_bar  # (S, D, m): F_k = beta_k * Delta_k

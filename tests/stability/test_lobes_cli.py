@@ -26,7 +26,7 @@ def test_json_follows_the_convention_and_matches_the_library(capsys):
     payload = json.loads(out)
     assert set(payload) == {"results", "warnings", "inputs"}
     assert [r["rpm"] for r in payload["results"]] == [6000, 6500, 7000, 7500, 8000, 8500, 9000]
-    assert all(set(r) == {"rpm", "depth_limit_mm", "kind"} for r in payload["results"])
+    assert all(set(r) == {"rpm", "depth_limit_mm", "kind", "chatter_frequency_Hz"} for r in payload["results"])
     # scenario_peripheral: 2 flutes, Ktc 1168, Krc 632, down milling, helix 25 deg (taken as 0, said so)
     p = CuttingProcess(flutes=2, ktc_N_per_mm2=1168, krc_N_per_mm2=632, radial_immersion=0.5)
     expected = zoa_envelope(p, WallDynamics.from_modes([800], [0.02], [3000]), np.arange(6000, 9001, 500.0))

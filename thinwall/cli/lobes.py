@@ -35,9 +35,11 @@ def register(subparsers) -> None:
         "--part P takes the process, the FRF and the support from a part file; `thinwall lobes map --part P "
         "--x=START:STOP:STEP` maps the limiting depth over (position along the wall, speed).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("action", nargs="?", choices=("map",),
+    parser.add_argument("action", nargs="?", choices=("map", "learn"),
                         help="map: the limiting depth over (position --x=START:STOP:STEP, speed) on a part, the "
-                        "support following the cutting point")
+                        "support following the cutting point; learn: the lobes updated by the part's cuts "
+                        "([measurements] cuts, or --cuts) to a posterior (emcee), with a credible band and "
+                        "P(stable) over speed x depth")
     parser.add_argument("--part", metavar="NAME|FILE",
                         help="a shipped part (`thinwall part list`) or part file: its process, its wall's FRF at "
                         "--x/--y (measured or FE, see --frf) and its [support] contact stiffness")
@@ -80,6 +82,30 @@ def register(subparsers) -> None:
     sdm_group.add_argument("--depths", type=positive_int("--depths"), default=200, help="depths in the grid")
     sdm_group.add_argument("--steps", type=positive_int("--steps"), default=30,
                            help="discretization steps across the cut (>= 2)")
+    sdm_group.add_argument("--axial-discs", type=positive_int("--axial-discs"),
+                           help="sdm: resolve the tool's helix with this many axial discs (stability.sdm_helix; "
+                           "100 is converged to < 0.1 %%); default: the helix taken as 0, with a warning")
+    tool = parser.add_argument_group("the tool, the spindle and the recommended cut")
+    tool.add_argument("--tool-mode", action="append", metavar="FN_HZ,ZETA,K_N_PER_MM",
+                      help="a mode of the tool tip normal to the wall (repeatable); its receptance adds to the "
+                      "wall's (the relative tool-wall FRF)")
+    tool.add_argument("--tool-frf", metavar="FILE",
+                      help="a tap test of the tool tip (UFF58 .uff/.unv or the FRF CSV of `thinwall frf`), fitted "
+                      "with stiffness.fit_modal (with --part, default: its measurements.tool_frf)")
+    tool.add_argument("--spindle-power", type=positive_float("--spindle-power"),
+                      help="spindle power, drawn as a depth limit over speed (with --part, default: its "
+                      "process.spindle_power_kW) [kW]")
+    tool.add_argument("--spindle-torque", type=positive_float("--spindle-torque"),
+                      help="spindle torque (with --part, default: its process.spindle_torque_Nm) [N m]")
+    tool.add_argument("--operating-point", metavar="RPM,DEPTH_MM",
+                      help="the cut to judge, drawn on the chart (default with --recommend: the scenario's rpm and "
+                      "axial depth)")
+    tool.add_argument("--recommend", action="store_true",
+                      help="print the operating point's margin and the recommended speed and depth: the deepest "
+                      "cut below the lobes (less --margin), within the spindle and, with --tolerance-mm, the "
+                      "form tolerance")
+    tool.add_argument("--margin", type=nonnegative_float("--margin"), default=0.1,
+                      help="fraction kept below the stability limit in the recommendation")
     sle = parser.add_argument_group("form error on the same chart (frequency-domain SLE model, D.2 Eq 6-9)")
     sle.add_argument("--sle-depth", type=positive_float("--sle-depth"),
                      help="axial depth at which to predict the SLE at every speed (stable speeds only) [mm]")
@@ -90,6 +116,17 @@ def register(subparsers) -> None:
     sle.add_argument("--tolerance-mm", type=positive_float("--tolerance-mm"),
                      help="list the speed windows that are stable with |SLE| <= this (with --part, default: "
                      "its process.tolerance_mm) [mm]")
+    learn = parser.add_argument_group("lobes learn (Bayesian update from cuts made)")
+    learn.add_argument("--cuts", metavar="FILE.csv",
+                       help="cuts made: rpm,axial_depth_mm,radial_depth_mm,result[,chatter_frequency_Hz,x_mm,y_mm,"
+                       "note] (default: the part's measurements.cuts)")
+    learn.add_argument("--mcmc-steps", type=positive_int("--mcmc-steps"), default=1500,
+                       help="emcee steps per walker (a third is burn-in)")
+    learn.add_argument("--boundary-width", type=positive_float("--boundary-width"), default=0.1,
+                       help="width of the stability boundary in the likelihood, a fraction of the limiting depth")
+    learn.add_argument("--prior-damping-sigma", type=positive_float("--prior-damping-sigma"), default=0.7,
+                       help="log-normal sigma of the damping ratios' prior (0.7: a factor 2 either side at 1 sigma)")
+    learn.add_argument("--seed", type=int, default=0, help="random seed of the sampler")
     par = parser.add_argument_group("sweeps on Dask (pip install thinwall[sweep])")
     par.add_argument("--workers", type=positive_int("--workers"),
                      help="run the sdm chunks on a local Dask cluster of this many worker processes")
@@ -146,15 +183,18 @@ class LobesInputs:
     scenario: object = None
     frf: object = None  # the unsupported wall's ModalFRF at the point, for the SLE model
     x_mm: float = -125.0
+    tool_frf: object = None  # a part's measurements.tool_frf (path)
+    spindle_power_kW: float | None = None
+    spindle_torque_Nm: float | None = None
 
 
-def _dynamics_from_modes(texts):
+def _dynamics_from_modes(texts, option: str = "--mode"):
     from stability import WallDynamics
 
-    rows = [parse_float_list(t, option="--mode", count=3) for t in texts]
+    rows = [parse_float_list(t, option=option, count=3) for t in texts]
     for fn, zeta, k in rows:
         if fn <= 0 or zeta < 0 or k <= 0:
-            raise InvalidParameterError(f"--mode {fn:g},{zeta:g},{k:g}: need FN_HZ > 0, ZETA >= 0, K_N_PER_MM > 0")
+            raise InvalidParameterError(f"{option} {fn:g},{zeta:g},{k:g}: need FN_HZ > 0, ZETA >= 0, K_N_PER_MM > 0")
     f, z, k = zip(*rows)
     from stiffness.frf import ModalFRF
 
@@ -325,6 +365,10 @@ def _check_outputs(args):
 def run(args, *, scenario=None, dynamics_at=None, frf=None) -> int:
     if getattr(args, "action", None) == "map":
         return run_map(args)
+    if getattr(args, "action", None) == "learn":
+        from thinwall.cli.lobes_learn import run_learn
+
+        return run_learn(args)
     _check_dask_options(args)
     args.x = _point(args.x, "--x")
     if getattr(args, "part", None) is not None:
@@ -350,8 +394,9 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
     rpm = parse_rpm_range(args.rpm)
     got = part_got if part_got is not None else resolve_inputs(args, scenario=scenario, dynamics_at=dynamics_at,
                                                               frf=frf)
+    tool_inputs = _apply_tool(args, got)
     kw = dict(method=args.method, depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps,
-              client=client, speeds_per_chunk=args.speeds_per_chunk)
+              client=client, speeds_per_chunk=args.speeds_per_chunk, axial_discs=args.axial_discs)
     bare = stability_lobes(got.process, got.unsupported, rpm, **kw)
     main, other = bare, None
     if got.supported is not None:
@@ -386,9 +431,11 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
             rec["sle_mm"] = float(value) if np.isfinite(value) else None
         if args.tolerance_mm is not None:
             extra["windows"] = speed_windows(rpm, np.isfinite(sle) & (np.abs(sle) <= args.tolerance_mm))
-    inputs = got.inputs | {"rpm": args.rpm, "method": args.method}
+    inputs = got.inputs | {"rpm": args.rpm, "method": args.method} | tool_inputs
     if args.method == "sdm":
-        inputs["sdm"] = {"depth_max_mm": main.depth_max_mm, "depths": args.depths, "steps": args.steps}
+        inputs["sdm"] = {"depth_max_mm": main.depth_max_mm, "depths": args.depths, "steps": args.steps,
+                         "axial_discs": args.axial_discs}
+    overlays, advice_lines = _advice(args, got, rpm, main, sle, extra, inputs, warnings)
     if args.sle_depth is not None:
         inputs["sle"] = {"model": "frequency", "depth_mm": args.sle_depth, "height_mm": args.sle_height,
                          "support_force_N": args.support_force, "x_mm": got.x_mm, "tolerance_mm": args.tolerance_mm}
@@ -405,8 +452,8 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
                            "kind": other.kind})
         sle_panel = None if sle is None else {"rpm": rpm, "sle_mm": sle, "depth_mm": args.sle_depth,
                                               "tolerance_mm": args.tolerance_mm}
-        atomic_write_bytes(args.png, lobes_png(series, title=f"stability lobes ({args.method})", sle=sle_panel),
-                           force=args.force)
+        atomic_write_bytes(args.png, lobes_png(series, title=f"stability lobes ({args.method})", sle=sle_panel,
+                                               overlays=overlays), force=args.force)
     finite = np.isfinite(main.depth_limit_mm)
     lines = [f"{args.method} lobes, {rpm.size} speeds {rpm[0]:g}-{rpm[-1]:g} rpm, {got.process.flutes} flutes, "
              f"b/D = {got.process.radial_immersion:.3g} {got.process.milling} milling"]
@@ -432,10 +479,130 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
         if "windows" in extra:
             spans = ", ".join(f"{w['rpm_start']:g}-{w['rpm_stop']:g}" for w in extra["windows"]) or "none"
             lines.append(f"stable with |SLE| <= {args.tolerance_mm:g} mm: {spans} rpm")
+    lines += advice_lines
     lines += [f"warning: {w}" for w in warnings]
     lines += [f"wrote {p}" for p in outputs]
     emit(args, payload, "\n".join(lines))
     return 0
+
+
+# ----------------------------------------------------------------------------- tool, spindle, advice
+
+def _apply_tool(args, got) -> dict:
+    """Adds the tool's modes (--tool-mode, --tool-frf, the part's measurements.tool_frf) to the dynamics."""
+    from stability.tool import relative_dynamics, tool_dynamics_from_file
+
+    part_tool = getattr(got, "tool_frf", None)
+    if args.tool_mode and args.tool_frf:
+        raise InvalidParameterError("give the tool as --tool-mode (repeatable) or as --tool-frf FILE, not both")
+    if args.tool_mode:
+        tool, _, described = _dynamics_from_modes(args.tool_mode, option="--tool-mode")
+        source = {"tool": described["modes"]}
+    elif args.tool_frf or part_tool:
+        path = args.tool_frf or part_tool
+        tool, frf, warned = tool_dynamics_from_file(path)
+        got.warnings += warned
+        source = {"tool": {"frf_file": str(path), "fitted_modes": [
+            {"fn_Hz": float(f), "zeta": float(z), "k_N_per_mm": float(1 / a)} for f, z, a in
+            zip(frf.natural_frequency_Hz, frf.damping_ratio, frf.modal_compliance_mm_per_N)]}}
+    else:
+        return {}
+    got.unsupported = relative_dynamics(got.unsupported, tool)
+    if got.supported is not None:
+        got.supported = relative_dynamics(got.supported, tool)
+    source["tool"] = {"relative_frf": "wall + tool receptances (the SLE keeps the wall's FRF: tool rigid there)",
+                      "from": source["tool"]}
+    return source
+
+
+def _operating_point(args, got):
+    if args.operating_point:
+        rpm, depth = parse_float_list(args.operating_point, option="--operating-point", count=2)
+        if not (rpm > 0 and depth > 0):
+            raise InvalidParameterError(f"--operating-point {args.operating_point}: need RPM > 0 and DEPTH_MM > 0")
+        return float(rpm), float(depth)
+    cut = getattr(got.scenario, "cut", None)
+    if cut is None or not getattr(cut, "rpm", None):
+        return None
+    return float(cut.rpm), float(cut.axial_depth_mm)
+
+
+def _advice(args, got, rpm, main, sle, extra, inputs, warnings):
+    """Spindle limit, operating point and recommended cut: (overlays for the chart, text lines)."""
+    import numpy as np
+
+    from stability.spindle import recommend_cut, spindle_depth_limit_mm, torque_per_depth_Nm_per_mm
+
+    power = args.spindle_power if args.spindle_power is not None else getattr(got, "spindle_power_kW", None)
+    torque = args.spindle_torque if args.spindle_torque is not None else getattr(got, "spindle_torque_Nm", None)
+    wanted = args.recommend or args.operating_point or power is not None or torque is not None
+    if not wanted:
+        return {}, []
+    overlays, lines = {"curves": [], "points": []}, []
+    spindle = None
+    if power is not None or torque is not None:
+        scenario = got.scenario
+        per_mm = torque_per_depth_Nm_per_mm(got.process, float(scenario.cut.feed_mm_per_tooth),
+                                            float(scenario.coefficients.kte))
+        spindle = spindle_depth_limit_mm(rpm, per_mm, power_kW=power, torque_Nm=torque)
+        label = "spindle " + ", ".join(t for t in (f"{power:g} kW" if power else "", f"{torque:g} N m" if torque
+                                                   else "") if t)
+        overlays["curves"].append({"label": label, "rpm": rpm, "depth_mm": spindle})
+        inputs["spindle"] = {"power_kW": power, "torque_Nm": torque, "torque_per_depth_Nm_per_mm": per_mm,
+                             "feed_mm_per_tooth": float(scenario.cut.feed_mm_per_tooth)}
+        extra["spindle_limit"] = [{"rpm": float(r), "depth_limit_mm": float(d) if np.isfinite(d) else None}
+                                  for r, d in zip(rpm, spindle)]
+        lines.append(f"{label}: deepest cut it drives {np.min(spindle):.4g} mm (at {rpm[np.argmin(spindle)]:g} rpm) "
+                     f".. {np.max(spindle):.4g} mm; {per_mm * 1e3:.3g} N mm of torque per mm of depth")
+    point = _operating_point(args, got)
+    if point is not None:
+        p_rpm, p_depth = point
+        if not rpm[0] <= p_rpm <= rpm[-1]:
+            warnings.append(f"operating point {p_rpm:g} rpm lies outside --rpm {args.rpm}: not judged")
+        else:
+            i = int(np.argmin(np.abs(rpm - p_rpm)))
+            limit = float(main.depth_limit_mm[i])
+            stable = bool(main.stable_at(p_depth)[i])
+            freq = main.chatter_frequency_Hz[i] if main.chatter_frequency_Hz is not None else math.nan
+            record = {"rpm": p_rpm, "depth_mm": p_depth, "nearest_rpm": float(rpm[i]),
+                      "depth_limit_mm": limit if math.isfinite(limit) else None, "stable": stable,
+                      "chatter_frequency_Hz": float(freq) if math.isfinite(freq) and math.isfinite(limit) else None}
+            if spindle is not None:
+                record["within_spindle"] = bool(p_depth <= spindle[i])
+            extra["operating_point"] = record
+            overlays["points"].append({"label": f"operating point {p_rpm:g} rpm, {p_depth:g} mm", "rpm": p_rpm,
+                                       "depth_mm": p_depth, "marker": "o"})
+            verdict = "stable" if stable else "CHATTERS"
+            text = (f"operating point {p_rpm:g} rpm, {p_depth:g} mm: {verdict} (limit {limit:.4g} mm at "
+                    f"{rpm[i]:g} rpm" if math.isfinite(limit) else
+                    f"operating point {p_rpm:g} rpm, {p_depth:g} mm: {verdict} (no limit up to {main.depth_max_mm:.4g} mm")
+            if math.isfinite(freq) and math.isfinite(limit):
+                text += f", chatter at {freq:.4g} Hz ({main.kind[i]})"
+            lines.append(text + ")")
+    sle_ok = None
+    if args.tolerance_mm is not None and args.sle_depth is not None:
+        def sle_ok(depths):  # one SLE evaluation per distinct depth, at every speed
+            out = np.zeros(depths.shape, dtype=bool)
+            for d in np.unique(depths[depths > 0]):
+                at = depths == d
+                value = sle_lobes(got, rpm[at], float(d), height_mm=args.sle_height,
+                                  support_force_N=args.support_force)
+                out[at] = np.abs(value) <= args.tolerance_mm
+            return out
+    best = recommend_cut(rpm, main.depth_limit_mm, spindle_limit_mm=spindle, plausible_depth_mm=got.plausible_depth_mm,
+                         margin=args.margin, sle_ok=sle_ok, depth_top_mm=main.depth_max_mm) if args.recommend else None
+    if args.recommend:
+        extra["recommended"] = best
+        if best is None:
+            lines.append("recommended cut: none (no speed allows a cut)")
+        else:
+            overlays["points"].append({"label": f"recommended {best['rpm']:g} rpm, {best['depth_mm']:.3g} mm",
+                                       "rpm": best["rpm"], "depth_mm": best["depth_mm"], "marker": "*",
+                                       "face": "gold"})
+            lines.append(f"recommended cut: {best['rpm']:g} rpm, {best['depth_mm']:.4g} mm deep (limited by "
+                         f"{best['limited_by']}; {100 * args.margin:g} % below the lobes"
+                         + (f", |SLE| <= {args.tolerance_mm:g} mm" if sle_ok else "") + ")")
+    return overlays, lines
 
 
 # ----------------------------------------------------------------------------- Dask
@@ -528,6 +695,8 @@ def part_inputs(args) -> LobesInputs:
     if args.tolerance_mm is None and args.sle_depth is not None:
         args.tolerance_mm = part.process.tolerance_mm
     got.plausible_depth_mm, got.plausible_reason = float(part.wall_spec.height_mm), "the wall height"
+    got.tool_frf = part.measurements.tool_frf
+    got.spindle_power_kW, got.spindle_torque_Nm = part.process.spindle_power_kW, part.process.spindle_torque_Nm
     got.warnings += [f"{part.label}: {w}" for w in part.warnings]
     if part.synthetic:
         got.warnings.append(f"{args.part}: the part's measurements are SYNTHETIC (made from the models plus noise)")

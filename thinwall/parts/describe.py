@@ -102,6 +102,9 @@ def describe_part(part) -> dict:
     add("process.probe_y_mm", p.probe_y_mm, "mm")
     if p.tolerance_mm is not None:
         add("process.tolerance_mm", p.tolerance_mm, "mm")
+    for key, unit in (("spindle_power_kW", "kW"), ("spindle_torque_Nm", "N*m")):
+        if getattr(p, key) is not None:
+            add(f"process.{key}", getattr(p, key), unit)
     s = part.support
     add("support.force_limit_N", s.force_limit_N, "N")
     add("support.paths", s.paths)

@@ -330,9 +330,11 @@ def _process(section: dict, base: Path, problem: Problem, defaults: set) -> Proc
         if tolerance >= 1.0:  # a form tolerance of a millimetre or more is a unit slip (um for mm)
             raise problem("process.tolerance_mm", f"{tolerance:g} mm is not a form tolerance of a finished wall "
                                                   f"(in micrometres? {tolerance:g} um = {tolerance / 1000:g} mm)")
+    spindle = {key: (positive(section[key], f"process.{key}", problem, unit) if key in section else None)
+               for key, unit in (("spindle_power_kW", "kW"), ("spindle_torque_Nm", "N*m"))}
     return ProcessSpec(scenario=scenario, coefficients=coefficients, group=group,
                        inline_coefficients=tuple(inline.items()) if inline else None,
-                       probe_y_mm=probe_y, tolerance_mm=tolerance)
+                       probe_y_mm=probe_y, tolerance_mm=tolerance, **spindle)
 
 
 def _scenario(text: str, base: Path, problem: Problem):
@@ -524,7 +526,21 @@ def _measurements(section: dict, base: Path, wall: WallSpec, process: ProcessSpe
             else:
                 raise problem(key, f"{entry!r} is neither a named case ({', '.join(cases)}) nor a "
                                    "CSV file x_mm,error_mm")
-    return Measurements(stiffness=stiffness, frf=frf, modes=modes, sle=sle,
+    tool_frf = cuts = None
+    if "tool_frf" in section:
+        tool_frf = (base / string(section["tool_frf"], "measurements.tool_frf", problem)).resolve()
+        if not tool_frf.is_file():
+            raise problem("measurements.tool_frf", f"{tool_frf}: no such file")
+    if "cuts" in section:
+        cuts = (base / string(section["cuts"], "measurements.cuts", problem)).resolve()
+        from stability.cuts import read_cuts
+        from thinwall_base.errors import InputFileError
+
+        try:
+            tables["cuts"] = read_cuts(cuts)
+        except InputFileError as exc:
+            raise problem("measurements.cuts", str(exc)) from None
+    return Measurements(stiffness=stiffness, frf=frf, modes=modes, sle=sle, tool_frf=tool_frf, cuts=cuts,
                         position_error=tuple(position), tables=tables), warnings
 
 

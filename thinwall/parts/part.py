@@ -76,6 +76,8 @@ class Measurements:
     modes: tuple[ModeSpec, ...] = ()
     sle: Path | None = None
     position_error: tuple[str | Path, ...] = ()
+    tool_frf: Path | None = None
+    cuts: Path | None = None
     tables: dict = field(default_factory=dict, repr=False)
 
 
@@ -90,6 +92,9 @@ class ProcessSpec:
     probe_y_mm: float
     #: form tolerance of the finished wall (|SLE|), or None. [mm]
     tolerance_mm: float | None = None
+    #: spindle power [kW] and torque [N m], or None
+    spindle_power_kW: float | None = None
+    spindle_torque_Nm: float | None = None
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -52,6 +52,9 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "modes": ("", None, "inline single modes: [{x_mm, y_mm, fn_Hz, damping_ratio, stiffness_N_per_mm}]"),
         "sle": ("", None, "measured form error CSV: x_mm,support_force_N,sle_mm (optional y_mm)"),
         "position_error": ("", None, "robot position error: CSV x_mm,error_mm or case0/case1/case2 (list allowed)"),
+        "tool_frf": ("", None, "tap test of the tool tip (UFF58 or FRF CSV): its receptance adds to the wall's"),
+        "cuts": ("", None, "cuts already made, CSV rpm,axial_depth_mm,radial_depth_mm,result (stable|chatter), "
+                           "optional chatter_frequency_Hz, x_mm, y_mm: `thinwall lobes learn`"),
     },
     "process": {
         "scenario": ("", None, "tool and cut: a shipped scenario name or a TOML file"),
@@ -60,6 +63,8 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         **{k: (u, None, "inline cutting coefficient") for k, u in COEFFICIENT_KEYS.items()},
         "probe_y_mm": ("mm", -6.0, "line (Yw) on which the form error is measured"),
         "tolerance_mm": ("mm", None, "form tolerance of the finished wall (|SLE|): the report's speed windows"),
+        "spindle_power_kW": ("kW", None, "spindle power: a depth limit over speed on the lobe chart"),
+        "spindle_torque_Nm": ("N*m", None, "spindle torque: a depth limit on the lobe chart"),
     },
     "support": {
         "force_limit_N": ("N", 350.0, "support-force limit (the thesis's ball caster: 350 N)"),
@@ -86,6 +91,10 @@ USED_BY = {
     "measurements.modes": "frf (single modes)",
     "measurements.sle": "sle benchmark, report",
     "measurements.position_error": "control",
+    "measurements.tool_frf": "lobes (relative tool-wall FRF)",
+    "measurements.cuts": "lobes learn (Bayesian lobes)",
+    "process.spindle_power_kW": "lobes (spindle limit, recommendation)",
+    "process.spindle_torque_Nm": "lobes (spindle limit, recommendation)",
     "process": "forces, sle, control, lobes, report",
     "process.probe_y_mm": "sle, control (straight path)",
     "support": "control, lobes, report",

@@ -1,0 +1,62 @@
+"""Synthetic walls learned from cuts: does the posterior contain the truth, does its band cover the true lobes?
+
+    .venv/bin/python benchmarks/bayes_recovery.py [--seeds 10] [--modes 1] [--cuts 16] [--walkers 16] [--steps 200]
+
+The walls and priors of tests/stability/test_bayes.py (truth within one prior sigma of the model, cuts
+labelled by the true zero-order limits, slotting with 4 flutes). For each seed: whether every true
+parameter lies in its 95 % posterior interval, the share of 100 speeds (4000-16000 rpm) where the
+posterior's 5-95 % band covers the true lobe, the band's median width over the prior's, the acceptance
+and the CPU time of the sampling.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import os
+import pathlib
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+
+def main(argv=None) -> int:
+    import numpy as np
+
+    from stability import bayes
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--modes", type=int, default=1)
+    parser.add_argument("--cuts", type=int, default=16)
+    parser.add_argument("--walkers", type=int, default=16)
+    parser.add_argument("--steps", type=int, default=200)
+    args = parser.parse_args(argv)
+    spec = importlib.util.spec_from_file_location(
+        "tb", pathlib.Path(__file__).parents[1] / "tests" / "stability" / "test_bayes.py")
+    tb = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tb)
+    speeds = np.linspace(4000, 16000, 100)
+    print("seed  truth_in_95%  coverage  width/prior  acceptance  cpu_s")
+    for seed in range(args.seeds):
+        prior, truth, rpm, depth, stable = tb._synthetic(args.modes, args.cuts, seed=seed)
+        start = time.process_time()
+        post = bayes.sample_posterior(tb.SLOT, prior, rpm, depth, stable, walkers=args.walkers, steps=args.steps,
+                                      seed=0)
+        cpu = time.process_time() - start
+        lo, hi = np.quantile(post.samples, [0.025, 0.975], axis=0)
+        inside = bool(np.all((lo <= truth) & (truth <= hi)))
+        true_lobes = bayes.zoa_limits(tb.SLOT, prior, truth[None], speeds)[0]
+        rng = np.random.default_rng(1)
+        pick = post.samples[rng.choice(post.samples.shape[0], 150, replace=False)]
+        band = np.quantile(bayes.zoa_limits(tb.SLOT, prior, pick, speeds), [0.05, 0.95], axis=0)
+        prior_band = np.quantile(bayes.zoa_limits(tb.SLOT, prior, prior.draw(150, rng), speeds), [0.05, 0.95],
+                                 axis=0)
+        covered = float(np.mean((band[0] <= true_lobes) & (true_lobes <= band[1])))
+        width = float(np.median((band[1] - band[0]) / (prior_band[1] - prior_band[0])))
+        print(f"{seed:4d}  {str(inside):12s}  {covered:8.2f}  {width:11.2f}  {post.acceptance:10.2f}  {cpu:5.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

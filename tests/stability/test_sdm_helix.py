@@ -1,0 +1,85 @@
+"""sdm with the helix resolved by axial discs (stability.sdm_helix), checked three ways."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from stability import CuttingProcess, WallDynamics
+from stability.lobes import stability_lobes
+from stability.sdm import sdm_envelope
+from stability.sdm_helix import helix_envelope, helix_step_grid
+from stability.timedomain import chatter_indicator, simulate_cut
+
+KTC, KRC = 1168.0, 632.0
+#: a stiff single mode, so the limits are deep enough (20 mm) for the helix lag kappa a to matter
+STIFF = WallDynamics.from_modes([875.0], [0.02], [20000.0])
+#: 10 % immersion, 2 flutes, D20, 30 deg: at 12000 rpm straight flutes give a flip lobe at 17.2 mm, the
+#: helix (kappa a = 0.8 rad against a 0.64 rad arc) turns it into a Hopf limit at 22.0 mm
+HELICAL = CuttingProcess(flutes=2, ktc_N_per_mm2=KTC, krc_N_per_mm2=KRC, radial_immersion=0.1, helix_deg=30.0,
+                         diameter_mm=20.0)
+RPM = 12000.0
+
+
+def test_zero_helix_reproduces_the_straight_flute_sdm_exactly():
+    straight = CuttingProcess(flutes=2, ktc_N_per_mm2=KTC, krc_N_per_mm2=KRC, radial_immersion=0.1, diameter_mm=20.0)
+    rpm = np.linspace(6000, 16000, 6)
+    a = sdm_envelope(straight, STIFF, rpm, 60.0, n_depths=30, steps=20)
+    b = helix_envelope(straight, STIFF, rpm, 60.0, n_depths=30, steps=20, discs=7)
+    np.testing.assert_array_equal(a["depth_limit_mm"], b["depth_limit_mm"])
+    np.testing.assert_array_equal(a["kind"], b["kind"])
+
+
+@settings(max_examples=30, deadline=None)
+@given(helix=st.floats(-50, 50), depth=st.floats(0.1, 80.0), immersion=st.floats(0.02, 1.0),
+       flutes=st.integers(1, 6))
+def test_the_helix_keeps_the_mean_specific_force(helix, depth, immersion, flutes):
+    """Averaged over a tooth period, h_a is the straight-flute mean (why the zero-order solution cannot see it)."""
+    p = CuttingProcess(flutes=flutes, ktc_N_per_mm2=KTC, krc_N_per_mm2=KRC, radial_immersion=immersion,
+                       helix_deg=helix, diameter_mm=16.0)
+    dphi, h = helix_step_grid(p, [depth], depth, steps=15, discs=40)
+    assert dphi.sum() == pytest.approx(p.tooth_angle_rad, rel=1e-12)
+    mean = float(np.sum(h[0] * dphi) / dphi.sum())
+    assert mean == pytest.approx(KTC * p.directional_factor, rel=1e-9, abs=1e-9 * KTC)
+
+
+def test_the_limit_converges_in_the_discs():
+    limits = [helix_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=30, steps=30, discs=d)["depth_limit_mm"][0]
+              for d in (10, 40, 160)]
+    assert abs(limits[1] / limits[2] - 1) < 2e-3, limits  # measured 4e-4
+    assert abs(limits[0] / limits[2] - 1) < 1e-2, limits
+
+
+def test_lobes_use_the_discs_when_asked_and_name_the_helix_when_not():
+    plain = stability_lobes(HELICAL, STIFF, [RPM], depth_max_mm=60.0, n_depths=30, steps=30)
+    resolved = stability_lobes(HELICAL, STIFF, [RPM], depth_max_mm=60.0, n_depths=30, steps=30, axial_discs=20)
+    assert any("--axial-discs" in w for w in plain.warnings)
+    assert not any("helix" in w for w in resolved.warnings)
+    assert plain.kind[0] == "flip" and resolved.kind[0] == "hopf"
+    assert resolved.depth_limit_mm[0] > 1.2 * plain.depth_limit_mm[0]
+
+
+def _time_domain_verdicts(periods, steps_per_period, discs):
+    limit = helix_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=60, steps=40, discs=100)["depth_limit_mm"][0]
+    straight = sdm_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=60, steps=40)["depth_limit_mm"][0]
+    # the check discriminates: straight flutes put the limit below the stable depth tested
+    assert straight < 0.85 * limit, (straight, limit)
+    result = simulate_cut(HELICAL, STIFF, RPM, [0.85 * limit, 1.2 * limit], periods=periods,
+                          steps_per_period=steps_per_period, axial_discs=discs)
+    return chatter_indicator(result)
+
+
+def test_time_domain_with_the_helix_agrees_with_helix_sdm():
+    growth = _time_domain_verdicts(periods=300, steps_per_period=40, discs=8)
+    # 15 % below the helix-sdm limit the transient dies out (measured ~1e-12); 20 % above it grows
+    assert growth[0] < 0.05, growth
+    assert growth[1] > 0.2, growth
+
+
+@pytest.mark.slow
+def test_time_domain_with_the_helix_agrees_with_helix_sdm_finely():
+    growth = _time_domain_verdicts(periods=800, steps_per_period=80, discs=24)
+    assert growth[0] < 0.02, growth
+    assert growth[1] > 0.5, growth
