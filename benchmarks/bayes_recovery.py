@@ -1,12 +1,21 @@
 """Synthetic walls learned from cuts: does the posterior contain the truth, does its band cover the true lobes?
 
-    .venv/bin/python benchmarks/bayes_recovery.py [--seeds 10] [--modes 1] [--cuts 16] [--walkers 16] [--steps 200]
+    .venv/bin/python benchmarks/bayes_recovery.py [--seeds 10] [--modes 1] [--cuts 24] [--walkers 16] [--steps 300]
 
 The walls and priors of tests/stability/test_bayes.py (truth within one prior sigma of the model, cuts
 labelled by the true zero-order limits, slotting with 4 flutes). For each seed: whether every true
 parameter lies in its 95 % posterior interval, the share of 100 speeds (4000-16000 rpm) where the
 posterior's 5-95 % band covers the true lobe, the band's median width over the prior's, the acceptance
 and the CPU time of the sampling.
+
+Measured (shared 2-core machine, load 8-12):
+
+- one mode, 24 cuts, 16 walkers x 300 steps (the default-run test's setting), seeds 0-9: truth inside
+  every time; coverage 1.00 for 9 seeds, 0.94 for one; band width 0.37-0.64 of the prior's; 1.3-2.3 s CPU.
+  With 16 cuts and 200 steps one seed in ten covered only 0.58 of the speeds.
+- two modes, 80 cuts, 32 walkers x 1500 steps, seeds 0-4: truth inside every time; coverage 1.00 for four
+  seeds and 0.87 for seed 4 (below the 90 % target); band width 0.17-0.20 of the prior's; 38-42 s CPU.
+  The slow test runs seed 5 with 3000 steps.
 """
 
 from __future__ import annotations
@@ -28,9 +37,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--modes", type=int, default=1)
-    parser.add_argument("--cuts", type=int, default=16)
+    parser.add_argument("--cuts", type=int, default=24)
     parser.add_argument("--walkers", type=int, default=16)
-    parser.add_argument("--steps", type=int, default=200)
+    parser.add_argument("--steps", type=int, default=300)
     args = parser.parse_args(argv)
     spec = importlib.util.spec_from_file_location(
         "tb", pathlib.Path(__file__).parents[1] / "tests" / "stability" / "test_bayes.py")

@@ -65,6 +65,12 @@ def lobes_figure(series, *, title: str = "", depth_top_mm: float | None = None, 
         if np.any(finite):
             top = max(top, float(depth[finite].max()))
             bottom = min(bottom, float(depth[finite].min()))
+    for curve in (overlays or {}).get("curves", []):  # a spindle limit crossing the lobes must show where
+        finite = np.isfinite(np.asarray(curve["depth_mm"], dtype=float))
+        if np.any(finite):
+            top = max(top, min(float(np.min(np.asarray(curve["depth_mm"])[finite])), 2.0 * top if top > 0 else np.inf))
+    for point in (overlays or {}).get("points", []):
+        top = max(top, float(np.max(point["depth_mm"])))
     if log_depth and np.isfinite(bottom) and bottom > 0:
         ax.set_yscale("log")
         ax.set_ylim(bottom / 1.5, depth_top_mm if depth_top_mm else 1.5 * top)

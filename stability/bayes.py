@@ -10,12 +10,15 @@ is a datum with the likelihood::
 
 (``w``, the boundary width, turns the sharp lobe into a probability: a cut 10 %
 below the limit is stable with 73 %, 30 % below with 95 % at w = 0.1); a
-chattering cut contributes 1 - P. The posterior is sampled with emcee's
+chattering cut contributes 1 - P, and its chatter frequency, where measured, a
+normal term about the zero-order chatter frequency at the limit (3 % scatter). The posterior is sampled with emcee's
 affine-invariant ensemble sampler, all walkers at once: the limit at the cut
 speeds comes from the zero-order solution evaluated for every walker in one
 numpy pass (:func:`zoa_limits`, checked against ``stability.zoa.zoa_envelope``
-in the tests). The zero-order solution sees no flip lobes: the posterior's
-median is checked against sdm at the cut speeds (``thinwall lobes learn``).
+in the tests). The zero-order solution sees no flip lobes and, at low radial
+immersion, misses the limit by a speed-dependent factor; ``thinwall lobes learn``
+therefore multiplies the fast limits by sdm / zoa at the prior's centre
+(:func:`sdm_correction`) and checks the posterior's median by sdm at the cut speeds.
 
 The parameters are sampled as logarithms, so they stay positive. Modes not
 learned keep the model's values. A mode given by (f, zeta, k) at the cutting
@@ -34,7 +37,7 @@ from stability.dynamics import WallDynamics, coupled_receptance
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["Prior", "prior_from_dynamics", "zoa_limits", "log_likelihood", "sample_posterior", "Posterior",
-           "stability_probability", "DEFAULT_SIGMAS", "BOUNDARY_WIDTH"]
+           "stability_probability", "sdm_correction", "DEFAULT_SIGMAS", "BOUNDARY_WIDTH", "FREQUENCY_SCATTER"]
 
 #: Log-normal prior widths (sigma of the logarithm): natural frequency, damping ratio, modal stiffness,
 #: contact stiffness, contact damping. A damping ratio is known within a factor ~2, a frequency within ~5 %. [-]
@@ -161,12 +164,13 @@ def _grid(fn, zeta):
     return np.where(grid > 0, grid, 1e-3)
 
 
-def zoa_limits(process, prior: Prior, log_theta, rpm, *, chunk_cells: float = 4e6) -> np.ndarray:
+def zoa_limits(process, prior: Prior, log_theta, rpm, *, chunk_cells: float = 4e6, return_frequency: bool = False):
     """Zero-order limiting depth at each speed for every parameter set: (W, S) [mm] (inf: no lobe).
 
     At speed n the lobe condition 2 pi f tau = 2 pi k + theta(f) (``stability.zoa``) is solved for every
     lobe k >= 0 by locating, on a dense chatter-frequency grid, where (f tau - theta / 2 pi) crosses an
     integer; the depth is interpolated there and the smallest over the crossings is the limit.
+    ``return_frequency``: also the chatter frequency of that crossing, (W, S) [Hz] (nan: no lobe).
     """
     fn, zeta, k, ks, cs = prior.unpack(log_theta)
     if ks.size and prior.ks_N_per_mm == 0 and not prior.learn_contact:
@@ -181,6 +185,7 @@ def zoa_limits(process, prior: Prior, log_theta, rpm, *, chunk_cells: float = 4e
     theta = np.where(theta <= 0, 2.0 * math.pi, theta)
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     out = np.full((freq.shape[0], rpm.size), np.inf)
+    out_f = np.full((freq.shape[0], rpm.size), np.nan)
     ok = np.isfinite(depth[:, :-1]) & np.isfinite(depth[:, 1:])
     per = max(1, int(chunk_cells // freq.size))
     for s0 in range(0, rpm.size, per):
@@ -196,15 +201,40 @@ def zoa_limits(process, prior: Prior, log_theta, rpm, *, chunk_cells: float = 4e
         block = np.full((freq.shape[0], tau.size), np.inf)
         np.minimum.at(block, (w, c), d)
         out[:, s0:s0 + per] = block
+        if return_frequency and w.size:
+            order = np.lexsort((d, c, w))  # per (walker, speed) the shallowest crossing first
+            key = w[order] * tau.size + c[order]
+            first = order[np.r_[True, key[1:] != key[:-1]]]
+            f = freq[w[first], j[first]] + t[first] * (freq[w[first], j[first] + 1] - freq[w[first], j[first]])
+            out_f[w[first], s0 + c[first]] = f
+    if return_frequency:
+        return out, out_f
     return out
 
 
-def log_likelihood(limits, cuts_depth, cuts_stable, width: float = BOUNDARY_WIDTH) -> np.ndarray:
-    """Sum over cuts of log P(observed verdict) for limits (W, C). [-]"""
+#: Relative scatter of a chatter frequency about the zero-order one at the limit (model and spectrum). [-]
+FREQUENCY_SCATTER = 0.03
+
+
+def log_likelihood(limits, cuts_depth, cuts_stable, width: float = BOUNDARY_WIDTH, *, frequency_Hz=None,
+                   measured_frequency_Hz=None) -> np.ndarray:
+    """Sum over cuts of log P(observed verdict) for limits (W, C), plus the chatter frequencies. [-]
+
+    Where a chattering cut's frequency is known (``measured_frequency_Hz`` finite), the predicted
+    chatter frequency at the limit (``frequency_Hz`` (W, C)) adds a normal term of relative
+    scatter :data:`FREQUENCY_SCATTER`; no lobe there makes the datum impossible.
+    """
     lim = np.where(np.isfinite(limits), limits, 1e12)
     x = (lim - cuts_depth[None, :]) / (width * lim)
     sign = np.where(cuts_stable, 1.0, -1.0)[None, :]
-    return np.sum(-np.logaddexp(0.0, -sign * x), axis=1)  # log sigmoid(sign x)
+    total = np.sum(-np.logaddexp(0.0, -sign * x), axis=1)  # log sigmoid(sign x)
+    if measured_frequency_Hz is not None and frequency_Hz is not None:
+        known = np.isfinite(measured_frequency_Hz)
+        if np.any(known):
+            fm = measured_frequency_Hz[known][None, :]
+            z = (np.asarray(frequency_Hz)[:, known] - fm) / (FREQUENCY_SCATTER * fm)
+            total = total + np.sum(np.where(np.isfinite(z), -0.5 * z * z, -1e6), axis=1)
+    return total
 
 
 @dataclass
@@ -233,10 +263,20 @@ class Posterior:
 
 def sample_posterior(process, prior: Prior, cuts_rpm, cuts_depth, cuts_stable, *, walkers: int | None = None,
                      steps: int = 1500, burn: int | None = None, width: float = BOUNDARY_WIDTH,
-                     seed: int = 0) -> Posterior:
-    """emcee over log(theta): prior x likelihood of the cuts, all walkers vectorised."""
+                     seed: int = 0, chatter_frequency_Hz=None, correction=None) -> Posterior:
+    """emcee over log(theta): prior x likelihood of the cuts, all walkers vectorised.
+
+    ``chatter_frequency_Hz`` (C,): the measured chatter frequency of each cut (nan: unknown).
+    ``correction`` (C,): factors on the zero-order limits at the cut speeds, e.g. sdm / zoa at the
+    prior's centre (:func:`sdm_correction`): the fast surrogate corrected to the reference there.
+    """
     import emcee
 
+    freq_meas = None
+    if chatter_frequency_Hz is not None:
+        freq_meas = np.asarray(chatter_frequency_Hz, dtype=float)
+        if not np.any(np.isfinite(freq_meas)):
+            freq_meas = None
     cuts_rpm = np.asarray(cuts_rpm, dtype=float)
     cuts_depth = np.asarray(cuts_depth, dtype=float)
     cuts_stable = np.asarray(cuts_stable, dtype=bool)
@@ -248,11 +288,14 @@ def sample_posterior(process, prior: Prior, cuts_rpm, cuts_depth, cuts_stable, *
     if not (steps > burn >= 0):
         raise InvalidParameterError(f"need steps > burn-in >= 0, got {steps}, {burn}")
 
+    factor = np.ones(cuts_rpm.shape) if correction is None else np.asarray(correction, dtype=float)
+
     def log_prob(log_theta):
         if cuts_rpm.size == 0:
             return prior.log_prior(log_theta)
-        return prior.log_prior(log_theta) + log_likelihood(zoa_limits(process, prior, log_theta, cuts_rpm),
-                                                           cuts_depth, cuts_stable, width)
+        limits, freq = zoa_limits(process, prior, log_theta, cuts_rpm, return_frequency=True)
+        return prior.log_prior(log_theta) + log_likelihood(limits * factor, cuts_depth, cuts_stable, width,
+                                                           frequency_Hz=freq, measured_frequency_Hz=freq_meas)
 
     rng = np.random.default_rng(seed)
     sampler = emcee.EnsembleSampler(walkers, ndim, log_prob, vectorize=True)
@@ -275,3 +318,25 @@ def stability_probability(limits, depth_mm, width: float = BOUNDARY_WIDTH) -> np
     lim = np.where(np.isfinite(limits), limits, 1e12)[:, :, None]
     x = (lim - np.asarray(depth_mm, dtype=float)[None, None, :]) / (width * lim)
     return np.mean(0.5 * (1.0 + np.tanh(0.5 * x)), axis=0)
+
+
+def sdm_correction(process, prior: Prior, rpm, *, steps: int = 30, n_depths: int = 60, centre=None) -> np.ndarray:
+    """sdm limit over the zero-order one at the prior's centre, per speed (1 where either has no limit). [-]
+
+    ``centre``: log(theta) to take the ratio at instead (e.g. a first posterior's median).
+
+    The zero-order solution drops the time variation of the cutting force: at low radial immersion it
+    is off by a factor that changes along the speed (0.7-2.7 on the thesis wall at 10 % immersion).
+    Multiplying the fast limits by this factor makes them agree with sdm at the prior's centre; away
+    from it the factor is carried over unchanged (an approximation, checked by sdm on the posterior).
+    A speed stable up to the top of the sdm grid gets the top over the zero-order limit (a lower bound).
+    """
+    from stability.lobes import stability_lobes
+
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    centre = np.log(prior.median) if centre is None else np.asarray(centre, dtype=float)
+    fast = zoa_limits(process, prior, centre[None], rpm)[0]
+    ref = stability_lobes(process, prior.dynamics(centre), rpm, method="sdm", n_depths=n_depths, steps=steps)
+    sdm_limit = np.where(np.isinf(ref.depth_limit_mm), ref.depth_max_mm, ref.depth_limit_mm)
+    ratio = sdm_limit / fast
+    return np.where(np.isfinite(ratio) & (ratio > 0), ratio, 1.0)

@@ -107,9 +107,8 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     warnings = []
     helix = axial_discs is not None and process.helix_deg != 0 and method == "sdm"
     if process.helix_deg != 0 and not helix:
-        warnings.append(f"helix {process.helix_deg:g} deg taken as 0 (straight flutes)"
-                        + (": the zero-order solution cannot see it" if method == "zoa" else
-                           "; --axial-discs N resolves it (stability.sdm_helix)"))
+        # the wording of the default runs is kept (README transcripts); sdm resolves the helix with axial_discs
+        warnings.append(f"helix {process.helix_deg:g} deg taken as 0 (straight flutes), as both methods assume")
     h0 = process.ktc_N_per_mm2 * process.directional_factor
     if h0 <= 0:
         warnings.append(f"the mean specific force is {h0:.3g} N/mm^2 (<= 0) for this immersion: the zero-order "
@@ -136,10 +135,11 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     else:
         from stability.sweep import DEFAULT_SPEEDS_PER_CHUNK, sweep_envelope
 
-        limit, kind = sweep_envelope(process, dynamics, rpm, depth_max_mm, client=client, n_depths=n_depths,
-                                     steps=steps, bisections=bisections,
-                                     speeds_per_chunk=speeds_per_chunk or DEFAULT_SPEEDS_PER_CHUNK)
-        env = {"depth_limit_mm": limit, "kind": kind}
+        limit, kind, mu = sweep_envelope(process, dynamics, rpm, depth_max_mm, client=client, n_depths=n_depths,
+                                         steps=steps, bisections=bisections,
+                                         speeds_per_chunk=speeds_per_chunk or DEFAULT_SPEEDS_PER_CHUNK,
+                                         return_multiplier=True)
+        env = {"depth_limit_mm": limit, "kind": kind, "multiplier": mu}
     open_top = int(np.sum(~np.isfinite(env["depth_limit_mm"])))
     if open_top:
         warnings.append(f"{open_top} speed(s) stable up to the top of the depth grid ({depth_max_mm:.4g} mm): "

@@ -71,7 +71,7 @@ def _radius_chunk(rpm, *, process, dynamics, depth_mm, steps):
 
 def _envelope_chunk(rpm, *, process, dynamics, depth_max_mm, n_depths, steps, bisections):
     out = sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps, bisections=bisections)
-    return out["depth_limit_mm"], out["kind"]
+    return out["depth_limit_mm"], out["kind"], out["multiplier"]
 
 
 def sweep_spectral_radius(process, dynamics, rpm, depth_mm, *, client=None, steps: int = DEFAULT_STEPS,
@@ -84,23 +84,27 @@ def sweep_spectral_radius(process, dynamics, rpm, depth_mm, *, client=None, step
 
 def sweep_envelope(process, dynamics, rpm, depth_max_mm: float, *, client=None, n_depths: int = 200,
                    steps: int = DEFAULT_STEPS, bisections: int = 12,
-                   speeds_per_chunk: int = DEFAULT_SPEEDS_PER_CHUNK) -> tuple[np.ndarray, np.ndarray]:
-    """Limiting depth [mm] and kind at each speed (as :func:`stability.sdm.sdm_envelope`), chunked over speeds."""
+                   speeds_per_chunk: int = DEFAULT_SPEEDS_PER_CHUNK, return_multiplier: bool = False) -> tuple:
+    """Limiting depth [mm] and kind at each speed (as :func:`stability.sdm.sdm_envelope`), chunked over speeds.
+
+    ``return_multiplier``: also the critical Floquet multiplier at each limit (complex, nan where none).
+    """
     parts = _run(_envelope_chunk, _chunks(rpm, speeds_per_chunk), client, process=process, dynamics=dynamics,
                  depth_max_mm=depth_max_mm, n_depths=n_depths, steps=steps, bisections=bisections)
-    return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+    out = (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+    return out + (np.concatenate([p[2] for p in parts]),) if return_multiplier else out
 
 
-def _positions_chunk(dynamics, *, process, rpm, method, depth_max_mm, n_depths, steps, bisections):
+def _positions_chunk(dynamics, *, process, rpm, method, depth_max_mm, n_depths, steps, bisections, axial_discs=None):
     from stability.lobes import stability_lobes
 
     return [stability_lobes(process, d, rpm, method=method, depth_max_mm=depth_max_mm, n_depths=n_depths,
-                            steps=steps, bisections=bisections) for d in dynamics]
+                            steps=steps, bisections=bisections, axial_discs=axial_discs) for d in dynamics]
 
 
 def sweep_positions(process, dynamics, rpm, *, client=None, method: str = "sdm", depth_max_mm: float | None = None,
                     n_depths: int = 200, steps: int = DEFAULT_STEPS, bisections: int = 12,
-                    positions_per_chunk: int = 1) -> list:
+                    positions_per_chunk: int = 1, axial_discs: int | None = None) -> list:
     """Lobes at many points of the wall (one ``WallDynamics`` each), all speeds of a point in one task.
 
     A task is :func:`stability.lobes.stability_lobes` over every speed of ``positions_per_chunk``
@@ -120,6 +124,8 @@ def sweep_positions(process, dynamics, rpm, *, client=None, method: str = "sdm",
         As :func:`stability.lobes.stability_lobes` (``depth_max_mm`` None: per position). [-]
     positions_per_chunk : int
         Positions per task. [-]
+    axial_discs : int or None
+        Resolve the helix with this many axial discs (``stability.sdm_helix``). [-]
 
     Returns
     -------
@@ -133,5 +139,6 @@ def sweep_positions(process, dynamics, rpm, *, client=None, method: str = "sdm",
         raise InvalidParameterError("sweep_positions: no positions given")
     chunks = [dynamics[i:i + positions_per_chunk] for i in range(0, len(dynamics), positions_per_chunk)]
     parts = _run(_positions_chunk, chunks, client, process=process, rpm=np.asarray(rpm, dtype=float),
-                 method=method, depth_max_mm=depth_max_mm, n_depths=n_depths, steps=steps, bisections=bisections)
+                 method=method, depth_max_mm=depth_max_mm, n_depths=n_depths, steps=steps, bisections=bisections,
+                 axial_discs=axial_discs)
     return [lobes for part in parts for lobes in part]

@@ -64,13 +64,15 @@ def _check_recovery(prior, truth, post, speeds=np.linspace(4000, 16000, 100), co
     assert covered >= coverage, covered
     prior_band = np.quantile(bayes.zoa_limits(SLOT, prior, prior.draw(150, rng), speeds), [0.05, 0.95], axis=0)
     # the cuts taught it something: the band is narrower than the prior's (else coverage would be free)
-    assert np.median((band[1] - band[0]) / (prior_band[1] - prior_band[0])) < 0.6
+    assert np.median((band[1] - band[0]) / (prior_band[1] - prior_band[0])) < 0.7
     return covered
 
 
 def test_a_synthetic_walls_posterior_contains_the_truth_and_its_band_covers_the_true_lobes():
-    prior, truth, rpm, depth, stable = _synthetic(1, 16, seed=3)
-    post = bayes.sample_posterior(SLOT, prior, rpm, depth, stable, walkers=16, steps=200, seed=0)
+    # benchmarks/bayes_recovery.py (the same wall): over seeds 0-9 the truth lay in the 95 % interval every time,
+    # coverage 0.94-1.00, band width 0.37-0.64 of the prior's
+    prior, truth, rpm, depth, stable = _synthetic(1, 24, seed=3)
+    post = bayes.sample_posterior(SLOT, prior, rpm, depth, stable, walkers=16, steps=300, seed=0)
     _check_recovery(prior, truth, post)
 
 
@@ -86,3 +88,17 @@ def test_seeded_runs_repeat():
     a = bayes.sample_posterior(SLOT, prior, rpm, depth, stable, walkers=12, steps=30, seed=4)
     b = bayes.sample_posterior(SLOT, prior, rpm, depth, stable, walkers=12, steps=30, seed=4)
     np.testing.assert_array_equal(a.samples, b.samples)
+
+
+def test_chatter_frequencies_come_with_the_limits_and_pull_the_natural_frequency():
+    dyn = WallDynamics.from_modes([900.0], [0.03], [4000.0])
+    prior = bayes.prior_from_dynamics(dyn)
+    rpm = np.linspace(4000, 16000, 40)
+    lim, freq = bayes.zoa_limits(SLOT, prior, np.log(prior.median)[None], rpm, return_frequency=True)
+    ref = zoa_envelope(SLOT, dyn, rpm)
+    np.testing.assert_allclose(freq[0], ref["chatter_frequency_Hz"], rtol=5e-3)
+    # one chattering cut whose spectrum showed 860 Hz: the posterior frequency moves from 900 towards it
+    post = bayes.sample_posterior(SLOT, prior, [9000.0], [3 * float(lim[0].min())], [False], walkers=12,
+                                  steps=150, seed=1, chatter_frequency_Hz=[860.0])
+    fn = np.exp(np.median(post.samples[:, 0]))
+    assert fn < 885.0, fn

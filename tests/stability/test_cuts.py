@@ -52,3 +52,25 @@ def test_a_part_file_names_the_key_of_a_bad_cuts_file(tmp_path):
 def test_the_thesis_part_carries_its_stable_cut():
     cuts = read_cuts(resolve_part("thesis").measurements.cuts)
     assert (cuts.rpm[0], cuts.axial_depth_mm[0], cuts.radial_depth_mm[0], bool(cuts.stable[0])) == (7000, 10, 2, True)
+
+
+@pytest.mark.parametrize("section, line, message", [
+    ("process", "spindle_power_kW = -3.0", "process.spindle_power_kW: must be > 0"),
+    ("process", 'spindle_torque_Nm = "a lot"', "process.spindle_torque_Nm"),
+    ("measurements", 'tool_frf = "no_such_tool.uff"', "measurements.tool_frf: .*no_such_tool.uff: no such file"),
+])
+def test_spindle_and_tool_keys_are_checked(tmp_path, section, line, message):
+    shutil.copytree(shipped_part_file("thesis").parent, tmp_path / "t")
+    toml = tmp_path / "t" / "part.toml"
+    toml.write_text(toml.read_text().replace(f"[{section}]\n", f"[{section}]\n{line}\n"))
+    with pytest.raises(InputFileError, match=message):
+        resolve_part(toml)
+
+
+def test_spindle_keys_reach_the_part(tmp_path):
+    shutil.copytree(shipped_part_file("thesis").parent, tmp_path / "t")
+    toml = tmp_path / "t" / "part.toml"
+    toml.write_text(toml.read_text().replace("[process]\n", "[process]\nspindle_power_kW = 15.0\n"
+                                                            "spindle_torque_Nm = 30.0\n"))
+    part = resolve_part(toml)
+    assert (part.process.spindle_power_kW, part.process.spindle_torque_Nm) == (15.0, 30.0)

@@ -55,7 +55,7 @@ def test_the_limit_converges_in_the_discs():
 def test_lobes_use_the_discs_when_asked_and_name_the_helix_when_not():
     plain = stability_lobes(HELICAL, STIFF, [RPM], depth_max_mm=60.0, n_depths=30, steps=30)
     resolved = stability_lobes(HELICAL, STIFF, [RPM], depth_max_mm=60.0, n_depths=30, steps=30, axial_discs=20)
-    assert any("--axial-discs" in w for w in plain.warnings)
+    assert any("helix 30 deg taken as 0" in w for w in plain.warnings)
     assert not any("helix" in w for w in resolved.warnings)
     assert plain.kind[0] == "flip" and resolved.kind[0] == "hopf"
     assert resolved.depth_limit_mm[0] > 1.2 * plain.depth_limit_mm[0]

@@ -26,14 +26,20 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "lobes", help="chatter stability lobes (zero-order or discretization) of one point of the wall",
         description="Limiting axial depth against spindle speed for peripheral milling of the wall: the wall is "
-        "flexible normal to itself (tool frame Y), the tool rigid, flutes straight (helix taken as 0). "
+        "flexible normal to itself (tool frame Y); the tool rigid unless --tool-mode/--tool-frf gives its tip FRF "
+        "(then the relative tool-wall FRF); flutes straight (helix taken as 0) unless --axial-discs N resolves the "
+        "helix (sdm). "
         "--method zoa: zero-order (Altintas-Budak) analytical solution, Hopf lobes only; --method sdm: "
         "discretization of the delay equation and its Floquet multipliers, which also finds the flip "
         "(period-doubling) lobes of low radial immersion. The wall's modes come from --mode (repeatable) "
         "or from the FE model of the thesis wall at --x/--y. A support (--support-stiffness, "
         "--support-damping) is coupled at the support point and the lobes are given with and without it. "
         "--part P takes the process, the FRF and the support from a part file; `thinwall lobes map --part P "
-        "--x=START:STOP:STEP` maps the limiting depth over (position along the wall, speed).",
+        "--x=START:STOP:STEP` maps the limiting depth over (position along the wall, speed); `thinwall lobes learn "
+        "--part P --x X --y Y` updates the lobes from the cuts made ([measurements] cuts) to a posterior with a "
+        "credible band. --spindle-power/--spindle-torque draw the spindle's limit, --operating-point is judged "
+        "(with the chatter frequency at the limit) and --recommend gives the deepest stable cut within the spindle "
+        "and the tolerance.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("action", nargs="?", choices=("map", "learn"),
                         help="map: the limiting depth over (position --x=START:STOP:STEP, speed) on a part, the "
@@ -127,6 +133,12 @@ def register(subparsers) -> None:
     learn.add_argument("--prior-damping-sigma", type=positive_float("--prior-damping-sigma"), default=0.7,
                        help="log-normal sigma of the damping ratios' prior (0.7: a factor 2 either side at 1 sigma)")
     learn.add_argument("--seed", type=int, default=0, help="random seed of the sampler")
+    learn.add_argument("--refine", type=int, default=1, choices=range(0, 4), metavar="0..3",
+                       help="times the sdm correction is taken again at the posterior's median and the posterior "
+                       "sampled again")
+    learn.add_argument("--no-sdm-correction", action="store_true",
+                       help="use the plain zero-order limits in the likelihood (default: corrected to sdm at the "
+                       "prior's centre, speed by speed; the zero-order solution is poor at low immersion)")
     par = parser.add_argument_group("sweeps on Dask (pip install thinwall[sweep])")
     par.add_argument("--workers", type=positive_int("--workers"),
                      help="run the sdm chunks on a local Dask cluster of this many worker processes")
@@ -488,6 +500,15 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
 
 # ----------------------------------------------------------------------------- tool, spindle, advice
 
+def _tool_only(args, part):
+    """The tool's dynamics alone (lobes map: the same tool at every position)."""
+    from stability.tool import tool_dynamics_from_file
+
+    if args.tool_mode:
+        return _dynamics_from_modes(args.tool_mode, option="--tool-mode")[0]
+    return tool_dynamics_from_file(args.tool_frf or part.measurements.tool_frf)[0]
+
+
 def _apply_tool(args, got) -> dict:
     """Adds the tool's modes (--tool-mode, --tool-frf, the part's measurements.tool_frf) to the dynamics."""
     from stability.tool import relative_dynamics, tool_dynamics_from_file
@@ -732,7 +753,9 @@ def run_map(args) -> int:
     _check_part_options(args)
     _check_dask_options(args)
     for option, value in (("--sle-depth", args.sle_depth), ("--tolerance-mm", args.tolerance_mm),
-                          ("--speeds-per-chunk", args.speeds_per_chunk)):
+                          ("--speeds-per-chunk", args.speeds_per_chunk), ("--recommend", args.recommend or None),
+                          ("--operating-point", args.operating_point), ("--spindle-power", args.spindle_power),
+                          ("--spindle-torque", args.spindle_torque)):
         if value is not None:
             raise InvalidParameterError(f"{option}: not with lobes map")
     if args.x is None:
@@ -757,14 +780,24 @@ def run_map(args) -> int:
         dynamics.append(dyn)
         warnings += [f"x = {x:g} mm: {w}" for w in warned]
     described = wall.describe()
+    if args.tool_mode or args.tool_frf or part.measurements.tool_frf:
+        from stability.tool import relative_dynamics
+
+        if args.tool_mode and args.tool_frf:
+            raise InvalidParameterError("give the tool as --tool-mode (repeatable) or as --tool-frf FILE, not both")
+        tool = _tool_only(args, part)
+        dynamics = [relative_dynamics(d, tool) for d in dynamics]
+        described["tool"] = {"relative_frf": "wall + tool receptances at every position",
+                             "from": args.tool_mode or str(args.tool_frf or part.measurements.tool_frf)}
     with dask_client(args) as client:
         lobes = sweep_positions(process, dynamics, rpm, client=client, method=args.method,
-                                depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps)
+                                depth_max_mm=args.depth_max, n_depths=args.depths, steps=args.steps,
+                                axial_discs=args.axial_discs)
     depth = np.array([lb.depth_limit_mm for lb in lobes])
     kind = np.array([lb.kind for lb in lobes])
     for x, lb in zip(xs, lobes):
         warnings += [f"x = {x:g} mm: {w}" for w in lb.warnings if not w.startswith("helix")]
-    if process.helix_deg != 0:
+    if process.helix_deg != 0 and not (args.axial_discs and args.method == "sdm"):
         warnings.insert(0, f"helix {process.helix_deg:g} deg taken as 0 (straight flutes), as both methods assume")
     deep = np.isfinite(depth) & (depth > part.wall_spec.height_mm)
     if np.any(deep):
@@ -781,7 +814,8 @@ def run_map(args) -> int:
               "scenario": str(part.process.scenario), "process": process.as_dict(), "support": support}
     if args.method == "sdm":
         inputs["sdm"] = {"depth_max_mm": [lb.depth_max_mm for lb in lobes] if args.depth_max is None
-                         else args.depth_max, "depths": args.depths, "steps": args.steps}
+                         else args.depth_max, "depths": args.depths, "steps": args.steps,
+                         "axial_discs": args.axial_discs}
     if args.workers or args.scheduler:
         inputs["dask"] = {"workers": args.workers, "scheduler": args.scheduler, "positions_per_task": 1}
     finite = np.isfinite(depth)

@@ -38,6 +38,9 @@ damping_ratio = 0.02             # modal damping of the FE FRFs (default 0.02)
 # modes = [ { x_mm = -90.0, y_mm = -6.0, fn_Hz = 900.0, damping_ratio = 0.02, stiffness_N_per_mm = 2000.0 } ]
 # sle = "sle.csv"                # x_mm,support_force_N,sle_mm  (optional y_mm; repeats as extra rows)
 # position_error = "robot_error.csv"   # x_mm,error_mm along the pass, or "case0" / "case1" / "case2"
+# tool_frf = "tool.uff"          # tap test of the tool tip (UFF58 or FRF CSV): lobes use the relative tool-wall FRF
+# cuts = "cuts.csv"              # cuts made: rpm,axial_depth_mm,radial_depth_mm,result (stable|chatter)
+#                                #   [,chatter_frequency_Hz,x_mm,y_mm,note]  - `thinwall lobes learn`
 
 [process]
 scenario = "scenario_peripheral" # tool and cut: scenario_peripheral | scenario_face | a TOML file
@@ -47,6 +50,8 @@ scenario = "scenario_peripheral" # tool and cut: scenario_peripheral | scenario_
 # Krc_N_per_mm2 = 632.0          #   Kte_N_per_mm, Kre_N_per_mm, Kae_N_per_mm)
 probe_y_mm = -6.0                # the line the form error is measured on
 # tolerance_mm = 0.02            # form tolerance of the finished wall (report: stable speed windows within it)
+# spindle_power_kW = 15.0        # spindle power and torque: a depth limit on the lobe chart, and
+# spindle_torque_Nm = 30.0       #   the bound of `thinwall lobes --recommend`
 
 [support]
 force_limit_N = 350.0            # the support's force limit (ball caster: 350 N)
