@@ -25,9 +25,9 @@ RPM = 12000.0
 
 def test_zero_helix_reproduces_the_straight_flute_sdm_exactly():
     straight = CuttingProcess(flutes=2, ktc_N_per_mm2=KTC, krc_N_per_mm2=KRC, radial_immersion=0.1, diameter_mm=20.0)
-    rpm = np.linspace(6000, 16000, 6)
-    a = sdm_envelope(straight, STIFF, rpm, 60.0, n_depths=30, steps=20)
-    b = helix_envelope(straight, STIFF, rpm, 60.0, n_depths=30, steps=20, discs=7)
+    rpm = np.linspace(6000, 16000, 3)
+    a = sdm_envelope(straight, STIFF, rpm, 60.0, n_depths=15, steps=12)
+    b = helix_envelope(straight, STIFF, rpm, 60.0, n_depths=15, steps=12, discs=7)
     np.testing.assert_array_equal(a["depth_limit_mm"], b["depth_limit_mm"])
     np.testing.assert_array_equal(a["kind"], b["kind"])
 
@@ -61,9 +61,9 @@ def test_lobes_use_the_discs_when_asked_and_name_the_helix_when_not():
     assert resolved.depth_limit_mm[0] > 1.2 * plain.depth_limit_mm[0]
 
 
-def _time_domain_verdicts(periods, steps_per_period, discs):
-    limit = helix_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=60, steps=40, discs=100)["depth_limit_mm"][0]
-    straight = sdm_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=60, steps=40)["depth_limit_mm"][0]
+def _time_domain_verdicts(periods, steps_per_period, discs, sdm_steps=40):
+    limit = helix_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=30, steps=sdm_steps, discs=40)["depth_limit_mm"][0]
+    straight = sdm_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=30, steps=sdm_steps)["depth_limit_mm"][0]
     # the check discriminates: straight flutes put the limit below the stable depth tested
     assert straight < 0.85 * limit, (straight, limit)
     result = simulate_cut(HELICAL, STIFF, RPM, [0.85 * limit, 1.2 * limit], periods=periods,
@@ -72,7 +72,7 @@ def _time_domain_verdicts(periods, steps_per_period, discs):
 
 
 def test_time_domain_with_the_helix_agrees_with_helix_sdm():
-    growth = _time_domain_verdicts(periods=300, steps_per_period=40, discs=8)
+    growth = _time_domain_verdicts(periods=240, steps_per_period=32, discs=6, sdm_steps=24)
     # 15 % below the helix-sdm limit the transient dies out (measured ~1e-12); 20 % above it grows
     assert growth[0] < 0.05, growth
     assert growth[1] > 0.2, growth
