@@ -42,6 +42,8 @@ __all__ = [
     "default_disc_count",
     "disc_count",
     "DEFAULT_DISC_HEIGHT_MM",
+    "disc_weights",
+    "element_forces",
     "MIN_DISCS",
     "cutting_forces",
     "simulate_forces",
@@ -684,20 +686,44 @@ def _forces_direct(phi_rad, *, tool, coefficients, feed_mm_per_tooth, axial_dept
     if tool.runout_mm > 0:
         engaged &= chip * disc.mid_sin_k + rho > 0.0
     on = np.where(engaged, covered, 0.0)
+    d_ft, lateral, d_fz, torque = element_forces(chip, rho, disc, c, tool.helix_deg)
+    d_fx = -d_ft * cos_p - lateral * sin_p          # lateral: dFr sin(kappa) + dFa cos(kappa)
+    d_fy = d_ft * sin_p - lateral * cos_p
+    return tuple((on * d).sum(axis=(1, 2)).reshape(shape) for d in (d_fx, d_fy, d_fz, torque))
+
+
+def disc_weights(tool: Tool, n_discs: int, disc_height_mm: float) -> _DiscWeights:
+    """The per-disc integrals of the edge over ``n_discs`` discs of ``disc_height_mm`` from the tip.
+
+    See :class:`_DiscWeights`; what :func:`cutting_forces` uses, for models that evaluate
+    the element forces themselves (the time-domain simulation's regenerative chip).
+    """
+    return _DiscWeights.of(tool, int(n_discs), float(disc_height_mm))
+
+
+def element_forces(chip_mm, rho_mm, disc: _DiscWeights, coefficients: CuttingCoefficients, helix_deg: float):
+    """Element forces of engaged flute-discs for an in-plane chip ``chip_mm`` (broadcast over discs last).
+
+    ``chip_mm`` is the chip in the tool's plane before the edge inclination (c_j sin(phi_j)
+    for the nominal cut; plus the regenerative term in a dynamic model), ``rho_mm`` the
+    runout offset R_j - R_ahead; the chip normal to the edge is h = chip sin(kappa) + rho
+    (:func:`cutting_forces`, Notes). Returns ``(dFt, lateral, dFz, torque)`` per element:
+    the tangential force, the in-plane radial force dFr sin(kappa) + dFa cos(kappa) (both
+    before projection on X, Y with phi_j), the axial force and the torque. [N], [N*mm]
+    """
+    c = coefficients
 
     def element(k_cut, k_edge, f_db, sin_f_db):
         """int (K_cut h + K_edge) f(kappa) db over the disc, from int f db and int sin(k) f db."""
-        return on * (k_cut * chip * sin_f_db + (k_cut * rho + k_edge) * f_db)
+        return k_cut * chip_mm * sin_f_db + (k_cut * rho_mm + k_edge) * f_db
 
-    kac = helix_sign(tool.helix_deg) * c.kac
+    kac = helix_sign(helix_deg) * c.kac
     d_ft = element(c.ktc, c.kte, disc.length, disc.height)
     lateral = element(c.krc, c.kre, disc.height, disc.sin_sin) + element(kac, c.kae, disc.cos, disc.sin_cos)
-    d_fx = -d_ft * cos_p - lateral * sin_p          # lateral: dFr sin(kappa) + dFa cos(kappa)
-    d_fy = d_ft * sin_p - lateral * cos_p
     d_fz = element(c.krc, c.kre, disc.cos, disc.sin_cos) - element(kac, c.kae, disc.height, disc.sin_sin)
-    torque = on * (c.ktc * chip * disc.height * disc.radius_height
-                   + (c.ktc * rho + c.kte) * disc.length * disc.radius_length)
-    return tuple(d.sum(axis=(1, 2)).reshape(shape) for d in (d_fx, d_fy, d_fz, torque))
+    torque = (c.ktc * chip_mm * disc.height * disc.radius_height
+              + (c.ktc * rho_mm + c.kte) * disc.length * disc.radius_length)
+    return d_ft, lateral, d_fz, torque
 
 
 def simulate_forces(tool: Tool, cut: Cut, coefficients: CuttingCoefficients, *,

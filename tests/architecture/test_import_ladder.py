@@ -1,7 +1,7 @@
 """The import ladder: every import of one thinwall package runs down, never up or sideways.
 
 ground (``thinwall_base``) -> ``calibration_data`` -> ``forcecoef``, ``stiffness``
--> ``sle_models``, ``stability`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
+-> ``sle_models``, ``stability``, ``simulation`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
 The walk reads every ``import``/``from`` statement (module level and inside
 functions) and every ``importlib.import_module("...")`` with a literal name,
 so a lazy import cannot hide an arrow that runs the wrong way.
@@ -24,6 +24,7 @@ RUNG = {
     "stiffness": 2,
     "sle_models": 3,
     "stability": 3,
+    "simulation": 3,
     "controllers": 4,
     "reports": 5,
     "thinwall": 6,

@@ -1,0 +1,257 @@
+"""One stretch of the pass, step by step: the regenerative chip, the forces and the exact modal update.
+
+Two implementations of one algorithm (the tests hold them to 1e-9 of each other):
+
+* :func:`run_segment_numpy`: a Python loop over time steps, each step vectorised
+  over flutes x discs with NumPy (the delay recursion cannot be vectorised in time);
+* :func:`run_segment_numba`: the same loop compiled with numba (``benchmarks/simulation_pass.py``
+  measures both; the compiled kernel is the default because it pays by about two orders of magnitude).
+
+Per step i (length dt, rotation omega dt = 2 pi / bins):
+
+1. wall displacement w_d and velocity at every disc from the modal state; the chip is
+   sampled at mid-step, w_d + v_d dt / 2, at the mid-step angle
+   phi_jd = omega (i + 1/2) dt + theta_j - lag_d;
+2. regenerative chip (Schmitz & Smith's surface memory): u = c_j sin(phi) + w cos(phi) - s[bin],
+   with s[bin] what the last flute left at that angle bin (in the moving tool frame); the edge
+   chip h = u sin(kappa) + rho_j; an element inside the arc with h <= 0 has left the cut: it cuts
+   nothing, and the material it did not take waits for the next flute (s[bin] -= c_j sin(phi));
+3. element forces from the affine tables (``simulation.cutter``), summed over flutes per disc,
+   and the modal force sum_d phi_d F_d (F_d the normal force on the tool = on the wall along w);
+4. the support head: F = k_s (w_s + p) + c_s w_s'; in contact (F >= 0, or always if bilateral) the
+   state moves with the coupled system's exact transition, out of contact with the free wall's;
+5. the exact zero-order-hold update x <- Phi x + Gamma Q;
+6. a disc whose flute passes the generation angle during the step records the surface left,
+   w at that instant (cubic Hermite in w and w' between the step's ends) minus the flute's runout radius.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["run_segment_numpy", "run_segment_numba", "ENGINES", "numba_available"]
+
+TWO_PI = 2.0 * math.pi
+ENGINES = ("numba", "numpy")
+
+
+def _hermite(w0, v0, w1, v1, tau, h):
+    t2, t3 = tau * tau, tau * tau * tau
+    return ((2 * t3 - 3 * t2 + 1) * w0 + (t3 - 2 * t2 + tau) * h * v0 + (-2 * t3 + 3 * t2) * w1
+            + (t3 - t2) * h * v1)
+
+
+def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes, shape_s, k_s, c_s,
+                      push, unilateral, supported, lag_rad, lag_bins, flute_rad, flute_bins, feed, rho, roff,
+                      mid_sin_k, at, al, bt, bl, start, exit_, gen_angle, dref, limit_mm, x, surf, gen_count,
+                      out_fy, out_fx, out_fs, out_wref, out_ws, out_contact, out_lost, out_engaged,
+                      gen_w, gen_t, gen_flute):
+    """Advance ``n_steps`` from global step ``i_start``; returns the step that diverged or -1 (module doc)."""
+    n = shapes.shape[1]
+    n_discs = shapes.shape[0]
+    base = (flute_bins[:, None] - lag_bins[None, :]) % nb          # (J, D) angle bin at i = 0
+    delta = flute_rad[:, None] - lag_rad[None, :]                   # (J, D)
+    disc_index = np.broadcast_to(np.arange(n_discs)[None, :], base.shape)
+    dphi = omega * dt
+    for i in range(i_start, i_start + n_steps):
+        q, qd = x[:n], x[n:]
+        w = shapes @ q
+        v = shapes @ qd
+        wm = w + 0.5 * dt * v
+        phi = np.mod(omega * (i + 0.5) * dt + delta, TWO_PI)
+        inside = (phi > start) & (phi <= exit_)
+        s, c = np.sin(phi), np.cos(phi)
+        b = (base + i) % nb
+        met = surf[disc_index, b]
+        normal = wm[None, :] * c
+        u = feed[:, None] * s + normal - met
+        cutting = inside & (u * mid_sin_k[None, :] + rho[:, None] > 0.0)
+        ft = at[None, :] * u + bt
+        lat = al[None, :] * u + bl
+        fy = np.where(cutting, ft * s - lat * c, 0.0)
+        fx = np.where(cutting, -ft * c - lat * s, 0.0)
+        surf[disc_index, b] = np.where(cutting, normal, np.where(inside, met - feed[:, None] * s, met))
+        force_d = fy.sum(axis=0)
+        modal = shapes.T @ force_d
+        ws, vs = float(shape_s @ q), float(shape_s @ qd)
+        contact = False
+        fs = 0.0
+        if supported:
+            f_lin = k_s * (ws + push) + c_s * vs
+            contact = (not unilateral) or f_lin >= 0.0
+            fs = f_lin if contact else 0.0
+        if contact:
+            x[:] = phi_c @ x + gam_c @ (modal - shape_s * (k_s * push))
+        else:
+            x[:] = phi_f @ x + gam_f @ modal
+        out_fy[i], out_fx[i], out_fs[i] = fy.sum(), fx.sum(), fs
+        out_wref[i], out_ws[i], out_contact[i] = w[dref], ws, contact
+        out_lost[i], out_engaged[i] = np.count_nonzero(inside & ~cutting), np.count_nonzero(inside)
+        if not (abs(w[dref]) <= limit_mm):
+            return i
+        # surface generation during this step
+        ahead = np.mod(gen_angle - (omega * i * dt + delta), TWO_PI)
+        jj, dd = np.nonzero(ahead < dphi)
+        if jj.size:
+            w1 = shapes[dd] @ x[:n]
+            v1 = shapes[dd] @ x[n:]
+            tau = ahead[jj, dd] / dphi
+            value = _hermite(w[dd], v[dd], w1, v1, tau, dt) - roff[jj]
+            for k in range(jj.size):  # a handful per step: a disc generates once per tooth
+                d = dd[k]
+                m = gen_count[d]
+                if m < gen_w.shape[1]:
+                    gen_w[d, m], gen_t[d, m], gen_flute[d, m] = value[k], (i + tau[k]) * dt, jj[k]
+                    gen_count[d] = m + 1
+    return -1
+
+
+_NUMBA_KERNEL = None
+
+
+def numba_available() -> bool:
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _compile():
+    import numba
+
+    @numba.njit(cache=True, fastmath=False)
+    def kernel(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes, shape_s, k_s, c_s, push,
+               unilateral, supported, lag_rad, lag_bins, flute_rad, flute_bins, feed, rho, roff, mid_sin_k, at,
+               al, bt, bl, start, exit_, gen_angle, dref, limit_mm, x, surf, gen_count, out_fy, out_fx,
+               out_fs, out_wref, out_ws, out_contact, out_lost, out_engaged, gen_w, gen_t, gen_flute):
+        n = shapes.shape[1]
+        n_discs = shapes.shape[0]
+        n_flutes = flute_rad.shape[0]
+        m2 = 2 * n
+        w = np.empty(n_discs)
+        v = np.empty(n_discs)
+        force_d = np.empty(n_discs)
+        modal = np.empty(n)
+        xn = np.empty(m2)
+        dphi = omega * dt
+        for i in range(i_start, i_start + n_steps):
+            for d in range(n_discs):
+                a = 0.0
+                bb = 0.0
+                for r in range(n):
+                    a += shapes[d, r] * x[r]
+                    bb += shapes[d, r] * x[n + r]
+                w[d] = a
+                v[d] = bb
+                force_d[d] = 0.0
+            theta = omega * (i + 0.5) * dt
+            fy_sum = 0.0
+            fx_sum = 0.0
+            lost = 0
+            engaged = 0
+            for j in range(n_flutes):
+                for d in range(n_discs):
+                    phi = (theta + flute_rad[j] - lag_rad[d]) % TWO_PI
+                    if phi > start and phi <= exit_:
+                        engaged += 1
+                        s = math.sin(phi)
+                        c = math.cos(phi)
+                        b = (flute_bins[j] - lag_bins[d] + i) % nb
+                        if b < 0:
+                            b += nb
+                        met = surf[d, b]
+                        normal = (w[d] + 0.5 * dt * v[d]) * c
+                        u = feed[j] * s + normal - met
+                        if u * mid_sin_k[d] + rho[j] > 0.0:
+                            ft = at[d] * u + bt[j, d]
+                            lat = al[d] * u + bl[j, d]
+                            fy = ft * s - lat * c
+                            force_d[d] += fy
+                            fy_sum += fy
+                            fx_sum += -ft * c - lat * s
+                            surf[d, b] = normal
+                        else:
+                            lost += 1
+                            surf[d, b] = met - feed[j] * s
+            for r in range(n):
+                a = 0.0
+                for d in range(n_discs):
+                    a += shapes[d, r] * force_d[d]
+                modal[r] = a
+            ws = 0.0
+            vs = 0.0
+            for r in range(n):
+                ws += shape_s[r] * x[r]
+                vs += shape_s[r] * x[n + r]
+            contact = False
+            fs = 0.0
+            if supported:
+                f_lin = k_s * (ws + push) + c_s * vs
+                contact = (not unilateral) or f_lin >= 0.0
+                if contact:
+                    fs = f_lin
+            if contact:
+                for r in range(n):
+                    modal[r] -= shape_s[r] * (k_s * push)
+                for a_ in range(m2):
+                    acc = 0.0
+                    for b_ in range(m2):
+                        acc += phi_c[a_, b_] * x[b_]
+                    for r in range(n):
+                        acc += gam_c[a_, r] * modal[r]
+                    xn[a_] = acc
+            else:
+                for a_ in range(m2):
+                    acc = 0.0
+                    for b_ in range(m2):
+                        acc += phi_f[a_, b_] * x[b_]
+                    for r in range(n):
+                        acc += gam_f[a_, r] * modal[r]
+                    xn[a_] = acc
+            for a_ in range(m2):
+                x[a_] = xn[a_]
+            out_fy[i] = fy_sum
+            out_fx[i] = fx_sum
+            out_fs[i] = fs
+            out_wref[i] = w[dref]
+            out_ws[i] = ws
+            out_contact[i] = contact
+            out_lost[i] = lost
+            out_engaged[i] = engaged
+            if not (abs(w[dref]) <= limit_mm):
+                return i
+            theta0 = omega * i * dt
+            for j in range(n_flutes):
+                for d in range(n_discs):
+                    ahead = (gen_angle - (theta0 + flute_rad[j] - lag_rad[d])) % TWO_PI
+                    if ahead < dphi:
+                        w1 = 0.0
+                        v1 = 0.0
+                        for r in range(n):
+                            w1 += shapes[d, r] * x[r]
+                            v1 += shapes[d, r] * x[n + r]
+                        tau = ahead / dphi
+                        t2 = tau * tau
+                        t3 = t2 * tau
+                        value = ((2 * t3 - 3 * t2 + 1) * w[d] + (t3 - 2 * t2 + tau) * dt * v[d]
+                                 + (-2 * t3 + 3 * t2) * w1 + (t3 - t2) * dt * v1) - roff[j]
+                        m = gen_count[d]
+                        if m < gen_w.shape[1]:
+                            gen_w[d, m] = value
+                            gen_t[d, m] = (i + tau) * dt
+                            gen_flute[d, m] = j
+                            gen_count[d] = m + 1
+        return -1
+
+    return kernel
+
+
+def run_segment_numba(*args):
+    """:func:`run_segment_numpy` compiled with numba (same arguments, same results)."""
+    global _NUMBA_KERNEL
+    if _NUMBA_KERNEL is None:
+        _NUMBA_KERNEL = _compile()
+    return _NUMBA_KERNEL(*args)
