@@ -13,9 +13,12 @@ the samples, which cancels a linear drift along the pass:
 * ``growth_per_tooth``: the slope of log(RMS of the second differences) per tooth
   period, fitted over the windows of the second half of the run (< 0: the start-up
   transient decays; > 0: it grows, chatter);
-* chatter = the ratio exceeds :data:`RATIO_THRESHOLD` and the scatter does not decay
-  (growth >= -:data:`GROWTH_TOLERANCE`), or it exceeds :data:`SATURATED_RATIO`
-  (a limit cycle: grown until flutes left the cut and saturated).
+* chatter = the ratio exceeds :data:`RATIO_THRESHOLD` (far above rounding, far below any
+  visible mark) and the scatter does not decay (growth >= -:data:`GROWTH_TOLERANCE`), or it
+  exceeds :data:`SATURATED_RATIO` (a limit cycle: grown until flutes left the cut).
+  A period-doubling (flip) instability of a low-immersion down-milling cut can saturate at a
+  small amplitude (the chip is thin at the exit, so the flutes leave the cut there at once),
+  which is why the threshold is low and the trend decides.
 
 The chatter frequency is the largest peak of the displacement's spectrum over the
 last half of the run away from the tooth-passing harmonics (their +-2 bins removed).
@@ -32,11 +35,13 @@ __all__ = ["ChatterVerdict", "detect_chatter", "RATIO_THRESHOLD", "SATURATED_RAT
            "displacement_spectrum"]
 
 #: Non-synchronous scatter, relative to the vibration, below which a cut counts as settled. [-]
-RATIO_THRESHOLD = 1e-3
+RATIO_THRESHOLD = 1e-5
 #: Scatter that is chatter whatever its trend (a saturated limit cycle). [-]
 SATURATED_RATIO = 0.05
-#: Decay per tooth below which a still-visible scatter counts as decaying. [1/tooth]
-GROWTH_TOLERANCE = 1e-4
+#: A visible scatter that decays by less than this per tooth counts as sustained: a saturated limit
+#: cycle's fitted trend scatters by a few 1e-4 around 0, while a cut 5 % inside the lobes decays by
+#: 1e-2 or more per tooth (``tests/simulation/test_stability.py``). [1/tooth]
+GROWTH_TOLERANCE = 2e-3
 
 
 @dataclass(frozen=True, slots=True)

@@ -14,7 +14,10 @@ p: the head's push toward the tool, set so that p0 = F_s / k_s)::
     F = k_s (w_s + p) + c_s w_s'           in contact (F >= 0)
     F = 0                                  when that would be < 0 (unilateral): contact lost
 
-so with the wall at rest the head pushes with F_s. While in contact the head's
+The head is set before the tool enters so that it pushes with F_s on the wall in
+its static equilibrium: w_s0 = -F_s G_ss (G_ss the wall's static compliance at the
+head) and p0 = F_s / k_s - w_s0. While the cut goes on, a head under position
+control (no controller) is a spring: the mean cutting force compresses it further. While in contact the head's
 spring and damper are part of the linear system the integrator propagates
 exactly; out of contact they are not, and the head's base push k_s p is the
 only thing that changes between the two.
@@ -84,10 +87,9 @@ class SupportHead:
         if self.motion not in HEAD_MOTIONS:
             raise InvalidParameterError(f"support motion must be one of {', '.join(HEAD_MOTIONS)}, got {self.motion!r}")
 
-    @property
-    def initial_push_mm(self) -> float:
-        """The push p0 that gives the preload with the wall at rest, F_s / k_s. [mm]"""
-        return self.preload_N / self.stiffness_N_per_mm
+    def initial_push_mm(self, static_compliance_mm_per_N: float) -> float:
+        """The push p0 that gives the preload on the wall at rest, F_s (1 / k_s + G_ss). [mm]"""
+        return self.preload_N * (1.0 / self.stiffness_N_per_mm + float(static_compliance_mm_per_N))
 
     def as_dict(self) -> dict:
         return {"stiffness_N_per_mm": self.stiffness_N_per_mm, "damping_Ns_per_mm": self.damping_Ns_per_mm,

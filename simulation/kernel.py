@@ -43,19 +43,20 @@ def _hermite(w0, v0, w1, v1, tau, h):
             + (t3 - t2) * h * v1)
 
 
-def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes, shape_s, k_s, c_s,
+def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes0, dshapes, shape_s, k_s, c_s,
                       push, unilateral, supported, lag_rad, lag_bins, flute_rad, flute_bins, feed, rho, roff,
                       mid_sin_k, at, al, bt, bl, start, exit_, gen_angle, dref, limit_mm, x, surf, gen_count,
                       out_fy, out_fx, out_fs, out_wref, out_ws, out_contact, out_lost, out_engaged,
                       gen_w, gen_t, gen_flute):
     """Advance ``n_steps`` from global step ``i_start``; returns the step that diverged or -1 (module doc)."""
-    n = shapes.shape[1]
-    n_discs = shapes.shape[0]
+    n = shapes0.shape[1]
+    n_discs = shapes0.shape[0]
     base = (flute_bins[:, None] - lag_bins[None, :]) % nb          # (J, D) angle bin at i = 0
     delta = flute_rad[:, None] - lag_rad[None, :]                   # (J, D)
     disc_index = np.broadcast_to(np.arange(n_discs)[None, :], base.shape)
     dphi = omega * dt
     for i in range(i_start, i_start + n_steps):
+        shapes = shapes0 + (i - i_start) * dshapes   # linear along the segment: no jumps between segments
         q, qd = x[:n], x[n:]
         w = shapes @ q
         v = shapes @ qd
@@ -95,8 +96,9 @@ def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_
         ahead = np.mod(gen_angle - (omega * i * dt + delta), TWO_PI)
         jj, dd = np.nonzero(ahead < dphi)
         if jj.size:
-            w1 = shapes[dd] @ x[:n]
-            v1 = shapes[dd] @ x[n:]
+            shapes_end = shapes + dshapes
+            w1 = shapes_end[dd] @ x[:n]
+            v1 = shapes_end[dd] @ x[n:]
             tau = ahead[jj, dd] / dphi
             value = _hermite(w[dd], v[dd], w1, v1, tau, dt) - roff[jj]
             for k in range(jj.size):  # a handful per step: a disc generates once per tooth
@@ -123,14 +125,15 @@ def _compile():
     import numba
 
     @numba.njit(cache=True, fastmath=False)
-    def kernel(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes, shape_s, k_s, c_s, push,
+    def kernel(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes0, dshapes, shape_s, k_s, c_s, push,
                unilateral, supported, lag_rad, lag_bins, flute_rad, flute_bins, feed, rho, roff, mid_sin_k, at,
                al, bt, bl, start, exit_, gen_angle, dref, limit_mm, x, surf, gen_count, out_fy, out_fx,
                out_fs, out_wref, out_ws, out_contact, out_lost, out_engaged, gen_w, gen_t, gen_flute):
-        n = shapes.shape[1]
-        n_discs = shapes.shape[0]
+        n = shapes0.shape[1]
+        n_discs = shapes0.shape[0]
         n_flutes = flute_rad.shape[0]
         m2 = 2 * n
+        shapes = np.empty_like(shapes0)
         w = np.empty(n_discs)
         v = np.empty(n_discs)
         force_d = np.empty(n_discs)
@@ -138,6 +141,10 @@ def _compile():
         xn = np.empty(m2)
         dphi = omega * dt
         for i in range(i_start, i_start + n_steps):
+            step = i - i_start
+            for d in range(n_discs):
+                for r in range(n):
+                    shapes[d, r] = shapes0[d, r] + step * dshapes[d, r]
             for d in range(n_discs):
                 a = 0.0
                 bb = 0.0
@@ -231,8 +238,8 @@ def _compile():
                         w1 = 0.0
                         v1 = 0.0
                         for r in range(n):
-                            w1 += shapes[d, r] * x[r]
-                            v1 += shapes[d, r] * x[n + r]
+                            w1 += (shapes[d, r] + dshapes[d, r]) * x[r]
+                            v1 += (shapes[d, r] + dshapes[d, r]) * x[n + r]
                         tau = ahead / dphi
                         t2 = tau * tau
                         t3 = t2 * tau

@@ -146,7 +146,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
                   head: SupportHead | None = None, controller=None, steps_per_tooth: int = 100,
                   disc_height_mm: float = 0.1, segment_mm: float = 1.0, x_step_mm: float = 1.0,
                   reference_y_mm: float | None = None, max_steps: int = DEFAULT_MAX_STEPS,
-                  engine: str = "numba", progress=None) -> PassResult:
+                  engine: str = "numba", progress=None, initial_state=None) -> PassResult:
     """Simulate one peripheral down-milling pass along Xw (module docstring).
 
     Parameters
@@ -179,6 +179,9 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
         Compiled kernel or the NumPy step loop (same algorithm). [-]
     progress : callable or None
         Called as ``progress(done_fraction)`` after each segment. [-]
+    initial_state : array_like (2 n_modes,) or None
+        Modal displacements and velocities at t = 0 (default: the static equilibrium under the mean
+        cutting force and the head's preload, the surface memory to match); w = phi . q. [mm^0.5 N^0.5 s], [mm^0.5 N^0.5]
     """
     if engine not in ENGINES:
         raise InvalidParameterError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
@@ -223,7 +226,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     dref = int(np.argmin(np.abs(y_discs - ref_y)))
     # the time step against the highest mode: the free wall's, and the supported system's
     names = [f"mode {r + 1}" for r in range(wall.n_modes)]
-    check_time_step(wall.natural_frequency_Hz, dt, names=names)
+    check_time_step(wall.natural_frequency_Hz, dt, names=names, steps_per_tooth=S)
     x_of_step = x_start_mm + direction * speed * dt * (np.arange(n_steps) + 0.5)
     supported = head is not None
     head_y = (ref_y if head is None or head.height_mm is None else float(head.height_mm))
@@ -233,7 +236,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     # segment boundaries: shape updates along the pass and control periods
     bounds = {0, n_steps}
     moving = not wall.uniform
-    if moving or (supported and head.motion == "with-tool" and not wall.uniform):
+    if moving:
         seg_steps = max(1, int(round(segment_mm / (speed * dt))))
         bounds.update(range(0, n_steps, seg_steps))
     if controller is not None:
@@ -254,6 +257,8 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     x = np.zeros(2 * wall.n_modes)
     surf = np.zeros((tables.n_discs, nb))
     lag_bins = np.rint(tables.lag_rad / (omega * dt)).astype(np.int64)
+    if initial_state is not None:
+        x[:] = np.asarray(initial_state, dtype=float).reshape(2 * wall.n_modes)
     flute_bins = np.rint(tables.flute_rad / (omega * dt)).astype(np.int64)
     limit = DIVERGENCE_FACTOR * (radial + cut.feed_mm_per_tooth)
     A_free = np.block([[np.zeros((wall.n_modes, wall.n_modes)), np.eye(wall.n_modes)],
@@ -262,15 +267,43 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     kernel = run_segment_numba if engine == "numba" else run_segment_numpy
     k_s = head.stiffness_N_per_mm if supported else 0.0
     c_s = head.damping_Ns_per_mm if supported else 0.0
-    push = head.initial_push_mm if supported else 0.0
+    push = 0.0
+    if supported:
+        s_first = np.asarray(wall.shape_at(fixed_x if fixed_x is not None else float(x_of_step[0]), head_y), dtype=float)
+        push = head.initial_push_mm(float(np.sum(s_first**2 / wall.omega_rad_per_s**2)))
     cache = {}
     checked_support = False
     diverged_step = -1
-    shapes = shape_s = None
+    shapes = shape_s = dshapes = None
+    if initial_state is None:
+        # the tool is taken as already cutting: the wall starts in its static equilibrium under the mean
+        # cutting force (and the head's preload), and the surface memory as the flutes ahead left it with
+        # the wall there, so the first chips are nominal. A start from rest would bend the wall away by the
+        # whole mean deflection in the first tooth, and near the exit (where the chip is c sin(phi) ~ 0) the
+        # material that tooth left would take hundreds of teeth to come back into the cut.
+        x0 = float(x_of_step[0])
+        n = wall.n_modes
+        shapes0 = np.asarray(wall.shape_at(np.full(tables.n_discs, x0), y_discs), dtype=float)
+        K0 = np.diag(wall.omega_rad_per_s**2)
+        load = shapes0.T @ _mean_disc_force(tables, omega, dt, nb)
+        if supported:
+            s0 = np.asarray(wall.shape_at(fixed_x if fixed_x is not None else x0, head_y), dtype=float)
+            K0 = K0 + k_s * np.outer(s0, s0)
+            load = load - s0 * (k_s * push)
+        x[:n] = np.linalg.solve(K0, load)
+        w0 = shapes0 @ x[:n]
+        dphi = omega * dt
+        angle = (np.arange(nb)[None, :] + 0.5) * dphi + (lag_bins * dphi - tables.lag_rad)[:, None]
+        surf[:] = w0[:, None] * np.cos(angle)
     for a, b in zip(bounds[:-1], bounds[1:]):
         x_mid = float(x_of_step[(a + b - 1) // 2])
         if shapes is None or moving:
-            shapes = np.ascontiguousarray(wall.shape_at(np.full(tables.n_discs, x_mid), y_discs), dtype=float)
+            # the shapes at the discs vary linearly over the segment (continuous along the pass); the head's
+            # shape, which enters the coupled transition matrices, is the segment's middle one
+            x_a, x_b = x_start_mm + direction * speed * dt * a, x_start_mm + direction * speed * dt * b
+            shapes = np.ascontiguousarray(wall.shape_at(np.full(tables.n_discs, x_a), y_discs), dtype=float)
+            dshapes = (np.asarray(wall.shape_at(np.full(tables.n_discs, x_b), y_discs), dtype=float)
+                       - shapes) / (b - a)
             sx = fixed_x if fixed_x is not None else x_mid
             shape_s = np.ascontiguousarray(wall.shape_at(sx, head_y), dtype=float)
         key = shape_s.tobytes()
@@ -279,7 +312,8 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
             cache = {key: (phi_c, gam_c)}
             if not checked_support:
                 f_c = np.abs(np.linalg.eigvals(A_c)) / (2 * math.pi)
-                check_time_step([f_c.max()], dt, names=["the supported wall's highest mode (wall + head contact)"])
+                check_time_step([f_c.max()], dt, names=["the supported wall's highest mode (wall + head contact)"],
+                                steps_per_tooth=S)
                 checked_support = True
         phi_c, gam_c = cache[key] if supported else (phi_f, gam_f)
         if controller is not None and a > 0:
@@ -289,7 +323,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
                            "time_s": a * dt, "x_mm": float(x_of_step[a - 1])}
             push = float(controller.push_mm(measurement))
         push_hist[a:b] = push
-        diverged_step = kernel(a, b - a, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes, shape_s, k_s, c_s,
+        diverged_step = kernel(a, b - a, dt, omega, nb, phi_f, gam_f, phi_c, gam_c, shapes, dshapes, shape_s, k_s, c_s,
                                push, bool(supported and head.unilateral), bool(supported), tables.lag_rad, lag_bins,
                                tables.flute_rad, flute_bins, tables.feed_mm, tables.rho_mm,
                                tables.radius_offset_mm, tables.mid_sin_k, tables.at, tables.al, tables.bt,
@@ -333,6 +367,19 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
                 "x_stop_mm": x_stop_mm, "feed_mm_per_tooth": cut.feed_mm_per_tooth, "flutes": N,
                 "wall": wall.source, "support": head.as_dict() if supported else None,
                 "controller": getattr(controller, "name", None) if controller is not None else None})
+
+
+def _mean_disc_force(tables, omega: float, dt: float, nb: int) -> np.ndarray:
+    """Mean normal force of each disc over a revolution at the nominal chip, the kernel's sampling. [N]"""
+    phi = np.mod(omega * (np.arange(nb)[:, None, None] + 0.5) * dt + tables.flute_rad[None, :, None]
+                 - tables.lag_rad[None, None, :], 2.0 * math.pi)
+    u = tables.feed_mm[None, :, None] * np.sin(phi)
+    cutting = ((phi > tables.start_rad) & (phi <= tables.exit_rad)
+               & (u * tables.mid_sin_k[None, None, :] + tables.rho_mm[None, :, None] > 0))
+    ft = tables.at[None, None, :] * u + tables.bt[None]
+    lat = tables.al[None, None, :] * u + tables.bl[None]
+    fy = np.where(cutting, ft * np.sin(phi) - lat * np.cos(phi), 0.0)
+    return fy.sum(axis=1).mean(axis=0)
 
 
 def _period_sle(gen_w, gen_t, gen_count, d, t0, t1) -> float:

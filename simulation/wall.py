@@ -138,21 +138,22 @@ def zoh_matrices(A: np.ndarray, B: np.ndarray, dt_s: float) -> tuple[np.ndarray,
     return E[:n, :n], E[:n, n:]
 
 
-def check_time_step(frequencies_Hz, dt_s: float, *, names=None, option: str = "--steps-per-tooth") -> None:
+def check_time_step(frequencies_Hz, dt_s: float, *, names=None, steps_per_tooth: int | None = None) -> None:
     """Refuse a step with fewer than :data:`MIN_STEPS_PER_MODE_PERIOD` steps per period of any mode.
 
-    ``names`` labels each frequency in the message (default "mode r"). The exact modal
-    state transition is exact for any step, but the force is held over a step, so a mode
-    that sees a few steps per period is driven by a staircase (and the chip is sampled
-    too coarsely for its vibration).
+    ``names`` labels each frequency in the message (default "mode r"); with ``steps_per_tooth``
+    the message says how many steps per tooth would do. The exact modal state transition is
+    exact for any step, but the force is held over a step, so a mode that sees a few steps per
+    period is driven by a staircase (and the chip is sampled too coarsely for its vibration).
     """
     f = np.asarray(frequencies_Hz, dtype=float)
     steps = 1.0 / (f * dt_s)
     worst = int(np.argmin(steps))
     if steps[worst] < MIN_STEPS_PER_MODE_PERIOD:
         name = names[worst] if names is not None else f"mode {worst + 1}"
-        need = MIN_STEPS_PER_MODE_PERIOD * f[worst] * dt_s
+        factor = MIN_STEPS_PER_MODE_PERIOD / steps[worst]
+        fix = (f"--steps-per-tooth >= {math.ceil(steps_per_tooth * factor - 1e-9)}" if steps_per_tooth
+               else f"{factor:.2f} times more steps")
         raise InvalidParameterError(
             f"time step {dt_s * 1e6:.3g} us gives {steps[worst]:.1f} steps per period of {name} "
-            f"({f[worst]:.1f} Hz); at least {MIN_STEPS_PER_MODE_PERIOD} are needed: raise {option} by a factor "
-            f">= {need:.2f} or drop that mode")
+            f"({f[worst]:.1f} Hz); at least {MIN_STEPS_PER_MODE_PERIOD} are needed: use {fix} or drop that mode")
