@@ -11,7 +11,8 @@ Per step i (length dt, rotation omega dt = 2 pi / bins):
 
 1. wall displacement w_d and velocity at every disc from the modal state; the chip is
    sampled at mid-step, w_d + v_d dt / 2, at the mid-step angle
-   phi_jd = omega (i + 1/2) dt + theta_j - lag_d;
+   phi_jd = omega (i + 1/2) dt + theta_j - lag_d, taken from the element's integer angle bin
+   (b + 1/2) dphi + (the disc's lag rounded to bins minus its lag), so it repeats exactly;
 2. regenerative chip (Schmitz & Smith's surface memory): u = c_j sin(phi) + w cos(phi) - s[bin],
    with s[bin] what the last flute left at that angle bin (in the moving tool frame); the edge
    chip h = u sin(kappa) + rho_j; an element inside the arc with h <= 0 has left the cut: it cuts
@@ -52,19 +53,21 @@ def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_
     n = shapes0.shape[1]
     n_discs = shapes0.shape[0]
     base = (flute_bins[:, None] - lag_bins[None, :]) % nb          # (J, D) angle bin at i = 0
-    delta = flute_rad[:, None] - lag_rad[None, :]                   # (J, D)
-    disc_index = np.broadcast_to(np.arange(n_discs)[None, :], base.shape)
     dphi = omega * dt
+    # each element's angle from its integer bin, so that it repeats exactly every revolution (a float
+    # angle that drifts across the arc's start would let a bin with a stale surface into the cut)
+    offset = np.broadcast_to((lag_bins * dphi - lag_rad)[None, :], base.shape)
+    disc_index = np.broadcast_to(np.arange(n_discs)[None, :], base.shape)
     for i in range(i_start, i_start + n_steps):
         shapes = shapes0 + (i - i_start) * dshapes   # linear along the segment: no jumps between segments
         q, qd = x[:n], x[n:]
         w = shapes @ q
         v = shapes @ qd
         wm = w + 0.5 * dt * v
-        phi = np.mod(omega * (i + 0.5) * dt + delta, TWO_PI)
+        b = (base + i) % nb
+        phi = np.mod((b + 0.5) * dphi + offset, TWO_PI)
         inside = (phi > start) & (phi <= exit_)
         s, c = np.sin(phi), np.cos(phi)
-        b = (base + i) % nb
         met = surf[disc_index, b]
         normal = wm[None, :] * c
         u = feed[:, None] * s + normal - met
@@ -93,7 +96,7 @@ def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_
         if not (abs(w[dref]) <= limit_mm):
             return i
         # surface generation during this step
-        ahead = np.mod(gen_angle - (omega * i * dt + delta), TWO_PI)
+        ahead = np.mod(gen_angle - (phi - 0.5 * dphi), TWO_PI)
         jj, dd = np.nonzero(ahead < dphi)
         if jj.size:
             shapes_end = shapes + dshapes
@@ -154,21 +157,20 @@ def _compile():
                 w[d] = a
                 v[d] = bb
                 force_d[d] = 0.0
-            theta = omega * (i + 0.5) * dt
             fy_sum = 0.0
             fx_sum = 0.0
             lost = 0
             engaged = 0
             for j in range(n_flutes):
                 for d in range(n_discs):
-                    phi = (theta + flute_rad[j] - lag_rad[d]) % TWO_PI
+                    b = (flute_bins[j] - lag_bins[d] + i) % nb
+                    if b < 0:
+                        b += nb
+                    phi = ((b + 0.5) * dphi + (lag_bins[d] * dphi - lag_rad[d])) % TWO_PI
                     if phi > start and phi <= exit_:
                         engaged += 1
                         s = math.sin(phi)
                         c = math.cos(phi)
-                        b = (flute_bins[j] - lag_bins[d] + i) % nb
-                        if b < 0:
-                            b += nb
                         met = surf[d, b]
                         normal = (w[d] + 0.5 * dt * v[d]) * c
                         u = feed[j] * s + normal - met
@@ -230,10 +232,12 @@ def _compile():
             out_engaged[i] = engaged
             if not (abs(w[dref]) <= limit_mm):
                 return i
-            theta0 = omega * i * dt
             for j in range(n_flutes):
                 for d in range(n_discs):
-                    ahead = (gen_angle - (theta0 + flute_rad[j] - lag_rad[d])) % TWO_PI
+                    b = (flute_bins[j] - lag_bins[d] + i) % nb
+                    if b < 0:
+                        b += nb
+                    ahead = (gen_angle - (b * dphi + (lag_bins[d] * dphi - lag_rad[d]))) % TWO_PI
                     if ahead < dphi:
                         w1 = 0.0
                         v1 = 0.0

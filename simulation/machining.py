@@ -180,8 +180,9 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     progress : callable or None
         Called as ``progress(done_fraction)`` after each segment. [-]
     initial_state : array_like (2 n_modes,) or None
-        Modal displacements and velocities at t = 0 (default: the static equilibrium under the mean
-        cutting force and the head's preload, the surface memory to match); w = phi . q. [mm^0.5 N^0.5 s], [mm^0.5 N^0.5]
+        Modal displacements and velocities at t = 0, from rest and a fresh surface (default: the
+        nominal cut's periodic steady state and its surface, plus a small seed: :func:`_periodic_start`);
+        w = phi . q. [mm^0.5 N^0.5 s], [mm^0.5 N^0.5]
     """
     if engine not in ENGINES:
         raise InvalidParameterError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
@@ -276,25 +277,8 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     diverged_step = -1
     shapes = shape_s = dshapes = None
     if initial_state is None:
-        # the tool is taken as already cutting: the wall starts in its static equilibrium under the mean
-        # cutting force (and the head's preload), and the surface memory as the flutes ahead left it with
-        # the wall there, so the first chips are nominal. A start from rest would bend the wall away by the
-        # whole mean deflection in the first tooth, and near the exit (where the chip is c sin(phi) ~ 0) the
-        # material that tooth left would take hundreds of teeth to come back into the cut.
-        x0 = float(x_of_step[0])
-        n = wall.n_modes
-        shapes0 = np.asarray(wall.shape_at(np.full(tables.n_discs, x0), y_discs), dtype=float)
-        K0 = np.diag(wall.omega_rad_per_s**2)
-        load = shapes0.T @ _mean_disc_force(tables, omega, dt, nb)
-        if supported:
-            s0 = np.asarray(wall.shape_at(fixed_x if fixed_x is not None else x0, head_y), dtype=float)
-            K0 = K0 + k_s * np.outer(s0, s0)
-            load = load - s0 * (k_s * push)
-        x[:n] = np.linalg.solve(K0, load)
-        w0 = shapes0 @ x[:n]
-        dphi = omega * dt
-        angle = (np.arange(nb)[None, :] + 0.5) * dphi + (lag_bins * dphi - tables.lag_rad)[:, None]
-        surf[:] = w0[:, None] * np.cos(angle)
+        x[:], surf[:] = _periodic_start(wall, tables, x_of_step[0], y_discs, dref, fixed_x, head_y, k_s, c_s, push,
+                                        supported, omega, dt, S, nb, lag_bins, flute_bins, phi_f, gam_f)
     for a, b in zip(bounds[:-1], bounds[1:]):
         x_mid = float(x_of_step[(a + b - 1) // 2])
         if shapes is None or moving:
@@ -320,6 +304,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
             prev = slice(max(0, a - ctrl_steps), a)
             measurement = {"support_force_N": float(np.mean(out["fs"][prev])),
                            "sle_mm": _period_sle(gen_w, gen_t, gen_count, dref, prev.start * dt, a * dt),
+                           "cutting_force_N": float(np.mean(out["fy"][prev])),
                            "time_s": a * dt, "x_mm": float(x_of_step[a - 1])}
             push = float(controller.push_mm(measurement))
         push_hist[a:b] = push
@@ -369,17 +354,69 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
                 "controller": getattr(controller, "name", None) if controller is not None else None})
 
 
-def _mean_disc_force(tables, omega: float, dt: float, nb: int) -> np.ndarray:
-    """Mean normal force of each disc over a revolution at the nominal chip, the kernel's sampling. [N]"""
-    phi = np.mod(omega * (np.arange(nb)[:, None, None] + 0.5) * dt + tables.flute_rad[None, :, None]
-                 - tables.lag_rad[None, None, :], 2.0 * math.pi)
+#: The start's seed: a modal displacement of this fraction of the steady vibration's peak-to-peak at the
+#: reference disc, so that an unstable cut shows itself within a few hundred teeth (a start exactly on the
+#: periodic orbit would wait for rounding errors to grow). [-]
+SEED_FRACTION = 1e-3
+
+
+def _periodic_start(wall, tables, x0, y_discs, dref, fixed_x, head_y, k_s, c_s, push, supported, omega, dt, S, nb,
+                    lag_bins, flute_bins, phi_f, gam_f):
+    """State and surface memory of the nominal cut's periodic steady state, plus a small seed.
+
+    The pass starts as if the tool had been cutting for a long time at the nominal chip: the exact
+    tooth-periodic solution of the discretised system (x_0 = (I - Phi^S)^-1 sum_k Phi^(S-1-k) Gamma Q_k,
+    with the head in contact if there is one), and the surface memory the flutes ahead left on that
+    orbit. A stable cut stays on it (the seed decays); an unstable one leaves it. The entry of a tool
+    into the wall is not simulated: starting from rest would bend the wall away in the first tooth,
+    and near the exit, where the chip c sin(phi) is thinnest, the material that tooth left would take
+    hundreds of teeth to come back into the cut (the radial chip model's memory there is long).
+    """
+    n = wall.n_modes
+    shapes0 = np.asarray(wall.shape_at(np.full(tables.n_discs, float(x0)), y_discs), dtype=float)
+    dphi = omega * dt
+    base = (flute_bins[:, None] - lag_bins[None, :]) % nb
+    offset = (lag_bins * dphi - tables.lag_rad)[None, :]
+    k = np.arange(S)[:, None, None]
+    bins = (base[None] + k) % nb                                             # (S, J, D)
+    phi = np.mod((bins + 0.5) * dphi + offset[None], 2.0 * math.pi)
     u = tables.feed_mm[None, :, None] * np.sin(phi)
     cutting = ((phi > tables.start_rad) & (phi <= tables.exit_rad)
                & (u * tables.mid_sin_k[None, None, :] + tables.rho_mm[None, :, None] > 0))
     ft = tables.at[None, None, :] * u + tables.bt[None]
     lat = tables.al[None, None, :] * u + tables.bl[None]
-    fy = np.where(cutting, ft * np.sin(phi) - lat * np.cos(phi), 0.0)
-    return fy.sum(axis=1).mean(axis=0)
+    force = np.where(cutting, ft * np.sin(phi) - lat * np.cos(phi), 0.0).sum(axis=1)   # (S, D)
+    modal = force @ shapes0                                                  # (S, n)
+    phi_m, gam_m = phi_f, gam_f
+    if supported:
+        s0 = np.asarray(wall.shape_at(fixed_x if fixed_x is not None else float(x0), head_y), dtype=float)
+        _, phi_m, gam_m = _coupled_matrices(wall, s0, k_s, c_s, dt)
+        modal = modal - s0[None, :] * (k_s * push)
+    # x_S = Phi^S x_0 + sum_k Phi^(S-1-k) Gamma Q_k = x_0
+    acc = np.zeros(2 * n)
+    power = np.eye(2 * n)
+    for q in modal:          # S small matrix-vector products, once per pass
+        acc = phi_m @ acc + gam_m @ q
+        power = phi_m @ power
+    x0_state = np.linalg.solve(np.eye(2 * n) - power, acc)
+    states = np.empty((S, 2 * n))
+    state = x0_state
+    for i in range(S):
+        states[i] = state
+        state = phi_m @ state + gam_m @ modal[i]
+    w = states[:, :n] @ shapes0.T                                            # (S, D)
+    v = states[:, n:] @ shapes0.T
+    wm = w + 0.5 * dt * v
+    surf = np.zeros((tables.n_discs, nb))
+    disc = np.broadcast_to(np.arange(tables.n_discs)[None, None, :], bins.shape)
+    # one tooth before, every flute left the orbit's surface at its bins (the orbit repeats every tooth)
+    surf[disc, bins] = (wm[:, None, :] * np.cos(phi))
+    ref = w[:, dref]
+    seed = SEED_FRACTION * float(np.ptp(ref))
+    phi_ref = shapes0[dref]
+    active = np.abs(phi_ref) > 0
+    x0_state[:n][active] += seed / (np.count_nonzero(active) * phi_ref[active])
+    return x0_state, surf
 
 
 def _period_sle(gen_w, gen_t, gen_count, d, t0, t1) -> float:
