@@ -15,14 +15,13 @@ from reports.figures import COLORS, new_figure, render_png, style_axes
 __all__ = ["simulation_figure", "simulation_png"]
 
 
-def _decimate(x, y, most: int = 4000):
-    """Min/max envelope of a long history for drawing (every peak kept). [-]"""
-    n = x.size
-    if n <= most:
+def _envelope(x, y, per_bin: int):
+    """Min/max of a long history over bins of ``per_bin`` samples (whole tooth periods: every peak kept)."""
+    m = x.size // per_bin * per_bin
+    if m == 0:
         return x, y, y
-    k = int(np.ceil(n / most))
-    m = n // k * k
-    return x[:m:k], y[:m].reshape(-1, k).min(axis=1), y[:m].reshape(-1, k).max(axis=1)
+    return (x[:m].reshape(-1, per_bin).mean(axis=1), y[:m].reshape(-1, per_bin).min(axis=1),
+            y[:m].reshape(-1, per_bin).max(axis=1))
 
 
 def simulation_figure(result, *, probe_y_mm: float, shortcuts: dict | None = None, title: str = ""):
@@ -62,22 +61,25 @@ def simulation_figure(result, *, probe_y_mm: float, shortcuts: dict | None = Non
     style_axes(ax)
 
     ax = axes[1, 0]
-    xd, low, high = _decimate(result.x_mm, result.force_y_N)
+    teeth = max(1, result.time_s.size // result.steps_per_tooth)
+    per_bin = result.steps_per_tooth * int(np.ceil(teeth / 1500))
+    xd, low, high = _envelope(result.x_mm, result.force_y_N, per_bin)
     ax.fill_between(xd, low, high, color=COLORS[0], alpha=0.6, lw=0, label="cutting force Fy on the tool")
     if result.supported:
-        xd, low, high = _decimate(result.x_mm, result.support_force_N)
+        xd, low, high = _envelope(result.x_mm, result.support_force_N, per_bin)
         ax.fill_between(xd, low, high, color=COLORS[3], alpha=0.6, lw=0, label="support force")
         for a, b in result.contact_lost_mm:
             ax.axvspan(min(a, b), max(a, b), color="0.5", alpha=0.3, lw=0)
     ax.set_xlabel("Xw (tool position) [mm]")
     ax.set_ylabel("force [N]")
     ax.legend(fontsize=8, loc="upper right")
-    ax.set_title("forces along the pass" + (" (grey: head lost contact)" if result.contact_lost_mm else ""))
+    ax.set_title("forces, min-max per tooth" + (" (grey: contact lost)" if result.contact_lost_mm else ""))
     style_axes(ax)
 
     ax = axes[1, 1]
     f, amp = displacement_spectrum(result.wall_at_cut_mm, result.dt_s)
-    keep = f <= 5.0 / result.tooth_period_s
+    top_f = max(5.0 / result.tooth_period_s, 1.3 * (result.chatter.frequency_Hz or 0.0))
+    keep = f <= top_f
     ax.semilogy(f[keep], np.maximum(amp[keep], 1e-12) * 1e3, color=COLORS[0], lw=0.9)
     for k in range(1, 6):
         ax.axvline(k / result.tooth_period_s, color="0.6", lw=0.6, ls=":")

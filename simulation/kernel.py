@@ -57,6 +57,8 @@ def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_
     # each element's angle from its integer bin, so that it repeats exactly every revolution (a float
     # angle that drifts across the arc's start would let a bin with a stale surface into the cut)
     offset = np.broadcast_to((lag_bins * dphi - lag_rad)[None, :], base.shape)
+    # the bin whose step carries the flute across the generation angle, per disc
+    gen_bin = np.floor((gen_angle - offset[0]) / dphi).astype(np.int64) % nb
     disc_index = np.broadcast_to(np.arange(n_discs)[None, :], base.shape)
     for i in range(i_start, i_start + n_steps):
         shapes = shapes0 + (i - i_start) * dshapes   # linear along the segment: no jumps between segments
@@ -96,8 +98,8 @@ def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_
         if not (abs(w[dref]) <= limit_mm):
             return i
         # surface generation during this step
-        ahead = np.mod(gen_angle - (phi - 0.5 * dphi), TWO_PI)
-        jj, dd = np.nonzero(ahead < dphi)
+        ahead = gen_angle - (b * dphi + offset)       # the step starts short of the generation angle by this
+        jj, dd = np.nonzero(b == gen_bin[None, :])
         if jj.size:
             shapes_end = shapes + dshapes
             w1 = shapes_end[dd] @ x[:n]
@@ -136,18 +138,35 @@ def _compile():
         n_discs = shapes0.shape[0]
         n_flutes = flute_rad.shape[0]
         m2 = 2 * n
-        shapes = np.empty_like(shapes0)
+        shapes = shapes0.copy()
+        moving = False
+        for d in range(n_discs):
+            for r in range(n):
+                if dshapes[d, r] != 0.0:
+                    moving = True
         w = np.empty(n_discs)
         v = np.empty(n_discs)
         force_d = np.empty(n_discs)
         modal = np.empty(n)
         xn = np.empty(m2)
         dphi = omega * dt
+        offset = np.empty(n_discs)
+        gen_bin = np.empty(n_discs, dtype=np.int64)
+        for d in range(n_discs):
+            offset[d] = lag_bins[d] * dphi - lag_rad[d]
+            g = int(math.floor((gen_angle - offset[d]) / dphi)) % nb
+            gen_bin[d] = g + nb if g < 0 else g
+        base = np.empty((n_flutes, n_discs), dtype=np.int64)
+        for j in range(n_flutes):
+            for d in range(n_discs):
+                bb0 = (flute_bins[j] - lag_bins[d] + i_start) % nb
+                base[j, d] = bb0 + nb if bb0 < 0 else bb0
         for i in range(i_start, i_start + n_steps):
             step = i - i_start
-            for d in range(n_discs):
-                for r in range(n):
-                    shapes[d, r] = shapes0[d, r] + step * dshapes[d, r]
+            if moving:
+                for d in range(n_discs):
+                    for r in range(n):
+                        shapes[d, r] = shapes0[d, r] + step * dshapes[d, r]
             for d in range(n_discs):
                 a = 0.0
                 bb = 0.0
@@ -163,10 +182,10 @@ def _compile():
             engaged = 0
             for j in range(n_flutes):
                 for d in range(n_discs):
-                    b = (flute_bins[j] - lag_bins[d] + i) % nb
-                    if b < 0:
-                        b += nb
-                    phi = ((b + 0.5) * dphi + (lag_bins[d] * dphi - lag_rad[d])) % TWO_PI
+                    b = base[j, d] + step
+                    b = b % nb
+                    # no wrap needed: the angle lies in [-dphi/2, 2 pi + dphi/2) and the arc in (0, pi]
+                    phi = (b + 0.5) * dphi + offset[d]
                     if phi > start and phi <= exit_:
                         engaged += 1
                         s = math.sin(phi)
@@ -234,11 +253,9 @@ def _compile():
                 return i
             for j in range(n_flutes):
                 for d in range(n_discs):
-                    b = (flute_bins[j] - lag_bins[d] + i) % nb
-                    if b < 0:
-                        b += nb
-                    ahead = (gen_angle - (b * dphi + (lag_bins[d] * dphi - lag_rad[d]))) % TWO_PI
-                    if ahead < dphi:
+                    b = (base[j, d] + step) % nb
+                    if b == gen_bin[d]:
+                        ahead = gen_angle - (b * dphi + offset[d])
                         w1 = 0.0
                         v1 = 0.0
                         for r in range(n):

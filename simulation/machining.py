@@ -44,14 +44,14 @@ DEFAULT_MAX_STEPS = 5_000_000
 DIVERGENCE_FACTOR = 100.0
 #: Measured cost of the numba kernel (benchmarks/simulation_pass.py, one core): per step and per
 #: flute-disc element, and per step. [s]
-SECONDS_PER_ELEMENT_STEP = 6e-9
-SECONDS_PER_STEP = 1e-7
+SECONDS_PER_ELEMENT_STEP = 3.5e-8
+SECONDS_PER_STEP = 1e-6
 
 
 def estimated_seconds(n_steps: int, n_elements: int, engine: str = "numba") -> float:
     """Rough run time of ``n_steps`` steps over ``n_elements`` flute-discs (measured constants). [s]"""
     per_step = SECONDS_PER_STEP + SECONDS_PER_ELEMENT_STEP * n_elements
-    return float(n_steps * per_step * (1.0 if engine == "numba" else 60.0))
+    return float(n_steps * per_step * (1.0 if engine == "numba" else 40.0))
 
 
 @dataclass

@@ -246,7 +246,14 @@ def _text(result, summary, shortcuts, probe, png) -> str:
     lines.append(f"max |SLE| over the surface: {summary['max_sle_mm']:.4g} mm; max cutting force "
                  f"{summary['max_force_y_N']:.4g} N")
     if result.supported:
-        lost = ", ".join(f"{a:.4g}..{b:.4g}" for a, b in result.contact_lost_mm) or "never"
+        stretches = result.contact_lost_mm
+        if not stretches:
+            lost = "never"
+        elif len(stretches) <= 4:
+            lost = ", ".join(f"{a:.4g}..{b:.4g}" for a, b in stretches)
+        else:
+            lost = (f"{len(stretches)} stretches from {stretches[0][0]:.4g} to {stretches[-1][1]:.4g} "
+                    f"({100 * float(np.mean(~result.in_contact)):.0f} % of the time; --json lists them)")
         lines.append(f"support force {summary['min_support_force_N']:.4g} .. {summary['max_support_force_N']:.4g} N; "
                      f"head lost contact at x [mm]: {lost}")
     xs, line = result.sle_along(probe)
