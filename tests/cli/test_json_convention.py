@@ -29,6 +29,7 @@ FAST = {
     "control": ["control", "--controller", "tcm", "--case", "1"],
     "control sweep tuning": ["control", "sweep", "tuning"],
     "report": ["report", "--out", "r", "--sections", "forces", "--no-progress"],
+    "simulate": ["simulate", "--mode", "800,0.03,2500", "--depth", "1", "--x", "0:-5"],
 }
 SLOW = {
     "sle reproduce": ["sle", "reproduce"],

@@ -21,7 +21,8 @@ import pytest
 from readme_transcripts import README, readme_examples, transcript_mismatch
 from thinwall.cli import main
 #: Commands that take more than a few seconds (the studies): marked slow.
-SLOW_PREFIXES = (("control", "sweep"), ("control", "tune"), ("control", "--part"), ("sle", "benchmark"), ("sle", "reproduce"), ("lobes",))
+SLOW_PREFIXES = (("control", "sweep"), ("control", "tune"), ("control", "--part"), ("sle", "benchmark"), ("sle", "reproduce"), ("lobes",),
+                 ("simulate",))
 #: ``thinwall report`` is compared in tests/reports/test_build.py, on the report the slow run builds
 #: once for every report test (``thinwall.cli.report.summary_lines`` of that report), not built again here.
 ELSEWHERE = ("report",)
