@@ -285,9 +285,8 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
             # the shapes at the discs vary linearly over the segment (continuous along the pass); the head's
             # shape, which enters the coupled transition matrices, is the segment's middle one
             x_a, x_b = x_start_mm + direction * speed * dt * a, x_start_mm + direction * speed * dt * b
-            shapes = np.ascontiguousarray(wall.shape_at(np.full(tables.n_discs, x_a), y_discs), dtype=float)
-            dshapes = (np.asarray(wall.shape_at(np.full(tables.n_discs, x_b), y_discs), dtype=float)
-                       - shapes) / (b - a)
+            shapes = np.ascontiguousarray(_disc_shapes(wall, x_a, y_discs))
+            dshapes = (_disc_shapes(wall, x_b, y_discs) - shapes) / (b - a)
             sx = fixed_x if fixed_x is not None else x_mid
             shape_s = np.ascontiguousarray(wall.shape_at(sx, head_y), dtype=float)
         key = shape_s.tobytes()
@@ -373,7 +372,7 @@ def _periodic_start(wall, tables, x0, y_discs, dref, fixed_x, head_y, k_s, c_s, 
     hundreds of teeth to come back into the cut (the radial chip model's memory there is long).
     """
     n = wall.n_modes
-    shapes0 = np.asarray(wall.shape_at(np.full(tables.n_discs, float(x0)), y_discs), dtype=float)
+    shapes0 = _disc_shapes(wall, float(x0), y_discs)
     dphi = omega * dt
     base = (flute_bins[:, None] - lag_bins[None, :]) % nb
     offset = (lag_bins * dphi - tables.lag_rad)[None, :]
@@ -417,6 +416,22 @@ def _periodic_start(wall, tables, x0, y_discs, dref, fixed_x, head_y, k_s, c_s, 
     active = np.abs(phi_ref) > 0
     x0_state[:n][active] += seed / (np.count_nonzero(active) * phi_ref[active])
     return x0_state, surf
+
+
+#: Height spacing at which FE mode shapes are evaluated and then interpolated to the discs: the
+#: shapes vary over the wall's height (100 mm), so 1 mm of linear interpolation is exact to about
+#: 1e-4 of them, and 100 discs cost 11 FE evaluations instead of 100. [mm]
+SHAPE_HEIGHT_STEP_MM = 1.0
+
+
+def _disc_shapes(wall, x_mm: float, y_discs: np.ndarray) -> np.ndarray:
+    """Mode shapes at every disc (D, n) at the tool position ``x_mm``."""
+    if wall.uniform or y_discs.size <= 12:
+        return np.asarray(wall.shape_at(np.full(y_discs.size, float(x_mm)), y_discs), dtype=float)
+    lo, hi = float(y_discs.min()), float(y_discs.max())
+    grid = np.linspace(lo, hi, int(math.ceil((hi - lo) / SHAPE_HEIGHT_STEP_MM)) + 1)
+    at_grid = np.asarray(wall.shape_at(np.full(grid.size, float(x_mm)), grid), dtype=float)
+    return np.stack([np.interp(y_discs, grid, at_grid[:, r]) for r in range(wall.n_modes)], axis=1)
 
 
 def _period_sle(gen_w, gen_t, gen_count, d, t0, t1) -> float:
