@@ -137,6 +137,8 @@ def _inputs(args):
         if args.y is not None:
             raise InvalidParameterError(f"--y {probe:g}: outside the cut, which machines Yw = 0 .. {-depth:g} mm")
         probe = -depth / 2
+    if not args.support_force and args.support_stiffness is None:
+        k_s = 0.0  # a part's [support] contact law alone does not put a head on the wall: --support-force does
     head = support_head(stiffness_N_per_mm=k_s, damping_Ns_per_mm=c_s, preload_N=args.support_force,
                         fixed_x_mm=args.support_fixed_x, bilateral=args.bilateral, height_mm=probe, source=source)
     if args.controller and head is None:
