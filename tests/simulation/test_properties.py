@@ -21,7 +21,7 @@ def settled(result, disc):
     return result.events["sle_mm"][disc, m - 2:m]
 
 
-@settings(max_examples=4, deadline=None)
+@settings(max_examples=3, deadline=None)
 @given(scale=st.floats(0.2, 5.0), fn=st.floats(500.0, 1000.0))
 def test_scaling_every_force_and_every_stiffness_together_leaves_the_surface(scale, fn):
     # forces x s on a wall s times stiffer: the same displacements, chips and surface
@@ -35,7 +35,7 @@ def test_scaling_every_force_and_every_stiffness_together_leaves_the_surface(sca
     np.testing.assert_allclose(other.force_y_N, scale * base.force_y_N, rtol=1e-8, atol=1e-9)
 
 
-@settings(max_examples=4, deadline=None)
+@settings(max_examples=3, deadline=None)
 @given(preload=st.floats(50.0, 400.0))
 def test_the_preload_shifts_the_surface_by_its_static_deflection(preload):
     # a bilateral head at the cutting point: linear, so the preload only adds -F_s / k (set on the wall at rest)

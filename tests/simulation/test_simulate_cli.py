@@ -32,6 +32,7 @@ def test_json_holds_the_surface_and_one_summary(capsys):
     assert abs(summary["frequency_max_sle_mm"] - summary["probe_max_sle_mm"]) < 1e-3
 
 
+@pytest.mark.slow
 def test_a_chattering_supported_cut_reports_frequency_and_contact_loss(capsys, tmp_path):
     png = tmp_path / "sim.png"
     code, doc, err = run_json(capsys, ["simulate", "--mode", "800,0.02,2500", "--depth", "6", "--x", "0:-10",

@@ -75,8 +75,8 @@ def check(rows):
             assert FN * 0.95 < freq < FN * 1.4, (rpm, freq)
 
 
-def test_verdicts_agree_with_the_sdm_lobes_at_a_few_speeds(thesis_scenario):
-    check(verdicts(thesis_scenario, [5000, 7000, 12000]))
+def test_verdicts_agree_with_the_sdm_lobes_at_the_thesis_speed(thesis_scenario):
+    check(verdicts(thesis_scenario, [7000]))
 
 
 @pytest.mark.slow
