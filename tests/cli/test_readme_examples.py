@@ -23,7 +23,7 @@ from thinwall.cli import main
 #: Commands that take more than a few seconds (the studies): marked slow.
 SLOW_PREFIXES = (("control", "sweep"), ("control", "tune"), ("control", "--part"), ("sle", "benchmark"), ("sle", "reproduce"), ("lobes",),
                   ("stiffness", "--model", "solid"), ("frf", "--model", "solid"),
-                  ("pocket", "stiffness"), ("pocket", "form-error"), ("pocket", "lobes"))
+                  ("pocket", "stiffness"), ("pocket", "form-error"), ("pocket", "lobes"), ("simulate",))
 #: ``thinwall report`` is compared in tests/reports/test_build.py, on the report the slow run builds
 #: once for every report test (``thinwall.cli.report.summary_lines`` of that report), not built again here.
 ELSEWHERE = ("report",)
