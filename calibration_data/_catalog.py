@@ -237,6 +237,19 @@ _SPECS = (
               "64 % (fails). Lowest successful immersion 65 %.",
     ),
     _params(
+        "support_heads", "tables/support_heads.toml",
+        "Support heads of the robot (rubber roller, rubber pad, ball casters): contact law and numbers",
+        f"{THESIS}, sections 5.2.1, 5.3.3.1, App. B, C.5, Table 3.1; {PAPER_D1}, section 3.2; "
+        "every number carries its own *_source key",
+        {"rubber_roller.law": TEXT, "rubber_roller.reference_force_N": "N",
+         "rubber_roller.stiffness_at_reference_N_per_mm": "N/mm", "rubber_roller.damping_Ns_per_mm": "N*s/mm",
+         "rubber_roller.anchor_peak_reduction": "1", "rubber_pad.law": TEXT, "rubber_pad.force_N": "N",
+         "ball_caster_acetal.law": TEXT, "ball_caster_acetal.ball_radius_mm": "mm",
+         "ball_caster_acetal.ball_E_MPa": "MPa", "ball_caster_acetal.force_limit_N": "N",
+         "ball_caster_steel.law": TEXT, "ball_caster_steel.ball_E_MPa": "MPa"},
+        entry_keys=("description", "law", "law_source", "reference_force_N"),
+        notes="Assumed numbers say ASSUMED in their *_source; absent numbers are unknown, not zero."),
+    _params(
         "pocket_conditions", "tables/pocket_conditions.toml",
         "SORALUCE pocket-milling conditions (aggressive / conservative), Al 7075-T6",
         f"{THESIS}, Table 5.1 (section 5.2.2); cycle times and feed rates from {PAPER_D1}, "

@@ -18,7 +18,10 @@ Generating force: the whole periodic force history acts (that is the point
 of the model); the surface is the displacement at t_m. ``cutting_force_N``
 reports Fc(t_m), the force the static model would use.
 
-The support force enters only the zero-frequency term, through the FRF's
+With the support head given (``support``, a :class:`stiffness.contact.SupportCoupling`) the
+harmonics k >= 1 go through the supported wall's receptance H / (1 + z H), z the contact in
+series with the robot (issue 18); without it, as in D.2, the support force enters only the
+zero-frequency term, through the FRF's
 static limit H_x(0). D.2 identified that limit from tap tests, which is why
 its frequency and hybrid models differ; with an FRF scaled so that H_x(0) =
 1/k(x) (what :func:`sle_models.frfs.wall_frfs` builds from the FE models) the
@@ -78,7 +81,7 @@ def periodic_response_mm(force_N: np.ndarray, receptance_mm_per_N: np.ndarray, t
     return np.real(terms @ phase.T)
 
 
-def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
+def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth, support=None):
     """Displacement from the cutting force alone at the generation instant, per position.
 
     Parameters
@@ -87,6 +90,9 @@ def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
         Inputs, with ``frf`` set (one FRF for all positions or one per position). [-]
     n_discs, steps_per_tooth : int or None
         Force-model discretisation (validated here; None discs = 0.1 mm thick). [-]
+    support : stiffness.contact.SupportCoupling or None
+        The support head at the cutting point: the harmonics go through the coupled receptance
+        H / (1 + z H), the mean force through z(0) (0 under force control). [-]
 
     Returns
     -------
@@ -99,7 +105,7 @@ def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
     peak_N : float
         Largest nominal-depth normal force over the period. [N]
     receptance : ndarray, shape (P, harmonics)
-        H at the harmonics used. [mm/N]
+        H at the harmonics used, the support coupled in if given. [mm/N]
     frequencies_Hz : ndarray
         The harmonics. [Hz]
     """
@@ -113,6 +119,8 @@ def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
     times = np.mod(angles - angles[0], period_rad) / omega
     freqs = np.arange(forces.period_rad.size // 2 + 1) / period_s
     H = receptance_matrix(frfs, freqs)
+    if support is not None and support.present:
+        H = support.couple(H, freqs[None, :])
     response = periodic_response_mm(forces.over_period_N, H, times, period_s)
     pick = np.argmin(response, axis=1)
     rows = np.arange(response.shape[0])
@@ -121,11 +129,16 @@ def dynamic_cutting_deflection(case: SLECase, *, n_discs, steps_per_tooth):
 
 @register_sle_model("frequency", requires=("frf",))
 def frequency(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
-              steps_per_tooth: int = 360) -> SLEPrediction:
+              steps_per_tooth: int = 360, support=None) -> SLEPrediction:
     """Frequency-domain model: the periodic force Fc - Fs through the FRF, read at t_m (D.2 Eq 6-9).
 
     The FRF (``case.frf``: the direct receptance normal to the wall, one for
     all positions or one per position) carries the support force by its static limit.
+    With ``support`` (the head's contact, :class:`stiffness.contact.SupportCoupling`) the
+    cutting force's harmonics go through the supported wall's receptance H / (1 + z H) and its
+    mean through z(0): the support force Fs acts through the unsupported H(0) in both control
+    modes (force control: Fs is the mean contact force; position control: the preload before the
+    cut, and the head's spring then also carries part of the mean cutting force).
 
     Parameters
     ----------
@@ -137,6 +150,9 @@ def frequency(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
         Axial discs (default 0.1 mm thick). [-]
     steps_per_tooth : int
         Samples per tooth period of the force history (harmonics up to half that). [-]
+    support : stiffness.contact.SupportCoupling or None
+        The support head coupled at each position (None: the support enters only as its force,
+        as in D.2). [-]
 
     Returns
     -------
@@ -146,8 +162,9 @@ def frequency(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
     """
     fs = prepare_inputs("frequency", case, support_force_N)
     frfs, cutting, force, peak, H, freqs = dynamic_cutting_deflection(case, n_discs=n_discs,
-                                                                      steps_per_tooth=steps_per_tooth)
-    static_compliance = np.real(H[:, 0])
+                                                                      steps_per_tooth=steps_per_tooth, support=support)
+    # the support force acts through the unsupported wall's static compliance (module docstring)
+    static_compliance = np.real(receptance_matrix(frfs, freqs[:1])[:, 0]) if support is not None else np.real(H[:, 0])
     if np.any(static_compliance <= 0):
         raise InvalidParameterError("frf: the static limit H(0) must be > 0 mm/N at every position")
     cut, tool = case.cut, case.tool
@@ -156,6 +173,7 @@ def frequency(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
         cutting_force_N=force, peak_cutting_force_N=np.full(case.x_mm.size, peak),
         stiffness_N_per_mm=1.0 / static_compliance, generating_force=_GENERATING,
         info={"frf_modes": frf_modes(frfs), "harmonics_Hz_max": float(freqs[-1]),
+              "support_coupling": None if support is None else support.as_dict(),
               "tooth_frequency_Hz": float(cut.rpm * RPM_TO_RAD_PER_S * tool.flutes / (2.0 * math.pi)),
               # displacement at t_m over the static one of the same force (nan where that force is 0)
               "dynamic_amplification": np.divide(cutting, force * static_compliance,
@@ -164,13 +182,14 @@ def frequency(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
 
 
 def sle_at_speeds(scenario, frf, rpm, *, depth_mm: float, x_mm: float, y_mm: float, support_force_N: float = 0.0,
-                  radial_depth_mm: float | None = None, milling: str | None = None) -> np.ndarray:
+                  radial_depth_mm: float | None = None, milling: str | None = None, support=None) -> np.ndarray:
     """The frequency-domain SLE at one point of the wall for each spindle speed: the SLE lobes. [mm]
 
     The same cut as ``scenario`` (tool, feed, coefficients) at axial depth ``depth_mm`` (and
-    ``radial_depth_mm``/``milling`` if given), one prediction per speed; the support enters as its
-    force, through the FRF's static limit (the model's only way: its stiffness and damping are not in
-    it). ``frf`` is the wall's direct receptance at (x_mm, y_mm).
+    ``radial_depth_mm``/``milling`` if given), one prediction per speed. ``frf`` is the unsupported
+    wall's direct receptance at (x_mm, y_mm). The support enters as its force through the static
+    limit and, with ``support`` (:class:`stiffness.contact.SupportCoupling`), as the head's contact
+    through the coupled FRF at the tooth-passing harmonics (:func:`frequency`).
 
     Returns
     -------
@@ -189,5 +208,5 @@ def sle_at_speeds(scenario, frf, rpm, *, depth_mm: float, x_mm: float, y_mm: flo
         cut = Cut(feed_mm_per_tooth=base.feed_mm_per_tooth, axial_depth_mm=float(depth_mm), radial_depth_mm=radial,
                   rpm=float(speed), milling=base.milling if milling is None else milling)
         case = SLECase(scenario=dataclasses.replace(scenario, cut=cut), x_mm=[float(x_mm)], frf=frf, y_mm=float(y_mm))
-        out[i] = frequency(case, support_force_N).sle_mm[0]
+        out[i] = frequency(case, support_force_N, support=support).sle_mm[0]
     return out

@@ -33,7 +33,7 @@ __all__ = ["hybrid"]
 
 @register_sle_model("hybrid", requires=("stiffness", "frf"))
 def hybrid(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
-           steps_per_tooth: int = 360) -> SLEPrediction:
+           steps_per_tooth: int = 360, support=None) -> SLEPrediction:
     """Hybrid model: dynamic cutting deflection at t_m minus the static push Fs/k (D.2 Eq 10-11).
 
     The FRF (``case.frf``) carries the cutting force, the measured static
@@ -49,6 +49,9 @@ def hybrid(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
         Axial discs (default 0.1 mm thick). [-]
     steps_per_tooth : int
         Samples per tooth period of the force history. [-]
+    support : stiffness.contact.SupportCoupling or None
+        The support head: the cutting force's harmonics through the coupled FRF (as in
+        :func:`sle_models.frequency.frequency`); the support force stays Fs / k(x). [-]
 
     Returns
     -------
@@ -56,7 +59,7 @@ def hybrid(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
     """
     fs = prepare_inputs("hybrid", case, support_force_N)
     frfs, cutting, force, peak, H, freqs = dynamic_cutting_deflection(case, n_discs=n_discs,
-                                                                      steps_per_tooth=steps_per_tooth)
+                                                                      steps_per_tooth=steps_per_tooth, support=support)
     k = case.stiffness.stiffness_N_per_mm(case.x_mm, case.y_mm)
     return SLEPrediction.from_deflections(
         case, "hybrid", fs, cutting_deflection_mm=cutting, support_deflection_mm=fs / k, cutting_force_N=force,
@@ -64,4 +67,5 @@ def hybrid(case: SLECase, support_force_N=0.0, *, n_discs: int | None = None,
         generating_force=("cutting force: periodic history through the FRF read at the generation instant "
                           "(D.2 Eq 7-9); support force: static, through k(x) (D.2 Eq 10)"),
         info={"frf_modes": frf_modes(frfs), "frf_static_stiffness_N_per_mm": (1.0 / np.real(H[:, 0])).tolist(),
-              "harmonics_Hz_max": float(freqs[-1]), "stiffness_map": case.stiffness.describe()})
+              "harmonics_Hz_max": float(freqs[-1]),
+              "support_coupling": None if support is None else support.as_dict(), "stiffness_map": case.stiffness.describe()})

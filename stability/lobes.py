@@ -40,6 +40,9 @@ class StabilityLobes:
     curves: list = field(default_factory=list)
     depth_max_mm: float = math.inf
     steps: int = 0
+    steps_used: np.ndarray | None = None
+    islands_found: int = 0
+    unconverged_rpm: np.ndarray | None = None
 
     def stable_at(self, depth_mm: float) -> np.ndarray:
         """True at each speed where ``depth_mm`` lies below the limit. [-]
@@ -64,8 +67,8 @@ def _check_rpm(rpm) -> np.ndarray:
 
 
 def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm: float | None = None,
-                    n_depths: int = 200, steps: int = sdm.DEFAULT_STEPS, bisections: int = 12,
-                    client=None, speeds_per_chunk: int | None = None) -> StabilityLobes:
+                    n_depths: int = 200, steps: int | None = None, bisections: int = 12,
+                    client=None, speeds_per_chunk: int | None = None, refine: bool = True) -> StabilityLobes:
     """Limiting axial depth at each spindle speed.
 
     Parameters
@@ -81,12 +84,16 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     depth_max_mm : float or None
         sdm: top of the depth grid (default ``DEPTH_MAX_FACTOR`` x the lowest zero-order limit). [mm]
     n_depths, steps, bisections : int
-        sdm: depth grid size, steps across the cut, bisections of the bracketing cell. [-]
+        sdm: depth grid size, steps across the cut (None: :func:`stability.convergence.auto_steps`, from
+        the highest significant mode and the time in the cut), bisections of the bracketing cell. [-]
     client : distributed.Client or None
         sdm: run the speeds in chunks on this Dask client (:func:`stability.sweep.sweep_envelope`);
         the result is identical to the serial one. [-]
     speeds_per_chunk : int or None
         sdm with ``client``: speeds per task (default ``stability.sweep.DEFAULT_SPEEDS_PER_CHUNK``). [-]
+    refine : bool
+        sdm: look for islands the depth grid stepped over and check every limit with twice the
+        steps (:func:`stability.convergence.refine_envelope`); a limit that does not settle is warned. [-]
 
     Returns
     -------
@@ -112,6 +119,10 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         if not math.isfinite(lowest):
             raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
         depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
+    from stability.convergence import auto_steps, refine_envelope
+
+    if steps is None:
+        steps = auto_steps(process, dynamics, rpm)
     if client is None:
         env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
                                bisections=bisections)
@@ -122,6 +133,14 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
                                      steps=steps, bisections=bisections,
                                      speeds_per_chunk=speeds_per_chunk or DEFAULT_SPEEDS_PER_CHUNK)
         env = {"depth_limit_mm": limit, "kind": kind}
+    extra = {}
+    if refine:
+        got = refine_envelope(process, dynamics, rpm, env, steps=steps, depth_max_mm=depth_max_mm,
+                              n_depths=n_depths, bisections=bisections)
+        env = got
+        warnings += got["warnings"]
+        extra = {"steps_used": got["steps_used"], "islands_found": got["islands_found"],
+                 "unconverged_rpm": rpm[got["unconverged"]]}
     open_top = int(np.sum(~np.isfinite(env["depth_limit_mm"])))
     if open_top:
         warnings.append(f"{open_top} speed(s) stable up to the top of the depth grid ({depth_max_mm:.4g} mm): "
@@ -131,4 +150,4 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         warnings.append(f"{int(first_cell.sum())} speed(s) unstable already in the first depth cell "
                         f"({depth_max_mm / n_depths:.3g} mm): refine the depth grid")
     return StabilityLobes(rpm, env["depth_limit_mm"], env["kind"], method, warnings,
-                          depth_max_mm=float(depth_max_mm), steps=int(steps))
+                          depth_max_mm=float(depth_max_mm), steps=int(steps), **extra)

@@ -5,8 +5,11 @@ mode shapes everywhere, so the cross receptance between the cutting point and
 the support point is known, and the support couples in exactly
 (``stability.dynamics``). The contact of the ball-caster head is Hertzian:
 its stiffness grows as the cube root of the push, k_s(F) = k_ref (F / F_ref)^(1/3)
-(:func:`hertz_contact_stiffness`), which is why the thesis saw little
-difference between 120, 200 and 280 N once the head touched (App. C.5).
+(:func:`hertz_contact_stiffness`), (:mod:`stiffness.contact`); the
+thesis's tap tests (App. C.5) were made with a rubber roller, a line contact whose stiffness
+hardly depends on the push, which is why the thesis saw little difference between 120, 200 and
+280 N once the head touched. :func:`anchor_family` gives the (k, c) pairs that reproduce
+its one number, the 95 % lower FRF peak.
 """
 
 from __future__ import annotations
@@ -16,19 +19,23 @@ import math
 import numpy as np
 
 from stability.dynamics import RESIDUAL_WARNING_FRACTION, WallDynamics
+from stiffness.contact import REFERENCE_FORCE_N, hertz_contact_stiffness  # one contact law for every package
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["wall_dynamics_from_fe", "hertz_contact_stiffness", "peak_receptance", "REFERENCE_FORCE_N",
-           "ANCHORED_CONTACT_STIFFNESS_N_PER_MM", "ANCHORED_CONTACT_DAMPING_NS_PER_MM"]
+           "ANCHORED_CONTACT_STIFFNESS_N_PER_MM", "ANCHORED_CONTACT_DAMPING_NS_PER_MM", "anchor_family",
+           "ANCHOR_POINT_MM", "ANCHOR_DAMPINGS_NS_PER_MM"]
 
-#: Push at which a contact stiffness is quoted (the thesis's lowest tapped support force). [N]
-REFERENCE_FORCE_N = 120.0
-#: The thesis's ball-caster head: contact stiffness at REFERENCE_FORCE_N and damping, anchored on the tap
-#: tests (about 95 % lower FRF amplitude with 120 N of support, App. C.5, paper D.2 Fig 6;
-#: benchmarks/stability_support_anchor.py). One amplitude ratio cannot separate k and c, so these are one
-#: consistent pair, not measured values. [N/mm], [N s/mm]
-ANCHORED_CONTACT_STIFFNESS_N_PER_MM = 1e4
+#: The thesis's peripheral head (the rubber roller of App. C.5, calibration_data ``support_heads``):
+#: contact stiffness and damping, one pair of the family that gives the 95 % lower FRF peak of App. C.5
+#: (:func:`anchor_family`). One amplitude ratio cannot separate k and c, so these are one consistent
+#: pair, not measured values. [N/mm], [N s/mm]
+ANCHORED_CONTACT_STIFFNESS_N_PER_MM = 1.02e4
 ANCHORED_CONTACT_DAMPING_NS_PER_MM = 0.3
+#: App. C.5's point 1 (D.2 Table 1: Xw = -10 mm, Yw = -6 mm), where the FRFs were compared. [mm]
+ANCHOR_POINT_MM = (-10.0, -6.0)
+#: Damping values spanning the family (at c >= ~1 N s/mm the static limit sets k alone). [N s/mm]
+ANCHOR_DAMPINGS_NS_PER_MM = (0.0, 0.1, 0.3, 0.5, 1.0, 2.0)
 
 
 def wall_dynamics_from_fe(stiffness_map, x_mm: float, y_mm: float, *, support_xy_mm=None,
@@ -89,18 +96,43 @@ def wall_dynamics_from_fe(stiffness_map, x_mm: float, y_mm: float, *, support_xy
     return dyn, warnings
 
 
-def hertz_contact_stiffness(force_N, stiffness_at_reference_N_per_mm: float,
-                            reference_force_N: float = REFERENCE_FORCE_N):
-    """Hertzian point contact: k(F) = k_ref (F / F_ref)^(1/3). [N/mm]"""
-    force = np.asarray(force_N, dtype=float)
-    if np.any(force < 0) or not (stiffness_at_reference_N_per_mm >= 0 and reference_force_N > 0):
-        raise InvalidParameterError("contact stiffness needs forces >= 0 N, k_ref >= 0 N/mm and F_ref > 0 N")
-    return stiffness_at_reference_N_per_mm * np.cbrt(force / reference_force_N)
-
-
 def peak_receptance(dynamics, fmax_Hz: float, n: int = 20001) -> tuple[float, float]:
     """Largest |H| of the direct receptance on [0, fmax] and its frequency. [mm/N], [Hz]"""
     f = np.linspace(0.0, fmax_Hz, n)
     h = np.abs(dynamics.receptance_mm_per_N(f))
     i = int(np.argmax(h))
     return float(h[i]), float(f[i])
+
+
+def anchor_family(dynamics, *, reduction: float = 0.95, dampings_Ns_per_mm=ANCHOR_DAMPINGS_NS_PER_MM,
+                  fmax_Hz: float = 6000.0, n: int = 6001) -> list[dict]:
+    """Contact (k, c) pairs whose coupling lowers the peak |H| of ``dynamics`` by ``reduction``.
+
+    For each damping c, the stiffness k solving 1 - peak|H_sup| / peak|H| = reduction (brentq on
+    [1, 1e7] N/mm; the reduction grows with k). Under heavy damping the supported peak sits at 0 Hz
+    and k is set by the static compliance alone, so k stops falling with c.
+
+    Returns
+    -------
+    list of dict
+        ``damping_Ns_per_mm``, ``stiffness_N_per_mm`` (nan where no k reaches the reduction),
+        ``peak_Hz`` (frequency of the supported peak). [N s/mm], [N/mm], [Hz]
+    """
+    from scipy.optimize import brentq
+
+    if not 0.0 < reduction < 1.0:
+        raise InvalidParameterError(f"reduction must lie in (0, 1), got {reduction!r}")
+    bare, _ = peak_receptance(dynamics, fmax_Hz, n)
+
+    def gap(k, c):
+        return 1.0 - peak_receptance(dynamics.with_support(k, c), fmax_Hz, n)[0] / bare - reduction
+
+    out = []
+    for c in dampings_Ns_per_mm:
+        try:
+            k = brentq(gap, 1.0, 1e7, args=(float(c),), xtol=1.0, rtol=1e-4)
+        except ValueError:
+            k = math.nan
+        peak_f = peak_receptance(dynamics.with_support(k, c), fmax_Hz, n)[1] if math.isfinite(k) else math.nan
+        out.append({"damping_Ns_per_mm": float(c), "stiffness_N_per_mm": float(k), "peak_Hz": float(peak_f)})
+    return out

@@ -99,7 +99,7 @@ def _positions_chunk(dynamics, *, process, rpm, method, depth_max_mm, n_depths, 
 
 
 def sweep_positions(process, dynamics, rpm, *, client=None, method: str = "sdm", depth_max_mm: float | None = None,
-                    n_depths: int = 200, steps: int = DEFAULT_STEPS, bisections: int = 12,
+                    n_depths: int = 200, steps: int | None = None, bisections: int = 12,
                     positions_per_chunk: int = 1) -> list:
     """Lobes at many points of the wall (one ``WallDynamics`` each), all speeds of a point in one task.
 

@@ -72,21 +72,32 @@ def register(subparsers) -> None:
     sup.add_argument("--support-damping", type=nonnegative_float("--support-damping"),
                      help="contact damping of the support head (default 0, or with --part its "
                      "support.contact_damping_Ns_per_mm) [N*s/mm]")
+    sup.add_argument("--robot-stiffness", type=positive_float("--robot-stiffness"),
+                     help="the robot's own stiffness in series with the contact, for the coupled SLE (default "
+                     "rigid, or with --part its support.robot_stiffness_N_per_mm) [N/mm]")
+    sup.add_argument("--control", choices=("force", "position"),
+                     help="what the robot holds, for the coupled SLE: force (at 0 Hz the head adds no stiffness, "
+                     "the mean contact force is --support-force) or position (the head is a spring; "
+                     "--support-force is the preload); default force, or with --part its support.control")
     sup.add_argument("--support-point", metavar="X,Y",
                      help="support contact point, FE model only (default: opposite the cutting point) [mm]")
     sdm_group = parser.add_argument_group("sdm resolution")
     sdm_group.add_argument("--depth-max", type=positive_float("--depth-max"),
                            help="top of the depth grid (default 10 x the lowest zero-order limit) [mm]")
     sdm_group.add_argument("--depths", type=positive_int("--depths"), default=200, help="depths in the grid")
-    sdm_group.add_argument("--steps", type=positive_int("--steps"), default=30,
-                           help="discretization steps across the cut (>= 2)")
+    sdm_group.add_argument("--steps", type=positive_int("--steps"),
+                           help="discretization steps across the cut (>= 2; default: chosen from the highest "
+                           "significant mode and the time in the cut, every limit then checked with twice the "
+                           "steps and re-solved where it moves)")
     sle = parser.add_argument_group("form error on the same chart (frequency-domain SLE model, D.2 Eq 6-9)")
     sle.add_argument("--sle-depth", type=positive_float("--sle-depth"),
                      help="axial depth at which to predict the SLE at every speed (stable speeds only) [mm]")
     sle.add_argument("--sle-height", type=float, default=-6.0,
                      help="Yw of the line where the SLE is read, inside the cut [mm]")
     sle.add_argument("--support-force", type=nonnegative_float("--support-force"), default=0.0,
-                     help="support force in the SLE model (its static term, through H(0)) [N]")
+                     help="support force in the SLE model: the mean contact force (force control) or the "
+                     "preload (position control), through H(0); with a support stiffness/damping the "
+                     "harmonics also go through the coupled FRF, giving sle_supported_mm [N]")
     sle.add_argument("--tolerance-mm", type=positive_float("--tolerance-mm"),
                      help="list the speed windows that are stable with |SLE| <= this (with --part, default: "
                      "its process.tolerance_mm) [mm]")
@@ -146,6 +157,7 @@ class LobesInputs:
     scenario: object = None
     frf: object = None  # the unsupported wall's ModalFRF at the point, for the SLE model
     x_mm: float = -125.0
+    coupling: object = None  # stiffness.contact.SupportCoupling of the head, for the coupled SLE
 
 
 def _dynamics_from_modes(texts):
@@ -237,13 +249,23 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None, frf=None) -> LobesI
     if has_support:
         supported, more = dynamics_at(args.support_stiffness, args.support_damping)
         warnings = warnings + [w for w in more if w not in warnings]
+        from stiffness.contact import SupportCoupling
+
+        coupling = SupportCoupling(args.support_stiffness, args.support_damping,
+                                   getattr(args, "robot_stiffness", None) or math.inf,
+                                   getattr(args, "control", None) or "force")
         inputs["support"] = {"stiffness_N_per_mm": args.support_stiffness,
                              "damping_Ns_per_mm": args.support_damping,
+                             "robot_stiffness_N_per_mm": coupling.as_dict()["robot_stiffness_N_per_mm"],
+                             "control": coupling.control,
                              "point": ({"x_mm": support_point[0], "y_mm": support_point[1]} if support_point
                                        else "the cutting point")}
     inputs["process"] = process.as_dict()
     got = LobesInputs(process, unsupported, supported, inputs, list(warnings), scenario=scenario, frf=frf,
-                      x_mm=args.x if args.x is not None else -125.0)
+                      x_mm=args.x if args.x is not None else -125.0, coupling=coupling if has_support else None)
+    if has_support and not math.isinf(got.coupling.robot_stiffness_N_per_mm):
+        got.warnings.append("the robot's stiffness is in the coupled SLE only: the stability lobes take the "
+                            "contact to a rigid robot")
     if "fe_model" in inputs:
         from stiffness.maps import Wall
 
@@ -254,18 +276,19 @@ def resolve_inputs(args, *, scenario=None, dynamics_at=None, frf=None) -> LobesI
     return got
 
 
-def sle_lobes(got, rpm, depth_mm: float, *, height_mm: float, support_force_N: float):
+def sle_lobes(got, rpm, depth_mm: float, *, height_mm: float, support_force_N: float, support=None):
     """Frequency-domain SLE at each speed for one axial depth (the unsupported wall's FRF). [mm]
 
-    The SLE model (``sle_models.frequency``, D.2 Eq 6-9) takes the support as its force, through
-    the FRF's static limit; the support's stiffness and damping are not in it.
+    The SLE model (``sle_models.frequency``, D.2 Eq 6-9) takes the support force through the FRF's
+    static limit and, with ``support`` (``stiffness.contact.SupportCoupling``), the head through the
+    coupled FRF at the tooth-passing harmonics.
     """
     from sle_models.frequency import sle_at_speeds
 
     if got.frf is None:
         raise InvalidParameterError("--sle-depth needs the wall's FRF (--mode or --x/--y)")
     return sle_at_speeds(got.scenario, got.frf, rpm, depth_mm=depth_mm, x_mm=got.x_mm, y_mm=height_mm,
-                         support_force_N=support_force_N,
+                         support_force_N=support_force_N, support=support,
                          radial_depth_mm=got.process.radial_immersion * got.scenario.tool.diameter_mm,
                          milling=got.process.milling)
 
@@ -279,14 +302,16 @@ def speed_windows(rpm, ok) -> list[dict]:
     return [{"rpm_start": float(rpm[a]), "rpm_stop": float(rpm[b])} for a, b in zip(starts, stops)]
 
 
-def _csv(rpm, main, other, sle=None) -> str:
+def _csv(rpm, main, other, sle=None, sle_bare=None) -> str:
     head = "rpm,depth_limit_mm,kind" + (",depth_limit_unsupported_mm,kind_unsupported" if other else "")
-    head += ",sle_mm" if sle is not None else ""
+    head += ("" if sle is None else ",sle_mm" if sle_bare is None else ",sle_mm,sle_supported_mm")
     rows = [head]
     for i, r in enumerate(rpm):
         cells = [f"{r:.6g}", f"{main.depth_limit_mm[i]:.6g}", str(main.kind[i])]
         if other:
             cells += [f"{other.depth_limit_mm[i]:.6g}", str(other.kind[i])]
+        if sle_bare is not None:
+            cells.append(f"{sle_bare[i]:.6g}")
         if sle is not None:
             cells.append(f"{sle[i]:.6g}")
         rows.append(",".join(cells))
@@ -317,7 +342,7 @@ def _check_outputs(args):
         raise InvalidParameterError("--csv and --png must name different files")
     for path in outputs:
         check_writable(path, force=args.force)
-    if args.steps < 2:
+    if args.steps is not None and args.steps < 2:
         raise InvalidParameterError(f"--steps must be >= 2, got {args.steps}")
     return outputs
 
@@ -379,22 +404,43 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
     extra = {}
     if args.tolerance_mm is not None and args.sle_depth is None:
         raise InvalidParameterError("--tolerance-mm needs --sle-depth")
+    sle_bare = None
     if args.sle_depth is not None:
-        sle = sle_lobes(got, rpm, args.sle_depth, height_mm=args.sle_height, support_force_N=args.support_force)
+        sle_kw = dict(height_mm=args.sle_height)
+        if got.coupling is None:
+            sle = sle_lobes(got, rpm, args.sle_depth, support_force_N=args.support_force, **sle_kw)
+            if args.support_force > 0:
+                warnings.append("--support-force without a support stiffness or damping: the head enters the SLE "
+                                "as its force only (static term)")
+        else:
+            # unsupported: no head, no force; supported: the head through the coupled FRF and Fs
+            sle_bare = sle_lobes(got, rpm, args.sle_depth, support_force_N=0.0, **sle_kw)
+            sle_bare = np.where(other.stable_at(args.sle_depth), sle_bare, np.nan)
+            sle = sle_lobes(got, rpm, args.sle_depth, support_force_N=args.support_force, support=got.coupling,
+                            **sle_kw)
         sle = np.where(main.stable_at(args.sle_depth), sle, np.nan)  # the SLE of a chattering cut means nothing
-        for rec, value in zip(records, sle):
-            rec["sle_mm"] = float(value) if np.isfinite(value) else None
+        for rec, i in zip(records, range(rpm.size)):
+            if sle_bare is None:
+                rec["sle_mm"] = float(sle[i]) if np.isfinite(sle[i]) else None
+            else:
+                rec["sle_mm"] = float(sle_bare[i]) if np.isfinite(sle_bare[i]) else None
+                rec["sle_supported_mm"] = float(sle[i]) if np.isfinite(sle[i]) else None
         if args.tolerance_mm is not None:
             extra["windows"] = speed_windows(rpm, np.isfinite(sle) & (np.abs(sle) <= args.tolerance_mm))
     inputs = got.inputs | {"rpm": args.rpm, "method": args.method}
     if args.method == "sdm":
-        inputs["sdm"] = {"depth_max_mm": main.depth_max_mm, "depths": args.depths, "steps": args.steps}
+        inputs["sdm"] = {"depth_max_mm": main.depth_max_mm, "depths": args.depths, "steps": main.steps,
+                         "steps_chosen": "auto" if args.steps is None else "--steps",
+                         "steps_max_used": int(np.max(main.steps_used)) if main.steps_used is not None else main.steps,
+                         "islands_found": main.islands_found}
     if args.sle_depth is not None:
         inputs["sle"] = {"model": "frequency", "depth_mm": args.sle_depth, "height_mm": args.sle_height,
-                         "support_force_N": args.support_force, "x_mm": got.x_mm, "tolerance_mm": args.tolerance_mm}
+                         "support_force_N": args.support_force, "x_mm": got.x_mm, "tolerance_mm": args.tolerance_mm,
+                         "support": ("static force only" if got.coupling is None else
+                                     "coupled FRF (sle_supported_mm); sle_mm unsupported, no force") }
     payload = {"results": records, "warnings": warnings, "inputs": inputs} | extra
     if args.csv:
-        atomic_write_text(args.csv, _csv(rpm, main, other, sle), force=args.force)
+        atomic_write_text(args.csv, _csv(rpm, main, other, sle, sle_bare), force=args.force)
     if args.png:
         from reports.figures_stability import lobes_png
 
@@ -424,8 +470,12 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
         lines.append(f"{n_flip} speed(s) limited by flip (period-doubling) lobes")
     if sle is not None:
         ok = np.isfinite(sle)
+        label = "" if sle_bare is None else " with the support (coupled FRF)"
+        if sle_bare is not None and np.any(np.isfinite(sle_bare)):
+            lines.append(f"SLE at {args.sle_depth:g} mm depth unsupported (stable speeds): {np.nanmin(sle_bare):.4g} .. "
+                         f"{np.nanmax(sle_bare):.4g} mm")
         if np.any(ok):
-            lines.append(f"SLE at {args.sle_depth:g} mm depth (stable speeds): {np.nanmin(sle):.4g} .. "
+            lines.append(f"SLE at {args.sle_depth:g} mm depth{label} (stable speeds): {np.nanmin(sle):.4g} .. "
                          f"{np.nanmax(sle):.4g} mm")
         else:
             lines.append(f"no speed is stable at {args.sle_depth:g} mm depth: no SLE")
@@ -500,8 +550,14 @@ def _part_contact(args, part):
     """The support head of ``--part``: --support-stiffness/--support-damping, else the part's [support]."""
     from thinwall.pipelines.stability import support_contact
 
-    contact = support_contact(part, stiffness_N_per_mm=args.support_stiffness, damping_Ns_per_mm=args.support_damping)
+    force = getattr(args, "support_force", None) or None
+    contact = support_contact(part, stiffness_N_per_mm=args.support_stiffness, damping_Ns_per_mm=args.support_damping,
+                              force_N=force, control=getattr(args, "control", None))
     args.support_stiffness, args.support_damping = contact.stiffness_N_per_mm, contact.damping_Ns_per_mm
+    if getattr(args, "robot_stiffness", None) is None and not math.isinf(contact.robot_stiffness_N_per_mm):
+        args.robot_stiffness = contact.robot_stiffness_N_per_mm
+    if getattr(args, "control", None) is None:
+        args.control = contact.control
     return contact
 
 
@@ -612,7 +668,8 @@ def run_map(args) -> int:
               "scenario": str(part.process.scenario), "process": process.as_dict(), "support": support}
     if args.method == "sdm":
         inputs["sdm"] = {"depth_max_mm": [lb.depth_max_mm for lb in lobes] if args.depth_max is None
-                         else args.depth_max, "depths": args.depths, "steps": args.steps}
+                         else args.depth_max, "depths": args.depths,
+                         "steps": sorted({int(lb.steps) for lb in lobes}) if args.steps is None else args.steps}
     if args.workers or args.scheduler:
         inputs["dask"] = {"workers": args.workers, "scheduler": args.scheduler, "positions_per_task": 1}
     finite = np.isfinite(depth)

@@ -446,8 +446,22 @@ def _support(section: dict, base: Path, wall: WallSpec, problem: Problem, defaul
         if damping < 0:
             raise problem("support.contact_damping_Ns_per_mm", f"must be >= 0 N*s/mm, got {damping:g}")
     gains = _gains(section.get("gains"), problem)
+    from stiffness.contact import CONTROL_MODES, available_support_heads
+
+    head = section.get("head")
+    if head is not None:
+        head = string(head, "support.head", problem)
+        if head not in available_support_heads():
+            raise problem("support.head", f"no support head {head!r}; shipped: {', '.join(available_support_heads())}")
+    robot = section.get("robot_stiffness_N_per_mm")
+    if robot is not None:
+        robot = positive(robot, "support.robot_stiffness_N_per_mm", problem, "N/mm")
+    control = string(_get(section, "control", "support", defaults), "support.control", problem)
+    if control not in CONTROL_MODES:
+        raise problem("support.control", f"must be one of {', '.join(CONTROL_MODES)}, got {control!r}")
     return SupportSpec(force_limit_N=limit, paths=tuple(paths), contact_stiffness_N_per_mm=contact,
-                       contact_damping_Ns_per_mm=damping, gains=gains)
+                       contact_damping_Ns_per_mm=damping, gains=gains, head=head, robot_stiffness_N_per_mm=robot,
+                       control=control)
 
 
 def _gains(table, problem: Problem) -> tuple:
@@ -524,8 +538,43 @@ def _measurements(section: dict, base: Path, wall: WallSpec, process: ProcessSpe
             else:
                 raise problem(key, f"{entry!r} is neither a named case ({', '.join(cases)}) nor a "
                                    "CSV file x_mm,error_mm")
-    return Measurements(stiffness=stiffness, frf=frf, modes=modes, sle=sle,
+    supported = _frf_supported(section.get("frf_supported"), base, wall, problem) if "frf_supported" in section \
+        else ()
+    return Measurements(stiffness=stiffness, frf=frf, modes=modes, sle=sle, frf_supported=supported,
                         position_error=tuple(position), tables=tables), warnings
+
+
+def _frf_supported(entries, base: Path, wall: WallSpec, problem: Problem) -> tuple:
+    """``frf_supported = [{force_N, file, x_mm, y_mm}]``: tap tests with the head in contact."""
+    from thinwall.parts._tables import check_frf_csv, check_uff58, existing_file
+
+    if not isinstance(entries, list) or not entries:
+        raise problem("measurements.frf_supported", "expected a list of tables [{force_N, file, x_mm, y_mm}]")
+    out = []
+    for i, entry in enumerate(entries):
+        key = f"measurements.frf_supported[{i}]"
+        if not isinstance(entry, dict):
+            raise problem(key, "expected a table {force_N, file, x_mm, y_mm}")
+        check_keys(entry, {"force_N": "N", "file": "", "x_mm": "mm", "y_mm": "mm"}, key, problem)
+        for name in ("force_N", "file", "x_mm", "y_mm"):
+            if name not in entry:
+                raise problem(f"{key}.{name}", "missing (each supported tap test needs force_N, file, x_mm, y_mm)")
+        force = positive(entry["force_N"], f"{key}.force_N", problem, "N")
+        x = number(entry["x_mm"], f"{key}.x_mm", problem, "mm")
+        y = number(entry["y_mm"], f"{key}.y_mm", problem, "mm")
+        if not (-wall.length_mm <= x <= 0 and -wall.height_mm <= y <= 0):
+            raise problem(key, f"({x:g}, {y:g}) mm is off the wall (Xw 0 .. {-wall.length_mm:g}, "
+                               f"Yw 0 .. {-wall.height_mm:g} mm)")
+        target = (base / string(entry["file"], f"{key}.file", problem)).resolve()
+        existing_file(target, f"{key}.file", problem)
+        if target.suffix.lower() == ".csv":
+            check_frf_csv(target, f"{key}.file", problem)
+        elif target.suffix.lower() in (".uff", ".unv"):
+            check_uff58(target, f"{key}.file", problem)
+        else:
+            raise problem(f"{key}.file", f"file {target}: unknown FRF format {target.suffix!r}; use .csv or .uff")
+        out.append((force, target, x, y))
+    return tuple(out)
 
 
 def _position_cases() -> list[str]:

@@ -76,6 +76,8 @@ class Measurements:
     modes: tuple[ModeSpec, ...] = ()
     sle: Path | None = None
     position_error: tuple[str | Path, ...] = ()
+    #: supported tap tests: (force_N, file, x_mm, y_mm) each
+    frf_supported: tuple[tuple[float, Path, float, float], ...] = ()
     tables: dict = field(default_factory=dict, repr=False)
 
 
@@ -102,6 +104,12 @@ class SupportSpec:
     contact_damping_Ns_per_mm: float | None = None
     #: controller name -> (kp, ki, kd) in the units of ``thinwall control --kp/--ki/--kd``
     gains: tuple[tuple[str, float, float, float], ...] = ()
+    #: a shipped support head (stiffness.contact.support_head) or None
+    head: str | None = None
+    #: the robot's own stiffness in series with the contact (None: rigid). [N/mm]
+    robot_stiffness_N_per_mm: float | None = None
+    #: "force" or "position" (stiffness.contact.CONTROL_MODES)
+    control: str = "force"
 
 
 @dataclass(frozen=True, slots=True, kw_only=True, eq=False)

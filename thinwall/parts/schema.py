@@ -52,6 +52,8 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "modes": ("", None, "inline single modes: [{x_mm, y_mm, fn_Hz, damping_ratio, stiffness_N_per_mm}]"),
         "sle": ("", None, "measured form error CSV: x_mm,support_force_N,sle_mm (optional y_mm)"),
         "position_error": ("", None, "robot position error: CSV x_mm,error_mm or case0/case1/case2 (list allowed)"),
+        "frf_supported": ("", None, "tap tests with the head in contact: [{force_N, file, x_mm, y_mm}] (UFF58 or "
+                                    "CSV, at a tapped point of measurements.frf or with the FE wall)"),
     },
     "process": {
         "scenario": ("", None, "tool and cut: a shipped scenario name or a TOML file"),
@@ -66,6 +68,12 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "paths": ("", ["straight"], "named paths or CSV polylines x_mm,y_mm"),
         "contact_stiffness_N_per_mm": ("N/mm", None, "stiffness of the support contact"),
         "contact_damping_Ns_per_mm": ("N*s/mm", None, "damping of the support contact"),
+        "head": ("", None, "a shipped support head (rubber_roller, rubber_pad, ball_caster_acetal, "
+                           "ball_caster_steel): its contact law and numbers where contact_* are not given"),
+        "robot_stiffness_N_per_mm": ("N/mm", None, "the robot's own stiffness, in series with the contact "
+                                                   "(absent: rigid)"),
+        "control": ("", "force", "what the robot holds: force (at 0 Hz the head adds no stiffness, the mean "
+                                 "contact force is the support force) or position (the head is a spring)"),
         "gains": ("", None, "PID gains per controller, e.g. {tcm = {kp = -0.192, ki = -38.3, kd = 0.0}} "
                             "(units of thinwall control --kp/--ki/--kd)"),
     },
@@ -93,6 +101,10 @@ USED_BY = {
     "support.contact_stiffness_N_per_mm": "lobes, report (support coupling)",
     "support.contact_damping_Ns_per_mm": "lobes, report (support coupling)",
     "support.gains": "control (gains of the part's loop)",
+    "support.head": "lobes, sle, report (support coupling)",
+    "support.robot_stiffness_N_per_mm": "lobes --sle-depth, sle, report (coupled SLE)",
+    "support.control": "lobes --sle-depth, sle, report (coupled SLE)",
+    "measurements.frf_supported": "lobes, report (contact identified from supported tap tests)",
 }
 #: Sections checked but read by no command (none today).
 NOT_YET_USED: tuple[str, ...] = ()

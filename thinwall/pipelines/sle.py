@@ -228,7 +228,7 @@ def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: 
     if part.process.scenario is None:
         raise InputFileError(f"{part.label}: process.scenario: needed for the SLE models (tool and cut)")
     measured = _measured(part)
-    wall = dataclasses.replace(part.wall(), damping_ratio=part.material.damping_ratio, fe_damping="modal")
+    wall = part.wall()  # its material.damping_ratio and fe_damping: one damping setting per part for every command
     smap, map_text = _part_map(part, wall)
     if x_mm is not None:
         x = np.asarray(x_mm, dtype=float).reshape(-1)

@@ -21,35 +21,67 @@ FRF_SOURCES = ("auto", "measured", "fe")
 
 @dataclasses.dataclass(frozen=True, slots=True)
 class SupportContact:
-    """The support head as a spring and damper: [N/mm], [N s/mm], and where each value came from."""
+    """The support head as a spring and damper: [N/mm], [N s/mm], and where each value came from.
+
+    ``robot_stiffness_N_per_mm`` (inf: rigid) is in series with the contact and ``control`` says what
+    the robot holds at 0 Hz; both matter to the coupled SLE (:meth:`coupling`), not to the lobes
+    (the stability models take the contact to a rigid robot; a finite robot stiffness is warned).
+    """
 
     stiffness_N_per_mm: float
     damping_Ns_per_mm: float
     source: str
+    robot_stiffness_N_per_mm: float = math.inf
+    control: str = "force"
+    head: str | None = None
 
     @property
     def present(self) -> bool:
         return self.stiffness_N_per_mm > 0 or self.damping_Ns_per_mm > 0
 
+    def coupling(self):
+        """The head as ``stiffness.contact.SupportCoupling`` for the coupled FRF. [-]"""
+        from stiffness.contact import SupportCoupling
 
-def support_contact(part, *, stiffness_N_per_mm: float | None = None,
-                    damping_Ns_per_mm: float | None = None) -> SupportContact:
-    """Contact stiffness and damping: the given values, else the part's ``[support]``, else 0 (unsupported)."""
+        return SupportCoupling(self.stiffness_N_per_mm, self.damping_Ns_per_mm, self.robot_stiffness_N_per_mm,
+                               self.control)
+
+
+def support_contact(part, *, stiffness_N_per_mm: float | None = None, damping_Ns_per_mm: float | None = None,
+                    force_N: float | None = None, control: str | None = None) -> SupportContact:
+    """Contact stiffness and damping: the given values, else the part's ``[support]`` contact_*, else its
+    ``head`` (its law at ``force_N``, default the head's own force), else 0 (unsupported)."""
+    from stiffness.contact import support_head
+
+    spec = part.support
+    head = support_head(spec.head) if spec.head is not None else None
+    push = force_N if force_N is not None else (head.force_N or head.reference_force_N) if head else None
     sources = []
     k = stiffness_N_per_mm
     if k is not None:
         sources.append("--support-stiffness")
-    elif part.support.contact_stiffness_N_per_mm is not None:
-        k = part.support.contact_stiffness_N_per_mm
+    elif spec.contact_stiffness_N_per_mm is not None:
+        k = spec.contact_stiffness_N_per_mm
         sources.append(f"{part.label}: support.contact_stiffness_N_per_mm")
+    elif head is not None and head.stiffness_at_reference_N_per_mm is not None:
+        k = float(head.stiffness_at(push))
+        sources.append(f"{part.label}: support.head = {head.name} ({head.law} law, {k:.4g} N/mm at {push:g} N; "
+                       f"{head.sources.get('stiffness_at_reference_N_per_mm', 'no source')})")
     else:
         k = 0.0
-        sources.append("none (the part gives no support.contact_stiffness_N_per_mm)")
+        sources.append("none (the part gives no support.contact_stiffness_N_per_mm"
+                       + (f"; head {head.name} has no stiffness number" if head else "") + ")")
     c = damping_Ns_per_mm
-    if c is None and part.support.contact_damping_Ns_per_mm is not None:
-        c = part.support.contact_damping_Ns_per_mm
+    if c is None and spec.contact_damping_Ns_per_mm is not None:
+        c = spec.contact_damping_Ns_per_mm
         sources.append(f"damping from {part.label}: support.contact_damping_Ns_per_mm")
-    return SupportContact(float(k), float(c or 0.0), "; ".join(sources))
+    elif c is None and head is not None and head.damping_Ns_per_mm is not None and k > 0:
+        c = head.damping_Ns_per_mm
+        sources.append(f"damping from support.head = {head.name}")
+    robot = spec.robot_stiffness_N_per_mm if spec.robot_stiffness_N_per_mm is not None else (
+        head.robot_stiffness_N_per_mm if head else math.inf)
+    return SupportContact(float(k), float(c or 0.0), "; ".join(sources), robot_stiffness_N_per_mm=float(robot),
+                          control=control or spec.control, head=spec.head)
 
 
 def frf_source(part, requested: str = "auto") -> str:
@@ -97,6 +129,8 @@ class PartDynamics:
 
             self.map = build_map("plate", wall=self.wall, thickness=part.thickness_field())
             self.basis = modal_analysis(self.map, n_modes)
+            # one damping setting per part, as `thinwall frf` uses it: material.fe_damping
+            self.damping = part.material.fe_damping
             self.damping_ratio = float(part.material.damping_ratio)
 
     def check(self, x, y, option: str = "--x/--y") -> None:
@@ -116,7 +150,7 @@ class PartDynamics:
             return self._measured(x, y)
         from stiffness.modal import point_frf
 
-        return point_frf(self.map, x, y, modes=self.basis, damping="modal", damping_ratio=self.damping_ratio)
+        return point_frf(self.map, x, y, modes=self.basis, damping=self.damping, damping_ratio=self.damping_ratio)
 
     def at(self, x: float, y: float, contact: SupportContact | None = None):
         """``(stability.WallDynamics, warnings)`` at (x, y), the support head coupled there if given."""
@@ -128,7 +162,8 @@ class PartDynamics:
             return (base.with_support(k, c) if k > 0 or c > 0 else base), list(warned)
         from stability.support import wall_dynamics_from_fe
 
-        return wall_dynamics_from_fe(self.map, x, y, modes=self.basis, damping_ratio=self.damping_ratio,
+        zeta = self.damping_ratio if self.damping == "modal" else None  # None: Rayleigh, alpha = 1, beta = 2e-5
+        return wall_dynamics_from_fe(self.map, x, y, modes=self.basis, damping_ratio=zeta,
                                      support_stiffness_N_per_mm=k, support_damping_Ns_per_mm=c)
 
     def describe(self) -> dict:
@@ -136,7 +171,8 @@ class PartDynamics:
             return {"frf": "measured", "frf_fit": self._how}
         return {"frf": "fe", "fe_model": f"plate of the part's wall ({self.map.name})",
                 "fe_modes": int(self.basis.natural_frequency_Hz.size),
-                "damping": f"modal {self.damping_ratio:g} (material.damping_ratio)"}
+                "damping": (f"modal {self.damping_ratio:g} (material.damping_ratio)" if self.damping == "modal"
+                            else "Rayleigh alpha = 1 1/s, beta = 2e-5 s (material.fe_damping = rayleigh)")}
 
     def _measured(self, x: float, y: float):
         from stiffness import interpolate_modal
