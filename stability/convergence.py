@@ -9,9 +9,11 @@ Three things make a discretised limit wrong without any warning (issue 18 §3):
   chatter found there is bisected (:func:`refine_envelope`, repeated until nothing changes, so
   an island propagates along the speed axis);
 * a limit that moves with the step count, e.g. at the edge of a flip lobe, where 30 steps put a
-  flip at 5.42 mm that 60 steps do not see: each limit is checked with twice the steps at
-  (1 -/+ tol) of it; where the check fails, that speed is solved again with twice the steps, up
-  to ``max_doublings`` times, and a speed that still moves earns a warning.
+  flip at 5.42 mm that 60 steps do not see, or deep supported limits (the cutting stiffness
+  a h then rivals the wall's and the regenerative term needs finer steps): each limit is checked
+  with twice the steps at (1 -/+ tol) of it; where the check fails, that speed is solved again
+  near its limit with twice the steps and Richardson-extrapolated (the scheme errs as 1/m^2),
+  and checked again, up to ``max_doublings`` times; a speed that still moves earns a warning.
 
 The check is pointwise (two Floquet matrices per speed), so it costs a few grid depths, not a
 second map.
@@ -26,7 +28,7 @@ import numpy as np
 from stability import sdm
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["auto_steps", "refine_envelope", "MIN_STEPS", "MAX_STEPS", "STEPS_PER_MODE_PERIOD",
+__all__ = ["auto_steps", "auto_steps_per_speed", "refine_envelope", "MIN_STEPS", "MAX_STEPS", "STEPS_PER_MODE_PERIOD",
            "SIGNIFICANT_MODE_FRACTION", "CONVERGENCE_TOL"]
 
 #: Fewest steps across the cut (below this even a single slow mode is poorly interpolated). [-]
@@ -40,11 +42,26 @@ STEPS_PER_MODE_PERIOD = 8
 SIGNIFICANT_MODE_FRACTION = 0.01
 #: Relative half-width of the convergence check on each limit. [-]
 CONVERGENCE_TOL = 0.01
+#: Bisections of a local bracket (2 tol wide at first: 5 halvings leave < 0.1 %). [-]
+LOCAL_BISECTIONS = 6
+
+
+def _modes_as_coupled(dynamics) -> tuple[np.ndarray, np.ndarray]:
+    """Natural frequencies [Hz] and modal compliances at the cut [mm/N] of the system as coupled.
+
+    The support adds k_s phi_s phi_s^T to the modal stiffness; its undamped modes are the
+    eigenvectors of that matrix (unit modal masses), so a stiff head moves the modes up and the
+    step count must follow them, not the unsupported frequencies.
+    """
+    K, _ = dynamics.modal_matrices()
+    lam, vec = np.linalg.eigh(K)
+    lam = np.clip(lam, 1e-12, None)
+    shape = vec.T @ dynamics.shape_at_cut
+    return np.sqrt(lam) / (2.0 * math.pi), shape**2 / lam
 
 
 def _mode_compliance(dynamics) -> np.ndarray:
-    omega = 2.0 * math.pi * dynamics.natural_frequency_Hz
-    return dynamics.shape_at_cut**2 / omega**2
+    return _modes_as_coupled(dynamics)[1]
 
 
 def auto_steps(process, dynamics, rpm, *, steps_per_mode_period: float = STEPS_PER_MODE_PERIOD,
@@ -54,21 +71,40 @@ def auto_steps(process, dynamics, rpm, *, steps_per_mode_period: float = STEPS_P
     The time step is the cut's duration over the steps (the flight out of the cut is one exact
     step), so ``steps = steps_per_mode_period * f_max * t_cut`` with t_cut the time the flutes spend
     in the cut per tooth period at the lowest speed (the whole tooth period when they always cut).
-    A mode is significant when its modal compliance at the cut is at least
-    :data:`SIGNIFICANT_MODE_FRACTION` of the total (a support can shift modes; the modes of the
-    supported system are not recomputed here, the unsupported frequencies bound them from below
-    only loosely, which is why every limit is also checked, :func:`refine_envelope`).
+    The modes are those of the system as coupled (a stiff head moves them up). A mode is
+    significant when its modal compliance at the cut is at least :data:`SIGNIFICANT_MODE_FRACTION`
+    of the total. Every limit is also checked with twice the steps (:func:`refine_envelope`).
     """
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     if rpm.size == 0 or np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
         raise InvalidParameterError("spindle speeds must be finite and > 0 rpm")
-    a = _mode_compliance(dynamics)
+    f, a = _modes_as_coupled(dynamics)
     keep = a >= SIGNIFICANT_MODE_FRACTION * a.sum()
-    f_max = float(np.max(dynamics.natural_frequency_Hz[keep]))
+    f_max = float(np.max(f[keep]))
     start, exit_ = process.engagement_rad
     arc = process.tooth_angle_rad if process.cuts_all_the_time else exit_ - start
     t_cut = arc / (2.0 * math.pi * float(rpm.min()) / 60.0)
     return int(min(max_steps, max(min_steps, math.ceil(steps_per_mode_period * f_max * t_cut))))
+
+
+def auto_steps_per_speed(process, dynamics, rpm, **kw) -> np.ndarray:
+    """:func:`auto_steps` at each speed, rounded up to a multiple of 5 so speeds share matrices. [-]"""
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    raw = np.array([auto_steps(process, dynamics, [r], **kw) for r in rpm])
+    return np.minimum(5 * np.ceil(raw / 5.0).astype(int), kw.get("max_steps", MAX_STEPS))
+
+
+def envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, steps_per_speed, **kw) -> dict:
+    """:func:`stability.sdm.sdm_envelope` with each group of speeds at its own step count."""
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    limit = np.full(rpm.size, np.inf)
+    kind = np.empty(rpm.size, dtype=object)
+    mu = np.full(rpm.size, np.nan, dtype=complex)
+    for m in np.unique(steps_per_speed):
+        idx = np.flatnonzero(steps_per_speed == m)
+        env = sdm.sdm_envelope(process, dynamics, rpm[idx], depth_max_mm, steps=int(m), **kw)
+        limit[idx], kind[idx], mu[idx] = env["depth_limit_mm"], env["kind"], env["multiplier"]
+    return {"depth_limit_mm": limit, "kind": kind.astype(str), "multiplier": mu}
 
 
 def _radius(process, dynamics, rpm, depth, steps):
@@ -115,7 +151,40 @@ def _islands(process, dynamics, rpm, limit, kind, mu, steps, depth_max, n_depths
     return found
 
 
-def refine_envelope(process, dynamics, rpm, env: dict, *, steps: int, depth_max_mm: float, n_depths: int,
+def _local_resolve(process, dynamics, rpm, limit, steps, depth_max, tol, bisections):
+    """The limit near ``limit`` with ``steps``: bracket by geometric steps from it, then bisect. [mm]
+
+    A speed without a finite limit starts from the grid top. Returns (limit, multiplier).
+    """
+    start = np.where(np.isfinite(limit), limit, depth_max)
+    r0, _ = _radius(process, dynamics, rpm, start, steps)
+    unstable0 = r0 >= 1.0
+    lo = np.where(unstable0, np.nan, start)
+    hi = np.where(unstable0, start, np.nan)
+    factor = 1.0 + 2.0 * tol
+    for _ in range(40):  # expand until every speed has a bracket (or hits 0 / the grid top)
+        need_lo, need_hi = np.isnan(lo), np.isnan(hi) & (lo < depth_max)
+        if not (np.any(need_lo) or np.any(need_hi)):
+            break
+        trial = np.where(need_lo, hi / factor, np.where(need_hi, np.minimum(lo * factor, depth_max), np.nan))
+        act = np.flatnonzero(need_lo | need_hi)
+        r, _ = _radius(process, dynamics, rpm[act], trial[act], steps)
+        bad = r >= 1.0
+        for j, i in enumerate(act):
+            if need_lo[i]:
+                (hi.__setitem__(i, trial[i]) if bad[j] else lo.__setitem__(i, trial[i]))
+            else:
+                (hi.__setitem__(i, trial[i]) if bad[j] else lo.__setitem__(i, trial[i]))
+        factor *= 2.0
+    out = np.full(rpm.size, np.inf)
+    mu = np.full(rpm.size, np.nan, dtype=complex)
+    ok = np.isfinite(hi) & np.isfinite(lo)
+    if np.any(ok):
+        out[ok], mu[ok] = _bisect(process, dynamics, rpm[ok], lo[ok], hi[ok], steps, bisections)
+    return out, mu
+
+
+def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: float, n_depths: int,
                     bisections: int = 12, tol: float = CONVERGENCE_TOL, max_doublings: int = 2) -> dict:
     """Islands and step convergence of an :func:`stability.sdm.sdm_envelope` result (module docstring).
 
@@ -130,40 +199,55 @@ def refine_envelope(process, dynamics, rpm, env: dict, *, steps: int, depth_max_
     limit = np.array(env["depth_limit_mm"], dtype=float)
     kind = np.array(env["kind"], dtype=object)
     mu = np.array(env.get("multiplier", np.full(rpm.size, np.nan)), dtype=complex)
-    steps_used = np.full(rpm.size, int(steps))
-    islands = _islands(process, dynamics, rpm, limit, kind, mu, steps, depth_max_mm, n_depths, bisections, tol)
+    steps_used = np.broadcast_to(np.asarray(steps, dtype=int), rpm.shape).copy()
+    for m in np.unique(steps_used):  # islands: each group of speeds at its own steps
+        idx = np.flatnonzero(steps_used == m)
+        sub = [limit[idx], kind[idx], mu[idx]]
+        found = _islands(process, dynamics, rpm[idx], *sub, int(m), depth_max_mm, n_depths, bisections, tol) \
+            if idx.size > 1 else 0
+        limit[idx], kind[idx], mu[idx] = sub
+        islands = found if m == steps_used.min() else islands + found
     todo = np.arange(rpm.size)
-    m = int(steps)
     for doubling in range(max_doublings + 1):
         if todo.size == 0:
             break
-        fine = 2 * m
-        d = limit[todo]
-        finite = np.isfinite(d)
         ok = np.zeros(todo.size, dtype=bool)
-        if np.any(finite):
-            idx = todo[finite]
-            r_lo, _ = _radius(process, dynamics, rpm[idx], limit[idx] * (1 - tol), fine)
-            r_hi, _ = _radius(process, dynamics, rpm[idx], limit[idx] * (1 + tol), fine)
-            ok[finite] = (r_lo < 1.0) & (r_hi >= 1.0)
-        if np.any(~finite):
-            idx = todo[~finite]
-            r_top, _ = _radius(process, dynamics, rpm[idx], np.full(idx.size, depth_max_mm), fine)
-            ok[~finite] = r_top < 1.0
+        for m in np.unique(steps_used[todo]):
+            sel = steps_used[todo] == m
+            idx = todo[sel]
+            fine = 2 * int(m)
+            finite = np.isfinite(limit[idx])
+            good = np.zeros(idx.size, dtype=bool)
+            if np.any(finite):
+                r_lo, _ = _radius(process, dynamics, rpm[idx[finite]], limit[idx[finite]] * (1 - tol), fine)
+                r_hi, _ = _radius(process, dynamics, rpm[idx[finite]], limit[idx[finite]] * (1 + tol), fine)
+                good[finite] = (r_lo < 1.0) & (r_hi >= 1.0)
+            if np.any(~finite):
+                r_top, _ = _radius(process, dynamics, rpm[idx[~finite]], np.full(int(np.sum(~finite)), depth_max_mm),
+                                   fine)
+                good[~finite] = r_top < 1.0
+            ok[sel] = good
         todo = todo[~ok]
         if todo.size == 0 or doubling == max_doublings:
             break
-        # solve those speeds again with the finer steps, grid and islands included
-        again = sdm.sdm_envelope(process, dynamics, rpm[todo], depth_max_mm, n_depths=n_depths, steps=fine,
-                                 bisections=bisections)
-        limit[todo], kind[todo] = again["depth_limit_mm"], again["kind"]
-        mu[todo] = again["multiplier"]
-        steps_used[todo] = fine
-        m = fine
+        # solve those speeds again near their limit with twice the steps; the scheme's error falls as
+        # 1/m^2, so where both limits are finite the Richardson value (4 d_2m - d_m) / 3 is taken and
+        # the next pass checks it with twice the steps again
+        for m in np.unique(steps_used[todo]):
+            idx = todo[steps_used[todo] == m]
+            new, m_mu = _local_resolve(process, dynamics, rpm[idx], limit[idx], 2 * int(m), depth_max_mm, tol,
+                                       LOCAL_BISECTIONS)
+            both = np.isfinite(new) & np.isfinite(limit[idx])
+            extrapolated = np.where(both, (4.0 * new - limit[idx]) / 3.0, new)
+            limit[idx] = np.where(both & (extrapolated > 0), extrapolated, new)
+            mu[idx] = m_mu
+            kind[idx] = np.where(np.isfinite(new), sdm.instability_kind(np.where(np.isfinite(new), m_mu, 0)), "none")
+            steps_used[idx] = 2 * int(m)
     warnings = []
     if todo.size:
         listed = ", ".join(f"{r:g}" for r in rpm[todo][:8]) + (" ..." if todo.size > 8 else "")
-        warnings.append(f"{todo.size} limit(s) not converged to {100 * tol:g} % with {2 * m} steps (at {listed} rpm; "
+        warnings.append(f"{todo.size} limit(s) not converged to {100 * tol:g} % with up to {2 * int(steps_used.max())} "
+                        f"steps (at {listed} rpm; "
                         "often the edge of a lobe, where the limit jumps): raise steps")
     return {"depth_limit_mm": limit, "kind": kind.astype(str), "multiplier": mu, "steps_used": steps_used,
             "islands_found": int(islands), "unconverged": todo, "warnings": warnings}

@@ -119,11 +119,16 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         if not math.isfinite(lowest):
             raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
         depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
-    from stability.convergence import auto_steps, refine_envelope
+    from stability.convergence import auto_steps_per_speed, envelope_per_speed_steps, refine_envelope
 
+    per_speed = None
     if steps is None:
-        steps = auto_steps(process, dynamics, rpm)
-    if client is None:
+        per_speed = auto_steps_per_speed(process, dynamics, rpm)
+        steps = int(per_speed.max())
+    if client is None and per_speed is not None:
+        env = envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, per_speed, n_depths=n_depths,
+                                       bisections=bisections)
+    elif client is None:
         env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
                                bisections=bisections)
     else:
@@ -135,7 +140,8 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         env = {"depth_limit_mm": limit, "kind": kind}
     extra = {}
     if refine:
-        got = refine_envelope(process, dynamics, rpm, env, steps=steps, depth_max_mm=depth_max_mm,
+        got = refine_envelope(process, dynamics, rpm, env, steps=per_speed if per_speed is not None and client is None
+                              else steps, depth_max_mm=depth_max_mm,
                               n_depths=n_depths, bisections=bisections)
         env = got
         warnings += got["warnings"]

@@ -28,4 +28,6 @@ def to_jsonable(value):
     if isinstance(value, (float, np.floating)):
         value = float(value)
         return None if not math.isfinite(value) else value
+    if callable(getattr(value, "as_dict", None)):  # model inputs that describe themselves (e.g. a support head)
+        return to_jsonable(value.as_dict())
     return value

@@ -82,6 +82,17 @@ def register(subparsers) -> None:
                          help="static/epm only: force generating the surface (default: the model's)")
     predict.add_argument("--cutting-force", choices=("identification", "epm"),
                          help="npm/npm-m only: identification force or the EPM's simulated force")
+    head = predict.add_argument_group("support head in the frequency and hybrid models (coupled FRF)")
+    head.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"),
+                      help="contact stiffness of the head: the cutting force's harmonics go through the coupled "
+                      "FRF (default none, or with --part its [support] head or contact_*) [N/mm]")
+    head.add_argument("--support-damping", type=nonnegative_float("--support-damping"),
+                      help="contact damping of the head [N*s/mm]")
+    head.add_argument("--robot-stiffness", type=nonnegative_float("--robot-stiffness"),
+                      help="the robot's stiffness in series with the contact (default rigid) [N/mm]")
+    head.add_argument("--control", choices=("force", "position"),
+                      help="force: at 0 Hz the head adds no stiffness (the mean contact force is --support-force); "
+                      "position: the head is a spring (default force, or the part's support.control)")
     _add_inputs(predict)
     _add_part(predict)
     predict.add_argument("--csv", metavar="FILE", help="write one row per position, units in the header")
@@ -174,7 +185,41 @@ def _model_options(args, model: str) -> dict:
             if option not in spec.options:
                 raise InvalidParameterError(f"--{option.replace('_', '-')} does not apply to model {model!r}")
             options[option] = value
+    coupling = _support_coupling(args, model)
+    if coupling is not None:
+        options["support"] = coupling
     return options
+
+
+def _support_coupling(args, model: str, part=None):
+    """The head as ``stiffness.contact.SupportCoupling`` from --support-stiffness/... or the part's [support]."""
+    import math
+
+    from sle_models import sle_model_spec
+    from stiffness.contact import SupportCoupling
+
+    k, c = getattr(args, "support_stiffness", None), getattr(args, "support_damping", None)
+    robot, control = getattr(args, "robot_stiffness", None), getattr(args, "control", None)
+    given = any(v is not None for v in (k, c, robot, control))
+    if part is not None and (k is None and c is None) and getattr(args, "support_force", 0.0) > 0:
+        from thinwall.pipelines.stability import support_contact
+
+        contact = support_contact(part, force_N=args.support_force, control=control)
+        if contact.present:
+            k, c = contact.stiffness_N_per_mm, contact.damping_Ns_per_mm
+            robot = robot or (None if math.isinf(contact.robot_stiffness_N_per_mm) else contact.robot_stiffness_N_per_mm)
+            control = contact.control
+            given = True
+    if not given:
+        return None
+    if "support" not in sle_model_spec(model).options:
+        raise InvalidParameterError(f"--support-stiffness/--support-damping/--robot-stiffness/--control: model "
+                                    f"{model!r} takes the support as its force only (the head enters the "
+                                    "frequency and hybrid models)")
+    if not (k or c):
+        raise InvalidParameterError("--robot-stiffness/--control need the head's --support-stiffness or "
+                                    "--support-damping")
+    return SupportCoupling(float(k or 0.0), float(c or 0.0), float(robot) if robot else math.inf, control or "force")
 
 
 def _frame_csv(frame) -> str:
@@ -236,8 +281,13 @@ def run_predict_part(args) -> int:
     part = _part_inputs(args)
     if args.csv:
         check_writable(args.csv, force=args.force)
+    options = _model_options(args, spec.name)
+    if "support" not in options and "support" in spec.options:
+        coupling = _support_coupling(args, spec.name, part=part.part if hasattr(part, "part") else part)
+        if coupling is not None:
+            options["support"] = coupling
     pred, inputs = predict_for_part(part, spec.name, args.support_force, x_mm=_part_positions(args),
-                                    options=_model_options(args, spec.name) or None)
+                                    options=options or None)
     payload = prediction_payload(pred, inputs)
     frame = pred.to_frame()
     if args.csv:

@@ -310,8 +310,8 @@ def _stability_section(part, state: dict):
     from reports.content import ReportFigure, ReportTable, SectionResult
     from reports.sections.stability import DEPTHS, STEPS, supported_lobes
     from stability import process_from_scenario
-    from stability.support import (ANCHORED_CONTACT_DAMPING_NS_PER_MM, ANCHORED_CONTACT_STIFFNESS_N_PER_MM,
-                                   REFERENCE_FORCE_N, hertz_contact_stiffness)
+    from reports.sections.stability import HEAD
+    from stiffness.contact import support_head
 
     from thinwall.cli.lobes import speed_windows
     from thinwall.pipelines.stability import PartDynamics, support_contact
@@ -326,22 +326,23 @@ def _stability_section(part, state: dict):
     x, y, why = _weakest_point(wall, part)
     bare, warned = wall.at(x, y)
     force, force_from = _support_force_at(state, x, y)
-    contact = support_contact(part)
+    contact = support_contact(part, force_N=force)
     if contact.present:
         how = f"the part's support head ({contact.source})"
     else:
-        k = float(hertz_contact_stiffness(force, ANCHORED_CONTACT_STIFFNESS_N_PER_MM))
-        contact = dataclasses.replace(contact, stiffness_N_per_mm=k, damping_Ns_per_mm=ANCHORED_CONTACT_DAMPING_NS_PER_MM,
-                                      source="assumed")
-        how = (f"ASSUMED: the part gives no support.contact_stiffness_N_per_mm, so the thesis's ball-caster head "
-               f"is taken (Hertzian, {ANCHORED_CONTACT_STIFFNESS_N_PER_MM:g} N/mm at {REFERENCE_FORCE_N:g} N, so "
-               f"{k:.3g} N/mm at {force:.0f} N; {ANCHORED_CONTACT_DAMPING_NS_PER_MM:g} N s/mm; anchored on the "
-               "thesis's tap tests, D.2 Fig 6)")
+        head = support_head(HEAD)
+        coupling = head.coupling(force)
+        contact = dataclasses.replace(contact, stiffness_N_per_mm=coupling.stiffness_N_per_mm,
+                                      damping_Ns_per_mm=coupling.damping_Ns_per_mm, source="assumed")
+        how = (f"ASSUMED: the part gives no support.contact_stiffness_N_per_mm or support.head, so the thesis's "
+               f"peripheral head is taken ({head.name}, {head.law} law, {coupling.stiffness_N_per_mm:.3g} N/mm, "
+               f"{coupling.damping_Ns_per_mm:g} N s/mm: one pair of the family that gives the 95 % lower FRF peak "
+               "of the thesis's tap tests, App. C.5 / D.2 Fig 6)")
     held, more = wall.at(x, y, contact)
     rpm_process = float(scenario.cut.rpm)
     rpm = _stability_rpm(process, bare, rpm_process)
     both = supported_lobes(process, bare, held, rpm, scenario=scenario, frf=wall.frf(x, y), x_mm=x, y_mm=y,
-                           support_force_N=force, depths=DEPTHS, steps=STEPS)
+                           support_force_N=force, depths=DEPTHS, steps=STEPS, coupling=contact.coupling())
     depth = both.depth_mm
     k_now = int(np.argmin(np.abs(rpm - rpm_process)))  # the process speed is one of the chart's speeds
     at_process = [float(lb.depth_limit_mm[k_now]) for lb in (both.unsupported, both.supported)]
@@ -373,12 +374,14 @@ def _stability_section(part, state: dict):
                          support_label=f"supported, {force:.0f} N",
                          tolerance_mm=tolerance)
     notes = [f"Cutting point: {why}.", f"Support head: {how}.",
-             f"Support force for the SLE: {force:.0f} N, {force_from}; the SLE model takes the support only as "
-             "its force (its static term), the lobes only as its stiffness and damping.",
+             f"Support force for the SLE: {force:.0f} N, {force_from}; the SLE takes the support as its force at "
+             f"0 Hz ({contact.control} control) and as the head (contact in series with the robot) through the "
+             "coupled FRF at the tooth-passing harmonics; the lobes take its stiffness and damping.",
              f"Speeds: {rpm.size} from half the process speed to 1.25 x the first lobe (tooth frequency = the "
              f"first mode, {float(np.min(bare.natural_frequency_Hz)):.0f} Hz), at most {STABILITY_RPM_MAX:g} rpm; "
-             f"sdm with {DEPTHS} depths and {STEPS} steps per tooth period (`thinwall lobes --part` computes "
-             "finer charts and `thinwall lobes map --part` the whole path).",
+             f"sdm with {DEPTHS} depths refined where the verdict changes and steps chosen from the modes, each "
+             "limit checked with twice the steps (`thinwall lobes --part` computes finer charts and "
+             "`thinwall lobes map --part` the whole path).",
              "Both methods take the helix as zero and the tool as rigid."]
     amplified = _resonant_sle_note(both)
     if amplified:
