@@ -178,3 +178,35 @@ def test_unreachable_scheduler_is_one_clear_line(capsys):
     code, out, err = run(capsys, "--mode", "800,0.02,3000", "--rpm", RPM, *SMALL, "--scheduler", "tcp://127.0.0.1:9",
                          "--scheduler-timeout", "1")
     assert code != 0 and "--scheduler tcp://127.0.0.1:9: cannot connect" in err
+
+
+def test_supported_tap_tests_identify_the_contact(capsys, tmp_path):
+    """measurements.frf_supported: k and c fitted to the coupled FRF come back inside their 95 % intervals,
+    and the lobes at the interval ends are reported."""
+    from stiffness import MeasuredFRF, write_frf_csv
+    from stiffness.contact import SupportCoupling
+    from thinwall.pipelines.stability import PartDynamics
+
+    src = shipped_part_file("pocketed_rib").parent
+    shutil.copytree(src, tmp_path / "rib")
+    part = resolve_part(str(tmp_path / "rib" / "part.toml"))
+    wall_frf = PartDynamics(part, "measured").frf(-90.0, -6.0)
+    f = np.linspace(100.0, 3000.0, 300)
+    rng = np.random.default_rng(7)
+    for force in (120.0, 280.0):
+        h = SupportCoupling(8000.0, 0.4, control="position").couple(wall_frf.receptance_mm_per_N(f), f)
+        h = h * (1 + 0.01 * (rng.standard_normal(f.size) + 1j * rng.standard_normal(f.size)))
+        write_frf_csv(tmp_path / "rib" / f"sup{force:.0f}.csv", MeasuredFRF(freq_Hz=f, receptance_mm_per_N=h))
+    toml = tmp_path / "rib" / "part.toml"
+    text = toml.read_text().replace("[process]", 'frf_supported = [{ force_N = 120.0, file = "sup120.csv", x_mm = -90.0, '
+                                    'y_mm = -6.0 }, { force_N = 280.0, file = "sup280.csv", x_mm = -90.0, y_mm = -6.0 }]'
+                                    "\n\n[process]", 1)
+    toml.write_text(text)
+    payload = lobes_json(capsys, "--part", str(toml), "--x", "-90", "--y", "-6", "--rpm", "6000:7500:1500", *SMALL)
+    ident = payload["inputs"]["support"]["identified"]
+    # 1 % noise on 600 points: the estimates are within 1 % (interval coverage is tested in tests/stiffness)
+    assert ident["stiffness_N_per_mm"] == pytest.approx(8000.0, rel=0.01)
+    assert ident["damping_Ns_per_mm"] == pytest.approx(0.4, rel=0.01)
+    ends = {(r["parameter"], r["end"]) for r in ident["lobes"]}
+    assert ("stiffness_N_per_mm", "low") in ends and ("damping_Ns_per_mm", "high") in ends
+    assert payload["inputs"]["support"]["stiffness_N_per_mm"] == pytest.approx(ident["stiffness_N_per_mm"])

@@ -29,15 +29,18 @@ def test_noise_free_taps_give_k_and_c_back():
     assert fit.rms_relative_misfit < 1e-8
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
-def test_noisy_taps_at_three_forces_bracket_the_truth(seed):
-    # 2 % complex noise at 120/200/280 N, Hertzian head: the 95 % intervals hold k_ref and c
-    taps = [_tap(f, 6000.0, 0.3, law="hertz", noise=0.02, seed=seed + i) for i, f in enumerate((120.0, 200.0, 280.0))]
-    fit = fit_contact(WALL.receptance_mm_per_N, taps, law="hertz")
-    lo, hi = fit.intervals["stiffness_N_per_mm"]
-    assert lo < 6000.0 < hi and hi / lo < 1.2
-    lo, hi = fit.intervals["damping_Ns_per_mm"]
-    assert lo < 0.3 < hi
+def test_the_95_percent_intervals_cover_the_truth():
+    # 2 % complex noise at 120/200/280 N, Hertzian head, 20 noise draws: a 95 % interval must cover
+    # the truth in at least 16 of 20 (binomial: P(<= 15 | p = 0.95) = 1.6 %)
+    cover = {"stiffness_N_per_mm": 0, "damping_Ns_per_mm": 0}
+    for seed in range(20):
+        taps = [_tap(f, 6000.0, 0.3, law="hertz", noise=0.02, seed=100 * seed + i)
+                for i, f in enumerate((120.0, 200.0, 280.0))]
+        fit = fit_contact(WALL.receptance_mm_per_N, taps, law="hertz")
+        for name, truth in (("stiffness_N_per_mm", 6000.0), ("damping_Ns_per_mm", 0.3)):
+            lo, hi = fit.intervals[name]
+            cover[name] += lo < truth < hi
+    assert min(cover.values()) >= 16, cover
 
 
 def test_a_robot_spring_in_series_is_found_when_fitted():

@@ -567,8 +567,22 @@ def part_inputs(args) -> LobesInputs:
     from thinwall.pipelines.stability import PartDynamics
 
     part = resolve_part(args.part)
-    contact = _part_contact(args, part)
     wall = PartDynamics(part, args.frf, args.modes)
+    identified = None
+    if part.measurements.frf_supported and args.support_stiffness is None and args.support_damping is None \
+            and part.support.contact_stiffness_N_per_mm is None:
+        from thinwall.pipelines.stability import identify_contact
+
+        fit, at = identify_contact(part, wall)
+        force = args.support_force or max(fit.forces_N)
+        c = fit.coupling(force)
+        args.support_stiffness, args.support_damping = c.stiffness_N_per_mm, c.damping_Ns_per_mm
+        identified = {"fit": fit, "at_mm": at, "force_N": force}
+    contact = _part_contact(args, part)
+    if identified is not None:
+        contact = dataclasses.replace(contact, source=f"identified from measurements.frf_supported at "
+                                      f"({identified['at_mm'][0]:g}, {identified['at_mm'][1]:g}) mm, "
+                                      f"{identified['force_N']:g} N")
     x, y = float(args.x), float(args.y)
     wall.check(x, y)
     frf = wall.frf(x, y)
@@ -580,6 +594,21 @@ def part_inputs(args) -> LobesInputs:
                   "scenario": str(part.process.scenario), **got.inputs}
     if "support" in got.inputs:
         got.inputs["support"]["stiffness_from"] = contact.source
+    if identified is not None:
+        from thinwall.pipelines.stability import contact_interval_lobes
+
+        fit = identified["fit"]
+        rpm = parse_rpm_range(args.rpm)
+        got.inputs["support"]["identified"] = fit.as_dict()
+        got.inputs["support"]["identified"]["lobes"] = contact_interval_lobes(
+            got.process, wall, x, y, fit, identified["force_N"], rpm, depth_max_mm=args.depth_max, n_depths=args.depths,
+            steps=args.steps)
+        got.warnings.append(
+            f"contact identified from {len(fit.forces_N)} supported tap test(s): k = {fit.stiffness_N_per_mm:.4g} N/mm "
+            f"[{fit.intervals['stiffness_N_per_mm'][0]:.4g}, {fit.intervals['stiffness_N_per_mm'][1]:.4g}], c = "
+            f"{fit.damping_Ns_per_mm:.3g} N s/mm [{fit.intervals['damping_Ns_per_mm'][0]:.3g}, "
+            f"{fit.intervals['damping_Ns_per_mm'][1]:.3g}] (95 %); lowest limit at the interval ends in "
+            "inputs.support.identified.lobes")
     got.x_mm = x
     if args.tolerance_mm is None and args.sle_depth is not None:
         args.tolerance_mm = part.process.tolerance_mm

@@ -190,3 +190,60 @@ class PartDynamics:
         except OutOfDomainError as exc:
             raise InvalidParameterError(f"--x {x:g} --y {y:g}: {str(exc).split('; pass')[0]} (use --frf fe for the "
                                         "FE model of the part's wall)") from None
+
+
+def identify_contact(part, wall: PartDynamics):
+    """The head's k and c fitted to the part's ``measurements.frf_supported`` (None if it has none).
+
+    The unsupported wall at the tapped point comes from ``wall`` (the part's own tap tests, fitted,
+    or its FE plate); the contact law from ``support.head`` (default linear, as a roller or pad).
+    Every supported test must be at the same point.
+    """
+    from stiffness import read_frf
+    from stiffness.contact import support_head
+    from stiffness.contact_fit import SupportedTap, fit_contact
+
+    taps = part.measurements.frf_supported
+    if not taps:
+        return None
+    points = {(x, y) for _, _, x, y in taps}
+    if len(points) > 1:
+        raise InvalidParameterError(f"{part.label}: measurements.frf_supported: tests at {len(points)} points; "
+                                    "give them at one tapped point")
+    (x, y), = points
+    head = support_head(part.support.head) if part.support.head else None
+    law = head.law if head else "linear"
+    reference = head.reference_force_N if head else min(f for f, *_ in taps)
+    measured = [(force, read_frf(path)) for force, path, _, _ in taps]
+    fit = fit_contact(wall.frf(x, y).receptance_mm_per_N,
+                      [SupportedTap(force, m.freq_Hz, m.receptance_mm_per_N, str(m.source)) for force, m in measured],
+                      law=law, reference_force_N=reference)
+    return fit, (x, y)
+
+
+def contact_interval_lobes(process, wall: PartDynamics, x: float, y: float, fit, force_N: float, rpm, **kw) -> list:
+    """Lowest sdm limit at (x, y) with the identified contact and at each end of each parameter's interval.
+
+    Returns records {parameter, end, stiffness_N_per_mm, damping_Ns_per_mm, lowest_limit_mm}. [N/mm], [N s/mm], [mm]
+    """
+    import numpy as np
+
+    from stability.lobes import stability_lobes
+
+    base = fit.coupling(force_N)
+    cases = [("identified", "", base.stiffness_N_per_mm, base.damping_Ns_per_mm)]
+    for name, (lo, hi) in fit.intervals.items():
+        if name == "robot_stiffness_N_per_mm":
+            continue
+        for end, value in (("low", lo), ("high", hi)):
+            c = fit.coupling(force_N, **{name: value})
+            cases.append((name, end, c.stiffness_N_per_mm, c.damping_Ns_per_mm))
+    out = []
+    for name, end, k, c in cases:
+        contact = SupportContact(k, c, "identified")
+        dyn, _ = wall.at(x, y, contact)
+        lb = stability_lobes(process, dyn, rpm, **kw)
+        d = lb.depth_limit_mm[np.isfinite(lb.depth_limit_mm)]
+        out.append({"parameter": name, "end": end, "stiffness_N_per_mm": k, "damping_Ns_per_mm": c,
+                    "lowest_limit_mm": float(d.min()) if d.size else None})
+    return out
