@@ -1,25 +1,24 @@
-"""The support head's contact values against the thesis tap tests, and what they do to the lobes (on demand).
+"""The support head against the thesis tap tests, and what the unseparable k and c do (on demand).
 
-    .venv/bin/python benchmarks/stability_support_anchor.py
+    .venv/bin/python benchmarks/stability_support_anchor.py [--quick]
 
-1. Tap-test anchor (App. C.5; D.2 section 3.2, Fig 6): peak |H| at point 1
-   (Xw = -10, Yw = -6 mm) of the plate FE wall (thesis Rayleigh damping) with the
-   support head at the same point, as a Hertzian contact k(F) = k_120 (F/120 N)^(1/3)
-   with damping c: the reduction from the unsupported peak for 120/200/280 N over a
-   grid of (k_120, c). The thesis: about 95 % at 120 N, little change to 280 N.
-2. Lobes at points 1 and 2 (Xw = -125) for the thesis peripheral cut
-   (scenario_peripheral, b/D = 0.1, 2 flutes) without and with the support
-   (k_120 = 1e4 N/mm, c = 0.3 N s/mm), zoa and sdm, 5000-20000 rpm.
-3. Table 5.1 (aggressive vs conservative pocket roughing, 4000 rpm, 3 flutes,
-   D = 16 mm, a = 29.5 mm, b = 2 mm): the two sets differ only in feed per tooth,
-   which does not enter linear chatter stability; the depth limit at 4000 rpm of the
-   thesis wall (a stand-in: the pocketed Al7075 part is not modelled; the Al6082
-   coefficients of Table 3.2 are used) with and without the support.
+1. Tap-test anchor (App. C.5; D.2 Fig 6): at point 1 (Xw = -10, Yw = -6 mm) of the plate FE wall,
+   the (k, c) pairs of a rubber roller (linear law: k independent of the push) that lower the peak
+   |H| by 95 % (stability.support.anchor_family), with the thesis's Rayleigh damping and, for
+   comparison, with 2 % modal damping (what `--part thesis` used before issue 18), where the shipped
+   pair gives a different drop.
+2. The lobe band: for each pair of the family, the converged sdm lobes at the report's point
+   (Xw = -125, Yw = -6 mm) for the Table 3.4 cut, 5000-20000 rpm: lowest supported limit.
+3. Supported SLE before and after (issue 18 §1): at 7000 rpm (the thesis cut) and 13 150 rpm (a
+   tooth-passing resonance), Table 3.4 cut at 10 mm, 120 N: the support as its static force only
+   (before) against the head through the coupled FRF (after), for each pair of the family.
+4. Table 5.1 (aggressive roughing, 4000 rpm, a = 29.5 mm) with converged limits, for each pair.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -27,51 +26,74 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 def main() -> int:
     import numpy as np
 
+    import calibration_data
     from forcecoef.scenario import load_scenario
+    from reports.sections.stability import N_MODES, POINT_MM, RPM, SUPPORT_FORCE_N
+    from sle_models.frequency import sle_at_speeds
     from stability import CuttingProcess, process_from_scenario
     from stability.lobes import stability_lobes
-    from stability.support import hertz_contact_stiffness, peak_receptance, wall_dynamics_from_fe
+    from stability.support import (ANCHOR_POINT_MM, anchor_family, peak_receptance, wall_dynamics_from_fe)
+    from stiffness.contact import SupportCoupling, support_head
     from stiffness.maps import Wall
-    from stiffness.modal import modal_analysis
+    from stiffness.modal import modal_analysis, point_frf
     from stiffness.registry import build_map
 
+    quick = "--quick" in sys.argv
     smap = build_map("plate", wall=Wall())
-    basis = modal_analysis(smap, 20)
-    p1, _ = wall_dynamics_from_fe(smap, -10.0, -6.0, modes=basis)
-    bare, f_bare = peak_receptance(p1, 6000.0)
-    print(f"1. point 1 unsupported: peak |H| = {bare:.4g} mm/N at {f_bare:.0f} Hz")
-    print(f"{'k_120 [N/mm]':>12} {'c [N s/mm]':>10}   reduction at 120 / 200 / 280 N")
-    for k120 in (3e3, 5e3, 1e4, 2e4, 5e4):
-        for c in (0.0, 0.3, 1.0):
-            red = []
-            for force in (120.0, 200.0, 280.0):
-                k = float(hertz_contact_stiffness(force, k120))
-                red.append(1 - peak_receptance(p1.with_support(k, c), 6000.0)[0] / bare)
-            print(f"{k120:12.0f} {c:10.1f}   " + " / ".join(f"{100 * r:5.1f} %" for r in red))
+    basis20 = modal_analysis(smap, 20)
+    head = support_head("rubber_roller")
+    print("1. App. C.5 anchor at point 1: (k, c) of the rubber roller giving a 95 % lower peak |H|")
+    p1, _ = wall_dynamics_from_fe(smap, *ANCHOR_POINT_MM, modes=basis20)
+    family = anchor_family(p1)
+    for row in family:
+        print(f"   c = {row['damping_Ns_per_mm']:4.1f} N s/mm  ->  k = {row['stiffness_N_per_mm']:8.0f} N/mm "
+              f"(supported peak at {row['peak_Hz']:.0f} Hz)")
+    p1_modal, _ = wall_dynamics_from_fe(smap, *ANCHOR_POINT_MM, modes=basis20, damping_ratio=0.02)
+    k0, c0 = head.stiffness_at_reference_N_per_mm, head.damping_Ns_per_mm
+    for label, dyn in (("Rayleigh (thesis)", p1), ("2 % modal", p1_modal)):
+        bare, _ = peak_receptance(dyn, 6000.0)
+        red = 1 - peak_receptance(dyn.with_support(k0, c0), 6000.0)[0] / bare
+        print(f"   shipped pair k = {k0:g} N/mm, c = {c0:g} N s/mm with {label} damping: {100 * red:.1f} % drop")
 
-    process = process_from_scenario(load_scenario("scenario_peripheral"))
-    rpm = np.linspace(5000, 20000, 151)
-    print("\n2. lobes, scenario_peripheral (2 flutes, b/D = 0.1, down), 5000-20000 rpm: lowest limit [mm]")
-    for name, (x, y) in {"point 1": (-10.0, -6.0), "point 2": (-125.0, -6.0)}.items():
-        modes = modal_analysis(smap, 6)
-        for k120 in (0.0, 3e3, 1e4):
-            dyn, _ = wall_dynamics_from_fe(smap, x, y, modes=modes, support_stiffness_N_per_mm=k120,
-                                           support_damping_Ns_per_mm=0.3 if k120 else 0.0)
-            z = stability_lobes(process, dyn, rpm, method="zoa")
-            s = stability_lobes(process, dyn, rpm, method="sdm", n_depths=60, steps=20)
-            print(f"  {name} k_120 = {k120:7.0f} N/mm: zoa {np.nanmin(z.depth_limit_mm):8.3f}, "
-                  f"sdm {np.nanmin(s.depth_limit_mm):8.3f} ({np.sum(s.kind == 'flip')} flip speeds)")
-
-    table51 = CuttingProcess(flutes=3, ktc_N_per_mm2=1168.0, krc_N_per_mm2=632.0, radial_immersion=2.0 / 16.0,
-                             milling="down", helix_deg=30.0)
-    print("\n3. Table 5.1 roughing at 4000 rpm (a = 29.5 mm), thesis wall at point 2 as stand-in:")
-    modes = modal_analysis(smap, 6)
-    for k120 in (0.0, 1e4):
-        dyn, _ = wall_dynamics_from_fe(smap, -125.0, -6.0, modes=modes, support_stiffness_N_per_mm=k120,
-                                       support_damping_Ns_per_mm=0.3 if k120 else 0.0)
-        s = stability_lobes(table51, dyn, [4000.0], method="sdm", depth_max_mm=400.0, n_depths=400, steps=20)
-        print(f"  k_120 = {k120:7.0f} N/mm: limit {s.depth_limit_mm[0]:.3f} mm ({s.kind[0]}) -> 29.5 mm is "
-              f"{'stable' if s.depth_limit_mm[0] > 29.5 else 'unstable'}")
+    x, y = POINT_MM
+    basis = modal_analysis(smap, N_MODES)
+    bare, _ = wall_dynamics_from_fe(smap, x, y, modes=basis)
+    frf = point_frf(smap, x, y, modes=basis)
+    scenario = load_scenario("scenario_peripheral")
+    process = process_from_scenario(scenario)
+    rpm = RPM[::3] if quick else RPM
+    pocket, _ = calibration_data.load_parameters("pocket_conditions")
+    tool, rough = pocket["tool"], pocket["aggressive"]
+    t51 = CuttingProcess(flutes=int(tool["flutes"]), ktc_N_per_mm2=float(scenario.coefficients.ktc),
+                         krc_N_per_mm2=float(scenario.coefficients.krc),
+                         radial_immersion=float(rough["roughing_radial_depth_mm"]) / float(tool["diameter_mm"]),
+                         milling=scenario.cut.milling, helix_deg=float(tool["helix_deg"]))
+    kw = dict(depth_mm=10.0, x_mm=x, y_mm=y)
+    speeds = np.array([7000.0, 13150.0])
+    static = sle_at_speeds(scenario, frf, speeds, support_force_N=SUPPORT_FORCE_N, **kw)
+    unsup = sle_at_speeds(scenario, frf, speeds, **kw)
+    print(f"\n2-4. at ({x:g}, {y:g}) mm, Table 3.4 cut; lobes {rpm[0]:g}-{rpm[-1]:g} rpm ({rpm.size} speeds), converged")
+    print(f"   unsupported SLE at 7000 / 13150 rpm: {1e3 * unsup[0]:8.1f} / {1e3 * unsup[1]:8.1f} um; supported, "
+          f"static force only (before): {1e3 * static[0]:8.1f} / {1e3 * static[1]:8.1f} um")
+    low_bare = stability_lobes(process, bare, rpm)
+    t51_bare = stability_lobes(t51, bare, [4000.0], depth_max_mm=200.0, n_depths=200)
+    print(f"   unsupported: lowest limit {np.nanmin(low_bare.depth_limit_mm):.3f} mm; Table 5.1 limit "
+          f"{t51_bare.depth_limit_mm[0]:.2f} mm")
+    print(f"   {'c [N s/mm]':>10} {'k [N/mm]':>9} {'lowest limit [mm]':>18} {'Table 5.1 [mm]':>15} "
+          f"{'SLE 7000 / 13150 rpm, coupled [um]':>36}")
+    for row in family:
+        k, c = row["stiffness_N_per_mm"], row["damping_Ns_per_mm"]
+        if not np.isfinite(k):
+            continue
+        held, _ = wall_dynamics_from_fe(smap, x, y, modes=basis, support_stiffness_N_per_mm=k,
+                                        support_damping_Ns_per_mm=c)
+        lb = stability_lobes(process, held, rpm)
+        finite = lb.depth_limit_mm[np.isfinite(lb.depth_limit_mm)]
+        t = stability_lobes(t51, held, [4000.0], depth_max_mm=200.0, n_depths=200)
+        sle = sle_at_speeds(scenario, frf, speeds, support_force_N=SUPPORT_FORCE_N, support=SupportCoupling(k, c),
+                            **kw)
+        print(f"   {c:10.1f} {k:9.0f} {finite.min() if finite.size else float('inf'):18.1f} "
+              f"{t.depth_limit_mm[0]:15.2f} {1e3 * sle[0]:17.1f} / {1e3 * sle[1]:8.1f}")
     return 0
 
 

@@ -12,8 +12,9 @@ Three things make a discretised limit wrong without any warning (issue 18 §3):
   flip at 5.42 mm that 60 steps do not see, or deep supported limits (the cutting stiffness
   a h then rivals the wall's and the regenerative term needs finer steps): each limit is checked
   with twice the steps at (1 -/+ tol) of it; where the check fails, that speed is solved again
-  near its limit with twice the steps and Richardson-extrapolated (the scheme errs as 1/m^2),
-  and checked again, up to ``max_doublings`` times; a speed that still moves earns a warning.
+  near its limit with twice the steps and Richardson-extrapolated (the scheme errs as 1/m^2);
+  where the extrapolation's own error estimate is within tol the speed is settled, else it is
+  checked again, up to ``max_doublings`` times; a speed that still moves earns a warning.
 
 The check is pointwise (two Floquet matrices per speed), so it costs a few grid depths, not a
 second map.
@@ -43,7 +44,7 @@ SIGNIFICANT_MODE_FRACTION = 0.01
 #: Relative half-width of the convergence check on each limit. [-]
 CONVERGENCE_TOL = 0.01
 #: Bisections of a local bracket (2 tol wide at first: 5 halvings leave < 0.1 %). [-]
-LOCAL_BISECTIONS = 6
+LOCAL_BISECTIONS = 5
 
 
 def _modes_as_coupled(dynamics) -> tuple[np.ndarray, np.ndarray]:
@@ -111,13 +112,19 @@ def _radius(process, dynamics, rpm, depth, steps):
     return sdm._pointwise(process, dynamics, np.asarray(rpm, float), np.asarray(depth, float), steps)
 
 
+def _chatters(process, dynamics, rpm, depth, steps) -> np.ndarray:
+    """Verdict for paired (rpm[i], depth[i]) by the certified bounds (eigenvalues only where they cannot tell)."""
+    rpm, depth = np.asarray(rpm, float), np.asarray(depth, float)
+    mats = sdm._monodromy(sdm._period_matrices(process, dynamics, rpm, steps), depth[:, None])[:, 0]
+    return sdm._grid_unstable(mats, "bounds")
+
+
 def _bisect(process, dynamics, rpm, lo, hi, steps, bisections):
     """Bisection of stable lo / unstable hi, all speeds at once; returns (limit, critical multiplier)."""
     lo, hi = lo.copy(), hi.copy()
     for _ in range(bisections):
         mid = 0.5 * (lo + hi)
-        r, _ = _radius(process, dynamics, rpm, mid, steps)
-        bad = r >= 1.0
+        bad = _chatters(process, dynamics, rpm, mid, steps)
         hi = np.where(bad, mid, hi)
         lo = np.where(bad, lo, mid)
     _, mu = _radius(process, dynamics, rpm, hi, steps)
@@ -137,8 +144,7 @@ def _islands(process, dynamics, rpm, limit, kind, mu, steps, depth_max, n_depths
         todo = np.flatnonzero(trial < capped * (1.0 - tol))
         if todo.size == 0:
             break
-        r, _ = _radius(process, dynamics, rpm[todo], trial[todo], steps)
-        hit = todo[r >= 1.0]
+        hit = todo[_chatters(process, dynamics, rpm[todo], trial[todo], steps)]
         if hit.size == 0:
             break
         # every grid depth below the old limit was stable; the highest one below the trial brackets it
@@ -157,8 +163,7 @@ def _local_resolve(process, dynamics, rpm, limit, steps, depth_max, tol, bisecti
     A speed without a finite limit starts from the grid top. Returns (limit, multiplier).
     """
     start = np.where(np.isfinite(limit), limit, depth_max)
-    r0, _ = _radius(process, dynamics, rpm, start, steps)
-    unstable0 = r0 >= 1.0
+    unstable0 = _chatters(process, dynamics, rpm, start, steps)
     lo = np.where(unstable0, np.nan, start)
     hi = np.where(unstable0, start, np.nan)
     factor = 1.0 + 2.0 * tol
@@ -168,8 +173,7 @@ def _local_resolve(process, dynamics, rpm, limit, steps, depth_max, tol, bisecti
             break
         trial = np.where(need_lo, hi / factor, np.where(need_hi, np.minimum(lo * factor, depth_max), np.nan))
         act = np.flatnonzero(need_lo | need_hi)
-        r, _ = _radius(process, dynamics, rpm[act], trial[act], steps)
-        bad = r >= 1.0
+        bad = _chatters(process, dynamics, rpm[act], trial[act], steps)
         for j, i in enumerate(act):
             if need_lo[i]:
                 (hi.__setitem__(i, trial[i]) if bad[j] else lo.__setitem__(i, trial[i]))
@@ -219,30 +223,37 @@ def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: f
             finite = np.isfinite(limit[idx])
             good = np.zeros(idx.size, dtype=bool)
             if np.any(finite):
-                r_lo, _ = _radius(process, dynamics, rpm[idx[finite]], limit[idx[finite]] * (1 - tol), fine)
-                r_hi, _ = _radius(process, dynamics, rpm[idx[finite]], limit[idx[finite]] * (1 + tol), fine)
-                good[finite] = (r_lo < 1.0) & (r_hi >= 1.0)
+                f_idx = idx[finite]
+                pair = _chatters(process, dynamics, np.concatenate([rpm[f_idx], rpm[f_idx]]),
+                                 np.concatenate([limit[f_idx] * (1 - tol), limit[f_idx] * (1 + tol)]), fine)
+                good[finite] = ~pair[:f_idx.size] & pair[f_idx.size:]
             if np.any(~finite):
-                r_top, _ = _radius(process, dynamics, rpm[idx[~finite]], np.full(int(np.sum(~finite)), depth_max_mm),
-                                   fine)
-                good[~finite] = r_top < 1.0
+                top = _chatters(process, dynamics, rpm[idx[~finite]], np.full(int(np.sum(~finite)), depth_max_mm),
+                                fine)
+                good[~finite] = ~top
             ok[sel] = good
         todo = todo[~ok]
         if todo.size == 0 or doubling == max_doublings:
             break
         # solve those speeds again near their limit with twice the steps; the scheme's error falls as
-        # 1/m^2, so where both limits are finite the Richardson value (4 d_2m - d_m) / 3 is taken and
-        # the next pass checks it with twice the steps again
+        # 1/m^2, so where both limits are finite and of one kind the Richardson value (4 d_2m - d_m) / 3
+        # is taken; its error estimate |d_2m - d_m| / 3 (the asymptotic error of d_2m) within tol settles
+        # the speed, otherwise the next pass checks it with twice the steps again
+        settled = np.zeros(rpm.size, dtype=bool)
         for m in np.unique(steps_used[todo]):
             idx = todo[steps_used[todo] == m]
+            old_kind = kind[idx].copy()
             new, m_mu = _local_resolve(process, dynamics, rpm[idx], limit[idx], 2 * int(m), depth_max_mm, tol,
                                        LOCAL_BISECTIONS)
-            both = np.isfinite(new) & np.isfinite(limit[idx])
+            new_kind = np.where(np.isfinite(new), sdm.instability_kind(np.where(np.isfinite(new), m_mu, 0)), "none")
+            both = np.isfinite(new) & np.isfinite(limit[idx]) & (new_kind == old_kind)
             extrapolated = np.where(both, (4.0 * new - limit[idx]) / 3.0, new)
-            limit[idx] = np.where(both & (extrapolated > 0), extrapolated, new)
-            mu[idx] = m_mu
-            kind[idx] = np.where(np.isfinite(new), sdm.instability_kind(np.where(np.isfinite(new), m_mu, 0)), "none")
+            use = both & (extrapolated > 0)
+            settled[idx] = use & (np.abs(new - limit[idx]) / 3.0 <= tol * np.abs(extrapolated))
+            limit[idx] = np.where(use, extrapolated, new)
+            mu[idx], kind[idx] = m_mu, new_kind
             steps_used[idx] = 2 * int(m)
+        todo = todo[~settled[todo]]
     warnings = []
     if todo.size:
         listed = ", ".join(f"{r:g}" for r in rpm[todo][:8]) + (" ..." if todo.size > 8 else "")
