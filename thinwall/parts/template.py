@@ -38,6 +38,8 @@ damping_ratio = 0.02             # modal damping of the FE FRFs (default 0.02)
 # modes = [ { x_mm = -90.0, y_mm = -6.0, fn_Hz = 900.0, damping_ratio = 0.02, stiffness_N_per_mm = 2000.0 } ]
 # sle = "sle.csv"                # x_mm,support_force_N,sle_mm  (optional y_mm; repeats as extra rows)
 # position_error = "robot_error.csv"   # x_mm,error_mm along the pass, or "case0" / "case1" / "case2"
+# frf_supported = [ { force_N = 120.0, file = "sup120.csv", x_mm = -90.0, y_mm = -6.0 } ]   # tap tests with
+#                                #   the head in contact: lobes --part fits its k and c to them
 
 [process]
 scenario = "scenario_peripheral" # tool and cut: scenario_peripheral | scenario_face | a TOML file
@@ -53,4 +55,7 @@ force_limit_N = 350.0            # the support's force limit (ball caster: 350 N
 paths = ["straight"]             # named paths (straight, rectangle, circle) or CSV polylines x_mm,y_mm
 # contact_stiffness_N_per_mm = 1.0e4   # the support head as a spring and damper (lobes, report); without
 # contact_damping_Ns_per_mm = 0.3      #   them the report assumes the thesis's head (stability.support)
+# head = "rubber_roller"         # or a shipped head: rubber_pad, ball_caster_acetal, ball_caster_steel
+# robot_stiffness_N_per_mm = 5000.0    # the robot in series with the contact (coupled SLE; default rigid)
+# control = "force"              # force (mean contact force held) or position (the head is a spring)
 '''
