@@ -43,6 +43,9 @@ class StabilityLobes:
     #: chatter frequency at the limit (zoa: its own; sdm: from the critical multiplier, the member of its
     #: family nearest the zero-order one), nan where unknown. [Hz]
     chatter_frequency_Hz: np.ndarray | None = None
+    steps_used: np.ndarray | None = None
+    islands_found: int = 0
+    unconverged_rpm: np.ndarray | None = None
 
     def stable_at(self, depth_mm: float) -> np.ndarray:
         """True at each speed where ``depth_mm`` lies below the limit. [-]
@@ -69,9 +72,9 @@ def _check_rpm(rpm) -> np.ndarray:
 
 
 def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm: float | None = None,
-                    n_depths: int = 200, steps: int = sdm.DEFAULT_STEPS, bisections: int = 12,
+                    n_depths: int = 200, steps: int | None = None, bisections: int = 12,
                     client=None, speeds_per_chunk: int | None = None,
-                    axial_discs: int | None = None) -> StabilityLobes:
+                    axial_discs: int | None = None, refine: bool = True) -> StabilityLobes:
     """Limiting axial depth at each spindle speed.
 
     Parameters
@@ -87,7 +90,8 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     depth_max_mm : float or None
         sdm: top of the depth grid (default ``DEPTH_MAX_FACTOR`` x the lowest zero-order limit). [mm]
     n_depths, steps, bisections : int
-        sdm: depth grid size, steps across the cut, bisections of the bracketing cell. [-]
+        sdm: depth grid size, steps across the cut (None: :func:`stability.convergence.auto_steps`, from
+        the highest significant mode and the time in the cut), bisections of the bracketing cell. [-]
     client : distributed.Client or None
         sdm: run the speeds in chunks on this Dask client (:func:`stability.sweep.sweep_envelope`);
         the result is identical to the serial one. [-]
@@ -96,6 +100,9 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     axial_discs : int or None
         sdm: resolve the helix with this many axial discs (``stability.sdm_helix``; serial, ``client``
         unused); None takes the helix as zero, with a warning. [-]
+    refine : bool
+        sdm: look for islands the depth grid stepped over and check every limit with twice the
+        steps (:func:`stability.convergence.refine_envelope`); a limit that does not settle is warned. [-]
 
     Returns
     -------
@@ -124,11 +131,21 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         if not math.isfinite(lowest):
             raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
         depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
+    from stability.convergence import auto_steps_per_speed, envelope_per_speed_steps, refine_envelope
+
+    per_speed = None
+    if steps is None:
+        per_speed = auto_steps_per_speed(process, dynamics, rpm)
+        steps = int(per_speed.max())
     if helix:
         from stability.sdm_helix import helix_envelope
 
+        # the helix runs at the largest automatic step count of the speeds (one step grid per call)
         env = helix_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
                              discs=int(axial_discs), bisections=bisections)
+    elif client is None and per_speed is not None:
+        env = envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, per_speed, n_depths=n_depths,
+                                       bisections=bisections)
     elif client is None:
         env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
                                bisections=bisections)
@@ -140,6 +157,18 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
                                          speeds_per_chunk=speeds_per_chunk or DEFAULT_SPEEDS_PER_CHUNK,
                                          return_multiplier=True)
         env = {"depth_limit_mm": limit, "kind": kind, "multiplier": mu}
+    extra = {}
+    if refine and helix:
+        # the island search and the step doubling solve straight-flute monodromies: not applied here
+        warnings.append("helix lobes (axial_discs): no island search or step-doubling check was made")
+    elif refine:
+        got = refine_envelope(process, dynamics, rpm, env, steps=per_speed if per_speed is not None and client is None
+                              else steps, depth_max_mm=depth_max_mm,
+                              n_depths=n_depths, bisections=bisections)
+        env = got
+        warnings += got["warnings"]
+        extra = {"steps_used": got["steps_used"], "islands_found": got["islands_found"],
+                 "unconverged_rpm": rpm[got["unconverged"]]}
     open_top = int(np.sum(~np.isfinite(env["depth_limit_mm"])))
     if open_top:
         warnings.append(f"{open_top} speed(s) stable up to the top of the depth grid ({depth_max_mm:.4g} mm): "
@@ -157,4 +186,4 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
                                                                      / dynamics.natural_frequency_Hz**2)])
         freq = chatter_frequency_Hz(process, rpm, env["multiplier"], reference)
     return StabilityLobes(rpm, env["depth_limit_mm"], env["kind"], method, warnings,
-                          depth_max_mm=float(depth_max_mm), steps=int(steps), chatter_frequency_Hz=freq)
+                          depth_max_mm=float(depth_max_mm), steps=int(steps), chatter_frequency_Hz=freq, **extra)

@@ -55,6 +55,8 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "tool_frf": ("", None, "tap test of the tool tip (UFF58 or FRF CSV): its receptance adds to the wall's"),
         "cuts": ("", None, "cuts already made, CSV rpm,axial_depth_mm,radial_depth_mm,result (stable|chatter), "
                            "optional chatter_frequency_Hz, x_mm, y_mm: `thinwall lobes learn`"),
+        "frf_supported": ("", None, "tap tests with the head in contact: [{force_N, file, x_mm, y_mm}] (UFF58 or "
+                                    "CSV, at a tapped point of measurements.frf or with the FE wall)"),
     },
     "process": {
         "scenario": ("", None, "tool and cut: a shipped scenario name or a TOML file"),
@@ -105,6 +107,12 @@ SCHEMA: dict[str, dict[str, tuple[str, object, str]]] = {
         "paths": ("", ["straight"], "named paths or CSV polylines x_mm,y_mm"),
         "contact_stiffness_N_per_mm": ("N/mm", None, "stiffness of the support contact"),
         "contact_damping_Ns_per_mm": ("N*s/mm", None, "damping of the support contact"),
+        "head": ("", None, "a shipped support head (rubber_roller, rubber_pad, ball_caster_acetal, "
+                           "ball_caster_steel): its contact law and numbers where contact_* are not given"),
+        "robot_stiffness_N_per_mm": ("N/mm", None, "the robot's own stiffness, in series with the contact "
+                                                   "(absent: rigid)"),
+        "control": ("", "force", "what the robot holds: force (at 0 Hz the head adds no stiffness, the mean "
+                                 "contact force is the support force) or position (the head is a spring)"),
         "gains": ("", None, "PID gains per controller, e.g. {tcm = {kp = -0.192, ki = -38.3, kd = 0.0}} "
                             "(units of thinwall control --kp/--ki/--kd)"),
     },
@@ -140,6 +148,10 @@ USED_BY = {
     "support.contact_damping_Ns_per_mm": "lobes, report (support coupling)",
     "support.gains": "control (gains of the part's loop)",
     "pocket": "pocket (floor and wall stiffness, form error, cycle time of pocketed L-profiles)",
+    "support.head": "lobes, sle, report (support coupling)",
+    "support.robot_stiffness_N_per_mm": "lobes --sle-depth, sle, report (coupled SLE)",
+    "support.control": "lobes --sle-depth, sle, report (coupled SLE)",
+    "measurements.frf_supported": "lobes, report (contact identified from supported tap tests)",
 }
 #: Sections checked but read by no command (none today).
 NOT_YET_USED: tuple[str, ...] = ()

@@ -41,6 +41,8 @@ damping_ratio = 0.02             # modal damping of the FE FRFs (default 0.02)
 # tool_frf = "tool.uff"          # tap test of the tool tip (UFF58 or FRF CSV): lobes use the relative tool-wall FRF
 # cuts = "cuts.csv"              # cuts made: rpm,axial_depth_mm,radial_depth_mm,result (stable|chatter)
 #                                #   [,chatter_frequency_Hz,x_mm,y_mm,note]  - `thinwall lobes learn`
+# frf_supported = [ { force_N = 120.0, file = "sup120.csv", x_mm = -90.0, y_mm = -6.0 } ]   # tap tests with
+#                                #   the head in contact: lobes --part fits its k and c to them
 
 [process]
 scenario = "scenario_peripheral" # tool and cut: scenario_peripheral | scenario_face | a TOML file
@@ -58,4 +60,7 @@ force_limit_N = 350.0            # the support's force limit (ball caster: 350 N
 paths = ["straight"]             # named paths (straight, rectangle, circle) or CSV polylines x_mm,y_mm
 # contact_stiffness_N_per_mm = 1.0e4   # the support head as a spring and damper (lobes, report); without
 # contact_damping_Ns_per_mm = 0.3      #   them the report assumes the thesis's head (stability.support)
+# head = "rubber_roller"         # or a shipped head: rubber_pad, ball_caster_acetal, ball_caster_steel
+# robot_stiffness_N_per_mm = 5000.0    # the robot in series with the contact (coupled SLE; default rigid)
+# control = "force"              # force (mean contact force held) or position (the head is a spring)
 '''
