@@ -160,7 +160,8 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     extra = {}
     if refine and helix:
         # the island search and the step doubling solve straight-flute monodromies: not applied here
-        warnings.append("helix lobes (axial_discs): no island search or step-doubling check was made")
+        warnings.append("lobes with axial discs: no island search or step-doubling check was made (both solve "
+                        "straight-flute monodromies)")
     elif refine:
         got = refine_envelope(process, dynamics, rpm, env, steps=per_speed if per_speed is not None and client is None
                               else steps, depth_max_mm=depth_max_mm,

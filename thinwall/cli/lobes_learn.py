@@ -85,6 +85,10 @@ def run_learn(args) -> int:
     dyn = got.supported if got.supported is not None else got.unsupported
     prior = bayes.prior_from_dynamics(dyn, sigmas={"zeta": args.prior_damping_sigma})
     speeds = np.unique(np.concatenate([rpm, cuts.rpm]))
+    if args.steps is None:  # sdm checks at the step count the converged lobes would choose (stability.convergence)
+        from stability.convergence import auto_steps
+
+        args.steps = auto_steps(got.process, dyn, speeds)
     # the fast zero-order limits corrected to sdm (stability.bayes.sdm_correction): at the prior's centre, then
     # --refine times at the last posterior's median, sampling again each time
     centre = None
