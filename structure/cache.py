@@ -3,7 +3,8 @@
 The cache folder is ``$THINWALL_CACHE_DIR`` if set (``off`` disables the cache),
 else ``$XDG_CACHE_HOME/thinwall/structure`` or ``~/.cache/thinwall/structure``.
 Keys are :meth:`structure.solid.SolidPart.cache_key` (file contents, not names)
-plus the query; a factorisation itself cannot be stored (PARDISO and CHOLMOD
+plus the query, in a folder named by the digest of the structure package's own source
+(:func:`code_digest`), so results of older code are never read back; a factorisation itself cannot be stored (PARDISO and CHOLMOD
 factors live in C memory), so a cached query skips the mesh, the assembly and
 the factorisation altogether, and a new query on a cached part re-meshes
 nothing but factorises once.
@@ -17,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cache_dir", "solid_model", "stiffness_at", "modes_of", "CACHE_ENV"]
+__all__ = ["cache_dir", "versioned_cache_dir", "code_digest", "solid_model", "stiffness_at", "modes_of", "CACHE_ENV"]
 
 CACHE_ENV = "THINWALL_CACHE_DIR"
 
@@ -31,10 +32,42 @@ def cache_dir() -> Path | None:
     return Path(base) / "thinwall" / "structure"
 
 
+@lru_cache(maxsize=8)
+def code_digest(*packages: str) -> str:
+    """Digest of the source of ``packages`` (and of gmsh's version): part of every cache folder, so
+    an entry written by other code (an upgrade, a fix to the mesher) is never read back. [-]
+
+    joblib.Memory notices a change of the cached function's own code only, not of what it calls.
+    """
+    import hashlib
+    import importlib.util
+
+    h = hashlib.sha256()
+    for name in packages or ("structure",):
+        spec = importlib.util.find_spec(name)
+        folder = Path(spec.origin).parent
+        for file in sorted(folder.rglob("*.py")):
+            h.update(file.relative_to(folder).as_posix().encode())
+            h.update(file.read_bytes())
+    try:
+        from importlib.metadata import version
+        h.update(version("gmsh").encode())
+    except Exception:   # gmsh not installed as a distribution: its version is not part of the key
+        pass
+    return h.hexdigest()[:16]
+
+
+def versioned_cache_dir(*packages: str) -> Path | None:
+    """:func:`cache_dir` / the :func:`code_digest` of ``packages`` (None = caching off). [-]"""
+    folder = cache_dir()
+    return None if folder is None else folder / code_digest(*(packages or ("structure",)))
+
+
 def _memory():
     import joblib
 
-    return joblib.Memory(None if cache_dir() is None else str(cache_dir()), verbose=0)
+    folder = versioned_cache_dir("structure")
+    return joblib.Memory(None if folder is None else str(folder), verbose=0)
 
 
 def _cached(func, *args, **kwargs):

@@ -29,8 +29,13 @@ def test_control_on_a_part_is_the_pipeline_run(capsys):
     assert set(doc) >= {"results", "warnings", "inputs"} and doc["inputs"]["part"].startswith("pocketed_rib")
     expected = run_controller_for_part(resolve_part("pocketed_rib"), "tcm").record()
     assert doc["results"][0]["mean_sle_mm"] == pytest.approx(expected["mean_sle_mm"], rel=1e-12)
-    # TCM drives the thickness error to (near) zero: at least 95 % better than the unsupported pass
-    assert doc["results"][0]["improvement_pct"] > 95.0
+    # the part's 350 N force limit applies by default (issue 20 §3): TCM is capped (measured 78 %
+    # better than the unsupported pass); without the limit it drives the thickness error to (near) zero
+    limited = doc["results"][0]["improvement_pct"]
+    code, out, err = run(capsys, "control", "--part", "pocketed_rib", "--controller", "tcm", "--no-limit", "--json")
+    assert code == 0, err
+    free = json.loads(out)["results"][0]["improvement_pct"]
+    assert free > 95.0 and 50.0 < limited < free
 
 
 def test_control_text_names_the_part_and_the_contact_force(capsys):

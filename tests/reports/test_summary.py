@@ -168,10 +168,11 @@ def test_figures_are_150_dpi(built_report):
 def test_stability_section_answers_table_5_1(built_report):
     s = {x.key: x for x in built_report.sections}["stability"]
     t51 = {r["case"]: r for r in s.summary["table_5_1"]}
-    # the report builds its inputs through the library as `thinwall lobes` does: the same limits as
-    # README "thinwall lobes" / benchmarks/stability_support_anchor.py (9.8 / 66.7 mm at point 2, sdm,
-    # 20 steps; here 200 depths to 200 mm, then bisection); 1 % tolerance = the printed rounding plus the depth bisection)
-    assert t51["unsupported"]["depth_limit_mm"] == pytest.approx(9.8, rel=0.01)
-    assert t51["supported"]["depth_limit_mm"] == pytest.approx(66.7, rel=0.01)
+    # the report builds its inputs through the library as `thinwall lobes` does, with converged sdm
+    # settings (issue 18 item 3). Reference: 120 steps and 400 depths, benchmarks/stability_convergence.py,
+    # 8.97 / 50.8 mm (the 20-step report said 9.8 / 66.7 mm, +36 % supported); tolerance 2 %, the
+    # convergence target of issue 18
+    assert t51["unsupported"]["depth_limit_mm"] == pytest.approx(8.97, rel=0.02)
+    assert t51["supported"]["depth_limit_mm"] == pytest.approx(50.8, rel=0.02)
     assert s.summary["verdict_table_5_1"] == "yes"
     assert s.summary["lowest_limit_supported_mm"] > s.summary["lowest_limit_unsupported_mm"]

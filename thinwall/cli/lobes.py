@@ -144,6 +144,9 @@ def register(subparsers) -> None:
     learn.add_argument("--prior-damping-sigma", type=positive_float("--prior-damping-sigma"), default=0.7,
                        help="log-normal sigma of the damping ratios' prior (0.7: a factor 2 either side at 1 sigma)")
     learn.add_argument("--seed", type=int, default=0, help="random seed of the sampler")
+    learn.add_argument("--supported-cuts", action="store_true",
+                       help="the cuts were made with the support head in contact: learn the supported wall (contact "
+                       "k and c among the parameters); default: unsupported cuts, as the thesis's Table 3.4 cut")
     learn.add_argument("--refine", type=int, default=1, choices=range(0, 4), metavar="0..3",
                        help="times the sdm correction is taken again at the posterior's median and the posterior "
                        "sampled again")

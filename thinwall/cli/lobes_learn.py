@@ -82,7 +82,12 @@ def run_learn(args) -> int:
     far = np.isfinite(cuts.x_mm) & (np.abs(cuts.x_mm - args.x) > 1e-9)
     if np.any(far):
         warnings.append(f"{int(far.sum())} cut(s) made at another x than --x {args.x:g} mm: learned as if there")
-    dyn = got.supported if got.supported is not None else got.unsupported
+    # cuts.csv says nothing of the head: the cuts are the unsupported wall's unless --supported-cuts
+    # (a part's [support] head would otherwise make the thesis's unsupported cut a supported one)
+    if args.supported_cuts and got.supported is None:
+        raise InvalidParameterError("--supported-cuts: no support head (give --support-stiffness, or a part whose "
+                                    "[support] names a head or a contact stiffness)")
+    dyn = got.supported if args.supported_cuts else got.unsupported
     prior = bayes.prior_from_dynamics(dyn, sigmas={"zeta": args.prior_damping_sigma})
     speeds = np.unique(np.concatenate([rpm, cuts.rpm]))
     if args.steps is None:  # sdm checks at the step count the converged lobes would choose (stability.convergence)

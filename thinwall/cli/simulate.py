@@ -101,8 +101,9 @@ def _inputs(args):
         part = resolve_part(args.part)
         scenario = part.scenario()
         wall, dyn = wall_from_part(part, args.modes)
+        # the part's head law at the push given (stiffness.contact, issue 18), not at its reference force
         contact = support_contact(part, stiffness_N_per_mm=args.support_stiffness,
-                                  damping_Ns_per_mm=args.support_damping)
+                                  damping_Ns_per_mm=args.support_damping, force_N=args.support_force or None)
         k_s, c_s, source = contact.stiffness_N_per_mm, contact.damping_Ns_per_mm, contact.source
         length = float(part.wall_spec.length_mm)
         x_default = (0.0, -length)
