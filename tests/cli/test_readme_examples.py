@@ -24,6 +24,9 @@ from thinwall.cli import main
 SLOW_PREFIXES = (("control", "sweep"), ("control", "tune"), ("control", "--part"), ("sle", "benchmark"), ("sle", "reproduce"), ("lobes",),
                   ("stiffness", "--model", "solid"), ("frf", "--model", "solid"),
                   ("pocket", "stiffness"), ("pocket", "form-error"), ("pocket", "lobes"), ("simulate",))
+#: Examples of a minute or more (FE-wall converged lobes, the Bayesian update, the pocket part's lobes):
+#: marked heavy, run on demand with ``-m heavy``, outside .ci/run's 10-minute budget.
+HEAVY_PREFIXES = (("lobes", "learn"), ("pocket", "lobes"), ("lobes", "--x", "-125", "--y", "-6", "--rpm", "5000:20000:50"))
 #: ``thinwall report`` is compared in tests/reports/test_build.py, on the report the slow run builds
 #: once for every report test (``thinwall.cli.report.summary_lines`` of that report), not built again here.
 ELSEWHERE = ("report",)
@@ -38,8 +41,9 @@ def _params():
         if argv[0] in ELSEWHERE:
             continue
         slow = any(tuple(argv[:len(p)]) == p for p in SLOW_PREFIXES)
+        heavy = any(tuple(argv[:len(p)]) == p for p in HEAVY_PREFIXES)
         params.append(pytest.param(argv, expected, id=f"README:{line}:{' '.join(argv[:3])}",
-                                   marks=[pytest.mark.slow] if slow else []))
+                                   marks=[pytest.mark.heavy] if heavy else [pytest.mark.slow] if slow else []))
     return params
 
 

@@ -76,7 +76,7 @@ def test_a_synthetic_walls_posterior_contains_the_truth_and_its_band_covers_the_
     _check_recovery(prior, truth, post)
 
 
-@pytest.mark.slow
+@pytest.mark.heavy   # 140 s: on demand (-m heavy); the one-mode recovery runs by default
 def test_a_synthetic_two_mode_walls_posterior_recovers_it():
     prior, truth, rpm, depth, stable = _synthetic(2, 80, seed=5)
     post = bayes.sample_posterior(SLOT, prior, rpm, depth, stable, steps=3000, seed=0)

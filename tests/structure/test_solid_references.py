@@ -22,6 +22,7 @@ def _thesis_solid():
                      mesh=MeshOptions(refine_points_mm=tuple(map(tuple, p3)), refine_size_mm=1.5)), p3
 
 
+@pytest.mark.heavy   # ~70 s for the hex27 reference: on demand (-m heavy)
 def test_patch_mean_stiffness_matches_the_hex27_solid():
     """Same load (1 N on 4 x 4 mm), same read-out (patch mean): two independent element families
     and meshes agree within 2 % down to 1.2 thicknesses from the clamp (measured: < 0.9 %)."""
