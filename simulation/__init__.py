@@ -1,8 +1,9 @@
 """Virtual machining: a time-domain simulation of the supported peripheral pass.
 
-Rung 3 of the import ladder, beside ``stability``: it reuses the force model
-(``forcecoef``), the wall's modes (``stiffness``) and the contact numbers of
-``stability.support``; a support controller (``controllers``, a rung above) is
+Rung 2.5 of the import ladder, above ``forcecoef`` and ``stiffness`` and below ``sle_models``
+(whose registry scores it as one more SLE model, :mod:`sle_models.simulated`) and ``stability``:
+it reuses the force model (``forcecoef``); the wall's modes and the support's contact numbers are
+passed in by the caller; a support controller (``controllers``, a rung above) is
 passed in by the caller as an object (``simulation.contact.SupportController``).
 """
 

@@ -88,10 +88,8 @@ def run_segment_numpy(i_start, n_steps, dt, omega, nb, phi_f, gam_f, phi_c, gam_
             f_lin = k_s * (ws + push) + c_s * vs
             contact = (not unilateral) or f_lin >= 0.0
             fs = f_lin if contact else 0.0
-        if contact:
-            x[:] = phi_c @ x + gam_c @ (modal - shape_s * (k_s * push))
-        else:
-            x[:] = phi_f @ x + gam_f @ modal
+        phi_m, gam_m = (phi_c, gam_c) if contact else (phi_f, gam_f)
+        x[:] = phi_m @ x + gam_m @ (modal - shape_s * (k_s * push) if contact else modal)
         out_fy[i], out_fx[i], out_fs[i] = fy.sum(), fx.sum(), fs
         out_wref[i], out_ws[i], out_contact[i] = w[dref], ws, contact
         out_lost[i], out_engaged[i] = np.count_nonzero(inside & ~cutting), np.count_nonzero(inside)
@@ -221,24 +219,20 @@ def _compile():
                 contact = (not unilateral) or f_lin >= 0.0
                 if contact:
                     fs = f_lin
+            # one update, with the coupled system's matrices in contact and the free wall's out of it
             if contact:
                 for r in range(n):
                     modal[r] -= shape_s[r] * (k_s * push)
-                for a_ in range(m2):
-                    acc = 0.0
-                    for b_ in range(m2):
-                        acc += phi_c[a_, b_] * x[b_]
-                    for r in range(n):
-                        acc += gam_c[a_, r] * modal[r]
-                    xn[a_] = acc
+                trans, drive = phi_c, gam_c
             else:
-                for a_ in range(m2):
-                    acc = 0.0
-                    for b_ in range(m2):
-                        acc += phi_f[a_, b_] * x[b_]
-                    for r in range(n):
-                        acc += gam_f[a_, r] * modal[r]
-                    xn[a_] = acc
+                trans, drive = phi_f, gam_f
+            for a_ in range(m2):
+                acc = 0.0
+                for b_ in range(m2):
+                    acc += trans[a_, b_] * x[b_]
+                for r in range(n):
+                    acc += drive[a_, r] * modal[r]
+                xn[a_] = acc
             for a_ in range(m2):
                 x[a_] = xn[a_]
             out_fy[i] = fy_sum

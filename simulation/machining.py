@@ -108,6 +108,21 @@ class PassResult:
         d = int(np.argmin(np.abs(self.surface_y_mm - y_mm)))
         return self.surface_x_mm, self.surface_sle_mm[:, d]
 
+    def settled_sle(self, y_mm: float, *, revolutions: int = 20) -> float:
+        """The SLE a probe reads on the line Yw = y_mm (nearest disc) once the cut has settled. [mm]
+
+        Per revolution the deepest flute's surface (as :attr:`surface_sle_mm`); a stable cut: the last
+        revolution's; a chattering one: the mean of the last ``revolutions`` (the surface then changes
+        from tooth to tooth, and a probe sees its average). NaN before one revolution.
+        """
+        d = int(np.argmin(np.abs(self.surface_y_mm - y_mm)))
+        flutes = int(self.inputs.get("flutes", 1))
+        m = int(self.events["count"][d]) // flutes * flutes
+        if m == 0:
+            return float("nan")
+        per_rev = self.events["sle_mm"][d, :m].reshape(-1, flutes).min(axis=1)
+        return float(np.mean(per_rev[-revolutions:]) if self.chatter.chatter else per_rev[-1])
+
     def summary(self) -> dict:
         return {"chatter": bool(self.chatter.chatter),
                 "chatter_frequency_Hz": self.chatter.frequency_Hz if self.chatter.chatter else None,

@@ -1,10 +1,11 @@
 """Surface-location-error (form error) models of a supported thin wall.
 
-Seven models behind one registry (``available_sle_models()``), one dispatcher
+Eight models behind one registry (``available_sle_models()``), one dispatcher
 (``predict_sle(model, case, support_force_N)``) and one result record
 (:class:`SLEPrediction`): ``static``, ``frequency``, ``hybrid`` (paper D.2),
-``epm``, ``npm``, ``npm-m`` (thesis), and ``ours-shape`` (ours, not the thesis's:
-the map's shape with two identified parameters, :mod:`sle_models.ours`). Each is also a public function in its
+``epm``, ``npm``, ``npm-m`` (thesis), ``ours-shape`` (ours, not the thesis's:
+the map's shape with two identified parameters, :mod:`sle_models.ours`) and
+``simulation`` (the time-domain simulation of the cut, :mod:`sle_models.simulated`). Each is also a public function in its
 own module. :mod:`sle_models.simulations` runs the thesis's peripheral
 simulations (support-force sweep, optimal support), :mod:`sle_models.benchmark`
 scores the models against a measured table (Table 6.3, or a part's), and
@@ -26,6 +27,7 @@ from sle_models.npm import (NPMIdentification, identify_npm, npm, npm_identified
                             npm_stiffness_table)
 from sle_models.npm_m import npm_m
 from sle_models.ours import OURS_MODELS, ours_shape
+from sle_models.simulated import simulation
 from sle_models.intervals import InputUncertainty, predict_with_interval
 from sle_models.frfs import fe_wall_frfs, frf_modes, frf_modes_frame, scale_frf_to_stiffness, wall_frfs
 
@@ -44,7 +46,7 @@ __getattr__, __dir__ = lazy_exports(__name__, _LAZY)
 
 __all__ = ["DeflectedDepth", "solve_deflected_depth", "MeasuredSLE", "SLECase",
            "SLEPrediction", "SLEModelSpec", "available_sle_models", "predict_sle", "register_sle_model",
-           "sle_model_spec", "static", "frequency", "hybrid", "epm", "npm", "npm_m", "ours_shape", "OURS_MODELS",
+           "sle_model_spec", "static", "frequency", "hybrid", "epm", "npm", "npm_m", "ours_shape", "OURS_MODELS", "simulation",
            "InputUncertainty", "predict_with_interval", "NPMIdentification",
            "identify_npm", "npm_identified_stiffness", "npm_stiffness_table", "frf_modes", "frf_modes_frame",
            "scale_frf_to_stiffness", "wall_frfs", "fe_wall_frfs",

@@ -49,7 +49,7 @@ _REGISTRY: dict[str, SLEModelSpec] = {}
 #: imports them on its first query, so ``import sle_models`` (and the controllers' plant,
 #: ``sle_models.coupling``) does not load pandas and every model.
 MODEL_MODULES = ("sle_models.static", "sle_models.frequency", "sle_models.hybrid", "sle_models.epm",
-                 "sle_models.npm", "sle_models.npm_m", "sle_models.ours")
+                 "sle_models.npm", "sle_models.npm_m", "sle_models.ours", "sle_models.simulated")
 
 
 def _load_models() -> None:

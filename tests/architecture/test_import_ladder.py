@@ -1,7 +1,7 @@
 """The import ladder: every import of one thinwall package runs down, never up or sideways.
 
 ground (``thinwall_base``) -> ``calibration_data`` -> ``structure`` (3-D solids) -> ``forcecoef``, ``stiffness``
--> ``sle_models``, ``stability``, ``simulation`` -> ``pocket_milling`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
+-> ``simulation`` (time domain: scored as one more SLE model) -> ``sle_models``, ``stability`` -> ``pocket_milling`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
 The walk reads every ``import``/``from`` statement (module level and inside
 functions) and every ``importlib.import_module("...")`` with a literal name,
 so a lazy import cannot hide an arrow that runs the wrong way.
@@ -26,7 +26,7 @@ RUNG = {
     "sle_models": 3,
     "stability": 3,
     "pocket_milling": 3.5,
-    "simulation": 3,
+    "simulation": 2.5,
     "controllers": 4,
     "reports": 5,
     "thinwall": 6,

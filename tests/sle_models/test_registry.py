@@ -20,14 +20,15 @@ def full_case(probe_case):
     return replace(probe_case, frf=ONE_MODE)
 
 
-def test_the_seven_models_are_registered():
-    """The thesis's six and ours (sle_models.ours)."""
-    assert available_sle_models() == ["static", "frequency", "hybrid", "epm", "npm", "npm-m", "ours-shape"]
+def test_the_eight_models_are_registered():
+    """The thesis's six, ours (sle_models.ours) and the time-domain simulation (sle_models.simulated)."""
+    assert available_sle_models() == ["static", "frequency", "hybrid", "epm", "npm", "npm-m", "ours-shape",
+                                      "simulation"]
 
 
 def test_unknown_model_lists_the_known_ones(full_case):
     with pytest.raises(UnknownModelError, match=r"unknown SLE model 'nope'; known models: static, frequency, "
-                                                r"hybrid, epm, npm, npm-m, ours-shape"):
+                                                r"hybrid, epm, npm, npm-m, ours-shape, simulation"):
         predict_sle("nope", full_case, 0.0)
 
 
