@@ -9,8 +9,8 @@ passed in by the caller as an object (``simulation.contact.SupportController``).
 
 from simulation.chatter import ChatterVerdict, detect_chatter
 from simulation.contact import SupportController, SupportHead
-from simulation.machining import PassResult, simulate_pass
+from simulation.machining import PassResult, minimum_steps_per_tooth, simulate_pass
 from simulation.wall import ModalWall, check_time_step
 
-__all__ = ["simulate_pass", "PassResult", "ModalWall", "SupportHead", "SupportController", "ChatterVerdict",
+__all__ = ["simulate_pass", "PassResult", "minimum_steps_per_tooth", "ModalWall", "SupportHead", "SupportController", "ChatterVerdict",
            "detect_chatter", "check_time_step"]

@@ -21,7 +21,8 @@ the samples, which cancels a linear drift along the pass:
   which is why the threshold is low and the trend decides.
 
 The chatter frequency is the largest peak of the displacement's spectrum over the
-last half of the run away from the tooth-passing harmonics (their +-2 bins removed).
+last half of the run away from the tooth-passing harmonics (their +-2 bins, and at least
++-:data:`HARMONIC_BAND` of the tooth frequency, removed).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["ChatterVerdict", "detect_chatter", "RATIO_THRESHOLD", "SATURATED_RATIO", "GROWTH_TOLERANCE",
-           "displacement_spectrum"]
+           "displacement_spectrum", "HARMONIC_BAND"]
 
 #: Non-synchronous scatter, relative to the vibration, below which a cut counts as settled. [-]
 RATIO_THRESHOLD = 1e-5
@@ -42,6 +43,9 @@ SATURATED_RATIO = 0.05
 #: cycle's fitted trend scatters by a few 1e-4 around 0, while a cut 5 % inside the lobes decays by
 #: 1e-2 or more per tooth (``tests/simulation/test_stability.py``). [1/tooth]
 GROWTH_TOLERANCE = 2e-3
+#: Half-width, as a fraction of the tooth frequency, of the band around each tooth harmonic that the
+#: chatter frequency is not taken from (the forced vibration leaks there on a long, changing pass). [-]
+HARMONIC_BAND = 0.03
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,7 +79,9 @@ def _chatter_frequency(signal, dt_s: float, tooth_period_s: float) -> float | No
         return None
     df = f[1] - f[0]
     tooth = 1.0 / tooth_period_s
-    harmonic = np.abs(f - tooth * np.round(f / tooth)) <= 2.5 * df
+    # the forced harmonics leak beyond their bins on a pass along which the wall changes (their amplitude
+    # drifts), so a band of HARMONIC_BAND of the tooth frequency around each is left out too
+    harmonic = np.abs(f - tooth * np.round(f / tooth)) <= max(2.5 * df, HARMONIC_BAND * tooth)
     amp = np.where(harmonic, 0.0, amp)
     i = int(np.argmax(amp))
     return float(f[i]) if amp[i] > 0 else None

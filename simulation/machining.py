@@ -34,7 +34,7 @@ from simulation.kernel import ENGINES, numba_available, run_segment_numba, run_s
 from simulation.wall import ModalWall, check_time_step, zoh_matrices
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["simulate_pass", "PassResult", "DEFAULT_MAX_STEPS", "DIVERGENCE_FACTOR", "estimated_seconds",
+__all__ = ["simulate_pass", "PassResult", "minimum_steps_per_tooth", "DEFAULT_MAX_STEPS", "DIVERGENCE_FACTOR", "estimated_seconds",
            "SECONDS_PER_ELEMENT_STEP", "SECONDS_PER_STEP"]
 
 #: Most time steps one pass simulates unless told otherwise (about 12 bytes x 8 histories each). [-]
@@ -145,6 +145,28 @@ def _coupled_matrices(wall: ModalWall, shape_s, k_s: float, c_s: float, dt: floa
     B = np.vstack([np.zeros((n, n)), np.eye(n)])
     phi, gam = zoh_matrices(A, B, dt)
     return A, phi, gam
+
+
+def minimum_steps_per_tooth(wall: ModalWall, tooth_period_s: float, *, head: SupportHead | None = None,
+                            x_mm: float = 0.0, y_mm: float = 0.0, least: int = 64) -> int:
+    """Fewest steps per tooth period that :func:`simulate_pass` accepts (``least`` at the fewest).
+
+    20 steps per period of the highest mode (:data:`simulation.wall.MIN_STEPS_PER_MODE_PERIOD`): the free
+    wall's and, with ``head``, the supported system's with the head at (``x_mm``, ``y_mm``) (a stiff
+    contact raises the highest frequency); ``x_mm`` may list positions along the pass (the largest need
+    is taken: the coupled frequency follows the mode shapes at the head).
+    """
+    from simulation.wall import MIN_STEPS_PER_MODE_PERIOD
+
+    top = float(np.max(wall.natural_frequency_Hz))
+    if head is not None:
+        y = y_mm if head.height_mm is None else float(head.height_mm)
+        xs = np.atleast_1d(np.asarray(x_mm if head.fixed_x_mm is None else head.fixed_x_mm, dtype=float))
+        for x in (xs[:1] if wall.uniform else xs):
+            shape = np.asarray(wall.shape_at(float(x), y), dtype=float)
+            A, _, _ = _coupled_matrices(wall, shape, head.stiffness_N_per_mm, head.damping_Ns_per_mm, tooth_period_s)
+            top = max(top, float(np.max(np.abs(np.linalg.eigvals(A)))) / (2 * math.pi))
+    return max(int(least), int(math.ceil(MIN_STEPS_PER_MODE_PERIOD * top * tooth_period_s * 1.01)))
 
 
 def _contact_intervals(x_mm: np.ndarray, lost: np.ndarray) -> list:
@@ -291,6 +313,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     checked_support = False
     diverged_step = -1
     shapes = shape_s = dshapes = None
+    end_x = end_shapes = None
     if initial_state is None:
         x[:], surf[:] = _periodic_start(wall, tables, x_of_step[0], y_discs, dref, fixed_x, head_y, k_s, c_s, push,
                                         supported, omega, dt, S, nb, lag_bins, flute_bins, phi_f, gam_f)
@@ -300,8 +323,11 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
             # the shapes at the discs vary linearly over the segment (continuous along the pass); the head's
             # shape, which enters the coupled transition matrices, is the segment's middle one
             x_a, x_b = x_start_mm + direction * speed * dt * a, x_start_mm + direction * speed * dt * b
-            shapes = np.ascontiguousarray(_disc_shapes(wall, x_a, y_discs))
-            dshapes = (_disc_shapes(wall, x_b, y_discs) - shapes) / (b - a)
+            # a segment starts where the previous one ended: its shapes there are reused (FE shapes are costly)
+            start_shapes = end_shapes if end_shapes is not None and end_x == x_a else _disc_shapes(wall, x_a, y_discs)
+            end_x, end_shapes = x_b, _disc_shapes(wall, x_b, y_discs)
+            shapes = np.ascontiguousarray(start_shapes)
+            dshapes = (end_shapes - shapes) / (b - a)
             sx = fixed_x if fixed_x is not None else x_mid
             shape_s = np.ascontiguousarray(wall.shape_at(sx, head_y), dtype=float)
         key = shape_s.tobytes()

@@ -44,7 +44,7 @@ from sle_models.prediction import SLECase, SLEPrediction
 from sle_models.static import nominal_forces
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["simulation", "DEFAULT_MAX_MODE_HZ", "DEFAULT_TEETH", "MIN_STEPS_PER_TOOTH", "SETTLE_REVOLUTIONS"]
+__all__ = ["simulation", "shortcut_sle", "DEFAULT_MAX_MODE_HZ", "DEFAULT_TEETH", "MIN_STEPS_PER_TOOTH", "SETTLE_REVOLUTIONS"]
 
 #: Highest natural frequency simulated; the modes above enter quasi-statically (module doc). [Hz]
 DEFAULT_MAX_MODE_HZ = 4000.0
@@ -191,3 +191,23 @@ def _simulate(case, x_mm, f_Hz, zeta, compliance, teeth, steps, disc_height_mm):
                                     f"{result.warnings[0] if result.warnings else ''}")
     sle = result.settled_sle(case.y_mm, revolutions=SETTLE_REVOLUTIONS)
     return sle, bool(result.chatter.chatter), float(result.chatter.frequency_Hz or np.nan)
+
+
+def shortcut_sle(scenario, x_mm, y_mm: float, support_force_N: float, *, stiffness_map=None, frf_at=None):
+    """The static, frequency and EPM models on the simulated cut's line (those whose inputs exist). [mm]
+
+    ``stiffness_map`` (a ``stiffness.StiffnessMap``) feeds static and EPM, ``frf_at(x) -> ModalFRF``
+    the frequency model. Returns {model: SLE array}.
+    """
+    from sle_models._registry import predict_sle
+
+    x = np.asarray(x_mm, dtype=float)
+    out = {}
+    frfs = tuple(frf_at(float(v)) for v in x) if frf_at is not None else None
+    for model, needs in (("static", stiffness_map), ("frequency", frfs), ("epm", stiffness_map)):
+        if needs is None:
+            continue
+        case = SLECase(scenario=scenario, x_mm=x, y_mm=float(y_mm), stiffness=stiffness_map,
+                       frf=frfs if model == "frequency" else None)
+        out[model] = np.asarray(predict_sle(model, case, support_force_N).sle_mm, dtype=float)
+    return out

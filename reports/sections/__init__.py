@@ -41,7 +41,9 @@ SECTIONS = (
              "reports.sections.stability"),
     _Section("pocket", "8. Pocket milling of the eight-pocket L-profile (Table 5.1, paper D.1)",
              "reports.sections.pocket"),
-    _Section("notes", "9. Where the thesis contradicts itself; method and data", "reports.sections.notes"),
+    _Section("simulation", "9. Virtual machining: a time-domain simulation of the supported pass",
+             "reports.sections.simulation"),
+    _Section("notes", "10. Where the thesis contradicts itself; method and data", "reports.sections.notes"),
 )
 
 

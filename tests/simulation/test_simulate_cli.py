@@ -73,7 +73,7 @@ def test_fcm_in_the_loop_holds_the_mean_support_force():
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["simulate", "--mode", "800,0.03,2500", "--mode", "3000,0.02,9000", "--x", "0:-5"],
+    (["simulate", "--mode", "800,0.03,2500", "--mode", "3000,0.02,9000", "--x", "0:-5", "--steps-per-tooth", "100"],
      "mode 2 (3000.0 Hz)"),
     (["simulate", "--mode", "800,0.03,2500", "--max-steps", "1000"], "would take about"),
     (["simulate", "--x", "0:-5"], "--mode"),
@@ -83,3 +83,12 @@ def test_fcm_in_the_loop_holds_the_mean_support_force():
 def test_bad_input_is_one_line_naming_the_problem(capsys, argv, fragment):
     code, doc, err = run_json(capsys, argv)
     assert code == 2 and fragment in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_default_steps_per_tooth_resolve_the_highest_mode(capsys):
+    # without --steps-per-tooth: 100, or 20 steps per period of the highest mode (3 kHz at 7000 rpm: 257.1; +1 % margin)
+    code, doc, err = run_json(capsys, ["simulate", "--mode", "800,0.03,2500", "--mode", "3000,0.02,9000", "--depth", "1",
+                                       "--x", "0:-3"])
+    assert code == 0, err
+    (summary,) = [r for r in doc["results"] if r["kind"] == "summary"]
+    assert summary["steps_per_tooth"] == 260

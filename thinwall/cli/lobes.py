@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 from thinwall.cli._common import add_common_options, emit, nonnegative_float, parse_float_list, positive_float, \
     positive_int
+from thinwall.cli._options import add_dask_options, add_mode_option, add_support_contact_options, add_tool_tip_options
 from thinwall.pipelines.stability import FRF_SOURCES
 from thinwall_base.errors import InvalidParameterError
 
@@ -58,8 +59,7 @@ def register(subparsers) -> None:
     parser.add_argument("--rpm", required=True, metavar="START:STOP:STEP", help="spindle speeds [rpm]")
     parser.add_argument("--method", choices=("zoa", "sdm"), default="sdm", help="stability method")
     dyn = parser.add_argument_group("the wall's dynamics at the cutting point (one of)")
-    dyn.add_argument("--mode", action="append", metavar="FN_HZ,ZETA,K_N_PER_MM",
-                     help="a mode of the wall normal to it at the cutting point (repeatable)")
+    add_mode_option(dyn)
     dyn.add_argument("--x", metavar="X|START:STOP:STEP",
                      help="cutting point Xw (lobes map: positions, written --x=START:STOP:STEP) [mm]")
     dyn.add_argument("--y", type=float,
@@ -74,12 +74,8 @@ def register(subparsers) -> None:
                      help="lowest FE modes kept for --x/--y (sdm cost grows with their number; a warning says "
                      "when the ones left out hold more than 5 %% of the static compliance)")
     sup = parser.add_argument_group("support robot")
-    sup.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"),
-                     help="contact stiffness of the support head (default 0, or with --part its "
-                     "support.contact_stiffness_N_per_mm) [N/mm]")
-    sup.add_argument("--support-damping", type=nonnegative_float("--support-damping"),
-                     help="contact damping of the support head (default 0, or with --part its "
-                     "support.contact_damping_Ns_per_mm) [N*s/mm]")
+    add_support_contact_options(sup, stiffness_default="0, or with --part its support.contact_stiffness_N_per_mm",
+                                damping_default="0, or with --part its support.contact_damping_Ns_per_mm")
     sup.add_argument("--robot-stiffness", type=positive_float("--robot-stiffness"),
                      help="the robot's own stiffness in series with the contact, for the coupled SLE (default "
                      "rigid, or with --part its support.robot_stiffness_N_per_mm) [N/mm]")
@@ -101,12 +97,7 @@ def register(subparsers) -> None:
                            help="sdm: resolve the tool's helix with this many axial discs (stability.sdm_helix; "
                            "100 is converged to < 0.1 %%); default: the helix taken as 0, with a warning")
     tool = parser.add_argument_group("the tool, the spindle and the recommended cut")
-    tool.add_argument("--tool-mode", action="append", metavar="FN_HZ,ZETA,K_N_PER_MM",
-                      help="a mode of the tool tip normal to the wall (repeatable); its receptance adds to the "
-                      "wall's (the relative tool-wall FRF)")
-    tool.add_argument("--tool-frf", metavar="FILE",
-                      help="a tap test of the tool tip (UFF58 .uff/.unv or the FRF CSV of `thinwall frf`), fitted "
-                      "with stiffness.fit_modal (with --part, default: its measurements.tool_frf)")
+    add_tool_tip_options(tool)
     tool.add_argument("--spindle-power", type=positive_float("--spindle-power"),
                       help="spindle power, drawn as a depth limit over speed (with --part, default: its "
                       "process.spindle_power_kW) [kW]")
@@ -153,12 +144,7 @@ def register(subparsers) -> None:
     learn.add_argument("--no-sdm-correction", action="store_true",
                        help="use the plain zero-order limits in the likelihood (default: corrected to sdm at the "
                        "prior's centre, speed by speed; the zero-order solution is poor at low immersion)")
-    par = parser.add_argument_group("sweeps on Dask (pip install thinwall[sweep])")
-    par.add_argument("--workers", type=positive_int("--workers"),
-                     help="run the sdm chunks on a local Dask cluster of this many worker processes")
-    par.add_argument("--scheduler", metavar="ADDRESS", help="run them on an existing Dask cluster (tcp://host:port)")
-    par.add_argument("--scheduler-timeout", type=positive_float("--scheduler-timeout"), default=10.0,
-                     help="how long to wait for --scheduler to answer [s]")
+    par = add_dask_options(parser, what="the sdm chunks")
     par.add_argument("--speeds-per-chunk", type=positive_int("--speeds-per-chunk"),
                      help="plain lobes: speeds per Dask task (default 25); lobes map: one position per task")
     out = parser.add_argument_group("output")

@@ -6,10 +6,13 @@ import argparse
 import math
 
 from thinwall.cli._common import add_common_options, emit, nonnegative_float, positive_float, positive_int
+from thinwall.cli._options import add_dask_options, add_mode_option, add_support_contact_options
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["register", "run", "parse_x_range"]
+__all__ = ["register", "run", "run_sweep", "parse_x_range"]
 
+#: Most passes one sweep simulates. [-]
+MAX_SWEEP_PASSES = 10_000
 LOOP_CONTROLLERS = ("fcm", "fmm", "tcm")  # thinwall.pipelines.simulate.LOOP_CONTROLLERS (kept import-free here)
 
 
@@ -29,8 +32,7 @@ def register(subparsers) -> None:
                      "its wall (--modes modes) and its [support] contact")
     src.add_argument("--scenario", metavar="NAME|FILE.toml",
                      help="tool, cut and coefficients (default scenario_peripheral; not with --part)")
-    src.add_argument("--mode", action="append", metavar="FN_HZ,ZETA,K_N_PER_MM",
-                     help="a mode of the wall normal to it at the cutting point (repeatable; with --scenario)")
+    add_mode_option(src, extra="; with --scenario")
     src.add_argument("--modes", type=positive_int("--modes"), default=6, help="FE modes kept with --part")
     src.add_argument("--rpm", type=positive_float("--rpm"), help="spindle speed (default the scenario's) [rpm]")
     src.add_argument("--depth", type=nonnegative_float("--depth"),
@@ -44,19 +46,17 @@ def register(subparsers) -> None:
     sup = parser.add_argument_group("support head")
     sup.add_argument("--support-force", type=nonnegative_float("--support-force"), default=0.0,
                      help="push of the head on the wall at rest, the preload (0 with no stiffness: unsupported) [N]")
-    sup.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"),
-                     help="contact stiffness (default: the part's support.contact_stiffness_N_per_mm, else the "
-                     "anchored ball caster of stability.support) [N/mm]")
-    sup.add_argument("--support-damping", type=nonnegative_float("--support-damping"),
-                     help="contact damping [N*s/mm]")
+    add_support_contact_options(sup, stiffness_default="the part's support.contact_stiffness_N_per_mm, else the "
+                                "anchored ball caster of stability.support")
     sup.add_argument("--support-fixed-x", type=float, metavar="X",
                      help="a fixed head (a pad) at Xw = X instead of one moving with the tool [mm]")
     sup.add_argument("--bilateral", action="store_true", help="let the head pull (a check: no contact loss)")
     sup.add_argument("--controller", choices=LOOP_CONTROLLERS,
                      help="support controller in the loop (thesis gains, 10 ms period); fcm holds the preload")
     num = parser.add_argument_group("numerics")
-    num.add_argument("--steps-per-tooth", type=positive_int("--steps-per-tooth"), default=100,
-                     help="time steps per tooth period (>= 20 per period of the highest mode)")
+    num.add_argument("--steps-per-tooth", type=positive_int("--steps-per-tooth"),
+                     help="time steps per tooth period (default: 100, or more where the highest mode, with the head "
+                     "on, needs 20 per its period)")
     num.add_argument("--disc-height", type=positive_float("--disc-height"), default=0.1, help="axial disc height [mm]")
     num.add_argument("--x-step", type=positive_float("--x-step"), default=1.0,
                      help="bin width of the machined surface along X [mm]")
@@ -67,6 +67,14 @@ def register(subparsers) -> None:
     num.add_argument("--engine", choices=("numba", "numpy"), default="numba",
                      help="compiled kernel or the NumPy step loop (same results, about 100x slower)")
     num.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    swp = parser.add_argument_group("sweeps of passes (one pass per speed x depth x start; no --png)")
+    swp.add_argument("--sweep-rpm", metavar="START:STOP:STEP", help="spindle speeds of the sweep [rpm]")
+    swp.add_argument("--sweep-depth", metavar="START:STOP:STEP", help="axial depths of the sweep [mm]")
+    swp.add_argument("--sweep-x", metavar="START:STOP:STEP",
+                     help="where the passes start along Xw, each --pass-length long toward --x's STOP [mm]")
+    swp.add_argument("--pass-length", type=positive_float("--pass-length"), default=20.0,
+                     help="length of each pass of a sweep [mm]")
+    add_dask_options(parser, what="the passes")
     out = parser.add_argument_group("output")
     out.add_argument("--png", metavar="FILE", help="figures: surface image, probing line vs static/frequency/EPM, "
                      "forces, spectrum")
@@ -169,9 +177,15 @@ def run(args) -> int:
     from simulation import simulate_pass
     from thinwall_base.outputs import atomic_write_bytes, check_writable
 
+    if args.sweep_rpm or args.sweep_depth or args.sweep_x:
+        return run_sweep(args)
+    if args.workers is not None or args.scheduler is not None:
+        raise InvalidParameterError("--workers/--scheduler run the passes of a sweep: give --sweep-rpm, "
+                                    "--sweep-depth or --sweep-x")
     if args.png:
         check_writable(args.png, force=args.force)
     scenario, wall, head, depth, (x0, x1), probe, shortcut, inputs, warnings = _inputs(args)
+    steps = _steps(args, scenario, wall, head, (x0, 0.5 * (x0 + x1), x1), probe)
     controller = None
     if args.controller:
         from thinwall.pipelines.simulate import PIDSupportController
@@ -193,7 +207,7 @@ def run(args) -> int:
 
     try:
         result = simulate_pass(scenario, wall, axial_depth_mm=depth, x_start_mm=x0, x_stop_mm=x1, head=head,
-                               controller=controller, steps_per_tooth=args.steps_per_tooth,
+                               controller=controller, steps_per_tooth=steps,
                                disc_height_mm=args.disc_height, x_step_mm=args.x_step, reference_y_mm=probe,
                                max_steps=args.max_steps, engine=args.engine, progress=progress)
     finally:
@@ -223,6 +237,68 @@ def run(args) -> int:
     records = [{"kind": "surface", **r} for r in _records(result, args.height_step)] + [summary]
     emit(args, records, _text(result, summary, shortcuts, probe, args.png), warnings=warnings,
          inputs={**inputs, **result.inputs})
+    return 0
+
+
+def _steps(args, scenario, wall, head, x_mm, y_mm) -> int:
+    """--steps-per-tooth, or 100 and more where the highest mode (head on) needs 20 steps per its period."""
+    from simulation import minimum_steps_per_tooth
+
+    if args.steps_per_tooth is not None:
+        return args.steps_per_tooth
+    tooth_period = 60.0 / (scenario.tool.flutes * scenario.cut.rpm)
+    return minimum_steps_per_tooth(wall, tooth_period, head=head, x_mm=x_mm, y_mm=y_mm, least=100)
+
+
+def run_sweep(args) -> int:
+    """``thinwall simulate --sweep-rpm/--sweep-depth/--sweep-x``: one summary per pass (serial or on Dask)."""
+    import time
+
+    from simulation.sweep import sweep_cases, sweep_passes
+    from thinwall.cli._common import format_table
+    from thinwall.cli.lobes import dask_client, parse_range
+
+    if args.png or args.controller:
+        raise InvalidParameterError("a sweep writes no --png and runs no --controller: drop them, or simulate "
+                                    "one pass")
+    if args.workers is not None and args.scheduler is not None:
+        raise InvalidParameterError("give --workers N (a local cluster) or --scheduler ADDRESS, not both")
+    scenario, wall, head, depth, (x0, x1), probe, _, inputs, warnings = _inputs(args)
+    rpm = parse_range(args.sweep_rpm, "--sweep-rpm", positive=True, most=1000) if args.sweep_rpm else [
+        scenario.cut.rpm]
+    depths = parse_range(args.sweep_depth, "--sweep-depth", positive=True, most=1000) if args.sweep_depth else [
+        depth]
+    direction = -1.0 if x1 < x0 else 1.0
+    starts = parse_range(args.sweep_x, "--sweep-x", positive=False, most=1000) if args.sweep_x else [x0]
+    cases = sweep_cases(rpm, depths, starts, args.pass_length, direction=direction)
+    if len(cases) > MAX_SWEEP_PASSES:
+        raise InvalidParameterError(f"the sweep has {len(cases):,} passes, over the limit of {MAX_SWEEP_PASSES:,}: "
+                                    "take coarser steps")
+    begun = time.perf_counter()
+    with dask_client(args) as client:
+        records = sweep_passes(scenario, wall, cases, probe_y_mm=probe, head=head,
+                               steps_per_tooth=args.steps_per_tooth, client=client,
+                               disc_height_mm=args.disc_height, max_steps=args.max_steps, engine=args.engine)
+    seconds = time.perf_counter() - begun
+    for r in records:
+        warnings += [f"pass {r['rpm']:g} rpm, a = {r['axial_depth_mm']:g} mm, x = {r['x_start_mm']:g}: {w}"
+                     for w in ([r["error"]] if "error" in r else r.get("warnings", []))]
+    rows = [{"kind": "pass", **{k: v for k, v in r.items() if k != "warnings"}} for r in records]
+    n_chatter = sum(1 for r in rows if r.get("chatter"))
+    where = ("serially" if args.workers is None and args.scheduler is None else
+             f"on {args.workers} local Dask workers" if args.workers else f"on {args.scheduler}")
+    shown = [{"rpm": r["rpm"], "depth_mm": r["axial_depth_mm"], "x_start_mm": r["x_start_mm"],
+              "verdict": "error" if "error" in r else "CHATTER" if r["chatter"] else "stable",
+              "chatter_Hz": r.get("chatter_frequency_Hz"), "probe_max_sle_mm": r.get("probe_max_sle_mm"),
+              "contact_lost": (len(r["contact_lost_mm"]) if head is not None and "error" not in r else None)}
+             for r in rows]
+    text = "\n".join([f"{len(rows)} passes of {args.pass_length:g} mm simulated {where} in {seconds:.1f} s: "
+                      f"{n_chatter} chatter, {len(rows) - n_chatter} stable or refused", format_table(shown)])
+    emit(args, rows, text, warnings=warnings,
+         inputs={**inputs, "sweep": {"rpm": [float(v) for v in rpm], "axial_depth_mm": [float(v) for v in depths],
+                                     "x_start_mm": [float(v) for v in starts], "pass_length_mm": args.pass_length,
+                                     "workers": args.workers, "scheduler": args.scheduler,
+                                     "seconds": round(seconds, 3)}})
     return 0
 
 

@@ -27,7 +27,7 @@ from thinwall_base.errors import ThinwallError
 
 __all__ = ["build_part_report", "PART_SECTION_KEYS"]
 
-PART_SECTION_KEYS = ("summary", "stiffness", "frf", "sle", "controllers", "stability")
+PART_SECTION_KEYS = ("summary", "stiffness", "frf", "sle", "controllers", "stability", "simulation")
 
 #: Stability section: speeds on the chart, highest spindle speed considered, and candidate points
 #: along the probe line searched for the weakest one. [-], [rpm], [-]
@@ -423,6 +423,43 @@ def _stability_section(part, state: dict):
                                   "contact_assumed": contact.source == "assumed"})
 
 
+def _simulation_section(part, state: dict):
+    """Virtual machining of the middle of the pass (at most 100 mm), the head pushing the controller's force."""
+    from reports.sections.simulation import N_MODES, pass_section, simulated_pass
+    from sle_models.simulated import shortcut_sle
+    from stiffness.modal import point_frf
+    from thinwall.pipelines.simulate import support_head, wall_from_part
+    from thinwall.pipelines.stability import support_contact
+
+    title = "6. Virtual machining: a time-domain simulation of the supported pass"
+    if part.process.scenario is None:
+        return _missing("simulation", title, f"{part.label} has no [process] scenario: the simulation needs the "
+                        "tool, the cut and the coefficients")
+    scenario = part.scenario()
+    length = float(part.wall_spec.length_mm)
+    half = min(50.0, 0.2 * length)
+    x_range = (-0.5 * length + half, -0.5 * length - half)
+    depth = float(scenario.cut.axial_depth_mm)
+    y = float(part.process.probe_y_mm)
+    y = y if -depth <= y <= 0 else -depth / 2
+    force, force_from = _support_force_at(state, -0.5 * length, y)
+    contact = support_contact(part, force_N=force)
+    head = support_head(stiffness_N_per_mm=contact.stiffness_N_per_mm if contact.present else 0.0,
+                        damping_Ns_per_mm=contact.damping_Ns_per_mm if contact.present else None, preload_N=force,
+                        height_mm=y, source=contact.source)
+    wall, dyn = wall_from_part(part, N_MODES)
+    result = simulated_pass(scenario, wall, x_range=x_range, probe_y_mm=y, head=head)
+    xs, _ = result.sle_along(y)
+    shortcuts = shortcut_sle(scenario, xs, y, force, stiffness_map=dyn.map,
+                             frf_at=lambda x: point_frf(dyn.map, x, y, modes=dyn.basis, damping="modal",
+                                                        damping_ratio=dyn.damping_ratio))
+    what = (f"{part.name}: the part's cut ({scenario.cut.rpm:g} rpm, a = {depth:g} mm, b = "
+            f"{scenario.cut.radial_depth_mm:g} mm) over the FE plate of its wall ({N_MODES} modes), the head pushing "
+            f"{force:.0f} N ({force_from}; contact {head.stiffness_N_per_mm:.3g} N/mm, {head.source}).")
+    return pass_section(key="simulation", title=title, result=result, probe_y_mm=y, shortcuts=shortcuts,
+                        source=_source(part), what=what)
+
+
 def _summary_section(part, state: dict, built: dict):
     from reports.content import SectionResult
 
@@ -471,7 +508,8 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     state: dict = {}
     timings = {}
     builders = {"stiffness": _stiffness_section, "frf": _frf_section, "sle": _sle_section,
-                "controllers": _controller_section, "stability": _stability_section}
+                "controllers": _controller_section, "stability": _stability_section,
+                "simulation": _simulation_section}
     built = {}
     for i, (key, builder) in enumerate(builders.items(), start=1):
         begun = time.perf_counter()

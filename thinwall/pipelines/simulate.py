@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from sle_models.simulated import shortcut_sle
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["PIDSupportController", "LOOP_CONTROLLERS", "wall_from_part", "wall_from_modes", "shortcut_sle",
@@ -114,26 +115,6 @@ def support_head(*, stiffness_N_per_mm, damping_Ns_per_mm, preload_N, fixed_x_mm
                        preload_N=preload_N or 0.0, unilateral=not bilateral,
                        motion="fixed" if fixed_x_mm is not None else "with-tool", fixed_x_mm=fixed_x_mm,
                        height_mm=height_mm, source=source)
-
-
-def shortcut_sle(scenario, x_mm, y_mm: float, support_force_N: float, *, stiffness_map=None, frf_at=None):
-    """The static, frequency and EPM models on the simulated cut's line (those whose inputs exist). [mm]
-
-    ``stiffness_map`` (a ``stiffness.StiffnessMap``) feeds static and EPM, ``frf_at(x) -> ModalFRF``
-    the frequency model. Returns {model: SLE array}.
-    """
-    from sle_models import SLECase, predict_sle
-
-    x = np.asarray(x_mm, dtype=float)
-    out = {}
-    frfs = tuple(frf_at(float(v)) for v in x) if frf_at is not None else None
-    for model, needs in (("static", stiffness_map), ("frequency", frfs), ("epm", stiffness_map)):
-        if needs is None:
-            continue
-        case = SLECase(scenario=scenario, x_mm=x, y_mm=float(y_mm), stiffness=stiffness_map,
-                       frf=frfs if model == "frequency" else None)
-        out[model] = np.asarray(predict_sle(model, case, support_force_N).sle_mm, dtype=float)
-    return out
 
 
 def scenario_at(scenario, *, rpm=None, depth_mm=None, radial_depth_mm=None):
