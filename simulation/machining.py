@@ -163,7 +163,7 @@ def minimum_steps_per_tooth(wall: ModalWall, tooth_period_s: float, *, head: Sup
         y = y_mm if head.height_mm is None else float(head.height_mm)
         xs = np.atleast_1d(np.asarray(x_mm if head.fixed_x_mm is None else head.fixed_x_mm, dtype=float))
         for x in (xs[:1] if wall.uniform else xs):
-            shape = np.asarray(wall.shape_at(float(x), y), dtype=float)
+            shape = np.asarray(wall.head_shape_at(float(x), y), dtype=float)
             A, _, _ = _coupled_matrices(wall, shape, head.stiffness_N_per_mm, head.damping_Ns_per_mm, tooth_period_s)
             top = max(top, float(np.max(np.abs(np.linalg.eigvals(A)))) / (2 * math.pi))
     return max(int(least), int(math.ceil(MIN_STEPS_PER_MODE_PERIOD * top * tooth_period_s * 1.01)))
@@ -307,7 +307,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
     c_s = head.damping_Ns_per_mm if supported else 0.0
     push = 0.0
     if supported:
-        s_first = np.asarray(wall.shape_at(fixed_x if fixed_x is not None else float(x_of_step[0]), head_y), dtype=float)
+        s_first = np.asarray(wall.head_shape_at(fixed_x if fixed_x is not None else float(x_of_step[0]), head_y), dtype=float)
         push = head.initial_push_mm(float(np.sum(s_first**2 / wall.omega_rad_per_s**2)))
     cache = {}
     checked_support = False
@@ -329,7 +329,7 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
             shapes = np.ascontiguousarray(start_shapes)
             dshapes = (end_shapes - shapes) / (b - a)
             sx = fixed_x if fixed_x is not None else x_mid
-            shape_s = np.ascontiguousarray(wall.shape_at(sx, head_y), dtype=float)
+            shape_s = np.ascontiguousarray(wall.head_shape_at(sx, head_y), dtype=float)
         key = shape_s.tobytes()
         if supported and key not in cache:
             A_c, phi_c, gam_c = _coupled_matrices(wall, shape_s, k_s, c_s, dt)
@@ -429,7 +429,7 @@ def _periodic_start(wall, tables, x0, y_discs, dref, fixed_x, head_y, k_s, c_s, 
     modal = force @ shapes0                                                  # (S, n)
     phi_m, gam_m = phi_f, gam_f
     if supported:
-        s0 = np.asarray(wall.shape_at(fixed_x if fixed_x is not None else float(x0), head_y), dtype=float)
+        s0 = np.asarray(wall.head_shape_at(fixed_x if fixed_x is not None else float(x0), head_y), dtype=float)
         _, phi_m, gam_m = _coupled_matrices(wall, s0, k_s, c_s, dt)
         modal = modal - s0[None, :] * (k_s * push)
     # x_S = Phi^S x_0 + sum_k Phi^(S-1-k) Gamma Q_k = x_0

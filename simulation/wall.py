@@ -50,6 +50,9 @@ class ModalWall:
         Where the modes come from, for the outputs. [-]
     uniform : bool
         True when the shapes are the same at every point (``from_modes``). [-]
+    n_tool_modes : int
+        The last modes are the tool tip's (:meth:`with_tool_modes`): they move the cut, not the
+        wall, so the support head does not see them (:meth:`head_shape_at`). [-]
     """
 
     natural_frequency_Hz: np.ndarray
@@ -57,6 +60,7 @@ class ModalWall:
     shape_at: Callable
     source: str = ""
     uniform: bool = False
+    n_tool_modes: int = 0
 
     def __post_init__(self):
         f = np.atleast_1d(np.asarray(self.natural_frequency_Hz, dtype=float))
@@ -104,6 +108,39 @@ class ModalWall:
         f = basis.natural_frequency_Hz
         return cls(natural_frequency_Hz=f, damping_ratio=np.broadcast_to(damping_ratio, f.shape),
                    shape_at=shape_at, source=source or f"FE modes ({getattr(stiffness_map, 'name', 'FE')})")
+
+    def with_tool_modes(self, natural_frequency_Hz, damping_ratio, stiffness_N_per_mm) -> "ModalWall":
+        """The wall and the tool tip as one modal model of their relative displacement at the cut.
+
+        The tool's modes (f_r [Hz], zeta_r [-], k_r [N/mm] normal to the wall, e.g. a tap test of the
+        tip fitted by ``stability.tool``) add to the wall's: the chip sees the sum of the two
+        deflections (the force pushes the tool away from the wall and the wall away from the tool, so
+        both leave material), uniform over the cut's height (a rigid tool bending at its tip), and
+        none at the support head.
+        """
+        tool = ModalWall.from_modes(natural_frequency_Hz, damping_ratio, stiffness_N_per_mm)
+        phi_tool = np.asarray(tool.shape_at(0.0, 0.0), dtype=float)
+        wall_shape = self.shape_at
+
+        def shape_at(x_mm, y_mm):
+            w = np.asarray(wall_shape(x_mm, y_mm), dtype=float)
+            return np.concatenate([w, np.broadcast_to(phi_tool, w.shape[:-1] + phi_tool.shape)], axis=-1)
+
+        return ModalWall(natural_frequency_Hz=np.concatenate([self.natural_frequency_Hz, tool.natural_frequency_Hz]),
+                         damping_ratio=np.concatenate([self.damping_ratio, tool.damping_ratio]), shape_at=shape_at,
+                         source=f"{self.source} + tool tip {tool.source.removeprefix('modes at the cutting point ')}",
+                         uniform=self.uniform, n_tool_modes=self.n_tool_modes + tool.n_modes)
+
+    def head_shape_at(self, x_mm, y_mm) -> np.ndarray:
+        """Mode shapes at the support head: the wall's, zero for the tool's modes. [mm^0.5 N^-0.5 s^-1]"""
+        shape = np.array(self.shape_at(x_mm, y_mm), dtype=float)
+        if self.n_tool_modes:
+            shape[..., -self.n_tool_modes:] = 0.0
+        return shape
+
+    def head_compliance_mm_per_N(self, x_mm: float, y_mm: float) -> float:
+        """Static compliance of the wall's modes at the head, sum phi^2 / omega^2 (no tool modes). [mm/N]"""
+        return float(np.sum(self.head_shape_at(x_mm, y_mm) ** 2 / self.omega_rad_per_s**2))
 
     @property
     def n_modes(self) -> int:

@@ -6,7 +6,8 @@ import argparse
 import math
 
 from thinwall.cli._common import add_common_options, emit, nonnegative_float, positive_float, positive_int
-from thinwall.cli._options import add_dask_options, add_mode_option, add_support_contact_options
+from thinwall.cli._options import add_dask_options, add_mode_option, add_support_contact_options, \
+    add_tool_tip_options
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["register", "run", "run_sweep", "parse_x_range"]
@@ -34,6 +35,7 @@ def register(subparsers) -> None:
                      help="tool, cut and coefficients (default scenario_peripheral; not with --part)")
     add_mode_option(src, extra="; with --scenario")
     src.add_argument("--modes", type=positive_int("--modes"), default=6, help="FE modes kept with --part")
+    add_tool_tip_options(src)
     src.add_argument("--rpm", type=positive_float("--rpm"), help="spindle speed (default the scenario's) [rpm]")
     src.add_argument("--depth", type=nonnegative_float("--depth"),
                      help="axial depth of cut (default the scenario's) [mm]")
@@ -133,6 +135,15 @@ def _inputs(args):
         x_default, probe = (0.0, -250.0), None
         shortcut = {"frf_at": lambda x: frf}
         inputs |= {"scenario": args.scenario or "scenario_peripheral", "wall": wall.source}
+    tool_frf = args.tool_frf or (part.measurements.tool_frf if args.part is not None else None)
+    if args.tool_mode or tool_frf:
+        from thinwall.pipelines.simulate import with_tool_tip
+
+        wall, frf_at, described, more = with_tool_tip(wall, shortcut.get("frf_at"), tool_modes=args.tool_mode,
+                                                      tool_frf=None if args.tool_mode else tool_frf)
+        shortcut = {**shortcut, "frf_at": frf_at}
+        inputs["tool_tip"] = described
+        warnings += more
     scenario = scenario_at(scenario, rpm=args.rpm, radial_depth_mm=args.radial_depth)
     depth = scenario.cut.axial_depth_mm if args.depth is None else args.depth
     if depth > 0:
@@ -190,7 +201,7 @@ def run(args) -> int:
     if args.controller:
         from thinwall.pipelines.simulate import PIDSupportController
 
-        g_ss = wall.static_compliance_mm_per_N(x0 if head.fixed_x_mm is None else head.fixed_x_mm, probe)
+        g_ss = wall.head_compliance_mm_per_N(x0 if head.fixed_x_mm is None else head.fixed_x_mm, probe)
         controller = PIDSupportController(args.controller, initial_push_mm=head.initial_push_mm(g_ss),
                                           target_force_N=head.preload_N)
     step, close = (lambda label: None), (lambda: None)

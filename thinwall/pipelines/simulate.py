@@ -17,7 +17,8 @@ import numpy as np
 from sle_models.simulated import shortcut_sle
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["PIDSupportController", "LOOP_CONTROLLERS", "wall_from_part", "wall_from_modes", "shortcut_sle",
+__all__ = ["PIDSupportController", "LOOP_CONTROLLERS", "wall_from_part", "wall_from_modes", "modes_from_text",
+           "with_tool_tip", "shortcut_sle",
            "support_head"]
 
 #: The controllers that can run in the simulation's loop (a measured signal the simulation produces).
@@ -72,19 +73,67 @@ class PIDSupportController:
         return push
 
 
+def modes_from_text(texts, option: str = "--mode") -> tuple[list, list, list]:
+    """``FN,ZETA,K`` texts (repeatable option) -> (f [Hz], zeta [-], k [N/mm]) lists; errors name ``option``."""
+    from thinwall.cli._common import parse_float_list
+
+    rows = [parse_float_list(t, option=option, count=3) for t in texts]
+    for fn, zeta, k in rows:
+        if fn <= 0 or not 0 <= zeta < 1 or k <= 0:
+            raise InvalidParameterError(f"{option} {fn:g},{zeta:g},{k:g}: need FN_HZ > 0, 0 <= ZETA < 1, K_N_PER_MM > 0")
+    f, z, k = (list(v) for v in zip(*rows))
+    return f, z, k
+
+
 def wall_from_modes(texts) -> tuple:
     """``--mode FN,ZETA,K`` (repeatable) -> (ModalWall, ModalFRF) at the cutting point."""
     from simulation import ModalWall
     from stiffness.frf import ModalFRF
-    from thinwall.cli._common import parse_float_list
 
-    rows = [parse_float_list(t, option="--mode", count=3) for t in texts]
-    for fn, zeta, k in rows:
-        if fn <= 0 or not 0 <= zeta < 1 or k <= 0:
-            raise InvalidParameterError(f"--mode {fn:g},{zeta:g},{k:g}: need FN_HZ > 0, 0 <= ZETA < 1, K_N_PER_MM > 0")
-    f, z, k = (list(v) for v in zip(*rows))
+    f, z, k = modes_from_text(texts)
     frf = ModalFRF(natural_frequency_Hz=f, damping_ratio=z, modal_compliance_mm_per_N=[1.0 / v for v in k])
     return ModalWall.from_modes(f, z, k), frf
+
+
+def with_tool_tip(wall, frf_at, *, tool_modes=None, tool_frf=None) -> tuple:
+    """The wall plus the tool tip's modes (``--tool-mode`` texts or a tap-test file fitted by
+    ``stability.tool``): (ModalWall, FRF function of the relative tool-wall receptance, description, warnings).
+
+    ``frf_at(x) -> ModalFRF`` (or None) is the wall's FRF for the frequency model; the tool's modes are
+    appended to it, so the shortcut sees the same relative FRF as the simulation.
+    """
+    import dataclasses as dc
+
+    import numpy as np
+
+    warnings = []
+    if tool_modes and tool_frf:
+        raise InvalidParameterError("give the tool tip as --tool-mode or as --tool-frf, not both")
+    if tool_modes:
+        f, z, k = modes_from_text(tool_modes, option="--tool-mode")
+        described = "--tool-mode " + " ".join(tool_modes)
+    else:
+        from stability.tool import tool_dynamics_from_file
+
+        _, modal, warnings = tool_dynamics_from_file(tool_frf)
+        c = np.asarray(modal.modal_compliance_mm_per_N, dtype=float)
+        if np.any(c <= 0):
+            raise InvalidParameterError(f"--tool-frf {tool_frf}: a fitted mode has a modal compliance <= 0 mm/N "
+                                        "(a direct tip FRF is needed)")
+        f, z, k = list(modal.natural_frequency_Hz), list(modal.damping_ratio), list(1.0 / c)
+        described = f"tool tip tap test {tool_frf} ({len(f)} fitted modes)"
+    combined = wall.with_tool_modes(f, z, k)
+    if frf_at is None:
+        return combined, None, described, warnings
+
+    def relative_frf(x):
+        frf = frf_at(x)
+        return dc.replace(frf, natural_frequency_Hz=np.concatenate([frf.natural_frequency_Hz, f]),
+                          damping_ratio=np.concatenate([frf.damping_ratio, z]),
+                          modal_compliance_mm_per_N=np.concatenate([frf.modal_compliance_mm_per_N,
+                                                                    1.0 / np.asarray(k, dtype=float)]))
+
+    return combined, relative_frf, described, warnings
 
 
 def wall_from_part(part, n_modes: int):
