@@ -65,9 +65,11 @@ def pass_section(*, key: str, title: str, result, probe_y_mm: float, shortcuts: 
     verdict = "is **stable**"
     if c.chatter:
         verdict = "**chatters**" + (f" at {c.frequency_Hz:.0f} Hz" if c.frequency_Hz else "")
-        if c.non_synchronous_ratio < SATURATED_RATIO:   # still growing from the start's seed: say how far it got
-            verdict += (f" (growing {100 * c.growth_per_tooth:.2g} % per tooth; by the end of the pass the "
-                        f"non-synchronous motion is {100 * c.non_synchronous_ratio:.2g} % of the vibration)")
+        if c.non_synchronous_ratio < SATURATED_RATIO:   # not grown to a limit cycle: say how far it got
+            vibration = float(np.ptp(result.wall_at_cut_mm[-(result.wall_at_cut_mm.size // 10):]))
+            verdict += (f" (marginally: growing {100 * c.growth_per_tooth:.2g} % per tooth, but by the end of the "
+                        f"pass the non-synchronous motion is only {100 * c.non_synchronous_ratio:.2g} % of the "
+                        f"vibration, about {1e3 * c.non_synchronous_ratio * vibration:.2g} µm)")
     others = ", ".join(f"{name} {1e3 * float(np.max(np.abs(v))):.0f} µm" for name, v in shortcuts.items())
     contact = ("" if not result.supported else
                " The head never loses contact." if not result.contact_lost_mm else
@@ -167,6 +169,10 @@ def build(context) -> SectionResult:
         "the frequency-domain SLE within 1 µm (tests/simulation).",
         f"Kept modes: the lowest {N_MODES} (to {basis.natural_frequency_Hz[-1]:.0f} Hz). The pass covers "
         f"x = {PASS_X_MM[0]:g} .. {PASS_X_MM[1]:g} mm; `thinwall simulate --part thesis` runs any stretch.",
+        "A verdict with a non-synchronous ratio below about 1e-3 on an FE wall with a stiff head is not reliable: "
+        "the head's mode shapes are held constant over each 1 mm segment of the pass, and the jump at each "
+        "segment boundary excites a small transient (about 0.01 µm here) that the once-per-tooth detector "
+        "counts as non-synchronous motion; the Table 6.3 runs (uniform modes, no segments) are free of it.",
     )
     tables = (ReportTable(name="simulation_table_6_3_rms", frame=table,
                           caption="RMS error against Table 6.3 per support force, the simulation next to the "
