@@ -18,7 +18,7 @@ def test_models_lists_requirements(capsys):
     code, out, _ = run(capsys, "models", "--json")
     assert code == 0
     rows = {r["model"]: r for r in json.loads(out)["results"]}
-    assert list(rows) == ["static", "frequency", "hybrid", "epm", "npm", "npm-m", "ours-shape"]
+    assert list(rows) == ["static", "frequency", "hybrid", "epm", "npm", "npm-m", "ours-shape", "simulation"]
     assert rows["hybrid"]["requires"] == ["stiffness", "frf"]
 
 
