@@ -29,7 +29,7 @@ import numpy as np
 from stability import sdm
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["auto_steps", "auto_steps_per_speed", "refine_envelope", "MIN_STEPS", "MAX_STEPS", "STEPS_PER_MODE_PERIOD",
+__all__ = ["auto_steps", "auto_steps_per_speed", "period_maps", "refine_envelope", "MIN_STEPS", "MAX_STEPS", "STEPS_PER_MODE_PERIOD",
            "SIGNIFICANT_MODE_FRACTION", "CONVERGENCE_TOL"]
 
 #: Fewest steps across the cut (below this even a single slow mode is poorly interpolated). [-]
@@ -66,7 +66,7 @@ def _mode_compliance(dynamics) -> np.ndarray:
 
 
 def auto_steps(process, dynamics, rpm, *, steps_per_mode_period: float = STEPS_PER_MODE_PERIOD,
-               min_steps: int = MIN_STEPS, max_steps: int = MAX_STEPS) -> int:
+               min_steps: int = MIN_STEPS, max_steps: int = MAX_STEPS, helix_depth_mm: float | None = None) -> int:
     """Steps across the cut that resolve the highest significant mode at the slowest speed. [-]
 
     The time step is the cut's duration over the steps (the flight out of the cut is one exact
@@ -75,6 +75,10 @@ def auto_steps(process, dynamics, rpm, *, steps_per_mode_period: float = STEPS_P
     The modes are those of the system as coupled (a stiff head moves them up). A mode is
     significant when its modal compliance at the cut is at least :data:`SIGNIFICANT_MODE_FRACTION`
     of the total. Every limit is also checked with twice the steps (:func:`refine_envelope`).
+
+    ``helix_depth_mm``: the helix is resolved by axial discs over this depth
+    (``stability.sdm_helix.HelixDiscs``), whose steps span the cut's whole angular extent, the arc
+    plus kappa a (up to the tooth period): the steps must resolve the mode over that longer time.
     """
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     if rpm.size == 0 or np.any(~np.isfinite(rpm)) or np.any(rpm <= 0):
@@ -84,6 +88,8 @@ def auto_steps(process, dynamics, rpm, *, steps_per_mode_period: float = STEPS_P
     f_max = float(np.max(f[keep]))
     start, exit_ = process.engagement_rad
     arc = process.tooth_angle_rad if process.cuts_all_the_time else exit_ - start
+    if helix_depth_mm is not None:
+        arc = min(process.tooth_angle_rad, arc + abs(process.helix_lag_rad_per_mm) * float(helix_depth_mm))
     t_cut = arc / (2.0 * math.pi * float(rpm.min()) / 60.0)
     return int(min(max_steps, max(min_steps, math.ceil(steps_per_mode_period * f_max * t_cut))))
 
@@ -95,43 +101,59 @@ def auto_steps_per_speed(process, dynamics, rpm, **kw) -> np.ndarray:
     return np.minimum(5 * np.ceil(raw / 5.0).astype(int), kw.get("max_steps", MAX_STEPS))
 
 
-def envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, steps_per_speed, **kw) -> dict:
-    """:func:`stability.sdm.sdm_envelope` with each group of speeds at its own step count."""
+def period_maps(process, dynamics, *, axial_discs: int | None = None, depth_max_mm: float | None = None):
+    """steps -> the period map at that step count, each made once (its speeds' matrices kept).
+
+    Straight flutes, or the helix by ``axial_discs`` over the grid's depth (``stability.sdm_helix``).
+    The envelope, the island search and the step checks share one such factory, so no speed's step
+    matrices are computed twice for one step count.
+    """
+    from stability.sdm_helix import period_map
+
+    made = {}
+
+    def maps(steps):
+        steps = int(steps)
+        if steps not in made:
+            made[steps] = period_map(process, dynamics, steps, axial_discs=axial_discs, depth_span_mm=depth_max_mm)
+        return made[steps]
+    return maps
+
+
+def envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, steps_per_speed, *,
+                             axial_discs: int | None = None, maps=None, **kw) -> dict:
+    """:func:`stability.sdm.envelope` with each group of speeds at its own step count.
+
+    ``axial_discs``: the helix resolved; ``maps``: a :func:`period_maps` factory to share.
+    """
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    maps = maps or period_maps(process, dynamics, axial_discs=axial_discs, depth_max_mm=depth_max_mm)
     limit = np.full(rpm.size, np.inf)
     kind = np.empty(rpm.size, dtype=object)
     mu = np.full(rpm.size, np.nan, dtype=complex)
     for m in np.unique(steps_per_speed):
         idx = np.flatnonzero(steps_per_speed == m)
-        env = sdm.sdm_envelope(process, dynamics, rpm[idx], depth_max_mm, steps=int(m), **kw)
+        env = sdm.envelope(maps(m), rpm[idx], depth_max_mm, **kw)
         limit[idx], kind[idx], mu[idx] = env["depth_limit_mm"], env["kind"], env["multiplier"]
     return {"depth_limit_mm": limit, "kind": kind.astype(str), "multiplier": mu}
 
 
-def _radius(process, dynamics, rpm, depth, steps):
-    return sdm._pointwise(process, dynamics, np.asarray(rpm, float), np.asarray(depth, float), steps)
+_chatters = sdm.paired_unstable
 
 
-def _chatters(process, dynamics, rpm, depth, steps) -> np.ndarray:
-    """Verdict for paired (rpm[i], depth[i]) by the certified bounds (eigenvalues only where they cannot tell)."""
-    rpm, depth = np.asarray(rpm, float), np.asarray(depth, float)
-    mats = sdm._monodromy(sdm._period_matrices(process, dynamics, rpm, steps), depth[:, None])[:, 0]
-    return sdm._grid_unstable(mats, "bounds")
-
-
-def _bisect(process, dynamics, rpm, lo, hi, steps, bisections):
+def _bisect(model, rpm, lo, hi, bisections):
     """Bisection of stable lo / unstable hi, all speeds at once; returns (limit, critical multiplier)."""
     lo, hi = lo.copy(), hi.copy()
     for _ in range(bisections):
         mid = 0.5 * (lo + hi)
-        bad = _chatters(process, dynamics, rpm, mid, steps)
+        bad = _chatters(model, rpm, mid)
         hi = np.where(bad, mid, hi)
         lo = np.where(bad, lo, mid)
-    _, mu = _radius(process, dynamics, rpm, hi, steps)
+    mu = sdm.paired_multiplier(model, rpm, hi)
     return 0.5 * (lo + hi), mu
 
 
-def _islands(process, dynamics, rpm, limit, kind, mu, steps, depth_max, n_depths, bisections, tol, max_passes=20):
+def _islands(model, rpm, limit, kind, mu, depth_max, n_depths, bisections, tol, max_passes=20):
     """Test each speed just above a lower neighbour's limit; bisect where it chatters. Returns the count."""
     found = 0
     cell = depth_max / n_depths
@@ -144,26 +166,26 @@ def _islands(process, dynamics, rpm, limit, kind, mu, steps, depth_max, n_depths
         todo = np.flatnonzero(trial < capped * (1.0 - tol))
         if todo.size == 0:
             break
-        hit = todo[_chatters(process, dynamics, rpm[todo], trial[todo], steps)]
+        hit = todo[_chatters(model, rpm[todo], trial[todo])]
         if hit.size == 0:
             break
         # every grid depth below the old limit was stable; the highest one below the trial brackets it
         lo = np.floor(trial[hit] / cell) * cell
         lo = np.where(lo >= trial[hit], trial[hit] - cell, lo).clip(0.0)
-        new, m = _bisect(process, dynamics, rpm[hit], lo, trial[hit], steps, bisections)
+        new, m = _bisect(model, rpm[hit], lo, trial[hit], bisections)
         limit[hit], mu[hit] = new, m
         kind[hit] = sdm.instability_kind(m)
         found += hit.size
     return found
 
 
-def _local_resolve(process, dynamics, rpm, limit, steps, depth_max, tol, bisections):
-    """The limit near ``limit`` with ``steps``: bracket by geometric steps from it, then bisect. [mm]
+def _local_resolve(model, rpm, limit, depth_max, tol, bisections):
+    """The limit near ``limit`` with the map ``model``: bracket by geometric steps from it, then bisect. [mm]
 
     A speed without a finite limit starts from the grid top. Returns (limit, multiplier).
     """
     start = np.where(np.isfinite(limit), limit, depth_max)
-    unstable0 = _chatters(process, dynamics, rpm, start, steps)
+    unstable0 = _chatters(model, rpm, start)
     lo = np.where(unstable0, np.nan, start)
     hi = np.where(unstable0, start, np.nan)
     factor = 1.0 + 2.0 * tol
@@ -173,7 +195,7 @@ def _local_resolve(process, dynamics, rpm, limit, steps, depth_max, tol, bisecti
             break
         trial = np.where(need_lo, hi / factor, np.where(need_hi, np.minimum(lo * factor, depth_max), np.nan))
         act = np.flatnonzero(need_lo | need_hi)
-        bad = _chatters(process, dynamics, rpm[act], trial[act], steps)
+        bad = _chatters(model, rpm[act], trial[act])
         for j, i in enumerate(act):
             if need_lo[i]:
                 (hi.__setitem__(i, trial[i]) if bad[j] else lo.__setitem__(i, trial[i]))
@@ -184,13 +206,18 @@ def _local_resolve(process, dynamics, rpm, limit, steps, depth_max, tol, bisecti
     mu = np.full(rpm.size, np.nan, dtype=complex)
     ok = np.isfinite(hi) & np.isfinite(lo)
     if np.any(ok):
-        out[ok], mu[ok] = _bisect(process, dynamics, rpm[ok], lo[ok], hi[ok], steps, bisections)
+        out[ok], mu[ok] = _bisect(model, rpm[ok], lo[ok], hi[ok], bisections)
     return out, mu
 
 
 def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: float, n_depths: int,
-                    bisections: int = 12, tol: float = CONVERGENCE_TOL, max_doublings: int = 2) -> dict:
+                    bisections: int = 12, tol: float = CONVERGENCE_TOL, max_doublings: int = 2,
+                    axial_discs: int | None = None, maps=None) -> dict:
     """Islands and step convergence of an :func:`stability.sdm.sdm_envelope` result (module docstring).
+
+    ``axial_discs``: the envelope was solved with the helix resolved by this many axial discs
+    (``stability.sdm_helix.HelixDiscs`` over the grid's depth); the checks then use that map too.
+    ``maps``: a :func:`period_maps` factory to share with the envelope's solution.
 
     Returns
     -------
@@ -200,6 +227,7 @@ def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: f
         whose limit still moved by more than ``tol`` at the last doubling), ``warnings``.
     """
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    maps = maps or period_maps(process, dynamics, axial_discs=axial_discs, depth_max_mm=depth_max_mm)
     limit = np.array(env["depth_limit_mm"], dtype=float)
     kind = np.array(env["kind"], dtype=object)
     mu = np.array(env.get("multiplier", np.full(rpm.size, np.nan)), dtype=complex)
@@ -207,7 +235,7 @@ def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: f
     for m in np.unique(steps_used):  # islands: each group of speeds at its own steps
         idx = np.flatnonzero(steps_used == m)
         sub = [limit[idx], kind[idx], mu[idx]]
-        found = _islands(process, dynamics, rpm[idx], *sub, int(m), depth_max_mm, n_depths, bisections, tol) \
+        found = _islands(maps(m), rpm[idx], *sub, depth_max_mm, n_depths, bisections, tol) \
             if idx.size > 1 else 0
         limit[idx], kind[idx], mu[idx] = sub
         islands = found if m == steps_used.min() else islands + found
@@ -219,17 +247,16 @@ def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: f
         for m in np.unique(steps_used[todo]):
             sel = steps_used[todo] == m
             idx = todo[sel]
-            fine = 2 * int(m)
+            fine = maps(2 * int(m))
             finite = np.isfinite(limit[idx])
             good = np.zeros(idx.size, dtype=bool)
             if np.any(finite):
                 f_idx = idx[finite]
-                pair = _chatters(process, dynamics, np.concatenate([rpm[f_idx], rpm[f_idx]]),
-                                 np.concatenate([limit[f_idx] * (1 - tol), limit[f_idx] * (1 + tol)]), fine)
+                pair = _chatters(fine, np.concatenate([rpm[f_idx], rpm[f_idx]]),
+                                 np.concatenate([limit[f_idx] * (1 - tol), limit[f_idx] * (1 + tol)]))
                 good[finite] = ~pair[:f_idx.size] & pair[f_idx.size:]
             if np.any(~finite):
-                top = _chatters(process, dynamics, rpm[idx[~finite]], np.full(int(np.sum(~finite)), depth_max_mm),
-                                fine)
+                top = _chatters(fine, rpm[idx[~finite]], np.full(int(np.sum(~finite)), depth_max_mm))
                 good[~finite] = ~top
             ok[sel] = good
         todo = todo[~ok]
@@ -243,8 +270,7 @@ def refine_envelope(process, dynamics, rpm, env: dict, *, steps, depth_max_mm: f
         for m in np.unique(steps_used[todo]):
             idx = todo[steps_used[todo] == m]
             old_kind = kind[idx].copy()
-            new, m_mu = _local_resolve(process, dynamics, rpm[idx], limit[idx], 2 * int(m), depth_max_mm, tol,
-                                       LOCAL_BISECTIONS)
+            new, m_mu = _local_resolve(maps(2 * int(m)), rpm[idx], limit[idx], depth_max_mm, tol, LOCAL_BISECTIONS)
             new_kind = np.where(np.isfinite(new), sdm.instability_kind(np.where(np.isfinite(new), m_mu, 0)), "none")
             both = np.isfinite(new) & np.isfinite(limit[idx]) & (new_kind == old_kind)
             extrapolated = np.where(both, (4.0 * new - limit[idx]) / 3.0, new)

@@ -98,8 +98,9 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
     speeds_per_chunk : int or None
         sdm with ``client``: speeds per task (default ``stability.sweep.DEFAULT_SPEEDS_PER_CHUNK``). [-]
     axial_discs : int or None
-        sdm: resolve the helix with this many axial discs (``stability.sdm_helix``; serial, ``client``
-        unused); None takes the helix as zero, with a warning. [-]
+        sdm: resolve the helix with this many axial discs (``stability.sdm_helix.HelixDiscs``; serial,
+        ``client`` unused, the same grid, islands and step checks as straight flutes); None takes the
+        helix as zero, with a warning. [-]
     refine : bool
         sdm: look for islands the depth grid stepped over and check every limit with twice the
         steps (:func:`stability.convergence.refine_envelope`); a limit that does not settle is warned. [-]
@@ -131,25 +132,16 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
         if not math.isfinite(lowest):
             raise InvalidParameterError("no zero-order lobe to scale the depth grid by; give depth_max_mm")
         depth_max_mm = DEPTH_MAX_FACTOR * float(lowest)
-    from stability.convergence import auto_steps_per_speed, envelope_per_speed_steps, refine_envelope
+    from stability.convergence import auto_steps_per_speed, envelope_per_speed_steps, period_maps, refine_envelope
 
     per_speed = None
     if steps is None:
-        per_speed = auto_steps_per_speed(process, dynamics, rpm)
+        # the helix's steps span the arc plus kappa a_max: more of them for the same time step
+        per_speed = auto_steps_per_speed(process, dynamics, rpm, helix_depth_mm=depth_max_mm if helix else None)
         steps = int(per_speed.max())
-    if helix:
-        from stability.sdm_helix import helix_envelope
-
-        # the helix runs at the largest automatic step count of the speeds (one step grid per call)
-        env = helix_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
-                             discs=int(axial_discs), bisections=bisections)
-    elif client is None and per_speed is not None:
-        env = envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, per_speed, n_depths=n_depths,
-                                       bisections=bisections)
-    elif client is None:
-        env = sdm.sdm_envelope(process, dynamics, rpm, depth_max_mm, n_depths=n_depths, steps=steps,
-                               bisections=bisections)
-    else:
+    discs = int(axial_discs) if helix else None
+    maps = period_maps(process, dynamics, axial_discs=discs, depth_max_mm=depth_max_mm)
+    if client is not None and not helix:
         from stability.sweep import DEFAULT_SPEEDS_PER_CHUNK, sweep_envelope
 
         limit, kind, mu = sweep_envelope(process, dynamics, rpm, depth_max_mm, client=client, n_depths=n_depths,
@@ -157,15 +149,16 @@ def stability_lobes(process, dynamics, rpm, *, method: str = "sdm", depth_max_mm
                                          speeds_per_chunk=speeds_per_chunk or DEFAULT_SPEEDS_PER_CHUNK,
                                          return_multiplier=True)
         env = {"depth_limit_mm": limit, "kind": kind, "multiplier": mu}
+        per_speed = None  # the chunks ran at the largest step count
+    else:  # one grid, bisection and refinement for straight flutes and the helix (stability.sdm.envelope)
+        per_speed = per_speed if per_speed is not None else np.full(rpm.size, steps)
+        env = envelope_per_speed_steps(process, dynamics, rpm, depth_max_mm, per_speed, n_depths=n_depths,
+                                       bisections=bisections, maps=maps)
     extra = {}
-    if refine and helix:
-        # the island search and the step doubling solve straight-flute monodromies: not applied here
-        warnings.append("lobes with axial discs: no island search or step-doubling check was made (both solve "
-                        "straight-flute monodromies)")
-    elif refine:
-        got = refine_envelope(process, dynamics, rpm, env, steps=per_speed if per_speed is not None and client is None
-                              else steps, depth_max_mm=depth_max_mm,
-                              n_depths=n_depths, bisections=bisections)
+    if refine:
+        got = refine_envelope(process, dynamics, rpm, env, steps=per_speed if per_speed is not None else steps,
+                              depth_max_mm=depth_max_mm, n_depths=n_depths, bisections=bisections,
+                              maps=maps)
         env = got
         warnings += got["warnings"]
         extra = {"steps_used": got["steps_used"], "islands_found": got["islands_found"],

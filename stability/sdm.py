@@ -43,7 +43,8 @@ import scipy.linalg
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["step_grid", "discrete_matrices", "monodromy", "spectral_radius", "unstable", "sdm_envelope",
-           "instability_kind", "DEFAULT_STEPS", "GRID_TESTS"]
+           "instability_kind", "SpeedMatrices", "StraightFlutes", "envelope", "grid_unstable", "paired_multiplier", "paired_unstable",
+           "DEFAULT_STEPS", "GRID_TESTS"]
 
 #: Steps across the cut (or across the tooth period when the flutes always cut). [-]
 DEFAULT_STEPS = 30
@@ -229,10 +230,66 @@ def _check_grid(rpm, depth):
         raise InvalidParameterError("axial depths must be finite and >= 0 mm")
 
 
-def _by_chunks(process, dynamics, rpm, depth, steps, func, dtype):
+class SpeedMatrices:
+    """Phi0, p, q of fixed steps ``dphi_rad`` for any speeds, each speed's computed once and kept.
+
+    The matrix exponentials are a good part of a pointwise check's cost, and the bisections and the
+    island and step checks ask for the same speeds again and again (in varying subsets). scipy's
+    expm treats each matrix of a stack alone, so a kept row is the one a fresh call would give.
+    """
+
+    def __init__(self, dynamics, dphi_rad):
+        self.dynamics, self.dphi_rad = dynamics, np.asarray(dphi_rad, dtype=float)
+        self._rows: dict[float, tuple] = {}
+        self._kind = self._c = None
+
+    def __call__(self, rpm):
+        """(phi0 (S, T, n, n), p (S, T, n), q (S, T, n), kind (m,), c (n,)) for speeds rpm (S,)."""
+        rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+        missing = [r for r in dict.fromkeys(rpm.tolist()) if r not in self._rows]
+        if missing:
+            phi0, p, q, _, self._kind, self._c = step_matrices(self.dynamics, missing, self.dphi_rad, None)
+            self._rows.update((r, (phi0[i], p[i], q[i])) for i, r in enumerate(missing))
+        rows = [self._rows[r] for r in rpm.tolist()]
+        return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]), np.stack([r[2] for r in rows]),
+                self._kind, self._c)
+
+
+class StraightFlutes:
+    """The period map of straight flutes with ``steps`` steps across the cut (this module's scheme).
+
+    One of the two period maps (the other: ``stability.sdm_helix.HelixDiscs``) that the grid, the
+    bisection (:func:`envelope`) and the island and step checks (``stability.convergence``) share. A
+    map gives the step matrices of a grid (:meth:`grid_matrices`, the depths shared by every speed) or
+    of paired points (:meth:`paired_matrices`) and itself with other steps (:meth:`with_steps`); the
+    speeds' matrices are kept (:class:`SpeedMatrices`).
+    """
+
+    def __init__(self, process, dynamics, steps: int = DEFAULT_STEPS):
+        self.process, self.dynamics, self.steps = process, dynamics, int(steps)
+        dphi, self._h_bar = step_grid(process, steps)  # checks steps
+        self._speeds = SpeedMatrices(dynamics, dphi)
+
+    def with_steps(self, steps: int) -> "StraightFlutes":
+        return StraightFlutes(self.process, self.dynamics, steps)
+
+    def _matrices(self, rpm):
+        phi0, p, q, kind, c = self._speeds(rpm)
+        return phi0, p, q, self._h_bar, kind, c
+
+    def grid_matrices(self, rpm, depth):
+        """Step matrices for every speed (S,) with the depths (D,) of a grid. [-]"""
+        return self._matrices(rpm)
+
+    def paired_matrices(self, rpm, depth):
+        """Step matrices for paired (rpm[i], depth[i]). [-]"""
+        return self._matrices(rpm)
+
+
+def _by_chunks(model, rpm, depth, func, dtype):
     """func(monodromy matrices (s, D, N, N)) -> (s, D), over speed chunks that bound the memory."""
-    mats = _period_matrices(process, dynamics, rpm, steps)
-    n, m = mats[5].size, mats[3].size
+    mats = model.grid_matrices(rpm, depth)
+    n, m = mats[5].size, mats[3].shape[-1]
     per_chunk = max(1, int(_CHUNK_BYTES // (8 * (n + m) ** 2 * 3 * depth.size)))  # speeds per chunk
     out = np.empty((rpm.size, depth.size), dtype=dtype)
     for start in range(0, rpm.size, per_chunk):
@@ -240,6 +297,26 @@ def _by_chunks(process, dynamics, rpm, depth, steps, func, dtype):
         chunk = tuple(v[sl] for v in mats[:3]) + mats[3:]
         out[sl] = func(_monodromy(chunk, np.broadcast_to(depth, (chunk[0].shape[0], depth.size))))
     return out
+
+
+def grid_unstable(model, rpm, depth_mm, test: str = "bounds") -> np.ndarray:
+    """Whether the cut chatters on the grid rpm (S,) x depth_mm (D,) of a period map. [bool (S, D)]"""
+    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
+    depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
+    _check_grid(rpm, depth)
+    return _by_chunks(model, rpm, depth, lambda mats: _grid_unstable(mats, test), bool)
+
+
+def paired_multiplier(model, rpm, depth_mm) -> np.ndarray:
+    """Critical Floquet multiplier of a period map for paired (rpm[i], depth_mm[i]). [complex (S,)]"""
+    rpm, depth = np.asarray(rpm, dtype=float), np.asarray(depth_mm, dtype=float)
+    return _critical(_monodromy(model.paired_matrices(rpm, depth), depth[:, None]))[:, 0]
+
+
+def paired_unstable(model, rpm, depth_mm) -> np.ndarray:
+    """Verdict for paired (rpm[i], depth_mm[i]) by the certified bounds (eigenvalues only where they cannot tell)."""
+    rpm, depth = np.asarray(rpm, dtype=float), np.asarray(depth_mm, dtype=float)
+    return _grid_unstable(_monodromy(model.paired_matrices(rpm, depth), depth[:, None]), "eig")[:, 0]
 
 
 def unstable(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS, test: str = "bounds") -> np.ndarray:
@@ -258,7 +335,7 @@ def unstable(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS, te
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
     _check_grid(rpm, depth)
-    return _by_chunks(process, dynamics, rpm, depth, steps, lambda mats: _grid_unstable(mats, test), bool)
+    return _by_chunks(StraightFlutes(process, dynamics, steps), rpm, depth, lambda mats: _grid_unstable(mats, test), bool)
 
 
 def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS,
@@ -286,7 +363,7 @@ def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_ST
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
     _check_grid(rpm, depth)
-    mu = _by_chunks(process, dynamics, rpm, depth, steps, _critical, complex)
+    mu = _by_chunks(StraightFlutes(process, dynamics, steps), rpm, depth, _critical, complex)
     radius = np.abs(mu)
     return (radius, mu) if return_multiplier else radius
 
@@ -325,13 +402,22 @@ def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int =
         ``depth_limit_mm`` (S,), ``kind`` (S,) of str ('flip', 'hopf', 'fold', 'none' if stable
         up to depth_max), ``multiplier`` (S,) complex, ``unstable_map`` (S, n_depths) of bool and ``depth_grid_mm``.
     """
+    return envelope(StraightFlutes(process, dynamics, steps), rpm, depth_max_mm, n_depths=n_depths,
+                    bisections=bisections, grid_test=grid_test)
+
+
+def envelope(model, rpm, depth_max_mm: float, *, n_depths: int = 200, bisections: int = 12,
+             grid_test: str = "bounds") -> dict:
+    """:func:`sdm_envelope` for any period map (:class:`StraightFlutes`, ``stability.sdm_helix.HelixDiscs``)."""
     if not (math.isfinite(depth_max_mm) and depth_max_mm > 0):
         raise InvalidParameterError(f"depth_max_mm must be finite and > 0 mm, got {depth_max_mm!r}")
     if not (isinstance(n_depths, (int, np.integer)) and n_depths >= 1):
         raise InvalidParameterError(f"n_depths must be an integer >= 1, got {n_depths!r}")
+    if grid_test not in GRID_TESTS:
+        raise InvalidParameterError(f"test must be one of {', '.join(GRID_TESTS)}, got {grid_test!r}")
     rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     grid = depth_max_mm * np.arange(1, n_depths + 1) / n_depths
-    chatter = unstable(process, dynamics, rpm, grid, steps=steps, test=grid_test)
+    chatter = grid_unstable(model, rpm, grid, test=grid_test)
     found = chatter.any(axis=1)
     first = np.argmax(chatter, axis=1)
     hi = np.where(found, grid[first], depth_max_mm)
@@ -342,19 +428,12 @@ def sdm_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int =
         if todo.size == 0:
             break
         mid = 0.5 * (lo[todo] + hi[todo])
-        r, mu = _pointwise(process, dynamics, rpm[todo], mid, steps)
-        bad = r >= 1.0
+        bad = np.abs(paired_multiplier(model, rpm[todo], mid)) >= 1.0
         hi[todo] = np.where(bad, mid, hi[todo])
         lo[todo] = np.where(bad, lo[todo], mid)
     if todo.size:
-        _, mu_hi[todo] = _pointwise(process, dynamics, rpm[todo], hi[todo], steps)
+        mu_hi[todo] = paired_multiplier(model, rpm[todo], hi[todo])
     limit = np.where(found, 0.5 * (lo + hi), np.inf)
     kind = np.where(found, instability_kind(np.where(found, mu_hi, 0)), "none")
     return {"depth_limit_mm": limit, "kind": kind, "multiplier": mu_hi, "unstable_map": chatter,
             "depth_grid_mm": grid}
-
-
-def _pointwise(process, dynamics, rpm, depth, steps):
-    """Spectral radius and critical multiplier for paired (rpm[i], depth[i])."""
-    mu = _critical(_monodromy(_period_matrices(process, dynamics, rpm, steps), depth[:, None]))[:, 0]
-    return np.abs(mu), mu

@@ -33,7 +33,7 @@ import numpy as np
 from stability import sdm
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["helix_step_grid", "helix_unstable", "helix_envelope", "DEFAULT_DISCS"]
+__all__ = ["helix_step_grid", "helix_unstable", "helix_envelope", "HelixDiscs", "period_map", "DEFAULT_DISCS"]
 
 #: Axial discs for the per-step means: the h_a error is O(1/discs) where an engagement edge crosses a step. [-]
 DEFAULT_DISCS = 100
@@ -89,35 +89,51 @@ def helix_step_grid(process, depth_mm, depth_span_mm: float, *, steps: int = sdm
     return np.diff(nodes), h_bar
 
 
-def _matrices(process, dynamics, rpm, depth_mm, depth_span_mm, steps, discs):
-    dphi, h_bar = helix_step_grid(process, depth_mm, depth_span_mm, steps=steps, discs=discs)
-    return sdm.step_matrices(dynamics, rpm, dphi, h_bar)
+class HelixDiscs:
+    """The period map with the helix resolved by ``discs`` axial discs (``stability.sdm.StraightFlutes``'s twin).
+
+    The steps are laid out for the cut of ``depth_span_mm`` (the deepest depth tested), so every
+    depth the grid, the bisection and the checks of ``stability.convergence`` ask for sees the same
+    discretization; each depth gets its own per-step specific forces.
+    """
+
+    def __init__(self, process, dynamics, steps: int, discs: int, depth_span_mm: float):
+        _check(steps, discs)
+        self.process, self.dynamics, self.steps, self.discs = process, dynamics, int(steps), int(discs)
+        self.depth_span_mm = float(depth_span_mm)
+        dphi, _ = self._grid([0.0])
+        self._speeds = sdm.SpeedMatrices(dynamics, dphi)  # the steps do not depend on the depth
+
+    def with_steps(self, steps: int) -> "HelixDiscs":
+        return HelixDiscs(self.process, self.dynamics, steps, self.discs, self.depth_span_mm)
+
+    def _grid(self, depth):
+        return helix_step_grid(self.process, depth, self.depth_span_mm, steps=self.steps, discs=self.discs)
+
+    def grid_matrices(self, rpm, depth):
+        """Step matrices for every speed (S,) with the depths (D,) of a grid: h_bar (D, m). [-]"""
+        phi0, p, q, kind, c = self._speeds(rpm)
+        return phi0, p, q, self._grid(depth)[1], kind, c
+
+    def paired_matrices(self, rpm, depth):
+        """Step matrices for paired (rpm[i], depth[i]): h_bar (S, 1, m). [-]"""
+        phi0, p, q, kind, c = self._speeds(rpm)
+        return phi0, p, q, self._grid(depth)[1][:, None, :], kind, c
+
+
+def period_map(process, dynamics, steps: int, *, axial_discs: int | None = None, depth_span_mm: float | None = None):
+    """The straight-flute map, or the helix one where ``axial_discs`` is given and the helix is not zero."""
+    if axial_discs is None or process.helix_deg == 0:
+        return sdm.StraightFlutes(process, dynamics, steps)
+    return HelixDiscs(process, dynamics, steps, axial_discs, depth_span_mm)
 
 
 def helix_unstable(process, dynamics, rpm, depth_mm, *, steps: int = sdm.DEFAULT_STEPS,
                    discs: int = DEFAULT_DISCS, depth_span_mm: float | None = None) -> np.ndarray:
     """Whether the cut chatters on the grid rpm (S,) x depth_mm (D,), helix resolved. [bool (S, D)]"""
-    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
     depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
-    sdm._check_grid(rpm, depth)
     span = float(depth.max()) if depth_span_mm is None else float(depth_span_mm)
-    mats = _matrices(process, dynamics, rpm, depth, span, steps, discs)
-    n, m = mats[5].size, mats[3].shape[-1]
-    per_chunk = max(1, int(sdm._CHUNK_BYTES // (8 * (n + m) ** 2 * 3 * depth.size)))
-    out = np.empty((rpm.size, depth.size), dtype=bool)
-    for first in range(0, rpm.size, per_chunk):
-        sl = slice(first, first + per_chunk)
-        chunk = tuple(v[sl] for v in mats[:3]) + mats[3:]
-        grid = np.broadcast_to(depth, (chunk[0].shape[0], depth.size))
-        out[sl] = sdm._grid_unstable(sdm._monodromy(chunk, grid), "bounds")
-    return out
-
-
-def _pointwise(process, dynamics, rpm, depth, span, steps, discs):
-    """Critical multiplier for paired (rpm[i], depth[i]), each depth with its own specific force."""
-    dphi, h_bar = helix_step_grid(process, depth, span, steps=steps, discs=discs)
-    mats = sdm.step_matrices(dynamics, rpm, dphi, h_bar[:, None, :])
-    return sdm._critical(sdm._monodromy(mats, depth[:, None]))[:, 0]
+    return sdm.grid_unstable(HelixDiscs(process, dynamics, steps, discs, span), rpm, depth)
 
 
 def helix_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int = 200,
@@ -125,34 +141,15 @@ def helix_envelope(process, dynamics, rpm, depth_max_mm: float, *, n_depths: int
     """Limiting depth at each speed with the helix resolved, as :func:`stability.sdm.sdm_envelope`.
 
     The steps cover the cut of ``depth_max_mm`` at every depth tested, so the grid and the
-    bisection see the same discretization.
+    bisection see the same discretization (:class:`HelixDiscs`, :func:`stability.sdm.envelope`).
 
     Returns
     -------
     dict
         ``depth_limit_mm`` (S,) [mm] (inf: stable up to depth_max), ``kind`` (S,), ``multiplier`` (S,),
-        ``depth_grid_mm``.
+        ``unstable_map`` and ``depth_grid_mm``.
     """
     if not (math.isfinite(depth_max_mm) and depth_max_mm > 0):
         raise InvalidParameterError(f"depth_max_mm must be finite and > 0 mm, got {depth_max_mm!r}")
-    if not (isinstance(n_depths, (int, np.integer)) and n_depths >= 1):
-        raise InvalidParameterError(f"n_depths must be an integer >= 1, got {n_depths!r}")
-    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
-    grid = depth_max_mm * np.arange(1, n_depths + 1) / n_depths
-    chatter = helix_unstable(process, dynamics, rpm, grid, steps=steps, discs=discs, depth_span_mm=depth_max_mm)
-    found = chatter.any(axis=1)
-    first = np.argmax(chatter, axis=1)
-    hi = np.where(found, grid[first], depth_max_mm)
-    lo = np.where(found & (first > 0), grid[np.maximum(first - 1, 0)], 0.0)
-    todo = np.flatnonzero(found)
-    mu_hi = np.full(rpm.size, np.nan, dtype=complex)
-    for _ in range(bisections if todo.size else 0):
-        mid = 0.5 * (lo[todo] + hi[todo])
-        bad = np.abs(_pointwise(process, dynamics, rpm[todo], mid, depth_max_mm, steps, discs)) >= 1.0
-        hi[todo] = np.where(bad, mid, hi[todo])
-        lo[todo] = np.where(bad, lo[todo], mid)
-    if todo.size:
-        mu_hi[todo] = _pointwise(process, dynamics, rpm[todo], hi[todo], depth_max_mm, steps, discs)
-    limit = np.where(found, 0.5 * (lo + hi), np.inf)
-    kind = np.where(found, sdm.instability_kind(np.where(found, mu_hi, 0)), "none")
-    return {"depth_limit_mm": limit, "kind": kind, "multiplier": mu_hi, "depth_grid_mm": grid}
+    return sdm.envelope(HelixDiscs(process, dynamics, steps, discs, depth_max_mm), rpm, depth_max_mm,
+                        n_depths=n_depths, bisections=bisections)
