@@ -29,7 +29,8 @@ import numpy as np
 from stability import sdm
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["auto_steps", "auto_steps_per_speed", "period_maps", "refine_envelope", "MIN_STEPS", "MAX_STEPS", "STEPS_PER_MODE_PERIOD",
+__all__ = ["auto_steps", "auto_steps_per_speed", "period_maps", "refine_envelope", "MIN_STEPS", "MAX_STEPS",
+           "STEPS_PER_MODE_PERIOD",
            "SIGNIFICANT_MODE_FRACTION", "CONVERGENCE_TOL"]
 
 #: Fewest steps across the cut (below this even a single slow mode is poorly interpolated). [-]

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from stability import sdm, zoa
+from stability import zoa
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["METHODS", "StabilityLobes", "stability_lobes"]

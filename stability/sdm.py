@@ -43,7 +43,8 @@ import scipy.linalg
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["step_grid", "discrete_matrices", "monodromy", "spectral_radius", "unstable", "sdm_envelope",
-           "instability_kind", "SpeedMatrices", "StraightFlutes", "envelope", "grid_unstable", "paired_multiplier", "paired_unstable",
+           "instability_kind", "SpeedMatrices", "StraightFlutes", "envelope", "grid_unstable", "paired_multiplier",
+           "paired_unstable",
            "DEFAULT_STEPS", "GRID_TESTS"]
 
 #: Steps across the cut (or across the tooth period when the flutes always cut). [-]
@@ -332,10 +333,7 @@ def unstable(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS, te
     """
     if test not in GRID_TESTS:
         raise InvalidParameterError(f"test must be one of {', '.join(GRID_TESTS)}, got {test!r}")
-    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
-    depth = np.atleast_1d(np.asarray(depth_mm, dtype=float))
-    _check_grid(rpm, depth)
-    return _by_chunks(StraightFlutes(process, dynamics, steps), rpm, depth, lambda mats: _grid_unstable(mats, test), bool)
+    return grid_unstable(StraightFlutes(process, dynamics, steps), rpm, depth_mm, test)
 
 
 def spectral_radius(process, dynamics, rpm, depth_mm, *, steps: int = DEFAULT_STEPS,

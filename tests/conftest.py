@@ -6,10 +6,16 @@ to the tests of one package (``sle_thesis_tables``, ``report_checks``) are
 imported by bare name, so each test folder is put on ``sys.path``.
 """
 
+import os
 import sys
 from pathlib import Path
 
-import matplotlib
+# -n auto runs one worker per core: BLAS threads on top of that only oversubscribe the cores (worst on a
+# machine others load too). Set before numpy is imported; an explicit setting in the environment wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")  # no display in tests or CI
 

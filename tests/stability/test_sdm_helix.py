@@ -83,3 +83,31 @@ def test_time_domain_with_the_helix_agrees_with_helix_sdm_finely():
     growth = _time_domain_verdicts(periods=800, steps_per_period=80, discs=24)
     assert growth[0] < 0.02, growth
     assert growth[1] > 0.5, growth
+
+
+def test_helix_lobes_get_the_step_check_and_converge_like_straight_ones():
+    """One refinement path (review D4): the helix limit is checked with twice the steps and extrapolated.
+
+    20 steps across a cut whose helix span covers the tooth period are too few (measured limits: 20 steps
+    23.01 mm, 40: 21.99, 80: 21.73, 160: 21.67; refined from 20: 21.69 mm). The refined limit must agree
+    with the helix envelope at 80 steps to the check's 1 % tolerance.
+    """
+    coarse = stability_lobes(HELICAL, STIFF, [RPM], depth_max_mm=60.0, n_depths=30, steps=20, axial_discs=20)
+    assert coarse.steps_used is not None and coarse.steps_used[0] >= 40
+    assert not any("axial discs" in w for w in coarse.warnings)
+    fine = helix_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=30, steps=80, discs=20)["depth_limit_mm"][0]
+    assert coarse.depth_limit_mm[0] == pytest.approx(fine, rel=0.01)
+    raw = helix_envelope(HELICAL, STIFF, [RPM], 60.0, n_depths=30, steps=20, discs=20)["depth_limit_mm"][0]
+    assert abs(coarse.depth_limit_mm[0] / fine - 1) < abs(raw / fine - 1)  # the check moved it towards 80 steps
+
+
+@settings(max_examples=25, deadline=None)
+@given(helix=st.floats(-45, 45), depth=st.floats(1.0, 80.0), rpm=st.floats(3000.0, 30000.0))
+def test_auto_steps_grow_with_the_helix_span(helix, depth, rpm):
+    from stability.convergence import auto_steps
+
+    p = CuttingProcess(flutes=2, ktc_N_per_mm2=KTC, krc_N_per_mm2=KRC, radial_immersion=0.1, helix_deg=helix,
+                       diameter_mm=20.0)
+    straight = auto_steps(p, STIFF, [rpm])
+    assert auto_steps(p, STIFF, [rpm], helix_depth_mm=depth) >= straight
+    assert auto_steps(p, STIFF, [rpm], helix_depth_mm=2 * depth) >= auto_steps(p, STIFF, [rpm], helix_depth_mm=depth)
