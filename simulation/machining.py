@@ -322,7 +322,8 @@ def simulate_pass(scenario, wall: ModalWall, *, rpm: float | None = None, axial_
         if shapes is None or moving:
             # the shapes at the discs vary linearly over the segment (continuous along the pass); the head's
             # shape, which enters the coupled transition matrices, is the segment's middle one
-            x_a, x_b = x_start_mm + direction * speed * dt * a, x_start_mm + direction * speed * dt * b
+            # (clipped to the pass: n_steps * dt rounds up past its end by less than one step)
+            x_a, x_b = (x_start_mm + direction * min(speed * dt * k, length) for k in (a, b))
             # a segment starts where the previous one ended: its shapes there are reused (FE shapes are costly)
             start_shapes = end_shapes if end_shapes is not None and end_x == x_a else _disc_shapes(wall, x_a, y_discs)
             end_x, end_shapes = x_b, _disc_shapes(wall, x_b, y_discs)

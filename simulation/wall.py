@@ -102,7 +102,13 @@ class ModalWall:
 
         def shape_at(x_mm, y_mm):
             x, y = np.broadcast_arrays(np.asarray(x_mm, dtype=float), np.asarray(y_mm, dtype=float))
-            flat = [shapes.T @ stiffness_map.load_vector(float(a), float(b)) for a, b in zip(x.ravel(), y.ravel())]
+            if hasattr(stiffness_map, "load_matrix"):
+                # all points as one set: one sparse product, and the map's unit checks see the set
+                # (a single disc near the free corner is not "a point typed in metres")
+                flat = (stiffness_map.load_matrix(x.ravel(), y.ravel()).T @ shapes)
+            else:
+                flat = [shapes.T @ stiffness_map.load_vector(float(a), float(b))
+                        for a, b in zip(x.ravel(), y.ravel())]
             return np.asarray(flat).reshape(x.shape + (shapes.shape[1],))
 
         f = basis.natural_frequency_Hz

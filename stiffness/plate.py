@@ -254,7 +254,11 @@ def _axis_nodes(size: float, h: float, breaks) -> np.ndarray:
 def _element_dofs(nx: int, ny: int) -> np.ndarray:
     """Global DOFs of each element (e = i*ny + j), local order 4*a + b. Shape (ne, 16)."""
     i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
-    i, j = i.reshape(-1), j.reshape(-1)
+    return _dofs_of_elements(i.reshape(-1), j.reshape(-1), ny)
+
+
+def _dofs_of_elements(i: np.ndarray, j: np.ndarray, ny: int) -> np.ndarray:
+    """Global DOFs of the elements (i, j) of a grid with ``ny`` elements along y. Shape (m, 16)."""
     a = np.arange(4)
     ni = i[:, None, None] + (a // 2)[None, :, None]          # x node of local (a, b)
     nj = j[:, None, None] + (a // 2)[None, None, :]          # y node
@@ -488,7 +492,7 @@ class PlateStiffnessMap(StiffnessMap):
         Hx, _, _ = hermite_1d(np.clip((x - xn[i]) / hx, 0, 1), hx)
         Hy, _, _ = hermite_1d(np.clip((y - yn[j]) / hy, 0, 1), hy)
         values = np.einsum("ma,mb->mab", Hx, Hy).reshape(-1, 16)
-        dofs = sysm.global_to_free[_element_dofs(nx, ny)[i * ny + j]]
+        dofs = sysm.global_to_free[_dofs_of_elements(i, j, ny)]
         values = np.where(dofs >= 0, values, 0.0)
         return np.where(dofs >= 0, dofs, 0), values
 
@@ -499,6 +503,15 @@ class PlateStiffnessMap(StiffnessMap):
         b = np.zeros(self.system.free.size)
         np.add.at(b, dofs[0], values[0])
         return b
+
+    def load_matrix(self, x_mm, y_mm) -> scipy.sparse.csc_matrix:
+        """Load vectors of unit normal point forces at many points at once: column p is
+        ``load_vector(x[p], y[p])`` (the points checked as one set). Shape (free DOFs, points). [1 per DOF]"""
+        x, y = self.wall.check_points(x_mm, y_mm)
+        dofs, values = self._point_rows(np.atleast_1d(x), np.atleast_1d(y))
+        cols = np.broadcast_to(np.arange(dofs.shape[0])[:, None], dofs.shape)
+        return scipy.sparse.csc_matrix((values.ravel(), (dofs.ravel(), cols.ravel())),
+                                       shape=(self.system.free.size, dofs.shape[0]))
 
     def compliance_mm_per_N(self, x_mm, y_mm) -> np.ndarray:
         """Point compliance b^T K^-1 b at validated or unvalidated points. [mm/N]"""
