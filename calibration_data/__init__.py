@@ -18,11 +18,11 @@ from thinwall_base.lazy import lazy_exports
 #: (e.g. ``PROBING_LINE_Y_MM`` for the CLI's option defaults) do not import pandas.
 _EXPORTS = {
     "calibration_data._catalog": ("CATALOG", "TableSpec"),
-    "calibration_data.load": ("list_tables", "load_parameters", "load_table", "recordings_path", "table_metadata",
-                              "table_spec"),
+    "calibration_data.load": ("list_tables", "load_columns", "load_parameters", "load_table", "recordings_path",
+                              "table_metadata", "table_spec"),
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 
-__all__ = ["list_tables", "load_table", "load_parameters", "table_metadata", "recordings_path",
+__all__ = ["list_tables", "load_table", "load_columns", "load_parameters", "table_metadata", "recordings_path",
            "table_spec", "TableSpec", "CATALOG", "PROBING_LINE_Y_MM"]

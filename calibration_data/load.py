@@ -14,13 +14,15 @@ import math
 import tomllib
 from importlib import resources
 from pathlib import Path
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from calibration_data._catalog import BOOL, CATALOG, TEXT, TableSpec
 from thinwall_base.errors import InputFileError, UnknownModelError
 
-__all__ = ["list_tables", "table_metadata", "load_table", "load_parameters", "recordings_path",
+if TYPE_CHECKING:   # pandas is imported where a table is read: a parameter set needs none (start-up time)
+    import pandas as pd
+
+__all__ = ["list_tables", "table_metadata", "load_table", "load_columns", "load_parameters", "recordings_path",
            "table_spec"]
 
 _PACKAGE = "calibration_data"
@@ -69,7 +71,7 @@ def _read_bytes(spec: TableSpec) -> bytes:
     return res.read_bytes()
 
 
-def load_table(name: str) -> tuple[pd.DataFrame, dict]:
+def load_table(name: str) -> "tuple[pd.DataFrame, dict]":
     """Load a CSV table as a new DataFrame, checked against its spec.
 
     Parameters
@@ -96,6 +98,8 @@ def load_table(name: str) -> tuple[pd.DataFrame, dict]:
         raise UnknownModelError(
             f"{name!r} is a parameter set, not a table: use load_parameters; tables: "
             f"{', '.join(list_tables('table'))}")
+    import pandas as pd
+
     label = f"calibration_data/{spec.file}"
     try:
         frame = pd.read_csv(io.BytesIO(_read_bytes(spec)), skipinitialspace=True)
@@ -105,7 +109,71 @@ def load_table(name: str) -> tuple[pd.DataFrame, dict]:
     return frame, spec.metadata()
 
 
-def _check_frame(frame: pd.DataFrame, spec: TableSpec, label: str) -> None:
+def load_columns(name: str, columns) -> dict:
+    """Columns of a CSV table as arrays (float; str for text columns), without pandas (issue 20 §4).
+
+    For a command that needs a few numbers of a small table (the measured stiffness points
+    of ``thinwall control``): importing pandas costs more than the whole pass. The file is
+    read with the :mod:`csv` module; each requested column must be in the catalog spec, and a
+    numeric one must hold a finite number in every row. The full check of every column stays
+    :func:`load_table`'s (the calibration tests run it on every shipped table).
+
+    Returns
+    -------
+    dict
+        ``{column: numpy.ndarray}`` in file order (float, or str for a text column). [units of the spec]
+
+    Raises
+    ------
+    UnknownModelError, InputFileError
+        As :func:`load_table`; the message names the file, column and line.
+    """
+    import csv
+
+    import numpy as np
+
+    spec = table_spec(name)
+    if spec.kind != "table":
+        raise UnknownModelError(f"{name!r} is a parameter set, not a table: use load_parameters")
+    label = f"calibration_data/{spec.file}"
+    columns = tuple(columns)
+    bad = [c for c in columns if spec.units.get(c) in (None, BOOL)]
+    if bad:
+        raise UnknownModelError(f"{label}: columns {bad} are not numeric or text columns of table {spec.name!r}")
+    try:
+        rows = list(csv.reader(io.StringIO(_read_bytes(spec).decode("utf-8")), skipinitialspace=True))
+    except (csv.Error, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{label}: cannot parse CSV: {exc}") from None
+    header = [h.strip() for h in rows[0]] if rows else []
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise InputFileError(f"{label}: missing columns {missing} (table {spec.name!r})")
+    body = [r for r in rows[1:] if r]
+    if not body:
+        raise InputFileError(f"{label}: no rows")
+    out = {}
+    for column in columns:
+        j = header.index(column)
+        if spec.units[column] == TEXT:
+            out[column] = np.array([row[j].strip() if j < len(row) else "" for row in body])
+            continue
+        values = []
+        for line, row in enumerate(body, start=2):
+            try:
+                value = float(row[j])
+            except (IndexError, ValueError):
+                raise InputFileError(f"{label}: column {column!r} [{spec.units[column]}] must be numeric "
+                                     f"(line {line})") from None
+            if not math.isfinite(value):
+                raise InputFileError(f"{label}: column {column!r} holds {row[j]!r} at line {line}")
+            values.append(value)
+        out[column] = np.array(values)
+    return out
+
+
+def _check_frame(frame: "pd.DataFrame", spec: TableSpec, label: str) -> None:
+    import pandas as pd
+
     columns = list(frame.columns)
     duplicated = sorted({c for c in columns if columns.count(c) > 1})
     if duplicated:

@@ -42,7 +42,8 @@ import numpy as np
 from thinwall_base.errors import InvalidParameterError
 
 __all__ = ["ContactEvent", "ContactReport", "EngagementGeometry", "engagement_geometry",
-           "critical_radial_immersion_pct", "min_force_over_period", "monitor_contact", "CONTACT_EVENT_KINDS"]
+           "critical_radial_immersion_pct", "min_force_over_period", "monitor_contact", "CONTACT_EVENT_KINDS",
+           "contact_force_needed_N"]
 
 CONTACT_EVENT_KINDS = {
     "support_force_zero": "the support withdrew: push <= 0, support force 0 (a caster cannot pull)",
@@ -262,3 +263,39 @@ def monitor_contact(*, supported: bool, relies_on_cutting_force: bool, process, 
     if np.any(out_of_cut):
         events.append(_first_event("tool_out_of_cut", out_of_cut, samples))
     return ContactReport(events=tuple(events), supported=supported, relies_on_cutting_force=relies_on_cutting_force)
+
+
+def contact_force_needed_N(process, stiffness_N_per_mm, *, contact_stiffness_N_per_mm: float | None = None,
+                           disc_height_mm: float = 0.025, angle_step_deg: float = 0.1) -> float:
+    """Smallest mean support force that keeps the caster on the wall over the pass. [N]
+
+    The robot holds its push over a control period while the cutting force pulses
+    with the teeth. With the caster held, the contact force follows the cutting force,
+    P(t) = P_mean - c (Fc_mean - Fc(t)), c = kc/(k + kc) for a contact stiffness kc
+    (1 for a rigid contact). It stays >= 0 through the lowest force of the tooth
+    period only if P_mean >= c (Fc_mean - Fc_min), at the nominal depth; the pass needs
+    the largest of these along the path.
+
+    Parameters
+    ----------
+    process : controllers.Process
+        The cut. [-]
+    stiffness_N_per_mm : array_like
+        Wall stiffness along the path. [N/mm]
+    contact_stiffness_N_per_mm : float or None
+        Caster contact stiffness kc; None = rigid. [N/mm]
+    disc_height_mm, angle_step_deg : float
+        Force model discretisation [mm] and angle spacing over one force period [deg].
+    """
+    from forcecoef.scenario import force_period_rad
+
+    d0 = process.nominal_depth_mm
+    period = force_period_rad(process.tool)
+    phi = np.arange(int(math.ceil(math.degrees(period) / angle_step_deg))) * math.radians(angle_step_deg)
+    force = process.deflecting_force_N(phi, d0, n_discs=process.disc_count(disc_height_mm, d0))
+    swing = float(np.mean(force) - np.min(force))
+    if contact_stiffness_N_per_mm is None:
+        return swing
+    k = np.asarray(stiffness_N_per_mm, dtype=float)
+    kc = float(contact_stiffness_N_per_mm)
+    return float(np.max(swing * kc / (k + kc)))

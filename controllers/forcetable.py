@@ -69,6 +69,8 @@ class ForceTable:
     component: str
     n_discs: int
     _slopes: np.ndarray = field(repr=False)
+    #: [angle array, (j0, j1, wa)] of the last read-only angle array asked for (see _angle_part)
+    _angle_cache: list = field(default_factory=list, repr=False, compare=False)
 
     @property
     def max_depth_mm(self) -> float:
@@ -79,20 +81,31 @@ class ForceTable:
         """Smallest non-zero row; below it the table interpolates linearly to F(0) = 0. [mm]"""
         return float(self.depths_mm[1])
 
-    def _locate(self, angle_rad, depth_mm):
+    def _angle_part(self, angle_rad):
+        """Columns j0, j1 and weight of the angles; the last array's are kept, since a pass asks
+        for the same sample angles at every solve (only the depths change)."""
+        cached = self._angle_cache
+        if cached and cached[0] is angle_rad:
+            return cached[1]
         angle = np.asarray(angle_rad, dtype=float)
-        depth = np.asarray(depth_mm, dtype=float)
-        if np.any(depth > self.max_depth_mm * (1 + 1e-12)):
-            raise OutOfDomainError(
-                f"depth {float(np.max(depth)):g} mm exceeds the force table's range "
-                f"(0..{self.max_depth_mm:g} mm)")
-        depth = np.clip(depth, 0.0, self.max_depth_mm)
         n = self.values_N.shape[1]
         u = np.mod(angle, self.period_rad) / self.angle_step_rad
         j0 = np.floor(u).astype(np.intp)
         wa = u - j0
         j0 %= n
         j1 = (j0 + 1) % n
+        part = (j0, j1, wa)
+        if isinstance(angle_rad, np.ndarray) and not angle_rad.flags.writeable:   # cannot change under us
+            cached[:] = [angle_rad, part]
+        return part
+
+    def _depth_part(self, depth_mm):
+        depth = np.asarray(depth_mm, dtype=float)
+        if np.any(depth > self.max_depth_mm * (1 + 1e-12)):
+            raise OutOfDomainError(
+                f"depth {float(np.max(depth)):g} mm exceeds the force table's range "
+                f"(0..{self.max_depth_mm:g} mm)")
+        depth = np.clip(depth, 0.0, self.max_depth_mm)
         # rows: 0, then uniform from depths[1] (index arithmetic instead of a search)
         first = self.depths_mm[1]
         step = (self.depths_mm[-1] - first) / (self.depths_mm.size - 2) if self.depths_mm.size > 2 else first
@@ -103,11 +116,16 @@ class ForceTable:
             i0[...] = 0
         span = self.depths_mm[i0 + 1] - self.depths_mm[i0]
         wd = (depth - self.depths_mm[i0]) / span
-        return i0, j0, j1, wa, wd
+        return i0, wd
+
+    def _locate(self, angle_rad, depth_mm):
+        j0, j1, wa = self._angle_part(angle_rad)
+        i0, wd = self._depth_part(depth_mm)
+        return i0, j0, j1, wa, wd   # fancy indexing broadcasts the angle and depth parts
 
     def force_N(self, angle_rad, depth_mm) -> np.ndarray:
         """Force on the tool at rotation angles and depths (broadcast). [N]"""
-        i0, j0, j1, wa, wd = self._locate(*np.broadcast_arrays(angle_rad, depth_mm))
+        i0, j0, j1, wa, wd = self._locate(angle_rad, depth_mm)
         v = self.values_N
         low = v[i0, j0] * (1 - wa) + v[i0, j1] * wa
         high = v[i0 + 1, j0] * (1 - wa) + v[i0 + 1, j1] * wa
@@ -115,7 +133,7 @@ class ForceTable:
 
     def force_and_slope(self, angle_rad, depth_mm):
         """Force [N] and its derivative with respect to the depth [N/mm] (right derivative at rows)."""
-        i0, j0, j1, wa, wd = self._locate(*np.broadcast_arrays(angle_rad, depth_mm))
+        i0, j0, j1, wa, wd = self._locate(angle_rad, depth_mm)
         v, s = self.values_N, self._slopes
         low = v[i0, j0] * (1 - wa) + v[i0, j1] * wa
         high = v[i0 + 1, j0] * (1 - wa) + v[i0 + 1, j1] * wa

@@ -142,21 +142,22 @@ def _params(name: str) -> dict:
 
 def case2_targets() -> Case2Targets:
     """The reconstruction targets, read from the shipped thesis tables (see module docstring)."""
-    import calibration_data
+    from calibration_data.load import load_columns
     from stiffness.paths import circle_path, rectangle_path
 
     cases = _params("position_error_cases")
-    table, _ = calibration_data.load_table("face_sle_cases")
-    paths, _ = calibration_data.load_table("paths_force_limits")
+    # two small thesis tables read without pandas (start-up time of ``thinwall control``, issue 20 §4)
+    table = load_columns("face_sle_cases", ("case", "unsupported_mm"))
+    paths = load_columns("paths_force_limits", ("path", "position_error_mm"))
     try:
-        unsup = table.set_index("case")["unsupported_mm"]
+        unsup = dict(zip(table["case"].astype(int).tolist(), table["unsupported_mm"].tolist()))
         delta1 = float(cases["case1"]["position_error_mm"])
-        mean_pass = delta1 - (float(unsup.loc[2]) - float(unsup.loc[1]))
-        errors = paths.set_index("path")["position_error_mm"]
+        mean_pass = delta1 - (float(unsup[2]) - float(unsup[1]))
+        errors = dict(zip(paths["path"].tolist(), paths["position_error_mm"].tolist()))
         return Case2Targets(min_mm=float(cases["case2"]["min_mm"]), max_mm=float(cases["case2"]["max_mm"]),
-                            mean_pass_mm=mean_pass, mean_rectangle_mm=float(errors.loc["rectangle"]),
+                            mean_pass_mm=mean_pass, mean_rectangle_mm=float(errors["rectangle"]),
                             rectangle_length_mm=rectangle_path().length_mm,
-                            mean_circle_mm=float(errors.loc["circle"]),
+                            mean_circle_mm=float(errors["circle"]),
                             circle_length_mm=circle_path().length_mm)
     except KeyError as exc:
         raise InputFileError(f"calibration data lacks an entry the Case 2 reconstruction needs: {exc}") from None

@@ -20,7 +20,7 @@ from controllers.registry import controller_spec
 from thinwall_base.errors import InvalidParameterError, UnknownModelError
 
 __all__ = ["RunSpec", "ControlRun", "run_controller", "stiffness_for", "default_stiffness_model",
-           "improvement_pct", "JSON_KEYS", "STEP_METRICS"]
+           "improvement_pct", "JSON_KEYS", "RECORD_KEYS", "STEP_METRICS", "pass_record", "pass_details"]
 
 #: Keys ``thinwall control --json`` always prints (issue 5), in order.
 #: Where the two sets of step metrics of a run come from (said in the --json record).
@@ -35,6 +35,73 @@ STEP_METRICS = {
 
 JSON_KEYS = ("controller", "case", "mean_sle_mm", "improvement_pct", "mean_support_force_N",
              "max_support_force_N", "mean_push_mm", "contact_lost", "rise_time_s", "settling_time_s")
+
+#: Every key of a controller-run record, thesis or part (``thinwall control [--part] --json``,
+#: ``control sweep --part``; issue 20 §3: one shape for both), in order; all scalars (a gain is
+#: ``kp``/``ki_per_s``/``kd_s`` in ``gain_output_unit`` per ``gain_input_unit``; ``contact_events``
+#: lists the kinds of :class:`controllers.contact.ContactEvent`). A value that does not exist
+#: for a run is null (no feedback: no gains, no design step; a part has no thesis ``case``).
+RECORD_KEYS = JSON_KEYS + (
+    "operation", "path", "path_length_mm", "stiffness_model", "stiffness_multiple", "min_stiffness_N_per_mm",
+    "max_stiffness_N_per_mm", "mean_stiffness_N_per_mm", "force_limit_N", "contact_force_needed_N",
+    "radial_immersion_pct", "position_error", "position_error_reconstructed", "position_error_estimate",
+    "unsupported_mean_sle_mm", "rms_sle_mm", "max_abs_sle_mm", "mean_cutting_force_N", "pass_rise_time_s",
+    "pass_settling_time_s", "pass_overshoot_pct", "step_overshoot_pct", "step_plant_gain", "step_loop_gain",
+    "step_stable", "kp", "ki_per_s", "kd_s", "gain_input_unit", "gain_output_unit", "gains_source",
+    "contact_events", "duration_s", "periods", "converged", "notes")
+
+
+def pass_record(result: PassResult, unsupported: PassResult, *, case: int | None, operation: str,
+                path_length_mm: float, stiffness_multiple: float, radial_immersion_pct: float,
+                position_error_estimate: str, force_limit_N: float | None, contact_force_needed_N: float,
+                gains_source: str | None, stiffness_model: str | None = None) -> dict:
+    """The one ``--json`` record of a controller run and its unsupported baseline (:data:`RECORD_KEYS`).
+
+    Built the same way for a thesis run (:class:`ControlRun`) and a part run
+    (``thinwall.pipelines.control.PartControlRun``); ``stiffness_model`` describes the map
+    (default: its name). [mm, N, s, N/mm, %]
+    """
+    s = result.summary()
+    k = result.stiffness_N_per_mm
+    step, gains = result.step, result.gains
+    record = {
+        "controller": result.controller, "case": case, "mean_sle_mm": s["mean_sle_mm"],
+        "improvement_pct": improvement_pct(s["mean_sle_mm"], float(unsupported.surface_sle_mm.mean())),
+        "mean_support_force_N": s["mean_support_force_N"], "max_support_force_N": s["max_support_force_N"],
+        "mean_push_mm": s["mean_push_mm"], "contact_lost": s["contact_lost"], "rise_time_s": s["rise_time_s"],
+        "settling_time_s": s["settling_time_s"],
+        "operation": operation, "path": result.path, "path_length_mm": float(path_length_mm),
+        "stiffness_model": stiffness_model or result.stiffness_model, "stiffness_multiple": float(stiffness_multiple),
+        "min_stiffness_N_per_mm": float(k.min()), "max_stiffness_N_per_mm": float(k.max()),
+        "mean_stiffness_N_per_mm": s["mean_stiffness_N_per_mm"], "force_limit_N": force_limit_N,
+        "contact_force_needed_N": float(contact_force_needed_N), "radial_immersion_pct": float(radial_immersion_pct),
+        "position_error": result.position_error,
+        "position_error_reconstructed": "RECONSTRUCTED" in result.position_error,
+        "position_error_estimate": position_error_estimate,
+        "unsupported_mean_sle_mm": float(unsupported.surface_sle_mm.mean()),
+        "rms_sle_mm": s["rms_sle_mm"], "max_abs_sle_mm": s["max_abs_sle_mm"],
+        "mean_cutting_force_N": s["mean_cutting_force_N"], "pass_rise_time_s": s["pass_rise_time_s"],
+        "pass_settling_time_s": s["pass_settling_time_s"], "pass_overshoot_pct": s["pass_overshoot_pct"],
+        "step_overshoot_pct": step.overshoot_pct if step else None,
+        "step_plant_gain": step.plant_gain if step else None, "step_loop_gain": step.loop_gain if step else None,
+        "step_stable": step.stable if step else None,
+        "kp": gains.kp if gains else None, "ki_per_s": gains.ki if gains else None,
+        "kd_s": gains.kd if gains else None, "gain_input_unit": gains.input_unit if gains else None,
+        "gain_output_unit": gains.output_unit if gains else None,
+        "gains_source": gains_source if gains else None,
+        "contact_events": [e.kind for e in result.contact.events],
+        "duration_s": s["duration_s"], "periods": s["periods"], "converged": s["converged"],
+        "notes": list(result.notes),
+    }
+    assert tuple(record) == RECORD_KEYS   # the documented order (README, "JSON output")
+    return record
+
+
+def pass_details(result: PassResult) -> dict:
+    """The document keys beside the record of one run: ``gains``, ``contact`` (with its events),
+    ``step`` (the design step) and ``step_metrics`` (what the two sets of step times are)."""
+    return {"gains": result.gains.as_dict() if result.gains else None, "contact": result.contact.as_dict(),
+            "step": result.step.as_dict() if result.step else None, "step_metrics": dict(STEP_METRICS)}
 
 
 def default_stiffness_model(path: str) -> str:
@@ -147,42 +214,30 @@ class ControlRun:
     spec: RunSpec
     result: PassResult
     unsupported: PassResult
+    path_length_mm: float = math.nan
+    settings: SimulationSettings = SimulationSettings()
 
     @property
     def improvement_pct(self) -> float:
         return improvement_pct(float(self.result.surface_sle_mm.mean()), float(self.unsupported.surface_sle_mm.mean()))
 
+    def record(self) -> dict:
+        """The ``--json`` record (:func:`pass_record`, :data:`RECORD_KEYS`). [mm, N, s]"""
+        from controllers.contact import contact_force_needed_N
+
+        process = _process(self.spec.operation, float(self.spec.radial_immersion_pct))
+        return pass_record(self.result, self.unsupported, case=self.spec.case, operation=self.spec.operation,
+                           path_length_mm=self.path_length_mm, stiffness_multiple=self.spec.stiffness_multiple,
+                           radial_immersion_pct=self.spec.radial_immersion_pct,
+                           position_error_estimate=self.spec.position_error_estimate,
+                           force_limit_N=self.spec.force_limit_N,
+                           contact_force_needed_N=contact_force_needed_N(
+                               process, self.result.stiffness_N_per_mm, disc_height_mm=self.settings.disc_height_mm),
+                           gains_source="given" if self.spec.gains is not None else "thesis Eq 4.1/4.2")
+
     def payload(self) -> dict:
-        """The ``--json`` record: :data:`JSON_KEYS` first, then details."""
-        summary = self.result.summary()
-        base = {"controller": self.spec.controller, "case": self.spec.case,
-                "mean_sle_mm": summary["mean_sle_mm"], "improvement_pct": self.improvement_pct,
-                "mean_support_force_N": summary["mean_support_force_N"],
-                "max_support_force_N": summary["max_support_force_N"], "mean_push_mm": summary["mean_push_mm"],
-                "contact_lost": summary["contact_lost"], "rise_time_s": summary["rise_time_s"],
-                "settling_time_s": summary["settling_time_s"]}
-        extra = {
-            "operation": self.spec.operation, "path": self.spec.path, "stiffness_model": self.spec.stiffness,
-            "stiffness_multiple": self.spec.stiffness_multiple, "force_limit_N": self.spec.force_limit_N,
-            "radial_immersion_pct": self.spec.radial_immersion_pct,
-            "position_error": self.result.position_error,
-            "position_error_reconstructed": "RECONSTRUCTED" in self.result.position_error,
-            "position_error_estimate": self.spec.position_error_estimate,
-            "unsupported_mean_sle_mm": float(self.unsupported.surface_sle_mm.mean()),
-            "rms_sle_mm": summary["rms_sle_mm"], "max_abs_sle_mm": summary["max_abs_sle_mm"],
-            "mean_cutting_force_N": summary["mean_cutting_force_N"],
-            "mean_stiffness_N_per_mm": summary["mean_stiffness_N_per_mm"],
-            "gains": self.result.gains.as_dict() if self.result.gains else None,
-            "contact": self.result.contact.as_dict(),
-            "step": self.result.step.as_dict() if self.result.step else None,
-            "pass_rise_time_s": summary["pass_rise_time_s"],
-            "pass_settling_time_s": summary["pass_settling_time_s"],
-            "pass_overshoot_pct": summary["pass_overshoot_pct"],
-            "step_metrics": dict(STEP_METRICS),
-            "duration_s": summary["duration_s"], "periods": summary["periods"],
-            "converged": summary["converged"], "notes": list(self.result.notes),
-        }
-        return {**base, **extra}
+        """The record (:meth:`record`) and the details beside it (:func:`pass_details`)."""
+        return {**self.record(), **pass_details(self.result)}
 
 
 def _inputs(spec: RunSpec):
@@ -215,4 +270,5 @@ def run_controller(spec: RunSpec, settings: SimulationSettings = SimulationSetti
     else:
         baseline = simulate_pass(process, stiffness, path, position_error=error,
                                  controller=ControllerConfig(controller="none"), settings=settings)
-    return ControlRun(spec=spec, result=result, unsupported=baseline)
+    return ControlRun(spec=spec, result=result, unsupported=baseline, path_length_mm=path.length_mm,
+                      settings=settings)

@@ -91,7 +91,9 @@ def sample_pass(process: Process, path, stiffness_map, position_error: PositionE
     starts = np.flatnonzero(np.r_[True, np.diff(period) > 0])
     counts = np.diff(np.r_[starts, n])
     period = np.repeat(np.arange(starts.size), counts)   # renumber: periods without samples are impossible
-    return PassSamples(t, s, x, y, k, delta, omega * t, period, starts, counts)
+    phi = omega * t
+    phi.flags.writeable = False   # the same angles at every solve: the force table keeps their columns
+    return PassSamples(t, s, x, y, k, delta, phi, period, starts, counts)
 
 
 def _stiffness_along(stiffness_map, path, s, x, y) -> np.ndarray:

@@ -68,15 +68,18 @@ def fit_polynomial_stiffness(x_mm, stiffness_N_per_mm, degree: int = 2) -> np.nd
             f"measured stiffness must be > 0 N/mm, got {k[k <= 0][0]!r}")
     if not (isinstance(degree, (int, np.integer)) and degree >= 0):
         raise InvalidParameterError(f"polynomial degree must be an integer >= 0, got {degree!r}")
-    if np.unique(x).size < degree + 1:
+    distinct = len(set(x.tolist()))   # not np.unique: it imports numpy.ma (start-up time of thinwall control)
+    if distinct < degree + 1:
         raise FitError(f"a degree-{degree} fit needs at least {degree + 1} distinct positions, "
-                       f"got {np.unique(x).size}")
+                       f"got {distinct}")
     # Centre and scale x before the Vandermonde solve (x ~ 1e2 mm, x^2 ~ 1e4), then
-    # convert back to coefficients in plain x [mm].
+    # convert back to coefficients in plain x [mm] (Horner in u = (x - centre) / scale).
     centre, scale = x.mean(), max(float(np.ptp(x)), 1.0)
-    u = np.polynomial.Polynomial.fit((x - centre) / scale, k, degree, domain=[-1, 1], window=[-1, 1])
-    poly_x = u(np.polynomial.Polynomial([-centre / scale, 1.0 / scale]))
-    return poly_x.coef[::-1].copy()
+    coef_u = np.linalg.lstsq(np.vander((x - centre) / scale, degree + 1), k, rcond=None)[0]
+    poly_x = coef_u[:1]
+    for c in coef_u[1:]:
+        poly_x = np.polyadd(np.polymul(poly_x, [1.0 / scale, -centre / scale]), [c])
+    return np.asarray(poly_x, dtype=float).copy()
 
 
 class MeasuredStiffnessMap(StiffnessMap):
@@ -169,17 +172,11 @@ def measured_points():
     InputFileError
         The table is missing or lacks a column.
     """
-    import calibration_data
+    from calibration_data.load import load_columns
 
-    try:
-        frame, _meta = calibration_data.load_table(MEASURED_TABLE)
-    except AttributeError as exc:  # calibration_data without its loader
-        raise InputFileError(f"calibration_data has no load_table(); cannot read {MEASURED_TABLE!r}") from exc
-    missing = [c for c in ("x_mm", "y_mm", "stiffness_N_per_mm") if c not in frame.columns]
-    if missing:
-        raise InputFileError(f"calibration table {MEASURED_TABLE!r} lacks column(s) {', '.join(missing)}")
-    return (frame["x_mm"].to_numpy(dtype=float), frame["y_mm"].to_numpy(dtype=float),
-            frame["stiffness_N_per_mm"].to_numpy(dtype=float))
+    # the numeric columns without pandas: this table is all ``thinwall control`` reads (start-up time)
+    columns = load_columns(MEASURED_TABLE, ("x_mm", "y_mm", "stiffness_N_per_mm"))
+    return columns["x_mm"], columns["y_mm"], columns["stiffness_N_per_mm"]
 
 
 def measured_map(wall: Wall = Wall(), degree: int = 2, *, x_mm=None, stiffness_N_per_mm=None) -> MeasuredStiffnessMap:

@@ -116,7 +116,8 @@ class ControllerResult(Result):
 
     def _describe(self) -> str:
         r = self.results[0]
-        return (f"controller {r['controller']!r}, case {r['case']}, path {r['path']!r}: mean SLE "
+        case = f"case {r['case']}" if r["case"] is not None else f"position error {r['position_error']!r}"
+        return (f"controller {r['controller']!r}, {case}, path {r['path']!r}: mean SLE "
                 f"{r['mean_sle_mm']:.4g} mm, improvement {r['improvement_pct']:.1f} %")
 
 
@@ -273,7 +274,7 @@ def run_controller(controller: str = "none", case: int = 0, *, settings=None, pa
         One record (mean SLE [mm], improvement [%], support force [N], push [mm], step times [s], ...).
     """
     from controllers.loop import SimulationSettings
-    from controllers.runs import RunSpec
+    from controllers.runs import RunSpec, pass_details
     from controllers.runs import run_controller as run
 
     if part is not None:
@@ -290,9 +291,7 @@ def run_controller(controller: str = "none", case: int = 0, *, settings=None, pa
                                 details={k: v for k, v in payload.items() if k not in ("results", "warnings", "inputs")})
     run_spec = RunSpec(controller=controller, case=case, **spec)
     control_run = run(run_spec, settings if settings is not None else SimulationSettings())
-    payload = control_run.payload()
-    nested = ("gains", "contact", "step", "notes")
-    record = {key: value for key, value in payload.items() if key not in nested}
     inputs = {"controller": controller, "case": case, **spec}
-    return ControllerResult(results=[record], warnings=list(payload["notes"]), inputs=inputs, run=control_run,
-                            details={key: payload[key] for key in nested if key != "notes"})
+    # the run's notes (a RECONSTRUCTED input, ...) are its warnings, as in ``thinwall control --json``
+    return ControllerResult(results=[control_run.record()], warnings=list(control_run.result.notes), inputs=inputs,
+                            run=control_run, details=pass_details(control_run.result))

@@ -126,3 +126,65 @@ def test_the_offered_controllers_and_cases_are_the_registered_ones():
     from thinwall.cli.control import CASES, CONTROLLERS
 
     assert CONTROLLERS == tuple(available_controllers()) and CASES == tuple(available_cases())
+
+
+# ----------------------------------------------------------------------------- one shape, thesis or part
+# issue 20 §3: the records of `control --part`, `sle predict --part` and `frf --measured` had other keys than
+# the thesis runs (gains and contact nested; no step_metrics, model, converged, summary, top-level modes).
+
+
+def _document(capsys, tmp_path, monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _run_json(capsys, argv)
+    assert code == 0, err
+    document = json.loads(out)
+    _check_shape(document)
+    return document
+
+
+@pytest.mark.slow   # the part's calibrated map and two passes: ~3 s
+def test_control_records_have_one_shape_thesis_or_part(capsys, tmp_path, monkeypatch):
+    from controllers.runs import RECORD_KEYS
+
+    thesis = _document(capsys, tmp_path, monkeypatch, ["control", "--controller", "tcm", "--case", "1"])
+    part = _document(capsys, tmp_path, monkeypatch, ["control", "--part", "pocketed_rib", "--controller", "tcm"])
+    assert tuple(thesis["results"][0]) == tuple(part["results"][0]) == RECORD_KEYS
+    assert set(thesis) == set(part) == {"results", "warnings", "inputs", "gains", "contact", "step", "step_metrics"}
+    # every value a scalar or a list of strings; the gains flat, the events' details in `contact`
+    for document in (thesis, part):
+        record = document["results"][0]
+        assert all(not isinstance(v, dict) for v in record.values())
+        assert record["ki_per_s"] == document["gains"]["ki"] == -38.3   # Eq 4.2 on both
+        assert record["contact_events"] == [e["kind"] for e in document["contact"]["events"]]
+    assert thesis["results"][0]["case"] == 1 and part["results"][0]["case"] is None
+    assert part["results"][0]["contact_force_needed_N"] > 0 and thesis["results"][0]["contact_force_needed_N"] > 0
+
+
+@pytest.mark.slow   # the part's calibrated map and FRFs: ~2 s
+def test_sle_predict_records_have_one_shape_thesis_or_part(capsys, tmp_path, monkeypatch):
+    from thinwall.cli.sle import PREDICT_RECORD_KEYS
+
+    argv = ["sle", "predict", "--model", "static", "--support-force", "120"]
+    thesis = _document(capsys, tmp_path, monkeypatch, argv)
+    part = _document(capsys, tmp_path, monkeypatch, [*argv, "--part", "pocketed_rib"])
+    assert set(thesis) == set(part) >= {"model", "converged", "summary", "interval"}
+    assert all(tuple(r) == PREDICT_RECORD_KEYS for d in (thesis, part) for r in d["results"])
+    assert thesis["interval"] == "not computed" and thesis["results"][0]["sle_low_mm"] is None
+    assert all(r["sle_low_mm"] <= r["sle_mm"] <= r["sle_high_mm"] for r in part["results"])
+
+
+@pytest.mark.slow   # three tap tests fitted: ~2 s
+def test_frf_modes_have_one_shape_fe_or_measured(capsys, tmp_path, monkeypatch):
+    """The FE FRF's results are receptance samples and the measured one's the tapped points (they are not
+    the same thing); the modes are one top-level list of one shape in both."""
+    from thinwall.cli.frf import MODE_KEYS
+
+    fe = _document(capsys, tmp_path, monkeypatch, FAST["frf"])
+    measured = _document(capsys, tmp_path, monkeypatch, ["frf", "--part", "pocketed_rib", "--measured",
+                                                         "--point", "-60,-6"])
+    assert {"model", "modes"} <= set(fe) & set(measured)
+    assert all(tuple(m) == MODE_KEYS for d in (fe, measured) for m in d["modes"])
+    assert fe["modes"][0]["x_mm"] == -125.0 and fe["modes"][0]["source"] == "beam FE model"
+    tapped = {(r["x_mm"], r["y_mm"]) for r in measured["results"]}
+    assert {(m["x_mm"], m["y_mm"]) for m in measured["modes"] if m["source"] != "interpolated"} == tapped
+    assert [m["x_mm"] for m in measured["modes"] if m["source"] == "interpolated"] == [-60.0, -60.0]

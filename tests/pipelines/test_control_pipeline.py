@@ -232,7 +232,8 @@ def test_sweep_controllers_by_paths(rib, csvs):
         rows = [r for r in records if r["path"] == path]
         assert {r["unsupported_mean_sle_mm"] for r in rows} == {rows[0]["mean_sle_mm"]}
     payload = sweep.payload()
-    assert set(payload) == {"results", "warnings", "inputs"} and payload["inputs"]["paths"] == ["segment", "other"]
+    assert set(payload) == {"results", "warnings", "inputs", "step_metrics"}
+    assert payload["inputs"]["paths"] == ["segment", "other"]
     text = sweep.to_text()
     assert "segment" in text and "other" in text
     # a refusal on any path comes before any run
@@ -243,7 +244,8 @@ def test_sweep_controllers_by_paths(rib, csvs):
 def test_run_text_and_json_convention(rib, csvs):
     run = run_controller_for_part(rib, "fmm", path=csvs["segment"], position_error=csvs["error"], safe=True)
     payload = run.payload()
-    assert set(payload) == {"results", "warnings", "inputs"}
+    # the thesis run's document (issue 20 §3): gains, contact, step and step_metrics beside the record
+    assert set(payload) == {"results", "warnings", "inputs", "gains", "contact", "step", "step_metrics"}
     record = payload["results"][0]
     assert record["force_limit_N"] == 350.0 and record["contact_lost"] is True
     # FMM balances the cutting force, which is 0 between the teeth in peripheral milling (thesis §4.3.4.3)
@@ -256,7 +258,7 @@ def test_tuned_gains_run_on_the_part(rib, csvs):
     run = run_controller_for_part(rib, "tcm", path=csvs["segment"], position_error=csvs["error"], gains="tuned")
     record = run.record()
     assert record["gains_source"] == "tuned"
-    assert record["gains"]["ki"] == pytest.approx(run.tuning.gains.ki)
+    assert record["ki_per_s"] == pytest.approx(run.tuning.gains.ki)
     assert record["settling_time_s"] <= 0.1 + 1e-9
     with pytest.raises(InvalidParameterError, match="'tuned'"):
         run_controller_for_part(rib, "tcm", path=csvs["segment"], gains="fast")

@@ -182,8 +182,10 @@ def test_measured_frf_fit_recovers_the_generators_modes(capsys):
     assert {"results", "warnings", "inputs"} <= set(data) and len(data["results"]) == 3
     for rec in data["results"]:
         truth = gen.two_mode_model(plate, rec["x_mm"], rec["y_mm"], part.material.damping_ratio)
-        fn = [m["natural_frequency_Hz"] for m in rec["modes"]]
-        zeta = [m["damping_ratio"] for m in rec["modes"]]
+        modes = [m for m in data["modes"] if (m["x_mm"], m["y_mm"], m["source"]) == (rec["x_mm"], rec["y_mm"],
+                                                                                    rec["source"])]
+        fn = [m["natural_frequency_Hz"] for m in modes]
+        zeta = [m["damping_ratio"] for m in modes]
         assert rec["n_modes"] == 2
         np.testing.assert_allclose(fn, truth.natural_frequency_Hz, rtol=0.005)
         np.testing.assert_allclose(zeta, truth.damping_ratio, rtol=0.10)
@@ -201,9 +203,10 @@ def test_measured_frf_text_interpolation_and_png(capsys, tmp_path):
     assert all(len(line) <= 100 for line in text.splitlines())
     code, out, _ = run(capsys, "frf", "--part", RIB, "--measured", "--point", "-60,-6", "--static-from", "map",
                        "--json")
-    interp = json.loads(out)["interpolated"]
+    data = json.loads(out)
+    interp = data["interpolated"]
     assert interp["static_compliance_mm_per_N"] == pytest.approx(interp["map_compliance_mm_per_N"], rel=1e-9)
-    fn = [m["natural_frequency_Hz"] for m in interp["modes"]]
+    fn = [m["natural_frequency_Hz"] for m in data["modes"] if m["source"] == "interpolated"]
     assert 1180 < fn[0] < 1195 and 1915 < fn[1] < 1940
 
 
@@ -219,7 +222,7 @@ def test_inline_single_mode_part(capsys, tmp_path):
     assert code == 0
     data = json.loads(out)
     assert [r["fit_error"] for r in data["results"]] == [None, None]
-    mode = data["interpolated"]["modes"][0]
+    mode = next(m for m in data["modes"] if m["source"] == "interpolated")
     assert mode["natural_frequency_Hz"] == pytest.approx(950.0) and mode["damping_ratio"] == pytest.approx(0.025)
 
 

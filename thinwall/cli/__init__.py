@@ -61,7 +61,13 @@ class _OneLineParser(argparse.ArgumentParser):
 _JSON_REQUESTED = [False]
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``thinwall`` parser; with ``command`` (a subcommand's name) only that subcommand is registered.
+
+    Registering all thirteen subcommands costs more than some whole commands (issue 20 §4,
+    ``thinwall control --case 2``); a name that is not a subcommand registers them all, so that
+    the usage error lists the choices.
+    """
     parser = _OneLineParser(
         prog="thinwall",
         description="Milling thin walls with a support robot: cutting-force coefficients, "
@@ -70,10 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"thinwall {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
-    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
-            continue
-        module = importlib.import_module(f"{__name__}.{info.name}")
+    names = sorted(info.name for info in pkgutil.iter_modules(__path__) if not info.name.startswith("_"))
+    if command in names and hasattr(importlib.import_module(f"{__name__}.{command}"), "register"):
+        names = [command]
+    for name in names:
+        module = importlib.import_module(f"{__name__}.{name}")
         if hasattr(module, "register"):
             module.register(subparsers)
     return parser
@@ -97,7 +104,8 @@ def main(argv=None) -> int:
         check_installation()
     except InstallationError as exc:
         return _fail(f"thinwall: error: {exc}", json_requested)
-    parser = build_parser()
+    # the subcommand is the first word (``thinwall`` has no option taking a value)
+    parser = build_parser(next((a for a in argv if not a.startswith("-")), None))
     _JSON_REQUESTED[0] = json_requested
     try:
         args = parser.parse_args(argv)

@@ -264,8 +264,10 @@ def run_part(args) -> int:
     if args.csv:
         atomic_write_text(args.csv, run.result.frame().to_csv(index=False, float_format="%.9g"), force=args.force)
     payload = run.payload()
+    # the thesis run's document: the record, and gains/contact/step/step_metrics beside it (issue 20 §3)
+    details = {k: v for k, v in payload.items() if k not in ("results", "warnings", "inputs")}
     emit(args, payload["results"], run.to_text(), warnings=payload["warnings"],
-         inputs={"part": args.part, **payload.get("inputs", {})})
+         inputs={"part": args.part, **payload.get("inputs", {})}, **details)
     return 0
 
 
@@ -345,7 +347,7 @@ def run_sweep_part(args) -> int:
         atomic_write_text(args.csv, pd.DataFrame(payload["results"]).to_csv(index=False, float_format="%.9g"),
                           force=args.force)
     emit(args, payload["results"], sweep.to_text(), warnings=payload["warnings"],
-         inputs={"part": args.part, **payload.get("inputs", {})})
+         inputs={"part": args.part, **payload.get("inputs", {})}, step_metrics=payload["step_metrics"])
     return 0
 
 

@@ -139,9 +139,7 @@ def run(args) -> int:
         atomic_write_text(args.csv, "\n".join(rows) + "\n", force=args.force)
     results = [{"freq_Hz": float(a), "re_mm_per_N": float(b.real), "im_mm_per_N": float(b.imag)}
                for a, b in zip(f, h)]
-    modes = [{"mode": i + 1, "natural_frequency_Hz": float(fr), "damping_ratio": float(z),
-              "modal_compliance_mm_per_N": float(a)} for i, (fr, z, a) in
-             enumerate(zip(frf.natural_frequency_Hz, frf.damping_ratio, frf.modal_compliance_mm_per_N))]
+    modes = _modes_records(frf, x, y, f"{smap.name} FE model")
     warnings = list(part.warnings) + smap.warnings_for(x, y)
     extra = {"model": smap.name, "point": {"x_mm": x, "y_mm": y}, "modes": modes,
              "damping": args.damping or wall.fe_damping,
@@ -175,9 +173,17 @@ def _print_warnings(args, warnings) -> None:
 
 # --------------------------------------------------------------------------- --measured
 
-def _modes_records(modes) -> list[dict]:
-    return [{"mode": i + 1, "natural_frequency_Hz": float(f), "damping_ratio": float(z),
-             "modal_compliance_mm_per_N": float(a), "modal_stiffness_N_per_mm": (1.0 / float(a) if a else None)}
+#: Keys of every record of the top-level ``modes`` of ``frf --json``, FE or measured (issue 20 §3: one
+#: shape): the point and where the modes come from, then one mode.
+MODE_KEYS = ("x_mm", "y_mm", "source", "mode", "natural_frequency_Hz", "damping_ratio", "modal_compliance_mm_per_N",
+             "modal_stiffness_N_per_mm")
+
+
+def _modes_records(modes, x_mm: float | None = None, y_mm: float | None = None,
+                   source: str | None = None) -> list[dict]:
+    return [{"x_mm": x_mm, "y_mm": y_mm, "source": source, "mode": i + 1, "natural_frequency_Hz": float(f),
+             "damping_ratio": float(z), "modal_compliance_mm_per_N": float(a),
+             "modal_stiffness_N_per_mm": (1.0 / float(a) if a else None)}
             for i, (f, z, a) in enumerate(zip(modes.natural_frequency_Hz, modes.damping_ratio,
                                                modes.modal_compliance_mm_per_N))]
 
@@ -232,7 +238,7 @@ def run_measured(args) -> int:
     items = part.frf_measurements(fmin_Hz=args.fmin_Hz, coherence_min=args.coherence_min or None)
     smap = _comparison_map(args, part)
     warnings = list(part.warnings)
-    records, lines, figure_data, all_modes = [], [], [], []
+    records, lines, figure_data, all_modes, mode_records = [], [], [], [], []
     px = np.array([it.x_mm for it in items])
     py = np.array([it.y_mm for it in items])
     k_map = smap.stiffness_N_per_mm(px, py)
@@ -257,8 +263,9 @@ def run_measured(args) -> int:
         slip = static_limit_warning(modes, float(k), name)
         if slip:
             warnings.append(slip)
+        mode_records += _modes_records(modes, item.x_mm, item.y_mm, name)   # top-level, as for an FE FRF
         record = {"x_mm": item.x_mm, "y_mm": item.y_mm, "source": name, "n_modes": int(modes.natural_frequency_Hz.size),
-                  "modes": _modes_records(modes), "upper_residual_mm_per_N": float(modes.residual_mm_per_N),
+                  "upper_residual_mm_per_N": float(modes.residual_mm_per_N),
                   "static_compliance_mm_per_N": h0, "map_compliance_mm_per_N": 1.0 / float(k),
                   "static_ratio": ratio, "notes": list(notes),
                   "fit_error": None if fit is None else fit.error,
@@ -276,7 +283,7 @@ def run_measured(args) -> int:
         lines += _modes_table(modes)
         lines.append(f"  H(0) {h0:.4g} mm/N (upper residual {modes.residual_mm_per_N:.3g} mm/N)")
         lines.append(f"  {smap.name} map: k {k:.5g} N/mm, 1/k {1 / k:.4g} mm/N; H(0)*k = {ratio:.3g}")
-    extra = {"map_model": smap.name}
+    extra = {"model": "measured", "map_model": smap.name, "modes": mode_records}
     fitted = [f for m in all_modes for f in np.asarray(m.natural_frequency_Hz)]
     if fitted and hasattr(smap, "fe_matrices"):  # the FE model's first mode against the taps (issue 20 §3)
         from stiffness.modal import modal_analysis
@@ -300,8 +307,8 @@ def run_measured(args) -> int:
         warnings += [str(c.message).replace("interpolate_modal: ", "--point: ") for c in caught]
         warnings += smap.warnings_for(qx, qy)
         k_q = float(smap.stiffness_N_per_mm(qx, qy))
+        mode_records += _modes_records(interpolated, qx, qy, "interpolated")
         extra["interpolated"] = {"x_mm": qx, "y_mm": qy, "static_from": args.static_from,
-                                 "modes": _modes_records(interpolated),
                                  "upper_residual_mm_per_N": float(interpolated.residual_mm_per_N),
                                  "static_compliance_mm_per_N": float(interpolated.static_compliance_mm_per_N),
                                  "map_compliance_mm_per_N": 1.0 / k_q}

@@ -26,6 +26,9 @@ __all__ = ["register"]
 
 _PREDICT_COLUMNS = ("x_mm", "y_mm", "support_force_N", "sle_mm", "cutting_force_N", "peak_cutting_force_N",
                     "stiffness_N_per_mm", "cutting_deflection_mm", "support_deflection_mm", "effective_depth_mm")
+#: Keys of every ``sle predict --json`` record, with or without --part (issue 20 §3: one shape);
+#: sle_low_mm/sle_high_mm are null where the run gives no interval (the thesis run computes none).
+PREDICT_RECORD_KEYS = ("model",) + _PREDICT_COLUMNS + ("sle_low_mm", "sle_high_mm")
 
 
 def _add_inputs(parser, *, positions: bool = True, height: bool = True) -> None:
@@ -271,6 +274,22 @@ def _emit_part(args, payload: dict, lines: list[str]) -> int:
     return 0
 
 
+def _prediction_document(pred, support_force_N: float) -> tuple[list[dict], dict]:
+    """The records (:data:`PREDICT_RECORD_KEYS`) and the keys beside them of ``sle predict --json``, one
+    shape with and without --part: model, support_force_N, y_mm, generating_force, converged,
+    iterations, max_residual_mm, summary and interval (its label; "not computed" without one)."""
+    columns = {name: getattr(pred, name) for name in PREDICT_RECORD_KEYS[1:] if name != "y_mm"}
+    records = [{"model": pred.model, "x_mm": float(columns["x_mm"][i]), "y_mm": float(pred.y_mm),
+                **{name: float(values[i]) for name, values in columns.items() if name != "x_mm"}}
+               for i in range(pred.x_mm.size)]
+    records = [{key: record[key] for key in PREDICT_RECORD_KEYS} for record in records]
+    extra = {"model": pred.model, "support_force_N": support_force_N, "y_mm": pred.y_mm,
+             "generating_force": pred.generating_force, "converged": pred.converged,
+             "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm, "summary": pred.summary(),
+             "interval": pred.interval}
+    return records, extra
+
+
 def run_predict_part(args) -> int:
     """``thinwall sle predict --part P``: one model on the part's probe line, with its 95 % interval."""
     from sle_models import sle_model_spec
@@ -299,7 +318,13 @@ def run_predict_part(args) -> int:
     for x, v, lo, hi, fc, k in zip(pred.x_mm, pred.sle_mm, pred.sle_low_mm, pred.sle_high_mm,
                                     pred.cutting_force_N, pred.stiffness_N_per_mm):
         lines.append(f"{x:8.1f}{v:10.4f} {_interval_text(lo, hi):>20}{fc:9.1f}{k:10.0f}")
-    return _emit_part(args, payload, lines)
+    records, extra = _prediction_document(pred, args.support_force)   # the thesis run's shape
+    lines += [f"WARNING: {w}" for w in payload["warnings"]]
+    if args.csv:
+        lines.append(f"wrote {args.csv}")
+    emit(args, records, "\n".join(lines), warnings=payload["warnings"],
+         inputs={"part_option": args.part, **payload["inputs"]}, **extra)
+    return 0
 
 
 def run_sweep_part(args) -> int:
@@ -369,9 +394,7 @@ def run_predict(args) -> int:
                          y_mm=args.y_mm, options=options)
     pred = result.prediction
     frame = pred.to_frame()[list(_PREDICT_COLUMNS)]
-    extra = {"model": pred.model, "support_force_N": args.support_force, "y_mm": pred.y_mm,
-             "generating_force": pred.generating_force, "converged": pred.converged,
-             "iterations": pred.iterations, "max_residual_mm": pred.max_residual_mm, "summary": pred.summary()}
+    records, extra = _prediction_document(pred, args.support_force)
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
     lines = [f"{pred.model}: SLE at Yw = {pred.y_mm:g} mm, support force {args.support_force:g} N",
@@ -383,7 +406,7 @@ def run_predict(args) -> int:
     lines += [f"WARNING: {w}" for w in result.warnings]
     if args.csv:
         lines.append(f"wrote {args.csv}")
-    emit(args, frame.to_dict(orient="records"), "\n".join(lines), warnings=result.warnings, **extra)
+    emit(args, records, "\n".join(lines), warnings=result.warnings, **extra)
     return 0
 
 

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
+from controllers.contact import contact_force_needed_N   # re-exported here (it is the loop's, in controllers)
 from thinwall_base.errors import FitError, InputFileError, InvalidParameterError
 
 __all__ = ["PATH_SPACING_MM", "DEFAULT_SWEEP_CONTROLLERS", "PartPass", "PartControlRun", "PartSweep", "PartTuning",
@@ -271,44 +272,6 @@ def part_position_error(part, entry, path):
                                 source=f"{source}, interpolated at the path's x")
 
 
-# ----------------------------------------------------------------------------- contact
-
-def contact_force_needed_N(process, stiffness_N_per_mm, *, contact_stiffness_N_per_mm: float | None = None,
-                           disc_height_mm: float = 0.025, angle_step_deg: float = 0.1) -> float:
-    """Smallest mean support force that keeps the caster on the wall over the pass. [N]
-
-    The robot holds its push over a control period while the cutting force pulses
-    with the teeth. With the caster held, the contact force follows the cutting force,
-    P(t) = P_mean - c (Fc_mean - Fc(t)), c = kc/(k + kc) for a contact stiffness kc
-    (1 for a rigid contact). It stays >= 0 through the lowest force of the tooth
-    period only if P_mean >= c (Fc_mean - Fc_min), at the nominal depth; the pass needs
-    the largest of these along the path.
-
-    Parameters
-    ----------
-    process : controllers.Process
-        The cut. [-]
-    stiffness_N_per_mm : array_like
-        Wall stiffness along the path. [N/mm]
-    contact_stiffness_N_per_mm : float or None
-        Caster contact stiffness kc; None = rigid. [N/mm]
-    disc_height_mm, angle_step_deg : float
-        Force model discretisation [mm] and angle spacing over one force period [deg].
-    """
-    from forcecoef.scenario import force_period_rad
-
-    d0 = process.nominal_depth_mm
-    period = force_period_rad(process.tool)
-    phi = np.arange(int(math.ceil(math.degrees(period) / angle_step_deg))) * math.radians(angle_step_deg)
-    force = process.deflecting_force_N(phi, d0, n_discs=process.disc_count(disc_height_mm, d0))
-    swing = float(np.mean(force) - np.min(force))
-    if contact_stiffness_N_per_mm is None:
-        return swing
-    k = np.asarray(stiffness_N_per_mm, dtype=float)
-    kc = float(contact_stiffness_N_per_mm)
-    return float(np.max(swing * kc / (k + kc)))
-
-
 # ----------------------------------------------------------------------------- one prepared pass
 
 @dataclass(frozen=True, slots=True, kw_only=True, eq=False)
@@ -382,6 +345,7 @@ class PartControlRun:
     unsupported: object
     tuning: "PartTuning | None" = None
     gains_origin: str | None = None   #: "part file", "given"; None: tuned or the thesis's
+    estimate: str = "mean"            #: what the planner knows of the position error
 
     @property
     def improvement_pct(self) -> float:
@@ -391,34 +355,26 @@ class PartControlRun:
                                float(self.unsupported.surface_sle_mm.mean()))
 
     def record(self) -> dict:
-        """One ``--json`` record (units in the keys). [mm, N, s]"""
-        s = self.result.summary()
+        """One ``--json`` record: the thesis run's shape (:func:`controllers.runs.pass_record`). [mm, N, s]"""
+        from controllers.runs import pass_record
+
         p = self.prepared
-        k_lo, k_hi = p.stiffness_range_N_per_mm
-        return {
-            "controller": self.result.controller, "path": p.path.name, "operation": p.operation,
-            "position_error": s["position_error"], "mean_sle_mm": s["mean_sle_mm"],
-            "unsupported_mean_sle_mm": float(self.unsupported.surface_sle_mm.mean()),
-            "improvement_pct": self.improvement_pct, "rms_sle_mm": s["rms_sle_mm"],
-            "max_abs_sle_mm": s["max_abs_sle_mm"], "mean_support_force_N": s["mean_support_force_N"],
-            "max_support_force_N": s["max_support_force_N"], "mean_push_mm": s["mean_push_mm"],
-            "mean_cutting_force_N": s["mean_cutting_force_N"], "contact_lost": s["contact_lost"],
-            "rise_time_s": s["rise_time_s"], "settling_time_s": s["settling_time_s"],
-            "pass_settling_time_s": s["pass_settling_time_s"], "pass_overshoot_pct": s["pass_overshoot_pct"],
-            "force_limit_N": p.force_limit_N, "contact_force_needed_N": p.contact_force_needed_N,
-            "stiffness_model": p.stiffness_model, "min_stiffness_N_per_mm": k_lo, "max_stiffness_N_per_mm": k_hi,
-            "mean_stiffness_N_per_mm": s["mean_stiffness_N_per_mm"],
-            "gains": self.result.gains.as_dict() if self.result.gains else None,
-            "gains_source": ("tuned" if self.tuning is not None else self.gains_origin if self.gains_origin
-                             else ("thesis Eq 4.1/4.2" if self.result.gains else None)),
-            "contact": self.result.contact.as_dict(), "path_length_mm": p.path.length_mm,
-            "duration_s": s["duration_s"], "periods": s["periods"], "converged": s["converged"],
-            "notes": list(self.result.notes),
-        }
+        cut, tool = p.process.scenario.cut, p.process.tool
+        return pass_record(self.result, self.unsupported, case=None, operation=p.operation,
+                           path_length_mm=p.path.length_mm, stiffness_multiple=1.0,
+                           radial_immersion_pct=100.0 * cut.radial_depth_mm / tool.diameter_mm,
+                           position_error_estimate=self.estimate, force_limit_N=p.force_limit_N,
+                           contact_force_needed_N=p.contact_force_needed_N,
+                           gains_source=("tuned" if self.tuning is not None else self.gains_origin
+                                         or "thesis Eq 4.1/4.2"), stiffness_model=p.stiffness_model)
 
     def payload(self) -> dict:
-        """``{"results": [record], "warnings": [...], "inputs": {...}}`` (the --json convention)."""
-        return {"results": [self.record()], "warnings": _warnings([self]), "inputs": dict(self.prepared.inputs)}
+        """``{"results": [record], "warnings", "inputs", "gains", "contact", "step", "step_metrics"}``: the
+        document of the thesis run (``thinwall control --json``)."""
+        from controllers.runs import pass_details
+
+        return {"results": [self.record()], "warnings": _warnings([self]), "inputs": dict(self.prepared.inputs),
+                **pass_details(self.result)}
 
     def to_text(self) -> str:
         """What ``thinwall control --part`` prints."""
@@ -527,7 +483,7 @@ def _run(prepared: PartPass, controller: str, settings, *, gains=None, target_fo
         baseline = result if controller == "none" else _simulate(prepared, ControllerConfig(controller="none"),
                                                                  settings)
     return PartControlRun(prepared=prepared, result=result, unsupported=baseline, tuning=tuning,
-                          gains_origin=origin)
+                          gains_origin=origin, estimate=estimate)
 
 
 def run_controller_for_part(part, controller: str = "none", *, path=None, position_error=None, safe: bool = True,
@@ -579,7 +535,10 @@ class PartSweep:
         return [run.record() for run in self.runs]
 
     def payload(self) -> dict:
-        return {"results": self.records(), "warnings": _warnings(self.runs), "inputs": dict(self.inputs)}
+        from controllers.runs import STEP_METRICS
+
+        return {"results": self.records(), "warnings": _warnings(self.runs), "inputs": dict(self.inputs),
+                "step_metrics": dict(STEP_METRICS)}
 
     def to_text(self) -> str:
         # fits a 100-column terminal; "-" where a value does not exist (no feedback: no settling time)
