@@ -2,8 +2,13 @@
 
 Each command runs as a fresh subprocess (start-up and imports included), ``--repeat`` times;
 the fastest and the median wall time and the CPU time (user + system of the child) are
-printed beside the issue's target. Not a test: the numbers depend on the machine and its load
-(README, "Performance").
+printed beside the issue's target, with the load average before each command. Not a test: the
+numbers depend on the machine and its load (README, "Performance").
+
+The children run with bytecode caching on (``PYTHONDONTWRITEBYTECODE`` removed from their
+environment, as in an installed package) after ``compileall`` has written the ``.pyc`` files:
+with it set, every project module is compiled again at each start (about 0.2 s CPU of
+``thinwall control`` on this machine, more under load).
 
     python benchmarks/part_commands.py [--repeat 1] [--only control-pass,tcm-case-2]
 """
@@ -35,10 +40,16 @@ def _thinwall() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "thinwall"]
 
 
+_ROOT = Path(__file__).resolve().parents[1]
+#: the distribution's packages (pyproject.toml), compiled once before timing
+_PACKAGES = [p.parent for p in sorted(_ROOT.glob("*/__init__.py")) if p.parent.name not in ("tests", "benchmarks")]
+_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _once(argv: list[str]) -> tuple[float, float]:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=_ENV)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -47,15 +58,20 @@ def _once(argv: list[str]) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--no-warmup", action="store_true", help="do not compile the packages' bytecode first")
     parser.add_argument("--only", help="comma-separated keys: " + ", ".join(k for k, _, _ in COMMANDS))
     args = parser.parse_args()
     keys = None if args.only is None else set(args.only.split(","))
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
-    print(f"{'command':16}{'wall min':>10}{'median':>9}{'CPU':>8}{'target':>8}")
+    print(f"{'command':16}{'wall min':>10}{'median':>9}{'CPU':>8}{'target':>8}{'load':>7}")
+    if not args.no_warmup:   # the .pyc files an installed package has
+        subprocess.run([sys.executable, "-m", "compileall", "-q", *map(str, _PACKAGES)], check=True,
+                       stdout=subprocess.DEVNULL, env=_ENV)
     with tempfile.TemporaryDirectory() as tmp:
         for key, argv, target in COMMANDS:
             if keys is not None and key not in keys:
                 continue
+            load = os.getloadavg()[0]
             runs = []
             for i in range(args.repeat):
                 Path(tmp, str(i)).mkdir(exist_ok=True)
@@ -63,7 +79,7 @@ def main() -> None:
                 runs.append(_once(_thinwall() + concrete))
             walls = [w for w, _ in runs]
             print(f"{key:16}{min(walls):9.2f}s{statistics.median(walls):8.2f}s"
-                  f"{min(c for _, c in runs):7.2f}s{target:7.1f}s")
+                  f"{min(c for _, c in runs):7.2f}s{target:7.1f}s{load:7.1f}", flush=True)
 
 
 if __name__ == "__main__":

@@ -60,7 +60,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 
 from calibration_data.geometry import PROBING_LINE_Y_MM
 from stiffness.maps import Wall
@@ -385,6 +384,8 @@ class _Solution:
 
 
 def _least_squares(residual, x0, lower, upper):
+    import scipy.optimize   # here: a calibration read back from the disk cache needs none (start-up time)
+
     sol = scipy.optimize.least_squares(residual, x0, bounds=(lower, upper),
                                        x_scale=0.1, diff_step=1e-4, xtol=1e-10, ftol=1e-12)
     if not sol.success:
@@ -613,9 +614,74 @@ def calibrated_map(wall: Wall = Wall(), *, free=None, mesh_size_mm: float = DEFA
                   else calibrate_plate(wall, free=free, thickness=thickness))
     else:
         x, y, k = _points(points)
-        result = calibrate_plate(wall, x, y, k, free=free, thickness=thickness,
-                                 relative_uncertainty=relative_uncertainty)
+        result = _disk_cached(calibrate_plate, wall, x, y, k, free=free, thickness=thickness,
+                              relative_uncertainty=relative_uncertainty)
     return CalibratedStiffnessMap(result, wall, mesh_size_mm=mesh_size_mm, thickness=thickness)
+
+
+def _cache_key(*args, **kwargs) -> str:
+    """Digest of a calibration's inputs: the wall's fields, the points' and thickness field's values."""
+    import hashlib
+
+    h = hashlib.sha256()
+
+    def feed(value):
+        if isinstance(value, np.ndarray) or (isinstance(value, (list, tuple)) and value
+                                             and all(isinstance(v, (int, float)) for v in value)):
+            a = np.ascontiguousarray(np.asarray(value, dtype=float))
+            h.update(repr(a.shape).encode() + a.tobytes())
+        elif isinstance(value, ThicknessField):
+            for name in ("x_mm", "y_mm", "thickness_mm", "source", "breaks_x_mm", "breaks_y_mm"):
+                feed(getattr(value, name))
+        elif isinstance(value, (list, tuple)):
+            h.update(b"(")
+            for v in value:
+                feed(v)
+            h.update(b")")
+        else:   # Wall (a dataclass of numbers and names), str, float, None: repr is exact
+            h.update(repr(value).encode())
+        h.update(b"|")
+
+    for value in args:
+        feed(value)
+    for name in sorted(kwargs):
+        h.update(name.encode())
+        feed(kwargs[name])
+    return h.hexdigest()[:32]
+
+
+def _disk_cached(fit, *args, **kwargs) -> CalibrationResult:
+    """``fit(*args, **kwargs)``, read back from the disk cache when the same inputs were fitted by the same code.
+
+    A part's calibration is the same at every command on the part (issue 20 §4: ``thinwall control
+    --part`` spent half its time importing scipy.optimize and fitting). The cache is
+    :func:`structure.cache.cache_dir` (``$THINWALL_CACHE_DIR``, ``off`` disables it) / ``calibration`` /
+    the digest of the stiffness package's source, so a result of other code is never read back; an
+    unreadable entry is fitted again.
+    """
+    import pickle
+
+    from structure.cache import cache_dir, code_digest
+    from thinwall_base.outputs import atomic_write_bytes
+
+    base = cache_dir()
+    if base is None:
+        return fit(*args, **kwargs)
+    folder = base / "calibration" / code_digest("stiffness", "thinwall_base")
+    file = folder / f"{_cache_key(*args, **kwargs)}.pkl"
+    try:
+        result = pickle.loads(file.read_bytes())
+        if isinstance(result, CalibrationResult):
+            return result
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, TypeError, ValueError):
+        pass
+    result = fit(*args, **kwargs)
+    try:
+        file.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(file, pickle.dumps(result), force=True)
+    except OSError:   # a read-only cache folder: the result is still right, only not kept
+        pass
+    return result
 
 
 def _points(points):

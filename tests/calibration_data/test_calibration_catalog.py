@@ -196,3 +196,24 @@ def test_table_spec_validates_itself():
         spec.name = "other"
     with pytest.raises(TypeError):
         spec.units["x_mm"] = "m"
+
+
+def test_load_columns_equals_load_table_without_pandas():
+    """issue 20 §4: the small tables `thinwall control` reads come without pandas, with the same values."""
+    import subprocess
+    import sys
+
+    import numpy as np
+
+    import calibration_data
+
+    frame, _ = calibration_data.load_table("paths_force_limits")
+    columns = calibration_data.load_columns("paths_force_limits", ("path", "position_error_mm"))
+    assert columns["path"].tolist() == frame["path"].tolist()
+    np.testing.assert_array_equal(columns["position_error_mm"], frame["position_error_mm"].to_numpy(float))
+    with pytest.raises(UnknownModelError, match="not numeric or text"):
+        calibration_data.load_columns("paths_force_limits", ("no_such_column",))
+    code = ("import sys, calibration_data; calibration_data.load_columns('stiffness_measured', ('x_mm',)); "
+            "print('pandas' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"

@@ -236,12 +236,13 @@ def material_table() -> dict[str, dict]:
     """The shipped material table (thesis Table 3.1) keyed by its full names."""
     import calibration_data
 
-    frame, meta = calibration_data.load_table("material_properties")
-    return {row.material: {"E_MPa": float(row.youngs_modulus_GPa) * GPA_TO_MPA,
-                           "poisson": float(row.poisson_ratio),
-                           "density_t_per_mm3": float(row.density_g_per_cm3) * _G_PER_CM3_TO_T_PER_MM3,
-                           "source": meta["source"]}
-            for row in frame.itertuples(index=False)}
+    # without pandas: reading a part file should not cost its import (start-up time, issue 20 §4)
+    columns = calibration_data.load_columns("material_properties", ("material", "youngs_modulus_GPa",
+                                                                    "poisson_ratio", "density_g_per_cm3"))
+    source = calibration_data.table_metadata("material_properties")["source"]
+    return {name: {"E_MPa": float(e) * GPA_TO_MPA, "poisson": float(nu),
+                   "density_t_per_mm3": float(rho) * _G_PER_CM3_TO_T_PER_MM3, "source": source}
+            for name, e, nu, rho in zip(*(columns[c].tolist() for c in columns))}
 
 
 _ABBREVIATIONS = {"al": "aluminium", "aluminum": "aluminium", "ti": "titanium", "ss": "stainlesssteel",
