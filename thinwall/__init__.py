@@ -12,6 +12,7 @@ The public API (README, "Python API"), imported on first use so that
 ===========================  ===============================================================
 ``fit_trial_table``          cutting-force coefficients from a trial table (``forcecoef``)
 ``build_map``                a stiffness map by name (``stiffness``)
+``load_part``                read and check a part file (or a shipped part) for ``part=``
 ``stiffness_at``             stiffness at points, as records / a DataFrame
 ``sle_case``                 the inputs of an SLE prediction (scenario, map, FRFs)
 ``predict_sle``              SLE along the wall for one model and support force
@@ -27,7 +28,7 @@ short ``repr``.
 
 from thinwall_base import __version__
 
-__all__ = ["__version__", "fit_trial_table", "build_map", "stiffness_at", "sle_case", "predict_sle",
+__all__ = ["__version__", "fit_trial_table", "build_map", "load_part", "stiffness_at", "sle_case", "predict_sle",
            "run_controller", "build_report", "write_report", "check_installation", "Result", "StiffnessResult",
            "SLEResult", "ControllerResult"]
 
@@ -35,6 +36,7 @@ __all__ = ["__version__", "fit_trial_table", "build_map", "stiffness_at", "sle_c
 _LAZY = {
     "fit_trial_table": ("forcecoef", "fit_trial_table"),
     "build_map": ("stiffness", "build_map"),
+    "load_part": ("thinwall.api", "load_part"),
     "stiffness_at": ("thinwall.api", "stiffness_at"),
     "sle_case": ("thinwall.api", "sle_case"),
     "predict_sle": ("thinwall.api", "predict_sle"),

@@ -10,6 +10,8 @@ command: ``{"results", "warnings", "inputs", ...}``).
 >>> thinwall.stiffness_at("plate", [-10, -125], [-6, -6]).to_frame()   # doctest: +SKIP
 >>> thinwall.predict_sle("epm", 120.0).to_frame()              # doctest: +SKIP
 >>> thinwall.run_controller("tcm", case=1)                     # doctest: +SKIP
+>>> rib = thinwall.load_part("my_part.toml")                   # doctest: +SKIP
+>>> thinwall.run_controller("tcm", part=rib)                   # doctest: +SKIP
 
 The numerical packages are imported inside the functions, so ``import
 thinwall`` stays cheap.
@@ -20,8 +22,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["Result", "StiffnessResult", "SLEResult", "ControllerResult", "stiffness_at", "sle_case", "predict_sle",
-           "run_controller"]
+__all__ = ["Result", "StiffnessResult", "SLEResult", "ControllerResult", "load_part", "stiffness_at", "sle_case",
+           "predict_sle", "run_controller"]
 
 #: Probing height of Table 6.3 (sle_models.MEASUREMENT_HEIGHT_MM; not imported here to keep imports cheap). [mm]
 MEASUREMENT_HEIGHT_MM = -6.0
@@ -119,6 +121,34 @@ class ControllerResult(Result):
         case = f"case {r['case']}" if r["case"] is not None else f"position error {r['position_error']!r}"
         return (f"controller {r['controller']!r}, {case}, path {r['path']!r}: mean SLE "
                 f"{r['mean_sle_mm']:.4g} mm, improvement {r['improvement_pct']:.1f} %")
+
+
+def load_part(path_or_name):
+    """Read and check a part file (``thinwall part check``), for the ``part=`` of the other functions.
+
+    Parameters
+    ----------
+    path_or_name : str or pathlib.Path
+        A part file (TOML; a folder holding ``part.toml``), or the name of a shipped part
+        (``thinwall part list``: pocketed_rib, thesis, ...). [-]
+
+    Returns
+    -------
+    thinwall.parts.Part
+        The checked part: ``wall()``, ``probe_points()``, ``measured_sle()``, ``scenario()``, ...;
+        pass it as ``part=`` to :func:`predict_sle` and :func:`run_controller` (a path or a name
+        works there too; a loaded part is read once). [-]
+
+    Raises
+    ------
+    thinwall_base.errors.InputFileError
+        The file is missing or wrong (one line: file, key, what is wrong).
+    thinwall_base.errors.UnknownModelError
+        Neither a file nor a shipped part's name (the message lists the shipped parts).
+    """
+    from thinwall.parts import resolve_part
+
+    return resolve_part(str(path_or_name))
 
 
 def stiffness_at(model, x_mm, y_mm, **options) -> StiffnessResult:
@@ -228,9 +258,7 @@ def predict_sle(model: str, support_force_N: float = 0.0, *, x_mm=None, stiffnes
 
 
 def _resolve(part):
-    from thinwall.parts import resolve_part
-
-    return resolve_part(str(part)) if not hasattr(part, "wall_spec") else part
+    return load_part(part) if not hasattr(part, "wall_spec") else part
 
 
 def _predict_sle_on_part(part, model, support_force_N, *, x_mm, options, thesis_inputs) -> SLEResult:

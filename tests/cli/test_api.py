@@ -12,7 +12,7 @@ import pytest
 import thinwall
 
 README = Path(__file__).resolve().parents[2] / "README.md"
-API = ["fit_trial_table", "build_map", "stiffness_at", "sle_case", "predict_sle", "run_controller", "build_report",
+API = ["fit_trial_table", "build_map", "load_part", "stiffness_at", "sle_case", "predict_sle", "run_controller", "build_report",
        "write_report", "check_installation"]
 
 
@@ -90,3 +90,33 @@ def test_the_api_takes_a_part_file():
         thinwall.predict_sle("ours-shape", 100.0, part="pocketed_rib", stiffness="plate")
     with pytest.raises(InvalidParameterError, match="position_error="):
         thinwall.run_controller("tcm", case=2, part="pocketed_rib")
+
+
+def test_load_part_reads_a_part_file_for_the_other_functions(tmp_path):
+    """issue 20 §3 (API): a documented function that takes a part file's path."""
+    from thinwall.parts import shipped_part_file
+    from thinwall_base.errors import InputFileError, UnknownModelError
+
+    path = shipped_part_file("pocketed_rib")
+    part = thinwall.load_part(path)
+    assert part.name == thinwall.load_part(str(path.parent)).name == thinwall.load_part("pocketed_rib").name
+    assert part.wall().length_mm > 0 and len(part.probe_points()) == 8
+    with pytest.raises(InputFileError, match="does not exist"):
+        thinwall.load_part(tmp_path / "missing.toml")
+    with pytest.raises(UnknownModelError, match="shipped parts"):
+        thinwall.load_part("no_such_part")
+
+
+@pytest.mark.slow   # the part's passes: ~3 s
+def test_run_controller_on_a_part_file_is_the_cli_record(capsys):
+    import json
+
+    from thinwall.cli import main
+    from thinwall.parts import shipped_part_file
+
+    result = thinwall.run_controller("tcm", part=thinwall.load_part(shipped_part_file("pocketed_rib")))
+    assert main(["control", "--part", "pocketed_rib", "--controller", "tcm", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert result.to_json()["results"] == document["results"] and set(result.details) == {"gains", "contact", "step",
+                                                                              "step_metrics"}
+    assert repr(result).startswith("ControllerResult(controller 'tcm', position error 'none', path 'straight'")
