@@ -10,7 +10,11 @@ environment, as in an installed package) after ``compileall`` has written the ``
 with it set, every project module is compiled again at each start (about 0.2 s CPU of
 ``thinwall control`` on this machine, more under load).
 
-    python benchmarks/part_commands.py [--repeat 1] [--only control-pass,tcm-case-2]
+    python benchmarks/part_commands.py [--repeat 1] [--only control-pass,tcm-case-2] [--source DIR ...]
+
+``--source DIR`` times the code in DIR (``python -m thinwall`` with DIR first on ``PYTHONPATH``,
+e.g. ``git archive <commit> | tar -x -C DIR``) instead of the installed command; several
+``--source`` run in turn, run by run, so that the load of a shared machine falls on each alike.
 """
 
 from __future__ import annotations
@@ -46,10 +50,13 @@ _PACKAGES = [p.parent for p in sorted(_ROOT.glob("*/__init__.py")) if p.parent.n
 _ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
-def _once(argv: list[str]) -> tuple[float, float]:
+def _once(argv: list[str], source: str | None = None, cwd=None) -> tuple[float, float]:
+    env = _ENV if source is None else {**_ENV, "PYTHONPATH": source}
+    argv = argv if source is None else [sys.executable, "-m", "thinwall", *argv[1:]]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=_ENV)
+    # cwd away from a checkout: ``python -m`` puts the working folder first on sys.path
+    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=cwd)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -59,27 +66,35 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=1)
     parser.add_argument("--no-warmup", action="store_true", help="do not compile the packages' bytecode first")
+    parser.add_argument("--source", action="append", metavar="DIR", help="time the code in DIR (repeatable)")
     parser.add_argument("--only", help="comma-separated keys: " + ", ".join(k for k, _, _ in COMMANDS))
     args = parser.parse_args()
     keys = None if args.only is None else set(args.only.split(","))
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(f"{'command':16}{'wall min':>10}{'median':>9}{'CPU':>8}{'target':>8}{'load':>7}")
+    sources = args.source or [None]
     if not args.no_warmup:   # the .pyc files an installed package has
-        subprocess.run([sys.executable, "-m", "compileall", "-q", *map(str, _PACKAGES)], check=True,
+        folders = [str(p) for p in _PACKAGES] + [str(p.parent) for src in sources if src
+                                                 for p in sorted(Path(src).glob("*/__init__.py"))]
+        subprocess.run([sys.executable, "-m", "compileall", "-q", *folders], check=True,
                        stdout=subprocess.DEVNULL, env=_ENV)
     with tempfile.TemporaryDirectory() as tmp:
         for key, argv, target in COMMANDS:
             if keys is not None and key not in keys:
                 continue
             load = os.getloadavg()[0]
-            runs = []
+            runs = {src: [] for src in sources}
             for i in range(args.repeat):
-                Path(tmp, str(i)).mkdir(exist_ok=True)
-                concrete = [a.replace("{tmp}", f"{tmp}/{i}") for a in argv]
-                runs.append(_once(_thinwall() + concrete))
-            walls = [w for w, _ in runs]
-            print(f"{key:16}{min(walls):9.2f}s{statistics.median(walls):8.2f}s"
-                  f"{min(c for _, c in runs):7.2f}s{target:7.1f}s{load:7.1f}", flush=True)
+                for j, src in enumerate(sources):
+                    folder = Path(tmp, f"{i}-{j}")
+                    folder.mkdir(exist_ok=True)
+                    concrete = [a.replace("{tmp}", str(folder)) for a in argv]
+                    runs[src].append(_once(_thinwall() + concrete, src, cwd=folder))
+            for src in sources:
+                walls = [w for w, _ in runs[src]]
+                name = key if src is None else f"{key} [{Path(src).name}]"
+                print(f"{name:16}{min(walls):9.2f}s{statistics.median(walls):8.2f}s"
+                      f"{min(c for _, c in runs[src]):7.2f}s{target:7.1f}s{load:7.1f}", flush=True)
 
 
 if __name__ == "__main__":

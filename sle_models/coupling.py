@@ -30,7 +30,7 @@ import numpy as np
 
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["DeflectedDepth", "solve_deflected_depth"]
+__all__ = ["DeflectedDepth", "solve_deflected_depth", "ChangedOnly"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -132,3 +132,42 @@ def solve_deflected_depth(force_of_depth: Callable[[np.ndarray], np.ndarray], no
     return DeflectedDepth(depth_mm=depth, cutting_force_N=force, deflection_mm=(fs - force) / k,
                           iterations=evaluations, converged=bool(np.all(done)),
                           max_residual_mm=max_res)
+
+
+class ChangedOnly:
+    """Force of depth that re-evaluates only the samples whose depth changed since the last call.
+
+    The bracketed solve passes the whole (positions x samples) array at every
+    iteration, but converged samples keep their depth; skipping them limits
+    the force-model work to the samples still iterating (the EPM's disc model; the
+    controllers' force table, where it saves a quarter of a pass). Element by element
+    the values are those of ``evaluate`` on the whole array.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(phi_rad, depth_mm) -> force_N`` on flat arrays of equal size.
+    phi_rad : ndarray
+        Rotation angles, broadcastable to the depth arrays. [rad]
+    """
+
+    def __init__(self, evaluate, phi_rad):
+        self._evaluate = evaluate
+        self._phi = phi_rad
+        self._depth = None
+        self._force = None
+
+    def __call__(self, depth):
+        depth = np.asarray(depth, dtype=float)
+        shape = np.broadcast_shapes(depth.shape, self._phi.shape)
+        depth_full = np.broadcast_to(depth, shape)
+        phi_full = np.broadcast_to(self._phi, shape)
+        if self._depth is None or self._depth.shape != shape:
+            force = self._evaluate(phi_full.reshape(-1), depth_full.reshape(-1)).reshape(shape)
+        else:
+            force = self._force.copy()
+            changed = depth_full != self._depth
+            if np.any(changed):
+                force[changed] = self._evaluate(phi_full[changed], depth_full[changed])
+        self._depth, self._force = depth_full.copy(), force
+        return force.copy()

@@ -42,7 +42,7 @@ import numpy as np
 from sle_models._common import (GENERATING_FORCES, check_generating_force, check_steps, prepare_inputs,
                                 resolve_discs, sample_angles, wall_normal_force_N)
 from sle_models._registry import register_sle_model
-from sle_models.coupling import solve_deflected_depth
+from sle_models.coupling import ChangedOnly, solve_deflected_depth
 from sle_models.prediction import SLECase, SLEPrediction
 
 __all__ = ["epm", "coupled_sle"]
@@ -83,7 +83,7 @@ def coupled_sle(case: SLECase, stiffness_N_per_mm: np.ndarray, support_force_N: 
     def evaluate(angles, depth):
         return wall_normal_force_N(case, angles, depth, n_discs=n_discs)
 
-    sol = solve_deflected_depth(_ChangedOnly(evaluate, phi), np.full(k.shape, b0), fs, k, tol_mm=tol_mm)
+    sol = solve_deflected_depth(ChangedOnly(evaluate, phi), np.full(k.shape, b0), fs, k, tol_mm=tol_mm)
     force, depth = sol.cutting_force_N, sol.depth_mm
     rows = np.arange(k.shape[0])
     n_gen = angles.size
@@ -107,44 +107,6 @@ def coupled_sle(case: SLECase, stiffness_N_per_mm: np.ndarray, support_force_N: 
         generating_force=f"{generating_force}: {GENERATING_FORCES[generating_force]}, at the "
                          f"self-consistent depth (Eq 3.9-3.10)",
         converged=sol.converged, iterations=sol.iterations, max_residual_mm=sol.max_residual_mm, info=info)
-
-
-class _ChangedOnly:
-    """Force of depth that re-evaluates only the samples whose depth changed since the last call.
-
-    The bracketed solve passes the whole (positions x samples) array at every
-    iteration, but converged samples keep their depth; skipping them limits
-    the force-model work to the samples still iterating. Element by element
-    the values are those of ``evaluate`` on the whole array.
-
-    Parameters
-    ----------
-    evaluate : callable
-        ``evaluate(phi_rad, depth_mm) -> force_N`` on flat arrays of equal size.
-    phi_rad : ndarray
-        Rotation angles, broadcastable to the depth arrays. [rad]
-    """
-
-    def __init__(self, evaluate, phi_rad):
-        self._evaluate = evaluate
-        self._phi = phi_rad
-        self._depth = None
-        self._force = None
-
-    def __call__(self, depth):
-        depth = np.asarray(depth, dtype=float)
-        shape = np.broadcast_shapes(depth.shape, self._phi.shape)
-        depth_full = np.broadcast_to(depth, shape)
-        phi_full = np.broadcast_to(self._phi, shape)
-        if self._depth is None or self._depth.shape != shape:
-            force = self._evaluate(phi_full.reshape(-1), depth_full.reshape(-1)).reshape(shape)
-        else:
-            force = self._force.copy()
-            changed = depth_full != self._depth
-            if np.any(changed):
-                force[changed] = self._evaluate(phi_full[changed], depth_full[changed])
-        self._depth, self._force = depth_full.copy(), force
-        return force.copy()
 
 
 @register_sle_model("epm", requires=("stiffness",))

@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 from sle_models import predict_sle
 from sle_models._common import generation_angles_rad, period_angles_rad, wall_normal_force_N
 from sle_models.coupling import solve_deflected_depth
-from sle_models.epm import _ChangedOnly
+from sle_models.coupling import ChangedOnly
 
 #: a few positions keep the hypothesis examples fast
 X_FEW = np.array([-230.0, -130.0, -10.0])
@@ -84,7 +84,7 @@ def test_change_only_evaluation_matches_the_plain_force(few):
         return wall_normal_force_N(few, angle, depth, n_discs=100)
 
     a = solve_deflected_depth(plain, np.full(k.shape, 2.0), 50.0, k)
-    b = solve_deflected_depth(_ChangedOnly(evaluate, phi), np.full(k.shape, 2.0), 50.0, k)
+    b = solve_deflected_depth(ChangedOnly(evaluate, phi), np.full(k.shape, 2.0), 50.0, k)
     np.testing.assert_array_equal(a.depth_mm, b.depth_mm)
     np.testing.assert_array_equal(a.cutting_force_N, b.cutting_force_N)
     assert a.iterations == b.iterations
