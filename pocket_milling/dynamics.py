@@ -24,7 +24,7 @@ import math
 import numpy as np
 import scipy.sparse.linalg
 
-from pocket_milling.grid_solid import mass_matrix, patch_vector, spring_bed_matrix
+from structure.hex_grid import mass_matrix, patch_vector, spring_bed_matrix
 from pocket_milling.model import Pad, PocketSolver
 
 __all__ = ["part_modes", "point_dynamics", "roughing_wall_stability"]

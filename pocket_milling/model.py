@@ -1,6 +1,6 @@
 """Stiffness of the pocket part at any floor or side-wall point, with and without the support pad.
 
-The solid is :mod:`pocket_milling.grid_solid` on the L-profile of
+The solid is :mod:`structure.hex_grid` on the L-profile of
 :mod:`pocket_milling.layout`. The pad is a square rubber patch on the back
 face (z = 0) of the floor being cut, centred under it (D.1: "fixed throughout
 the machining of each pocket"), modelled as a spring bed of stiffness per unit
@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from pocket_milling.grid_solid import FacePatch, build_grid_solid, factorize, patch_vector, spring_bed_matrix
+from structure.hex_grid import FacePatch, build_grid_solid, factorize, patch_vector, spring_bed_matrix
 from pocket_milling.layout import WALLS, PocketProfile, default_profile
 from thinwall_base.errors import InvalidParameterError
 

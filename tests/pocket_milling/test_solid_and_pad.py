@@ -1,10 +1,10 @@
-"""The pocket's tensor-grid solid: independent solid reference, clamped-plate closed form, symmetry, the pad."""
+"""The pocket's tensor-grid solid (structure.hex_grid): the wall solid's grid, clamped-plate closed form, symmetry, the pad."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from pocket_milling.grid_solid import FacePatch, build_grid_solid, factorize, patch_vector, spring_bed_matrix
+from structure.hex_grid import FacePatch, build_grid_solid, factorize, patch_vector, spring_bed_matrix
 from pocket_milling.layout import PocketProfile
 from pocket_milling.model import Pad, PocketPartModel, PocketSolver
 from stiffness.maps import Wall
@@ -19,11 +19,14 @@ def _k(solid, fac, patch):
     return 1.0 / (f[fac.free] @ fac.solve(f))
 
 
-def test_pocket_cell_floor_against_the_independent_hex27_wall_model():
+def test_pocket_cell_floor_against_the_hex27_wall_model():
     # one 40 x 30 x 10 mm pocket with 2 mm floor and walls, outer faces clamped on three sides;
-    # stiffness.solid.SolidModel assembles the same element on its own grid (pocket from the back
-    # face, load on the front face). On our own mesh the two differ by the mesh (2.2 % seen: 3 %);
-    # on the reference's mesh lines they are the same discrete model (round-off).
+    # stiffness.solid.SolidModel meshes it its own way (pocket from the back face, load on the
+    # front face, clamps as end faces) and shares only structure.hex_grid's element and assembly
+    # (review D2), so this checks the pocket part's box meshing, clamp boxes and patch quadrature.
+    # On our own mesh the two differ by the mesh (2.2 % seen: 3 %); on the reference's mesh lines
+    # they are the same discrete model (round-off). The element itself is checked against
+    # scikit-fem's (tests/stiffness/test_solid.py) and the clamped-plate closed form below.
     wall = Wall(length_mm=44, height_mm=34, thickness_mm=12, youngs_modulus_MPa=E, poisson_ratio=NU,
                 clamped=("left", "right", "bottom"))
     ref = SolidModel(wall=wall, pockets=(Pocket(x_mm=(-42, -2), y_mm=(-32, -2), floor_mm=2.0),),

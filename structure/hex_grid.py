@@ -1,15 +1,17 @@
-"""Box-union solids on a tensor grid of 27-node hexahedra, with pressure patches and spring beds.
+"""Tensor-grid solids of 27-node hexahedra: the element, the assembly, pressure patches, spring beds, mass.
 
-The pocket part is a union of axis-aligned boxes minus axis-aligned pockets,
-so a tensor grid whose lines pass through every box face meshes it exactly:
-an element is material where its centre lies in a box and in no cut. The
-element is the triquadratic hexahedron of :func:`stiffness.solid.hex27_stiffness`
-(one element through a 2 mm floor bends without locking); one element matrix
-per distinct (hx, hy, hz) serves every element of that size. This is the
-pocket study's own solid until the gmsh/tet10 ``structure`` package of issue 16
-lands; it is checked against :class:`stiffness.solid.SolidModel` (an
-independent assembly of the same element on the wall geometry) on one pocket
-cell, and against the clamped-plate closed form.
+One piece of code for both hex27 solids: :mod:`stiffness.solid` (the wall
+with back-face pockets, the independent reference of the plate) and
+:mod:`pocket_milling.model` (the eight-pocket L-profile). Both mesh boxes
+minus boxes on a tensor grid whose lines pass through every box face, so the
+mesh is exact: an element is material where its centre lies in a box and in
+no cut. The element is the triquadratic hexahedron (scikit-fem's
+``ElementHex2``; tests/stiffness/test_solid.py checks the element matrix
+against scikit-fem's): one element through a 2 mm floor bends without
+locking. We assemble it ourselves, vectorised, because scikit-fem's general
+``Basis`` takes tens of seconds per few thousand Hex2 elements here; on a
+tensor grid every element is a box, so one element matrix per distinct
+(hx, hy, hz) serves every element of that size.
 
 Loads and beds live on boundary faces normal to x, y or z:
 
@@ -17,11 +19,13 @@ Loads and beds live on boundary faces normal to x, y or z:
   face, integrated exactly (3 x 3 Gauss on every piece the grid cuts the
   square into), so the square need not follow grid lines; the stiffness of a
   point is 1 / (f . K^-1 f), force over the patch-averaged normal displacement;
-* a *spring bed* (the rubber pad) adds ``k_a ∫ N_i N_j dA`` on the normal
+* a *spring bed* (e.g. a rubber pad) adds ``k_a ∫ N_i N_j dA`` on the normal
   displacement over its patch to K: a Winkler foundation of stiffness per unit
-  area k_a [N/mm^3]; k_a -> 0 gives the unsupported solid exactly.
+  area k_a [N/mm^3]; k_a -> 0 gives the bare solid exactly.
 
-Units: mm, N, MPa; stiffness N/mm; bed stiffness N/mm^3.
+Solves go through :func:`structure.fem.factorise` (PARDISO, CHOLMOD or SuperLU).
+
+Units: mm, N, MPa, t/mm^3; stiffness N/mm; bed stiffness N/mm^3.
 """
 
 from __future__ import annotations
@@ -31,18 +35,72 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse
-import scipy.sparse.linalg
 
-from stiffness.solid import _lagrange2, hex27_stiffness
+from structure.fem import factorise as _factorise
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["GridSolid", "FacePatch", "build_grid_solid", "patch_vector", "spring_bed_matrix", "factorize", "grid_axis", "MAX_GRID_DOFS"]
+__all__ = ["GridSolid", "FacePatch", "hex27_stiffness", "box_material", "assemble_grid", "build_grid_solid",
+           "patch_vector", "spring_bed_matrix", "factorize", "Factorization", "mass_matrix", "grid_axis",
+           "MAX_GRID_DOFS"]
 
 #: Refuse grids beyond this many free DOFs (direct sparse solve, 2-core machine). [-]
 MAX_GRID_DOFS = 400_000
 _MERGE_MM = 1e-6
 _GX, _GW = np.polynomial.legendre.leggauss(3)
 _GX, _GW = 0.5 * (_GX + 1.0), 0.5 * _GW
+
+
+def _lagrange2(xi):
+    """Quadratic Lagrange functions on [0, 1] (nodes 0, 1/2, 1) and their d/dxi. Shapes (..., 3)."""
+    xi = np.asarray(xi, dtype=float)
+    l = np.stack([2 * (xi - 0.5) * (xi - 1), -4 * xi * (xi - 1), 2 * xi * (xi - 0.5)], axis=-1)
+    dl = np.stack([4 * xi - 3, -8 * xi + 4, 4 * xi - 1], axis=-1)
+    return l, dl
+
+
+def _elasticity_matrix(E: float, nu: float) -> np.ndarray:
+    """Isotropic 6x6 Voigt matrix (xx, yy, zz, yz, xz, xy; engineering shear strains). [MPa]"""
+    lam = E * nu / ((1 + nu) * (1 - 2 * nu))
+    mu = E / (2 * (1 + nu))
+    C = np.zeros((6, 6))
+    C[:3, :3] = lam
+    C[np.arange(3), np.arange(3)] += 2 * mu
+    C[np.arange(3, 6), np.arange(3, 6)] = mu
+    return C
+
+
+def hex27_stiffness(hx: float, hy: float, hz: float, E_MPa: float, nu: float) -> np.ndarray:
+    """Stiffness of a box-shaped 27-node hexahedron, 3x3x3 Gauss. [N/mm]
+
+    Local node (a, b, c) in {0, 1, 2}^3 has index 9a + 3b + c (a along x, c along z);
+    DOF 3·node + component.
+
+    Parameters
+    ----------
+    hx, hy, hz : float
+        Edge lengths. [mm]
+    E_MPa, nu : float
+        Young's modulus [MPa] and Poisson's ratio [-].
+
+    Returns
+    -------
+    ndarray, shape (81, 81)
+    """
+    l, dl = _lagrange2(_GX)                                  # (3 qp, 3 fn)
+    # gradient of N_abc at qp (p, q, r): (p, q, r, a, b, c, 3)
+    gx = np.einsum("pa,qb,rc->pqrabc", dl / hx, l, l)
+    gy = np.einsum("pa,qb,rc->pqrabc", l, dl / hy, l)
+    gz = np.einsum("pa,qb,rc->pqrabc", l, l, dl / hz)
+    G = np.stack([gx, gy, gz], axis=-1).reshape(27, 27, 3)    # (qp, node, d)
+    B = np.zeros((27, 6, 27, 3))
+    for d in range(3):
+        B[:, d, :, d] = G[:, :, d]
+    B[:, 3, :, 1], B[:, 3, :, 2] = G[:, :, 2], G[:, :, 1]     # gamma_yz
+    B[:, 4, :, 0], B[:, 4, :, 2] = G[:, :, 2], G[:, :, 0]     # gamma_xz
+    B[:, 5, :, 0], B[:, 5, :, 1] = G[:, :, 1], G[:, :, 0]     # gamma_xy
+    B = B.reshape(27, 6, 81)
+    w = np.einsum("p,q,r->pqr", _GW, _GW, _GW).reshape(27) * hx * hy * hz
+    return np.einsum("q,qia,ij,qjb->ab", w, B, _elasticity_matrix(E_MPa, nu), B)
 
 
 def grid_axis(lo: float, hi: float, h: float, lines) -> np.ndarray:
@@ -110,12 +168,87 @@ class GridSolid:
         return (np.asarray(ix) * Ny + np.asarray(iy)) * Nz + np.asarray(iz)
 
 
-def _inside(boxes, cx, cy, cz, I, J, K) -> np.ndarray:
-    hit = np.zeros(I.size, dtype=bool)
-    for lo, hi in boxes:
-        hit |= ((cx[I] > lo[0]) & (cx[I] < hi[0]) & (cy[J] > lo[1]) & (cy[J] < hi[1])
-                & (cz[K] > lo[2]) & (cz[K] < hi[2]))
-    return hit
+def box_material(lines, boxes, cuts=()) -> np.ndarray:
+    """(nex, ney, nez) bool: the element's centre lies strictly inside a box and in no cut. [-]"""
+    cx, cy, cz = (0.5 * (v[1:] + v[:-1]) for v in lines)
+    X, Y, Z = np.meshgrid(cx, cy, cz, indexing="ij")
+
+    def inside(group):
+        hit = np.zeros(X.shape, dtype=bool)
+        for lo, hi in group:
+            hit |= (X > lo[0]) & (X < hi[0]) & (Y > lo[1]) & (Y < hi[1]) & (Z > lo[2]) & (Z < hi[2])
+        return hit
+
+    return inside(boxes) & ~inside(cuts)
+
+
+def _element_nodes(material: np.ndarray):
+    """Global quadratic-node numbers (elements, 27) of the material elements, and their (I, J, K)."""
+    I, J, K = np.nonzero(material)
+    nex, ney, nez = material.shape
+    Ny, Nz = 2 * ney + 1, 2 * nez + 1
+    a = np.arange(3)
+    node = (((2 * I[:, None, None, None] + a[None, :, None, None]) * Ny
+             + 2 * J[:, None, None, None] + a[None, None, :, None]) * Nz
+            + 2 * K[:, None, None, None] + a[None, None, None, :]).reshape(-1, 27)
+    return node, (I, J, K)
+
+
+def _size_classes(lines, IJK):
+    """Distinct element sizes (classes, 3) and each element's class. [mm]"""
+    hx, hy, hz = (np.diff(v)[i] for v, i in zip(lines, IJK))
+    classes, inverse = np.unique(np.round(np.column_stack([hx, hy, hz]), 9), axis=0, return_inverse=True)
+    return classes, inverse.reshape(-1)
+
+
+def _clamp_nodes(lines, used: np.ndarray, clamps) -> list:
+    """Node numbers of the material nodes inside each clamp box (closed). [-]"""
+    Nx, Ny, Nz = (2 * v.size - 1 for v in lines)
+    gx, gy, gz = (_quadratic_nodes(v) for v in lines)
+    out = []
+    for c_lo, c_hi in clamps:
+        sel = [np.flatnonzero((g >= l - 1e-9) & (g <= h + 1e-9)) for g, l, h in zip((gx, gy, gz), c_lo, c_hi)]
+        if any(s.size == 0 for s in sel):
+            continue
+        ids = ((sel[0][:, None, None] * Ny + sel[1][None, :, None]) * Nz + sel[2][None, None, :]).reshape(-1)
+        ids = ids[used[ids]]
+        if ids.size == 0:
+            raise InvalidParameterError(f"clamp box {list(c_lo)} .. {list(c_hi)} mm touches no material node")
+        out.append(ids)
+    return out
+
+
+def assemble_grid(lines, material: np.ndarray, *, youngs_modulus_MPa: float, poisson_ratio: float,
+                  clamps=()) -> GridSolid:
+    """Stiffness of the material elements of a tensor grid; clamp boxes fix every material node inside them.
+
+    Parameters
+    ----------
+    lines : (xs, ys, zs)
+        Element edges along x, y, z (increasing). [mm]
+    material : ndarray (nex, ney, nez) of bool
+        Which elements are material (:func:`box_material`). [-]
+    youngs_modulus_MPa, poisson_ratio : float
+        Isotropic material. [MPa], [-]
+    clamps : sequence of ((x0, y0, z0), (x1, y1, z1))
+        Every material node inside one of these boxes (closed) is fixed in x, y and z. [mm]
+    """
+    lines = tuple(np.asarray(v, dtype=float) for v in lines)
+    node, IJK = _element_nodes(material)
+    Nx, Ny, Nz = (2 * v.size - 1 for v in lines)
+    n = 3 * Nx * Ny * Nz
+    dofs = (3 * node[:, :, None] + np.arange(3)[None, None, :]).reshape(-1, 81)
+    classes, inverse = _size_classes(lines, IJK)
+    blocks = np.stack([hex27_stiffness(*c, youngs_modulus_MPa, poisson_ratio) for c in classes])
+    rows = np.repeat(dofs, 81, axis=1).reshape(-1)
+    cols = np.tile(dofs, (1, 81)).reshape(-1)
+    Kg = scipy.sparse.csr_matrix((blocks[inverse].reshape(-1), (rows, cols)), shape=(n, n))
+    used = np.zeros(Nx * Ny * Nz, dtype=bool)
+    used[node.reshape(-1)] = True
+    fixed_nodes = [np.flatnonzero(~used)] + _clamp_nodes(lines, used, clamps)
+    fixed = np.unique((3 * np.concatenate(fixed_nodes)[:, None] + np.arange(3)[None, :]).reshape(-1))
+    return GridSolid(lines=lines, material=material, K=Kg, fixed=fixed,
+                     youngs_modulus_MPa=float(youngs_modulus_MPa), poisson_ratio=float(poisson_ratio))
 
 
 def build_grid_solid(boxes, cuts, *, youngs_modulus_MPa: float, poisson_ratio: float, element_mm: float,
@@ -146,45 +279,12 @@ def build_grid_solid(boxes, cuts, *, youngs_modulus_MPa: float, poisson_ratio: f
     xs = grid_axis(lo[0], hi[0], element_mm, np.concatenate([faces[0], xy_lines[0]]))
     ys = grid_axis(lo[1], hi[1], element_mm, np.concatenate([faces[1], xy_lines[1]]))
     zs = grid_axis(lo[2], hi[2], np.inf, np.concatenate([faces[2], np.asarray(z_lines, dtype=float)]))
-    nex, ney, nez = xs.size - 1, ys.size - 1, zs.size - 1
-    cx, cy, cz = 0.5 * (xs[1:] + xs[:-1]), 0.5 * (ys[1:] + ys[:-1]), 0.5 * (zs[1:] + zs[:-1])
-    I, J, K = (a.reshape(-1) for a in np.meshgrid(np.arange(nex), np.arange(ney), np.arange(nez), indexing="ij"))
-    keep = _inside(boxes, cx, cy, cz, I, J, K) & ~_inside(cuts, cx, cy, cz, I, J, K)
-    material = keep.reshape(nex, ney, nez)
-    I, J, K = I[keep], J[keep], K[keep]
-    Nx, Ny, Nz = 2 * nex + 1, 2 * ney + 1, 2 * nez + 1
-    a = np.arange(3)
-    node = (((2 * I[:, None, None, None] + a[None, :, None, None]) * Ny
-             + 2 * J[:, None, None, None] + a[None, None, :, None]) * Nz
-            + 2 * K[:, None, None, None] + a[None, None, None, :]).reshape(-1, 27)
-    dofs = (3 * node[:, :, None] + np.arange(3)[None, None, :]).reshape(-1, 81)
-    n = 3 * Nx * Ny * Nz
-    hx, hy, hz = np.diff(xs)[I], np.diff(ys)[J], np.diff(zs)[K]
-    classes, inverse = np.unique(np.round(np.column_stack([hx, hy, hz]), 9), axis=0, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    blocks = np.stack([hex27_stiffness(*c, youngs_modulus_MPa, poisson_ratio) for c in classes])
-    rows = np.repeat(dofs, 81, axis=1).reshape(-1)
-    cols = np.tile(dofs, (1, 81)).reshape(-1)
-    Kg = scipy.sparse.csr_matrix((blocks[inverse].reshape(-1), (rows, cols)), shape=(n, n))
-    used = np.zeros(Nx * Ny * Nz, dtype=bool)
-    used[node.reshape(-1)] = True
-    fixed_nodes = [np.flatnonzero(~used)]
-    gx, gy, gz = (_quadratic_nodes(v) for v in (xs, ys, zs))
-    for c_lo, c_hi in clamps:
-        sel = [np.flatnonzero((g >= l - 1e-9) & (g <= h + 1e-9)) for g, l, h in zip((gx, gy, gz), c_lo, c_hi)]
-        if any(s.size == 0 for s in sel):
-            continue
-        ids = ((sel[0][:, None, None] * Ny + sel[1][None, :, None]) * Nz + sel[2][None, None, :]).reshape(-1)
-        ids = ids[used[ids]]
-        if ids.size == 0:
-            raise InvalidParameterError(f"clamp box {list(c_lo)} .. {list(c_hi)} mm touches no material node")
-        fixed_nodes.append(ids)
-    fixed = np.unique((3 * np.concatenate(fixed_nodes)[:, None] + np.arange(3)[None, :]).reshape(-1))
-    if n - fixed.size > MAX_GRID_DOFS:
-        raise InvalidParameterError(f"grid solid: {n - fixed.size} free DOFs, more than {MAX_GRID_DOFS}; "
-                                    "use a larger element_mm")
-    return GridSolid(lines=(xs, ys, zs), material=material, K=Kg, fixed=fixed,
-                     youngs_modulus_MPa=float(youngs_modulus_MPa), poisson_ratio=float(poisson_ratio))
+    solid = assemble_grid((xs, ys, zs), box_material((xs, ys, zs), boxes, cuts), youngs_modulus_MPa=youngs_modulus_MPa,
+                          poisson_ratio=poisson_ratio, clamps=clamps)
+    if solid.n_dofs - solid.fixed.size > MAX_GRID_DOFS:
+        raise InvalidParameterError(f"grid solid: {solid.n_dofs - solid.fixed.size} free DOFs, more than "
+                                    f"{MAX_GRID_DOFS}; use a larger element_mm")
+    return solid
 
 
 def _quadratic_nodes(v: np.ndarray) -> np.ndarray:
@@ -267,34 +367,19 @@ def spring_bed_matrix(solid: GridSolid, patch: FacePatch, stiffness_N_per_mm3: f
 
 
 class Factorization:
-    """K (+ extra) factorised once on the free DOFs; ``solve(F)`` takes full-length loads (columns).
-
-    MKL PARDISO through pypardiso when it imports (about 100x faster than SuperLU on these
-    shell-like grids: 78k DOFs in seconds against 525 s measured), else SciPy's SuperLU.
-    """
+    """K (+ extra) factorised once on the free DOFs (:func:`structure.fem.factorise`); ``solve(F)`` takes
+    full-length loads (columns) and returns free-DOF displacements."""
 
     def __init__(self, solid: GridSolid, extra=None):
         self.free = solid.free
         K = solid.K if extra is None else solid.K + extra
         self.matrix = K[self.free][:, self.free].tocsr()
-        try:
-            import pypardiso
-        except ImportError:  # the fallback the README names
-            self.solver_name = "scipy-superlu"
-            self._lu = scipy.sparse.linalg.splu(self.matrix.tocsc(), permc_spec="COLAMD")
-            self._pardiso = None
-        else:
-            self.solver_name = "pypardiso"
-            self._pardiso = pypardiso.PyPardisoSolver()
-            self._pardiso.set_phase(12)
-            self._pardiso.factorize(self.matrix)
+        self._solver = _factorise(self.matrix)
+        self.solver_name = self._solver.name
 
     def solve(self, F: np.ndarray) -> np.ndarray:
         """Displacements on the free DOFs for full-length load vector(s) F. [mm]"""
-        rhs = np.ascontiguousarray(F[self.free], dtype=float)
-        if self._pardiso is None:
-            return self._lu.solve(rhs)
-        return self._pardiso.solve(self.matrix, rhs)
+        return self._solver.solve(np.ascontiguousarray(F[self.free], dtype=float))
 
 
 def factorize(solid: GridSolid, extra=None) -> Factorization:
@@ -312,16 +397,9 @@ def _hex27_mass_scalar(hx: float, hy: float, hz: float) -> np.ndarray:
 
 def mass_matrix(solid: GridSolid, density_t_per_mm3: float) -> scipy.sparse.csr_matrix:
     """Consistent mass matrix over all grid DOFs. [t]"""
-    xs, ys, zs = solid.lines
-    I, J, K = np.nonzero(solid.material)
-    Nx, Ny, Nz = solid.node_shape
-    a = np.arange(3)
-    node = (((2 * I[:, None, None, None] + a[None, :, None, None]) * Ny
-             + 2 * J[:, None, None, None] + a[None, None, :, None]) * Nz
-            + 2 * K[:, None, None, None] + a[None, None, None, :]).reshape(-1, 27)
-    hx, hy, hz = np.diff(xs)[I], np.diff(ys)[J], np.diff(zs)[K]
-    classes, inverse = np.unique(np.round(np.column_stack([hx, hy, hz]), 9), axis=0, return_inverse=True)
-    blocks = np.stack([density_t_per_mm3 * _hex27_mass_scalar(*c) for c in classes])[inverse.reshape(-1)]
+    node, IJK = _element_nodes(solid.material)
+    classes, inverse = _size_classes(solid.lines, IJK)
+    blocks = np.stack([density_t_per_mm3 * _hex27_mass_scalar(*c) for c in classes])[inverse]
     rows, cols, vals = [], [], []
     for d in range(3):   # the same scalar block on each displacement component
         dofs = 3 * node + d
