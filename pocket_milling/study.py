@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from pocket_milling.carried import carried_floor, carried_wall
 from pocket_milling.form_error import floor_errors, wall_errors
 from pocket_milling.model import Pad, PocketSolver
 
-__all__ = ["pocket_study", "d1_comparison", "D1_NUMBERS"]
+__all__ = ["pocket_study", "d1_comparison", "carried_comparison", "CARRIED_CASES", "D1_NUMBERS"]
 
 #: What D.1 / thesis §5.2.2 report (calibration_data reported_values): max AS floor error [mm],
 #: AS vs CU floor decrease [%], walls: CU and AS decreases [%], productivity [%].
@@ -26,7 +27,13 @@ def pocket_study(solver: PocketSolver, tool, coefficients, pad: Pad, *, pockets=
     numbers = range(1, len(solver.model.profile.pockets()) + 1) if pockets is None else pockets
     floors = [floor_errors(solver, int(p), tool, coefficients, pad) for p in numbers]
     walls = [wall_errors(solver, int(p), tool, coefficients, pad) for p in numbers]
-    return {"floors": floors, "walls": walls}
+    carried = {case: ([carried_floor(f, tool, coefficients, *case) for f in floors],
+                      [carried_wall(w, tool, coefficients, *case) for w in walls]) for case in CARRIED_CASES}
+    return {"floors": floors, "walls": walls, "carried": carried}
+
+
+#: The D.1 parts with roughing carried into finishing: (part, how the pad carries the force change).
+CARRIED_CASES = (("AU", "force-controlled"), ("CU", "force-controlled"), ("AS", "force-controlled"), ("AS", "held"))
 
 
 def _max_abs(arrays) -> float:
@@ -58,3 +65,29 @@ def d1_comparison(study: dict) -> list[dict]:
         {"quantity": "wall decrease CU vs AU", "unit": "%", "model": 0.0, "d1": D1_NUMBERS["wall_decrease_cu_pct"],
          "note": same},
     ]
+
+
+def carried_comparison(study: dict) -> list[dict]:
+    """Records as :func:`d1_comparison`, with roughing's error carried into finishing (AU and CU now differ)."""
+    c = study["carried"]
+    floor = {k: _max_abs([x.final_mm for x in v[0]]) for k, v in c.items()}
+    wall = {k: _max_abs([x.final_mm for x in v[1]]) for k, v in c.items()}
+    au, cu = ("AU", "force-controlled"), ("CU", "force-controlled")
+    fc, held = ("AS", "force-controlled"), ("AS", "held")
+    bound = "roughing on the finished part's compliance: an upper bound on its error (pocket_milling.carried)"
+    rows = [{"quantity": f"floor max |error| {name}", "unit": "mm", "model": floor[k],
+             "d1": D1_NUMBERS["floor_max_as_mm"] if k[0] == "AS" else None, "note": bound}
+            for name, k in (("AU", au), ("CU", cu), ("AS, force-controlled pad", fc), ("AS, pad held", held))]
+    rows += [
+        {"quantity": "floor decrease AS vs CU, force-controlled", "unit": "%", "model": 100 * (1 - floor[fc] / floor[cu]),
+         "d1": D1_NUMBERS["floor_decrease_as_vs_cu_pct"], "note": ""},
+        {"quantity": "floor decrease AS vs CU, pad held", "unit": "%", "model": 100 * (1 - floor[held] / floor[cu]),
+         "d1": D1_NUMBERS["floor_decrease_as_vs_cu_pct"], "note": ""},
+        {"quantity": "wall max |error| AU", "unit": "mm", "model": wall[au], "d1": None, "note": bound},
+        {"quantity": "wall max |error| CU", "unit": "mm", "model": wall[cu], "d1": None, "note": bound},
+        {"quantity": "wall decrease AS (held) vs AU", "unit": "%", "model": 100 * (1 - wall[held] / wall[au]),
+         "d1": D1_NUMBERS["wall_decrease_as_pct"], "note": "the pad pushes normal to the floor"},
+        {"quantity": "wall decrease CU vs AU", "unit": "%", "model": 100 * (1 - wall[cu] / wall[au]),
+         "d1": D1_NUMBERS["wall_decrease_cu_pct"], "note": "the roughing feed leaves more wall stock for AU"},
+    ]
+    return rows

@@ -212,7 +212,7 @@ def _pocket_list(text: str, n: int) -> list[int]:
 
 def run_form_error(args) -> None:
     from pocket_milling.process import pocket_tool
-    from pocket_milling.study import d1_comparison, pocket_study
+    from pocket_milling.study import carried_comparison, d1_comparison, pocket_study
 
     _, profile, pad, solver = _setup(args)
     coefficients, source = _coefficients(args)
@@ -251,9 +251,13 @@ def run_form_error(args) -> None:
     lines.append(format_table(per_pocket))
     lines.append("against D.1 (thesis 5.2.2):")
     lines.append(format_table([{k: r[k] for k in ("quantity", "unit", "model", "d1")} for r in comparison]))
-    lines.append("AU = CU in every static model: both parts finish at 0.075 mm/tooth (Table 5.1); D.1's "
-                 "AU/CU difference is not in a model of the finishing pass.")
+    lines.append("AU = CU in the finishing-only models: both parts finish at 0.075 mm/tooth (Table 5.1).")
+    carried = carried_comparison(study)
+    lines.append("with roughing's error carried into finishing (the stock finishing really meets; roughing on the "
+                 "finished part's compliance, an upper bound):")
+    lines.append(format_table([{k: r[k] for k in ("quantity", "unit", "model", "d1")} for r in carried]))
     emit(args, records, "\n".join(lines), warnings=[], d1_comparison=comparison, per_pocket=per_pocket,
+         d1_comparison_roughing_carried=carried,
          inputs={"coefficients_source": source, "pad_size_mm": pad.size_mm,
                  "pad_stiffness_N_per_mm3": pad.stiffness_N_per_mm3, "support_force_N": pad.force_N,
                  "element_mm": solver.model.element_mm, "dofs": solver.dofs})
