@@ -21,7 +21,7 @@ import pandas as pd
 from reports.content import ReportFigure, ReportTable, SectionResult
 from reports.sections import section_title
 
-__all__ = ["build", "ELEMENT_MM"]
+__all__ = ["build", "build_part", "ELEMENT_MM"]
 
 KEY = "pocket"
 #: In-plane element edge of the report's solid (coarser than the CLI's 12 mm, for a fast report). [mm]
@@ -70,11 +70,28 @@ def _maps_figure(model, study):
 
 
 def build(context) -> SectionResult:
+    """The thesis report's section, on the shipped part's default model."""
+    return _section(*_study(context), part_name="pocket_profile")
+
+
+def build_part(part) -> SectionResult:
+    """The same section for a user's pocketed part (``thinwall report --part``): its [pocket], clamps, pad."""
+    from pocket_milling.cache import cached_pocket_study
+    from pocket_milling.part_file import pocket_setup
+    from pocket_milling.process import published_coefficients
+
+    _, pad, model = pocket_setup(part, element_mm=None)
+    model = replace(model, element_mm=max(model.element_mm, ELEMENT_MM))
+    coefficients, source = published_coefficients()
+    return _section(model, pad, source, cached_pocket_study(model, pad, coefficients), part_name=part.name,
+                    synthetic=bool(getattr(part, "synthetic", False)))
+
+
+def _section(model, pad, source, study, *, part_name: str, synthetic: bool = False) -> SectionResult:
     from pocket_milling.cycle_time import identify_overheads, nominal_cycle_time
     from pocket_milling.process import load_process, pocket_tool
-    from pocket_milling.study import d1_comparison
+    from pocket_milling.study import carried_comparison, d1_comparison
 
-    model, pad, source, study = _study(context)
     comparison = pd.DataFrame(d1_comparison(study))
     per_pocket = pd.DataFrame([{
         "pocket": f.pocket, "floor_AU_CU_max_um": float(np.max(np.abs(f.unsupported_mm)) * _UM),
@@ -95,11 +112,15 @@ def build(context) -> SectionResult:
         name="pocket_floor_error_maps", figure=_maps_figure(model, study),
         caption="Static floor error of the floor-finishing pass at the 9 probe points of each pocket, in the part's plan "
                 "view, unsupported (AU = CU) and with the 60 N pad under the floor being cut (AS)",
-        source=f"pocket_milling on the shipped part pocket_profile ({model.element_mm:g} mm grid); Table 5.1 "
+        source=f"pocket_milling on the part {part_name} ({model.element_mm:g} mm grid); Table 5.1 "
                f"(pocket_conditions); coefficients: {source}")
     tables = (
         ReportTable(name="pocket_vs_d1", frame=comparison, caption="AU / AS / CU maxima against D.1 and thesis 5.2.2",
                     source="pocket_milling.study.d1_comparison; reported_values (D.1 4.2, thesis Figs 5.18, 5.19)"),
+        ReportTable(name="pocket_vs_d1_roughing_carried", frame=pd.DataFrame(carried_comparison(study)),
+                    caption="AU / AS / CU with roughing's error carried into finishing (the stock the finishing "
+                            "pass really meets): AU and CU now differ",
+                    source="pocket_milling.carried, pocket_milling.study.carried_comparison"),
         ReportTable(name="pocket_per_pocket", frame=per_pocket,
                     caption="Per pocket: floor and wall maxima and how much the floor pad stiffens the floor centre "
                             "(point 5) and, at most, any side-wall point",
@@ -111,9 +132,10 @@ def build(context) -> SectionResult:
     fc = row["floor max |error| AS, force-controlled pad"]
     cu = row["floor max |error| CU (= AU)"]
     notes = (
-        "AU = CU in every static model: the two condition sets finish with the same feed (0.075 mm/tooth); whatever "
-        "made the measured AU and CU differ comes from the roughing (its feed differs), which leaves the finishing "
-        "stock, not the finished surface, in this model.",
+        "AU = CU in the finishing-only models: the two condition sets finish with the same feed (0.075 mm/tooth). "
+        "Carrying roughing's error into finishing (second table) separates them: the aggressive roughing feed "
+        "leaves more wall stock and pulls the floor further up (the helix's axial force); its roughing errors use "
+        "the finished part's compliance, an upper bound.",
         "The pad is a 40 x 40 mm spring bed of 0.88 N/mm^3 pressed with 60 N (CHOSEN: the seed gives no pad data). "
         "Pressed, it pushes the floor towards the tool; held in place it also stiffens it; under an ideal force "
         "controller it only pushes. D.1's result (about 40 um, 63 % below CU) sits between the two limits.",
@@ -137,5 +159,6 @@ def build(context) -> SectionResult:
                f"wall error by {row['wall decrease AS vs AU']:.1f} % (D.1: 1 %): it pushes normal to the floor, the "
                "walls bend normal to themselves.",
         figures=(figure,), tables=tables, notes=notes,
+        undecided=(("every measurement of this part is SYNTHETIC",) if synthetic else ()),
         summary={"floor_max_cu_mm": cu, "floor_max_as_force_controlled_mm": fc,
                  "wall_decrease_as_pct": row["wall decrease AS vs AU"], "element_mm": model.element_mm})

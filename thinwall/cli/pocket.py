@@ -57,6 +57,24 @@ def register(subparsers) -> None:
     lo.add_argument("--modes", type=int, default=12, help="modes of the part kept")
     _coefficient_options(lo)
     lo.set_defaults(func=run_lobes)
+    fr = sub.add_parser("frf", help="receptance at a floor or side-wall point from the part's modes, without and "
+                        "with the pad", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(fr)
+    fr.add_argument("--pocket", type=int, required=True, help="pocket number 1..8")
+    fr.add_argument("--uv", metavar="U,V", help="the floor point in the pocket's coordinates [mm] (default: the "
+                    "floor centre, probe point 5)")
+    fr.add_argument("--wall", choices=("x0", "x1", "y0", "y1"), help="a side-wall point instead: the wall")
+    fr.add_argument("--sh", metavar="S,H", help="the side-wall point: along the wall, up from the floor [mm]")
+    fr.add_argument("--freq", default="100:3000:59", metavar="LO:HI:N", help="frequencies [Hz]")
+    fr.add_argument("--modes", type=int, default=12, help="modes of the part kept")
+    fr.set_defaults(func=run_frf)
+    be = sub.add_parser("benchmark", help="the form-error models against measured floor and wall errors per "
+                        "pocket ([pocket] measured_sle or --sle)", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(be)
+    be.add_argument("--sle", metavar="FILE", help="measured errors CSV part,pocket,where,u_or_s_mm,v_or_h_mm,sle_mm "
+                    "(default: the part's [pocket] measured_sle)")
+    _coefficient_options(be)
+    be.set_defaults(func=run_benchmark)
     ct = sub.add_parser("cycle-time", help="cycle time and MRR per closed pocket from the feeds, next to D.1 Table 2")
     _part_options(ct, solver=False)
     ct.set_defaults(func=run_cycle_time)
@@ -92,57 +110,17 @@ def _coefficients(args):
 
 
 def _setup(args, *, solver: bool = True):
-    """The part's profile, pad and (optionally) solver from its [pocket] section and [[clamp]]s."""
-    import tomllib
-
-    from pocket_milling.layout import PocketProfile
-    from pocket_milling.model import Pad, PocketPartModel, PocketSolver
+    """The part, its profile, pad and (optionally) solver from its [pocket] section and [[clamp]]s."""
+    from pocket_milling.model import PocketSolver
+    from pocket_milling.part_file import pocket_setup
     from thinwall.parts import resolve_part
 
     part = resolve_part(args.part)
-    doc = tomllib.loads(part.file.read_text(encoding="utf-8"))
-    if "pocket" not in doc:
-        raise InvalidParameterError(f"--part {args.part}: no [pocket] section; `thinwall pocket` needs a pocketed "
-                                    "L-profile part (e.g. the shipped pocket_profile)")
-    p = doc["pocket"]
-    keys = ("length_mm", "width_mm", "height_mm", "pocket_length_mm", "pocket_width_mm", "pocket_depth_mm",
-            "floor_mm", "wall_mm")
-    missing = [k for k in keys if k not in p]
-    if missing:
-        raise InvalidParameterError(f"--part {args.part}: [pocket] lacks {', '.join(missing)}")
-    profile = PocketProfile(**{k: float(p[k]) for k in keys}, columns=int(p.get("columns", 4)),
-                            rows=int(p.get("rows", 2)))
-    pad = Pad(size_mm=_pick(args, "pad_size", p, "pad_size_mm", 40.0),
-              stiffness_N_per_mm3=_pick(args, "pad_stiffness", p, "pad_stiffness_N_per_mm3", 0.88),
-              damping_N_s_per_mm3=float(p.get("pad_damping_Ns_per_mm3", Pad().damping_N_s_per_mm3)),
-              force_N=_pick(args, "support_force", p, "support_force_N", 60.0))
-    if not solver:
-        return part, profile, pad, None
-    model = PocketPartModel(profile=profile, element_mm=_pick(args, "element_mm", p, "element_mm", 12.0),
-                            youngs_modulus_MPa=part.material.E_MPa, poisson_ratio=part.material.poisson,
-                            clamps=_clamp_boxes(part))
-    return part, profile, pad, PocketSolver(model)
-
-
-def _clamp_boxes(part) -> tuple:
-    """The part's [[clamp]]s as closed boxes (a plane becomes a box 2 tolerances thick). [mm]"""
-    if part.solid_spec is None:
-        return ()
-    out = []
-    for c in part.solid_spec.clamps:
-        if c.box is not None:
-            out.append((c.box.lo_mm, c.box.hi_mm))
-        else:
-            axis = "xyz".index(c.plane)
-            lo, hi = [-1e9] * 3, [1e9] * 3
-            lo[axis], hi[axis] = c.at_mm - c.tolerance_mm, c.at_mm + c.tolerance_mm
-            out.append((tuple(lo), tuple(hi)))
-    return tuple(out)
-
-
-def _pick(args, option, section, key, default):
-    value = getattr(args, option, None)
-    return float(section.get(key, default) if value is None else value)
+    profile, pad, model = pocket_setup(part, pad_size_mm=getattr(args, "pad_size", None),
+                                       pad_stiffness_N_per_mm3=getattr(args, "pad_stiffness", None),
+                                       support_force_N=getattr(args, "support_force", None),
+                                       element_mm=getattr(args, "element_mm", None))
+    return part, profile, pad, (PocketSolver(model) if solver else None)
 
 
 def _pairs(text: str, option: str) -> list[tuple[float, float]]:
@@ -347,3 +325,81 @@ def run_lobes(args) -> None:
             "\nthe feed (0.30 vs 0.15 mm/tooth) does not enter linear stability: it doubles the chip-thickness "
             "force and the static error, not the limiting depth")
     emit(args, records, text, warnings=warnings, frequencies_Hz=f0.tolist(), frequencies_pad_Hz=f1.tolist())
+
+
+def run_frf(args) -> None:
+    import numpy as np
+
+    from pocket_milling.dynamics import part_modes, point_dynamics
+
+    part, profile, pad, solver = _setup(args)
+    q = profile.pocket(args.pocket)
+    if args.wall is not None or args.sh is not None:
+        if args.wall is None or args.sh is None:
+            raise InvalidParameterError("--wall and --sh go together (a side-wall point)")
+        (s, h), = _pairs(args.sh, "--sh")
+        patch, where = solver.wall_patch(args.pocket, args.wall, s, h), f"wall {args.wall} s={s:g} h={h:g} mm"
+    else:
+        (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
+        patch, where = solver.floor_patch(args.pocket, u, v), f"floor u={u:g} v={v:g} mm"
+    try:
+        lo, hi, n = args.freq.split(":")
+        freq = np.linspace(float(lo), float(hi), int(n))
+    except ValueError:
+        raise InvalidParameterError(f"--freq: expected LO:HI:N [Hz], got {args.freq!r}") from None
+    if not (0 <= freq[0] < freq[-1] and freq.size >= 2):
+        raise InvalidParameterError(f"--freq: need 0 <= LO < HI and N >= 2, got {args.freq!r}")
+    density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
+    records, summary = [], []
+    for label, pp in (("without pad", None), ("with pad", args.pocket)):
+        fn, vectors = part_modes(solver, density, args.modes, pad_pocket=pp, pad=pad)
+        dyn = point_dynamics(solver, patch, fn, vectors, damping_ratio=zeta, pad_pocket=pp, pad=pad)
+        H = np.asarray(dyn.receptance_mm_per_N(freq)).reshape(-1)
+        k_static = float(solver.stiffness([patch], pad_pocket=pp, pad=pad)[0])
+        i = int(np.argmax(np.abs(H)))
+        summary.append({"support": label, "lowest_mode_Hz": float(fn[0]), "peak_Hz": float(freq[i]),
+                        "peak_receptance_mm_per_N": float(np.abs(H[i])), "static_stiffness_N_per_mm": k_static,
+                        "modal_static_stiffness_N_per_mm": float(1 / np.real(dyn.receptance_mm_per_N([0.0])[0]))})
+        records += [{"support": label, "freq_Hz": float(f), "receptance_mm_per_N": float(abs(z)),
+                     "phase_deg": float(np.degrees(np.angle(z))), "real_mm_per_N": float(z.real),
+                     "imag_mm_per_N": float(z.imag)} for f, z in zip(freq, H)]
+    text = (f"pocket {args.pocket}, {where}: receptance from {args.modes} modes of the part (damping ratio "
+            f"{zeta:g}; the pad adds its damping c_a = {pad.damping_N_s_per_mm3:g} N s/mm^3); pad {pad.size_mm:g} mm, "
+            f"k_a = {pad.stiffness_N_per_mm3:g} N/mm^3\n" + format_table(summary) +
+            "\n(modal static stiffness > static: the truncated modes' flexibility is left out)")
+    emit(args, records, text, summary=summary)
+
+
+def run_benchmark(args) -> None:
+    from pathlib import Path
+
+    from pocket_milling.benchmark import predict_measured, read_measured_sle, score_models
+    from pocket_milling.part_file import pocket_section
+    from pocket_milling.process import pocket_tool
+
+    part, profile, pad, solver = _setup(args)
+    if args.sle:
+        path = Path(args.sle)
+    else:
+        entry = (pocket_section(part) or {}).get("measured_sle")
+        if entry is None:
+            raise InvalidParameterError(f"{part.label}: no [pocket] measured_sle; give --sle FILE "
+                                        "(part,pocket,where,u_or_s_mm,v_or_h_mm,sle_mm)")
+        path = part.file.parent / entry
+    measured = read_measured_sle(path, len(profile.pockets()))
+    coefficients, source = _coefficients(args)
+    predicted = predict_measured(solver, pocket_tool(), coefficients, pad, measured)
+    scores = score_models(predicted)
+    synthetic = "SYNTHETIC" in path.read_text(encoding="utf-8").split("\n", 1)[0].upper()
+    records = scores.to_dict("records")
+    overall = scores[scores["part"] == "all"]
+    best = {w: overall[overall["where"] == w].sort_values("rms_mm").iloc[0]["model"]
+            for w in overall["where"].unique()}
+    text = (f"{len(measured)} measured points of {path.name}" + (" (SYNTHETIC)" if synthetic else "")
+            + f", pockets {sorted(measured['pocket'].unique().tolist())}; coefficients: {source}\n"
+            + format_table([{k: r[k] for k in ("model", "part", "where", "points", "rms_mm", "max_abs_mm",
+                                               "mean_mm")} for r in records])
+            + "\nbest by rms over all parts: " + "; ".join(f"{w}: {m}" for w, m in best.items()))
+    warnings = ["the measured errors are SYNTHETIC: the scores show the method, not the models' truth"] if synthetic else []
+    emit(args, records, text, warnings=warnings, best_model=best, synthetic=synthetic,
+         inputs={"sle": str(path), "coefficients_source": source, "element_mm": solver.model.element_mm})

@@ -423,6 +423,21 @@ def _stability_section(part, state: dict):
                                   "contact_assumed": contact.source == "assumed"})
 
 
+def _pocket_section(part, state: dict):
+    """Pocketed parts (a [pocket] section): the pocket-milling section of the thesis report, on this part."""
+    from reports.sections.pocket import build_part
+
+    result = build_part(part)
+    state["pocket_answer"] = result.answer
+    return result
+
+
+def _is_pocketed(part) -> bool:
+    from pocket_milling.part_file import pocket_section
+
+    return pocket_section(part) is not None
+
+
 def _summary_section(part, state: dict, built: dict):
     from reports.content import SectionResult
 
@@ -471,7 +486,8 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     state: dict = {}
     timings = {}
     builders = {"stiffness": _stiffness_section, "frf": _frf_section, "sle": _sle_section,
-                "controllers": _controller_section, "stability": _stability_section}
+                "controllers": _controller_section, "stability": _stability_section,
+                **({"pocket": _pocket_section} if _is_pocketed(part) else {})}
     built = {}
     for i, (key, builder) in enumerate(builders.items(), start=1):
         begun = time.perf_counter()
