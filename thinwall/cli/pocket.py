@@ -75,6 +75,19 @@ def register(subparsers) -> None:
                     "(default: the part's [pocket] measured_sle)")
     _coefficient_options(be)
     be.set_defaults(func=run_benchmark)
+    pf = sub.add_parser("pad-fit", help="the pad's k_a and c_a from a supported tap test at a floor point (and the "
+                        "unsupported model or tap)", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(pf)
+    pf.add_argument("--pocket", type=int, default=1, help="pocket number 1..8")
+    pf.add_argument("--uv", metavar="U,V", help="the tapped floor point [mm] (default: the floor centre, point 5)")
+    src = pf.add_mutually_exclusive_group(required=True)
+    src.add_argument("--frf-supported", metavar="FILE", help="supported tap: CSV freq_Hz,real_mm_per_N,imag_mm_per_N "
+                     "(or the part's [pocket] frf_supported when FILE is 'part')")
+    src.add_argument("--synthetic-pad", type=positive_float("--synthetic-pad"), metavar="K_A",
+                     help="make a SYNTHETIC supported tap from the model with this k_a [N/mm^3] and fit it back")
+    pf.add_argument("--freq", default="200:3000:80", metavar="LO:HI:N", help="frequencies of --synthetic-pad [Hz]")
+    pf.add_argument("--modes", type=int, default=12, help="modes of the part for the unsupported receptance")
+    pf.set_defaults(func=run_pad_fit)
     ct = sub.add_parser("cycle-time", help="cycle time and MRR per closed pocket from the feeds, next to D.1 Table 2")
     _part_options(ct, solver=False)
     ct.set_defaults(func=run_cycle_time)
@@ -342,13 +355,7 @@ def run_frf(args) -> None:
     else:
         (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
         patch, where = solver.floor_patch(args.pocket, u, v), f"floor u={u:g} v={v:g} mm"
-    try:
-        lo, hi, n = args.freq.split(":")
-        freq = np.linspace(float(lo), float(hi), int(n))
-    except ValueError:
-        raise InvalidParameterError(f"--freq: expected LO:HI:N [Hz], got {args.freq!r}") from None
-    if not (0 <= freq[0] < freq[-1] and freq.size >= 2):
-        raise InvalidParameterError(f"--freq: need 0 <= LO < HI and N >= 2, got {args.freq!r}")
+    freq = _freq(args.freq)
     density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
     records, summary = [], []
     for label, pp in (("without pad", None), ("with pad", args.pocket)):
@@ -403,3 +410,88 @@ def run_benchmark(args) -> None:
     warnings = ["the measured errors are SYNTHETIC: the scores show the method, not the models' truth"] if synthetic else []
     emit(args, records, text, warnings=warnings, best_model=best, synthetic=synthetic,
          inputs={"sle": str(path), "coefficients_source": source, "element_mm": solver.model.element_mm})
+
+
+def _freq(text: str):
+    import numpy as np
+
+    try:
+        lo, hi, n = text.split(":")
+        freq = np.linspace(float(lo), float(hi), int(n))
+    except ValueError:
+        raise InvalidParameterError(f"--freq: expected LO:HI:N [Hz], got {text!r}") from None
+    if not (freq.size >= 2 and 0 <= freq[0] < freq[-1]):
+        raise InvalidParameterError(f"--freq: need 0 <= LO < HI and N >= 2, got {text!r}")
+    return freq
+
+
+def _read_tap(path, force_N: float):
+    import numpy as np
+    import pandas as pd
+
+    from stiffness.contact_fit import SupportedTap
+    from thinwall_base.errors import InputFileError
+
+    try:
+        frame = pd.read_csv(path, comment="#", skipinitialspace=True)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise InputFileError(f"{path}: cannot read the supported tap test ({exc})") from None
+    need = ("freq_Hz", "real_mm_per_N", "imag_mm_per_N")
+    missing = [c for c in need if c not in frame.columns]
+    if missing:
+        raise InputFileError(f"{path}: missing column(s) {', '.join(missing)} (need {', '.join(need)})")
+    values = frame[list(need)].apply(pd.to_numeric, errors="coerce").to_numpy()
+    if not np.all(np.isfinite(values)):
+        raise InputFileError(f"{path}: a missing or non-numeric value in {', '.join(need)}")
+    return SupportedTap(force_N=force_N, freq_Hz=values[:, 0], receptance_mm_per_N=values[:, 1] + 1j * values[:, 2],
+                        source=str(path))
+
+
+def run_pad_fit(args) -> None:
+    from dataclasses import replace
+    from pathlib import Path
+
+    import numpy as np
+
+    from pocket_milling.dynamics import part_modes, point_dynamics
+    from pocket_milling.pad_fit import fit_pad, synthetic_supported_tap
+    from pocket_milling.part_file import pocket_section
+
+    part, profile, pad, solver = _setup(args)
+    q = profile.pocket(args.pocket)
+    (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
+    patch = solver.floor_patch(args.pocket, u, v)
+    density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
+    if args.synthetic_pad is not None:
+        truth = replace(pad, stiffness_N_per_mm3=args.synthetic_pad,
+                        damping_N_s_per_mm3=pad.damping_N_s_per_mm3 * args.synthetic_pad / pad.stiffness_N_per_mm3)
+        H, tap = synthetic_supported_tap(solver, patch, args.pocket, truth, _freq(args.freq),
+                                         density_t_per_mm3=density, damping_ratio=zeta, n_modes=args.modes)
+        label = f"SYNTHETIC supported tap from the model with k_a = {truth.stiffness_N_per_mm3:g} N/mm^3, " \
+                f"c_a = {truth.damping_N_s_per_mm3:.3g} N s/mm^3"
+    else:
+        path = args.frf_supported
+        if path == "part":
+            entry = (pocket_section(part) or {}).get("frf_supported")
+            if entry is None:
+                raise InvalidParameterError(f"{part.label}: no [pocket] frf_supported; give --frf-supported FILE")
+            path = part.file.parent / entry
+        tap = _read_tap(Path(path), pad.force_N)
+        f0, v0 = part_modes(solver, density, args.modes)
+        bare = point_dynamics(solver, patch, f0, v0, damping_ratio=zeta)
+        H = lambda f: np.asarray(bare.receptance_mm_per_N(f)).reshape(-1)  # noqa: E731
+        label = f"supported tap {path}" + (" (SYNTHETIC)" if "SYNTHETIC" in Path(path).read_text()[:200].upper() else "")
+    fit = fit_pad(solver, patch, args.pocket, pad, H, [tap])
+    lo, hi = fit.stiffness_interval_N_per_mm3
+    records = [{"pocket": args.pocket, "u_mm": u, "v_mm": v, "pad_mm": pad.size_mm, "support_force_N": pad.force_N,
+                "point_stiffness_N_per_mm": fit.point_stiffness_N_per_mm,
+                "point_damping_Ns_per_mm": fit.contact.damping_Ns_per_mm,
+                "k_a_N_per_mm3": fit.pad.stiffness_N_per_mm3, "k_a_low_N_per_mm3": lo, "k_a_high_N_per_mm3": hi,
+                "c_a_Ns_per_mm3": fit.pad.damping_N_s_per_mm3, "rms_relative_misfit": fit.contact.rms_relative_misfit,
+                "part_k_a_N_per_mm3": pad.stiffness_N_per_mm3}]
+    text = (f"pocket {args.pocket}, floor u={u:g} v={v:g} mm: {label}\n" + format_table(records) +
+            "\n(the interval is the fit's noise only; mapping a point contact fitted on truncated modes onto the "
+            "distributed bed biases k_a by about +10 to +20 % in the model's own round trips)")
+    emit(args, records, text, warnings=[] if fit.contact.rms_relative_misfit < 0.2 else
+         [f"the contact model misfits the supported tap by {100 * fit.contact.rms_relative_misfit:.0f} % rms: "
+          "tap over the pad, or the pad is not a linear spring bed"])
