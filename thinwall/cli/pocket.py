@@ -88,6 +88,14 @@ def register(subparsers) -> None:
     pf.add_argument("--freq", default="200:3000:80", metavar="LO:HI:N", help="frequencies of --synthetic-pad [Hz]")
     pf.add_argument("--modes", type=int, default=12, help="modes of the part for the unsupported receptance")
     pf.set_defaults(func=run_pad_fit)
+    co = sub.add_parser("control", help="the floor-finishing pass under FCM at the pad's force (controllers' "
+                        "collocated plant on the pocket floor's stiffness), next to the stationary pad",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(co)
+    co.add_argument("--pocket", type=int, default=1, help="pocket number 1..8")
+    co.add_argument("--v", type=float, help="the pass's line across the floor [mm] (default: the centre line)")
+    _coefficient_options(co)
+    co.set_defaults(func=run_control)
     ct = sub.add_parser("cycle-time", help="cycle time and MRR per closed pocket from the feeds, next to D.1 Table 2")
     _part_options(ct, solver=False)
     ct.set_defaults(func=run_cycle_time)
@@ -495,3 +503,38 @@ def run_pad_fit(args) -> None:
     emit(args, records, text, warnings=[] if fit.contact.rms_relative_misfit < 0.2 else
          [f"the contact model misfits the supported tap by {100 * fit.contact.rms_relative_misfit:.0f} % rms: "
           "tap over the pad, or the pad is not a linear spring bed"])
+
+
+def run_control(args) -> None:
+    import numpy as np
+
+    from pocket_milling.floor_control import floor_pass
+    from pocket_milling.form_error import floor_errors
+    from pocket_milling.process import pocket_tool
+
+    part, profile, pad, solver = _setup(args)
+    coefficients, source = _coefficients(args)
+    tool = pocket_tool()
+    fp = floor_pass(solver, args.pocket, tool, coefficients, v_mm=args.v, target_force_N=pad.force_N,
+                    force_limit_N=part.support.force_limit_N if getattr(part, "support", None) else None)
+    records = []
+    for label, r in (("none (unsupported)", fp.unsupported), (f"fcm {pad.force_N:g} N, support following the tool",
+                                                               fp.fcm)):
+        records.append({"support": label, "sle_max_abs_mm": float(np.max(np.abs(r.sle_mm))),
+                        "sle_mean_mm": float(np.mean(r.sle_mm)), "sle_min_mm": float(np.min(r.sle_mm)),
+                        "sle_max_mm": float(np.max(r.sle_mm)),
+                        "support_force_mean_N": float(np.mean(r.support_force_N)),
+                        "support_force_max_N": float(np.max(r.support_force_N))})
+    q = profile.pocket(args.pocket)
+    uv = np.array([(f * q.length_mm, fp.v_mm) for f in (0.25, 0.5, 0.75)])
+    f = floor_errors(solver, args.pocket, tool, coefficients, pad, uv_mm=uv)
+    for label, e in (("stationary pad, force-controlled", f.pad_force_controlled_mm),
+                     ("stationary pad, held", f.pad_held_mm), ("static, unsupported", f.unsupported_mm)):
+        records.append({"support": label + " (u = 1/4, 1/2, 3/4)", "sle_max_abs_mm": float(np.max(np.abs(e))),
+                        "sle_mean_mm": float(np.mean(e)), "sle_min_mm": float(np.min(e)), "sle_max_mm": float(np.max(e)),
+                        "support_force_mean_N": pad.force_N, "support_force_max_N": pad.force_N})
+    text = (f"pocket {args.pocket} floor finishing along u at v = {fp.v_mm:g} mm (controllers' face-milling plant, "
+            f"k from the solid; {len(fp.fcm.sle_mm)} samples); coefficients: {source}\n" + format_table(records) +
+            "\nthe controllers' support is collocated with the tool (the thesis's head); D.1's pad is stationary "
+            "under the floor centre: its rows are the static models at three points of the same line")
+    emit(args, records, text)
