@@ -528,11 +528,12 @@ def run_control(args) -> None:
     q = profile.pocket(args.pocket)
     uv = np.array([(f * q.length_mm, fp.v_mm) for f in (0.25, 0.5, 0.75)])
     f = floor_errors(solver, args.pocket, tool, coefficients, pad, uv_mm=uv)
-    for label, e in (("stationary pad, force-controlled", f.pad_force_controlled_mm),
-                     ("stationary pad, held", f.pad_held_mm), ("static, unsupported", f.unsupported_mm)):
+    for label, e, fs in (("stationary pad, force-controlled", f.pad_force_controlled_mm, pad.force_N),
+                         ("stationary pad, held", f.pad_held_mm, pad.force_N),
+                         ("static, unsupported", f.unsupported_mm, 0.0)):
         records.append({"support": label + " (u = 1/4, 1/2, 3/4)", "sle_max_abs_mm": float(np.max(np.abs(e))),
                         "sle_mean_mm": float(np.mean(e)), "sle_min_mm": float(np.min(e)), "sle_max_mm": float(np.max(e)),
-                        "support_force_mean_N": pad.force_N, "support_force_max_N": pad.force_N})
+                        "support_force_mean_N": fs, "support_force_max_N": fs})
     text = (f"pocket {args.pocket} floor finishing along u at v = {fp.v_mm:g} mm (controllers' face-milling plant, "
             f"k from the solid; {len(fp.fcm.sle_mm)} samples); coefficients: {source}\n" + format_table(records) +
             "\nthe controllers' support is collocated with the tool (the thesis's head); D.1's pad is stationary "
