@@ -44,11 +44,24 @@ class PadFit:
 
 
 def bed_for_point_stiffness(solver: PocketSolver, patch, pocket: int, pad: Pad, k_point_N_per_mm: float) -> float:
-    """k_a [N/mm^3] whose bed adds ``k_point`` to the static stiffness at ``patch`` (step 2 of the module doc)."""
-    g0 = solver.compliance([patch])[0, 0]
+    """k_a [N/mm^3] whose bed adds ``k_point`` to the static stiffness at ``patch`` (step 2 of the module doc).
+
+    The bed is k_a B1 (B1 the bed of 1 N/mm^3), so the Woodbury terms K^-1 E of one bed serve every
+    k_a: each trial of the root find is an m x m dense solve, not m sparse ones.
+    """
+    from structure.hex_grid import patch_vector
+
+    fac = solver._unsupported()
+    f = patch_vector(solver.solid, patch)
+    u0 = solver.solve(f[:, None])[:, 0]
+    g0 = float(f[fac.free] @ u0)
+    dofs, X, _, B1 = solver.bed_update([solver.bed_matrix(solver.pad_patch(pocket, pad),
+                                                          replace(pad, stiffness_N_per_mm3=1.0))])
+    fX, Xd, u0d = f[fac.free] @ X, X[dofs], u0[dofs]
 
     def added(log_ka):
-        gs = solver.compliance([patch], pad_pocket=pocket, pad=replace(pad, stiffness_N_per_mm3=math.exp(log_ka)))[0, 0]
+        ka = math.exp(log_ka)
+        gs = g0 - fX @ np.linalg.solve(np.eye(dofs.size) + ka * B1 @ Xd, ka * B1 @ u0d)
         return math.log((1 / gs - 1 / g0) / k_point_N_per_mm)
 
     lo, hi = math.log(1e-6), math.log(1e4)
