@@ -26,7 +26,8 @@ SLOW_PREFIXES = (("control", "sweep"), ("control", "tune"), ("control", "--part"
                   ("pocket", "stiffness"), ("pocket", "form-error"), ("pocket", "lobes"), ("simulate",))
 #: Examples of a minute or more (FE-wall converged lobes, the Bayesian update, the pocket part's lobes):
 #: marked heavy, run on demand with ``-m heavy``, outside .ci/run's 10-minute budget.
-HEAVY_PREFIXES = (("lobes", "learn"), ("pocket", "lobes"), ("lobes", "--x", "-125", "--y", "-6", "--rpm", "5000:20000:50"))
+HEAVY_PREFIXES = (("lobes", "learn"), ("pocket", "lobes"), ("pocket", "control"), ("pocket", "frf"), ("pocket", "pad-fit"),
+                  ("pocket", "benchmark"), ("lobes", "--x", "-125", "--y", "-6", "--rpm", "5000:20000:50"))
 #: ``thinwall report`` is compared in tests/reports/test_build.py, on the report the slow run builds
 #: once for every report test (``thinwall.cli.report.summary_lines`` of that report), not built again here.
 ELSEWHERE = ("report",)
