@@ -500,9 +500,11 @@ def run_pad_fit(args) -> None:
     text = (f"pocket {args.pocket}, floor u={u:g} v={v:g} mm: {label}\n" + format_table(records) +
             "\n(the interval is the fit's noise only; mapping a point contact fitted on truncated modes onto the "
             "distributed bed biases k_a by about +10 to +20 % in the model's own round trips)")
-    emit(args, records, text, warnings=[] if fit.contact.rms_relative_misfit < 0.2 else
-         [f"the contact model misfits the supported tap by {100 * fit.contact.rms_relative_misfit:.0f} % rms: "
-          "tap over the pad, or the pad is not a linear spring bed"])
+    warnings = [] if fit.contact.rms_relative_misfit < 0.2 else [
+        f"the point contact misfits the supported tap by {100 * fit.contact.rms_relative_misfit:.0f} % rms: tap over "
+        "the pad, keep more --modes (the pad moves the floor's flexibility into higher modes), or the pad is not a "
+        "linear spring bed; k_a is not identified"]
+    emit(args, records, text + "".join(f"\nwarning: {w}" for w in warnings), warnings=warnings)
 
 
 def run_control(args) -> None:
