@@ -503,7 +503,7 @@ def run_pad_fit(args) -> None:
     warnings = [] if fit.contact.rms_relative_misfit < 0.2 else [
         f"the point contact misfits the supported tap by {100 * fit.contact.rms_relative_misfit:.0f} % rms: tap over "
         "the pad, keep more --modes (the pad moves the floor's flexibility into higher modes), or the pad is not a "
-        "linear spring bed; k_a is not identified"]
+        "linear spring bed; k_a is uncertain beyond its interval"]
     emit(args, records, text + "".join(f"\nwarning: {w}" for w in warnings), warnings=warnings)
 
 
