@@ -1,7 +1,8 @@
 """The import ladder: every import of one thinwall package runs down, never up or sideways.
 
 ground (``thinwall_base``) -> ``calibration_data`` -> ``structure`` (3-D solids) -> ``forcecoef``, ``stiffness``
--> ``simulation`` (time domain: scored as one more SLE model) -> ``sle_models``, ``stability`` -> ``pocket_milling`` -> ``controllers`` -> ``reports`` -> ``thinwall`` (the roof).
+-> ``simulation`` (time domain: scored as one more SLE model) -> ``sle_models``, ``stability`` -> ``controllers``
+-> ``pocket_milling`` (its floor pass runs the support controllers) -> ``reports`` -> ``thinwall`` (the roof).
 The walk reads every ``import``/``from`` statement (module level and inside
 functions) and every ``importlib.import_module("...")`` with a literal name,
 so a lazy import cannot hide an arrow that runs the wrong way.
@@ -25,8 +26,8 @@ RUNG = {
     "stiffness": 2,
     "sle_models": 3,
     "stability": 3,
-    "pocket_milling": 3.5,
-    "simulation": 2.5,
+    "pocket_milling": 4.5,   # above controllers: pocket_milling.floor_control runs their loop
+    "simulation": 2.5,       # below sle_models, which scores it as one more model
     "controllers": 4,
     "reports": 5,
     "thinwall": 6,

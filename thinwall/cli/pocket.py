@@ -57,6 +57,45 @@ def register(subparsers) -> None:
     lo.add_argument("--modes", type=int, default=12, help="modes of the part kept")
     _coefficient_options(lo)
     lo.set_defaults(func=run_lobes)
+    fr = sub.add_parser("frf", help="receptance at a floor or side-wall point from the part's modes, without and "
+                        "with the pad", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(fr)
+    fr.add_argument("--pocket", type=int, required=True, help="pocket number 1..8")
+    fr.add_argument("--uv", metavar="U,V", help="the floor point in the pocket's coordinates [mm] (default: the "
+                    "floor centre, probe point 5)")
+    fr.add_argument("--wall", choices=("x0", "x1", "y0", "y1"), help="a side-wall point instead: the wall")
+    fr.add_argument("--sh", metavar="S,H", help="the side-wall point: along the wall, up from the floor [mm]")
+    fr.add_argument("--freq", default="100:3000:59", metavar="LO:HI:N", help="frequencies [Hz]")
+    fr.add_argument("--modes", type=int, default=12, help="modes of the part kept")
+    fr.set_defaults(func=run_frf)
+    be = sub.add_parser("benchmark", help="the form-error models against measured floor and wall errors per "
+                        "pocket ([pocket] measured_sle or --sle)", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(be)
+    be.add_argument("--sle", metavar="FILE", help="measured errors CSV part,pocket,where,u_or_s_mm,v_or_h_mm,sle_mm "
+                    "(default: the part's [pocket] measured_sle)")
+    _coefficient_options(be)
+    be.set_defaults(func=run_benchmark)
+    pf = sub.add_parser("pad-fit", help="the pad's k_a and c_a from a supported tap test at a floor point (and the "
+                        "unsupported model or tap)", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(pf)
+    pf.add_argument("--pocket", type=int, default=1, help="pocket number 1..8")
+    pf.add_argument("--uv", metavar="U,V", help="the tapped floor point [mm] (default: the floor centre, point 5)")
+    src = pf.add_mutually_exclusive_group(required=True)
+    src.add_argument("--frf-supported", metavar="FILE", help="supported tap: CSV freq_Hz,real_mm_per_N,imag_mm_per_N "
+                     "(or the part's [pocket] frf_supported when FILE is 'part')")
+    src.add_argument("--synthetic-pad", type=positive_float("--synthetic-pad"), metavar="K_A",
+                     help="make a SYNTHETIC supported tap from the model with this k_a [N/mm^3] and fit it back")
+    pf.add_argument("--freq", default="200:3000:80", metavar="LO:HI:N", help="frequencies of --synthetic-pad [Hz]")
+    pf.add_argument("--modes", type=int, default=12, help="modes of the part for the unsupported receptance")
+    pf.set_defaults(func=run_pad_fit)
+    co = sub.add_parser("control", help="the floor-finishing pass under FCM at the pad's force (controllers' "
+                        "collocated plant on the pocket floor's stiffness), next to the stationary pad",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    _part_options(co)
+    co.add_argument("--pocket", type=int, default=1, help="pocket number 1..8")
+    co.add_argument("--v", type=float, help="the pass's line across the floor [mm] (default: the centre line)")
+    _coefficient_options(co)
+    co.set_defaults(func=run_control)
     ct = sub.add_parser("cycle-time", help="cycle time and MRR per closed pocket from the feeds, next to D.1 Table 2")
     _part_options(ct, solver=False)
     ct.set_defaults(func=run_cycle_time)
@@ -92,57 +131,17 @@ def _coefficients(args):
 
 
 def _setup(args, *, solver: bool = True):
-    """The part's profile, pad and (optionally) solver from its [pocket] section and [[clamp]]s."""
-    import tomllib
-
-    from pocket_milling.layout import PocketProfile
-    from pocket_milling.model import Pad, PocketPartModel, PocketSolver
+    """The part, its profile, pad and (optionally) solver from its [pocket] section and [[clamp]]s."""
+    from pocket_milling.model import PocketSolver
+    from pocket_milling.part_file import pocket_setup
     from thinwall.parts import resolve_part
 
     part = resolve_part(args.part)
-    doc = tomllib.loads(part.file.read_text(encoding="utf-8"))
-    if "pocket" not in doc:
-        raise InvalidParameterError(f"--part {args.part}: no [pocket] section; `thinwall pocket` needs a pocketed "
-                                    "L-profile part (e.g. the shipped pocket_profile)")
-    p = doc["pocket"]
-    keys = ("length_mm", "width_mm", "height_mm", "pocket_length_mm", "pocket_width_mm", "pocket_depth_mm",
-            "floor_mm", "wall_mm")
-    missing = [k for k in keys if k not in p]
-    if missing:
-        raise InvalidParameterError(f"--part {args.part}: [pocket] lacks {', '.join(missing)}")
-    profile = PocketProfile(**{k: float(p[k]) for k in keys}, columns=int(p.get("columns", 4)),
-                            rows=int(p.get("rows", 2)))
-    pad = Pad(size_mm=_pick(args, "pad_size", p, "pad_size_mm", 40.0),
-              stiffness_N_per_mm3=_pick(args, "pad_stiffness", p, "pad_stiffness_N_per_mm3", 0.88),
-              damping_N_s_per_mm3=float(p.get("pad_damping_Ns_per_mm3", Pad().damping_N_s_per_mm3)),
-              force_N=_pick(args, "support_force", p, "support_force_N", 60.0))
-    if not solver:
-        return part, profile, pad, None
-    model = PocketPartModel(profile=profile, element_mm=_pick(args, "element_mm", p, "element_mm", 12.0),
-                            youngs_modulus_MPa=part.material.E_MPa, poisson_ratio=part.material.poisson,
-                            clamps=_clamp_boxes(part))
-    return part, profile, pad, PocketSolver(model)
-
-
-def _clamp_boxes(part) -> tuple:
-    """The part's [[clamp]]s as closed boxes (a plane becomes a box 2 tolerances thick). [mm]"""
-    if part.solid_spec is None:
-        return ()
-    out = []
-    for c in part.solid_spec.clamps:
-        if c.box is not None:
-            out.append((c.box.lo_mm, c.box.hi_mm))
-        else:
-            axis = "xyz".index(c.plane)
-            lo, hi = [-1e9] * 3, [1e9] * 3
-            lo[axis], hi[axis] = c.at_mm - c.tolerance_mm, c.at_mm + c.tolerance_mm
-            out.append((tuple(lo), tuple(hi)))
-    return tuple(out)
-
-
-def _pick(args, option, section, key, default):
-    value = getattr(args, option, None)
-    return float(section.get(key, default) if value is None else value)
+    profile, pad, model = pocket_setup(part, pad_size_mm=getattr(args, "pad_size", None),
+                                       pad_stiffness_N_per_mm3=getattr(args, "pad_stiffness", None),
+                                       support_force_N=getattr(args, "support_force", None),
+                                       element_mm=getattr(args, "element_mm", None))
+    return part, profile, pad, (PocketSolver(model) if solver else None)
 
 
 def _pairs(text: str, option: str) -> list[tuple[float, float]]:
@@ -212,7 +211,7 @@ def _pocket_list(text: str, n: int) -> list[int]:
 
 def run_form_error(args) -> None:
     from pocket_milling.process import pocket_tool
-    from pocket_milling.study import d1_comparison, pocket_study
+    from pocket_milling.study import carried_comparison, d1_comparison, pocket_study
 
     _, profile, pad, solver = _setup(args)
     coefficients, source = _coefficients(args)
@@ -251,9 +250,13 @@ def run_form_error(args) -> None:
     lines.append(format_table(per_pocket))
     lines.append("against D.1 (thesis 5.2.2):")
     lines.append(format_table([{k: r[k] for k in ("quantity", "unit", "model", "d1")} for r in comparison]))
-    lines.append("AU = CU in every static model: both parts finish at 0.075 mm/tooth (Table 5.1); D.1's "
-                 "AU/CU difference is not in a model of the finishing pass.")
+    lines.append("AU = CU in the finishing-only models: both parts finish at 0.075 mm/tooth (Table 5.1).")
+    carried = carried_comparison(study)
+    lines.append("with roughing's error carried into finishing (the stock finishing really meets; roughing on the "
+                 "finished part's compliance, an upper bound):")
+    lines.append(format_table([{k: r[k] for k in ("quantity", "unit", "model", "d1")} for r in carried]))
     emit(args, records, "\n".join(lines), warnings=[], d1_comparison=comparison, per_pocket=per_pocket,
+         d1_comparison_roughing_carried=carried,
          inputs={"coefficients_source": source, "pad_size_mm": pad.size_mm,
                  "pad_stiffness_N_per_mm3": pad.stiffness_N_per_mm3, "support_force_N": pad.force_N,
                  "element_mm": solver.model.element_mm, "dofs": solver.dofs})
@@ -343,3 +346,198 @@ def run_lobes(args) -> None:
             "\nthe feed (0.30 vs 0.15 mm/tooth) does not enter linear stability: it doubles the chip-thickness "
             "force and the static error, not the limiting depth")
     emit(args, records, text, warnings=warnings, frequencies_Hz=f0.tolist(), frequencies_pad_Hz=f1.tolist())
+
+
+def run_frf(args) -> None:
+    import numpy as np
+
+    from pocket_milling.dynamics import part_modes, point_dynamics
+
+    part, profile, pad, solver = _setup(args)
+    q = profile.pocket(args.pocket)
+    if args.wall is not None or args.sh is not None:
+        if args.wall is None or args.sh is None:
+            raise InvalidParameterError("--wall and --sh go together (a side-wall point)")
+        (s, h), = _pairs(args.sh, "--sh")
+        patch, where = solver.wall_patch(args.pocket, args.wall, s, h), f"wall {args.wall} s={s:g} h={h:g} mm"
+    else:
+        (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
+        patch, where = solver.floor_patch(args.pocket, u, v), f"floor u={u:g} v={v:g} mm"
+    freq = _freq(args.freq)
+    density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
+    records, summary = [], []
+    for label, pp in (("without pad", None), ("with pad", args.pocket)):
+        fn, vectors = part_modes(solver, density, args.modes, pad_pocket=pp, pad=pad)
+        dyn = point_dynamics(solver, patch, fn, vectors, damping_ratio=zeta, pad_pocket=pp, pad=pad)
+        H = np.asarray(dyn.receptance_mm_per_N(freq)).reshape(-1)
+        k_static = float(solver.stiffness([patch], pad_pocket=pp, pad=pad)[0])
+        i = int(np.argmax(np.abs(H)))
+        summary.append({"support": label, "lowest_mode_Hz": float(fn[0]), "peak_Hz": float(freq[i]),
+                        "peak_receptance_mm_per_N": float(np.abs(H[i])), "static_stiffness_N_per_mm": k_static,
+                        "modal_static_stiffness_N_per_mm": float(1 / np.real(dyn.receptance_mm_per_N([0.0])[0]))})
+        records += [{"support": label, "freq_Hz": float(f), "receptance_mm_per_N": float(abs(z)),
+                     "phase_deg": float(np.degrees(np.angle(z))), "real_mm_per_N": float(z.real),
+                     "imag_mm_per_N": float(z.imag)} for f, z in zip(freq, H)]
+    text = (f"pocket {args.pocket}, {where}: receptance from {args.modes} modes of the part (damping ratio "
+            f"{zeta:g}; the pad adds its damping c_a = {pad.damping_N_s_per_mm3:g} N s/mm^3); pad {pad.size_mm:g} mm, "
+            f"k_a = {pad.stiffness_N_per_mm3:g} N/mm^3\n" + format_table(summary) +
+            "\n(modal static stiffness > static: the truncated modes' flexibility is left out)")
+    emit(args, records, text, summary=summary)
+
+
+def run_benchmark(args) -> None:
+    from pathlib import Path
+
+    from pocket_milling.benchmark import predict_measured, read_measured_sle, score_models
+    from pocket_milling.part_file import pocket_section
+    from pocket_milling.process import pocket_tool
+
+    part, profile, pad, solver = _setup(args)
+    if args.sle:
+        path = Path(args.sle)
+    else:
+        entry = (pocket_section(part) or {}).get("measured_sle")
+        if entry is None:
+            raise InvalidParameterError(f"{part.label}: no [pocket] measured_sle; give --sle FILE "
+                                        "(part,pocket,where,u_or_s_mm,v_or_h_mm,sle_mm)")
+        path = part.file.parent / entry
+    measured = read_measured_sle(path, len(profile.pockets()))
+    coefficients, source = _coefficients(args)
+    predicted = predict_measured(solver, pocket_tool(), coefficients, pad, measured)
+    scores = score_models(predicted)
+    synthetic = "SYNTHETIC" in path.read_text(encoding="utf-8").split("\n", 1)[0].upper()
+    records = scores.to_dict("records")
+    overall = scores[scores["part"] == "all"]
+    best = {w: overall[overall["where"] == w].sort_values("rms_mm").iloc[0]["model"]
+            for w in overall["where"].unique()}
+    text = (f"{len(measured)} measured points of {path.name}" + (" (SYNTHETIC)" if synthetic else "")
+            + f", pockets {sorted(measured['pocket'].unique().tolist())}; coefficients: {source}\n"
+            + format_table([{k: r[k] for k in ("model", "part", "where", "points", "rms_mm", "max_abs_mm",
+                                               "mean_mm")} for r in records])
+            + "\nbest by rms over all parts: " + "; ".join(f"{w}: {m}" for w, m in best.items()))
+    warnings = ["the measured errors are SYNTHETIC: the scores show the method, not the models' truth"] if synthetic else []
+    emit(args, records, text, warnings=warnings, best_model=best, synthetic=synthetic,
+         inputs={"sle": str(path), "coefficients_source": source, "element_mm": solver.model.element_mm})
+
+
+def _freq(text: str):
+    import numpy as np
+
+    try:
+        lo, hi, n = text.split(":")
+        freq = np.linspace(float(lo), float(hi), int(n))
+    except ValueError:
+        raise InvalidParameterError(f"--freq: expected LO:HI:N [Hz], got {text!r}") from None
+    if not (freq.size >= 2 and 0 <= freq[0] < freq[-1]):
+        raise InvalidParameterError(f"--freq: need 0 <= LO < HI and N >= 2, got {text!r}")
+    return freq
+
+
+def _read_tap(path, force_N: float):
+    import numpy as np
+    import pandas as pd
+
+    from stiffness.contact_fit import SupportedTap
+    from thinwall_base.errors import InputFileError
+
+    try:
+        frame = pd.read_csv(path, comment="#", skipinitialspace=True)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise InputFileError(f"{path}: cannot read the supported tap test ({exc})") from None
+    need = ("freq_Hz", "real_mm_per_N", "imag_mm_per_N")
+    missing = [c for c in need if c not in frame.columns]
+    if missing:
+        raise InputFileError(f"{path}: missing column(s) {', '.join(missing)} (need {', '.join(need)})")
+    values = frame[list(need)].apply(pd.to_numeric, errors="coerce").to_numpy()
+    if not np.all(np.isfinite(values)):
+        raise InputFileError(f"{path}: a missing or non-numeric value in {', '.join(need)}")
+    return SupportedTap(force_N=force_N, freq_Hz=values[:, 0], receptance_mm_per_N=values[:, 1] + 1j * values[:, 2],
+                        source=str(path))
+
+
+def run_pad_fit(args) -> None:
+    from dataclasses import replace
+    from pathlib import Path
+
+    import numpy as np
+
+    from pocket_milling.dynamics import part_modes, point_dynamics
+    from pocket_milling.pad_fit import fit_pad, synthetic_supported_tap
+    from pocket_milling.part_file import pocket_section
+
+    part, profile, pad, solver = _setup(args)
+    q = profile.pocket(args.pocket)
+    (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
+    patch = solver.floor_patch(args.pocket, u, v)
+    density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
+    if args.synthetic_pad is not None:
+        truth = replace(pad, stiffness_N_per_mm3=args.synthetic_pad,
+                        damping_N_s_per_mm3=pad.damping_N_s_per_mm3 * args.synthetic_pad / pad.stiffness_N_per_mm3)
+        H, tap = synthetic_supported_tap(solver, patch, args.pocket, truth, _freq(args.freq),
+                                         density_t_per_mm3=density, damping_ratio=zeta, n_modes=args.modes)
+        label = f"SYNTHETIC supported tap from the model with k_a = {truth.stiffness_N_per_mm3:g} N/mm^3, " \
+                f"c_a = {truth.damping_N_s_per_mm3:.3g} N s/mm^3"
+    else:
+        path = args.frf_supported
+        if path == "part":
+            entry = (pocket_section(part) or {}).get("frf_supported")
+            if entry is None:
+                raise InvalidParameterError(f"{part.label}: no [pocket] frf_supported; give --frf-supported FILE")
+            path = part.file.parent / entry
+        tap = _read_tap(Path(path), pad.force_N)
+        f0, v0 = part_modes(solver, density, args.modes)
+        bare = point_dynamics(solver, patch, f0, v0, damping_ratio=zeta)
+        H = lambda f: np.asarray(bare.receptance_mm_per_N(f)).reshape(-1)  # noqa: E731
+        label = f"supported tap {path}" + (" (SYNTHETIC)" if "SYNTHETIC" in Path(path).read_text()[:200].upper() else "")
+    fit = fit_pad(solver, patch, args.pocket, pad, H, [tap])
+    lo, hi = fit.stiffness_interval_N_per_mm3
+    records = [{"pocket": args.pocket, "u_mm": u, "v_mm": v, "pad_mm": pad.size_mm, "support_force_N": pad.force_N,
+                "point_stiffness_N_per_mm": fit.point_stiffness_N_per_mm,
+                "point_damping_Ns_per_mm": fit.contact.damping_Ns_per_mm,
+                "k_a_N_per_mm3": fit.pad.stiffness_N_per_mm3, "k_a_low_N_per_mm3": lo, "k_a_high_N_per_mm3": hi,
+                "c_a_Ns_per_mm3": fit.pad.damping_N_s_per_mm3, "rms_relative_misfit": fit.contact.rms_relative_misfit,
+                "part_k_a_N_per_mm3": pad.stiffness_N_per_mm3}]
+    text = (f"pocket {args.pocket}, floor u={u:g} v={v:g} mm: {label}\n" + format_table(records) +
+            "\n(the interval is the fit's noise only; mapping a point contact fitted on truncated modes onto the "
+            "distributed bed biases k_a by about +10 to +20 % in the model's own round trips)")
+    warnings = [] if fit.contact.rms_relative_misfit < 0.2 else [
+        f"the point contact misfits the supported tap by {100 * fit.contact.rms_relative_misfit:.0f} % rms: tap over "
+        "the pad, keep more --modes (the pad moves the floor's flexibility into higher modes), or the pad is not a "
+        "linear spring bed; k_a is uncertain beyond its interval"]
+    emit(args, records, text + "".join(f"\nwarning: {w}" for w in warnings), warnings=warnings)
+
+
+def run_control(args) -> None:
+    import numpy as np
+
+    from pocket_milling.floor_control import floor_pass
+    from pocket_milling.form_error import floor_errors
+    from pocket_milling.process import pocket_tool
+
+    part, profile, pad, solver = _setup(args)
+    coefficients, source = _coefficients(args)
+    tool = pocket_tool()
+    fp = floor_pass(solver, args.pocket, tool, coefficients, v_mm=args.v, target_force_N=pad.force_N,
+                    force_limit_N=part.support.force_limit_N if getattr(part, "support", None) else None)
+    records = []
+    for label, r in (("none (unsupported)", fp.unsupported), (f"fcm {pad.force_N:g} N, support following the tool",
+                                                               fp.fcm)):
+        records.append({"support": label, "sle_max_abs_mm": float(np.max(np.abs(r.sle_mm))),
+                        "sle_mean_mm": float(np.mean(r.sle_mm)), "sle_min_mm": float(np.min(r.sle_mm)),
+                        "sle_max_mm": float(np.max(r.sle_mm)),
+                        "support_force_mean_N": float(np.mean(r.support_force_N)),
+                        "support_force_max_N": float(np.max(r.support_force_N))})
+    q = profile.pocket(args.pocket)
+    uv = np.array([(f * q.length_mm, fp.v_mm) for f in (0.25, 0.5, 0.75)])
+    f = floor_errors(solver, args.pocket, tool, coefficients, pad, uv_mm=uv)
+    for label, e, fs in (("stationary pad, force-controlled", f.pad_force_controlled_mm, pad.force_N),
+                         ("stationary pad, held", f.pad_held_mm, pad.force_N),
+                         ("static, unsupported", f.unsupported_mm, 0.0)):
+        records.append({"support": label + " (u = 1/4, 1/2, 3/4)", "sle_max_abs_mm": float(np.max(np.abs(e))),
+                        "sle_mean_mm": float(np.mean(e)), "sle_min_mm": float(np.min(e)), "sle_max_mm": float(np.max(e)),
+                        "support_force_mean_N": fs, "support_force_max_N": fs})
+    text = (f"pocket {args.pocket} floor finishing along u at v = {fp.v_mm:g} mm (controllers' face-milling plant, "
+            f"k from the solid; {len(fp.fcm.sle_mm)} samples); coefficients: {source}\n" + format_table(records) +
+            "\nthe controllers' support is collocated with the tool (the thesis's head); D.1's pad is stationary "
+            "under the floor centre: its rows are the static models at three points of the same line")
+    emit(args, records, text)

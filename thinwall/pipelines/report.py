@@ -27,7 +27,7 @@ from thinwall_base.errors import ThinwallError
 
 __all__ = ["build_part_report", "PART_SECTION_KEYS"]
 
-PART_SECTION_KEYS = ("summary", "stiffness", "frf", "sle", "controllers", "stability", "simulation")
+PART_SECTION_KEYS = ("summary", "stiffness", "frf", "sle", "controllers", "stability", "simulation", "pocket")
 
 #: Stability section: speeds on the chart, highest spindle speed considered, and candidate points
 #: along the probe line searched for the weakest one. [-], [rpm], [-]
@@ -460,6 +460,21 @@ def _simulation_section(part, state: dict):
                         source=_source(part), what=what)
 
 
+def _pocket_section(part, state: dict):
+    """Pocketed parts (a [pocket] section): the pocket-milling section of the thesis report, on this part."""
+    from reports.sections.pocket import build_part
+
+    result = build_part(part)
+    state["pocket_answer"] = result.answer
+    return result
+
+
+def _is_pocketed(part) -> bool:
+    from pocket_milling.part_file import pocket_section
+
+    return pocket_section(part) is not None
+
+
 def _summary_section(part, state: dict, built: dict):
     from reports.content import SectionResult
 
@@ -509,7 +524,8 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     timings = {}
     builders = {"stiffness": _stiffness_section, "frf": _frf_section, "sle": _sle_section,
                 "controllers": _controller_section, "stability": _stability_section,
-                "simulation": _simulation_section}
+                "simulation": _simulation_section,
+                **({"pocket": _pocket_section} if _is_pocketed(part) else {})}
     built = {}
     for i, (key, builder) in enumerate(builders.items(), start=1):
         begun = time.perf_counter()
