@@ -6,6 +6,13 @@ load case as *CLOAD (the same consistent nodal forces), and asks ccx for the sta
 displacement and the first six natural frequencies. Compares the load's work-conjugate
 compliance f.u and the frequencies, and times both codes.
 
+CalculiX reads at most 20 characters of a number in a deck line: the first version of this
+script wrote nodal forces with ``%.15g``, and three of them, ~1e-18 N, came out 21 characters
+long ("-6.13559827944051e-18"), which ccx read as "-6.13559827944051e-1" = -0.61 N; its compliance
+was then 1.85x ours (2.9x on another part) while the frequencies agreed to 1e-6 %. Every number
+is now written with at most 17 characters (``%.10e``), and forces below 1e-12 of the largest are
+dropped (they are round-off of the patch integration).
+
 Run:  .venv/bin/python benchmarks/structure_calculix.py [--part ribbed_wall] [--through 1]
 Needs ``ccx`` (Debian: apt-get install calculix-ccx).
 """
@@ -14,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -30,6 +38,9 @@ def main():
     ap.add_argument("--through", type=int, default=1)
     ap.add_argument("--point", default="-100,-10")
     ap.add_argument("--keep", help="copy the CalculiX deck and output to this folder")
+    ap.add_argument("--modes", type=int, default=6, help="natural frequencies to compare")
+    ap.add_argument("--wall-size", type=float, default=None,
+                    help="instead of --part: the thesis wall as a box with this largest element [mm] (sets the DOFs)")
     a = ap.parse_args()
     ccx = shutil.which("ccx")
     if ccx is None:
@@ -38,16 +49,25 @@ def main():
     from structure import SolidModel
     from thinwall.parts import resolve_part
 
-    part = resolve_part(a.part)
-    solid = part.solid(elements_through=a.through)
+    if a.wall_size is not None:
+        from stiffness.maps import Wall
+        from stiffness.solid_map import wall_solid
+
+        wall = Wall()
+        solid = wall_solid(wall, max_size_mm=a.wall_size)
+        a.part = f"thesis wall, {a.wall_size:g} mm elements"
+    else:
+        part = resolve_part(a.part)
+        wall, solid = part.wall(), part.solid(elements_through=a.through)
     t0 = time.perf_counter()
     model = SolidModel(solid)
     x, y = map(float, a.point.split(","))
-    pts = SolidStiffnessMap(part.wall(), solid).face_points(x, y)
+    pts = SolidStiffnessMap(wall, solid).face_points(x, y)
     F, _, _ = model.load_cases(pts, read="patch")
     u = model.solve(F)
+    F = F.toarray()
     ours_c = float(F[:, 0] @ u[:, 0])
-    modes = model.modes(6)
+    modes = model.modes(a.modes)
     ours_s = time.perf_counter() - t0
     basis = model.basis
     full = np.zeros(model.n_dofs)
@@ -60,20 +80,22 @@ def main():
         deck = Path(tmp) / "part.inp"
         with open(deck, "w") as f:
             f.write("*NODE, NSET=NALL\n")
-            f.writelines(f"{i + 1},{p[0]:.12g},{p[1]:.12g},{p[2]:.12g}\n" for i, p in enumerate(xyz))
+            f.writelines(f"{i + 1},{p[0]:.10e},{p[1]:.10e},{p[2]:.10e}\n" for i, p in enumerate(xyz))
             f.write("*ELEMENT, TYPE=C3D10, ELSET=EALL\n")
             f.writelines(f"{e + 1}," + ",".join(map(str, c)) + "\n" for e, c in enumerate(conn))
             f.write("*NSET, NSET=FIX\n")
             f.writelines(f"{n + 1},\n" for n in fixed_nodes)
-            f.write(f"*MATERIAL, NAME=AL\n*ELASTIC\n{m.E_MPa:g},{m.poisson:g}\n*DENSITY\n{m.density_t_per_mm3:g}\n")
+            f.write(f"*MATERIAL, NAME=AL\n*ELASTIC\n{m.E_MPa:.10e},{m.poisson:.10e}\n*DENSITY\n{m.density_t_per_mm3:.10e}\n")
             f.write("*SOLID SECTION, ELSET=EALL, MATERIAL=AL\n*BOUNDARY\nFIX,1,3\n")
             f.write("*STEP\n*STATIC\n*CLOAD\n")
-            nz = np.flatnonzero(full)
-            f.writelines(f"{d // 3 + 1},{d % 3 + 1},{full[d]:.15g}\n" for d in nz)
+            nz = np.flatnonzero(np.abs(full) > 1e-12 * np.abs(full).max())
+            f.writelines(f"{d // 3 + 1},{d % 3 + 1},{full[d]:.10e}\n" for d in nz)
             f.write("*NODE PRINT, NSET=NALL\nU\n*END STEP\n")
-            f.write("*STEP\n*FREQUENCY\n6\n*END STEP\n")
+            f.write(f"*STEP\n*FREQUENCY\n{a.modes}\n*END STEP\n")
         t1 = time.perf_counter()
-        r = subprocess.run([ccx, "-i", "part"], cwd=tmp, capture_output=True, text=True)
+        threads = str(len(os.sched_getaffinity(0)))     # both codes may use every core
+        env = {**os.environ, "OMP_NUM_THREADS": threads, "CCX_NPROC_EQUATION_SOLVER": threads}
+        r = subprocess.run([ccx, "-i", "part"], cwd=tmp, capture_output=True, text=True, env=env)
         ccx_s = time.perf_counter() - t1
         dat = (Path(tmp) / "part.dat").read_text()
         (Path(tmp) / "ccx_stdout.txt").write_text(r.stdout)
@@ -90,7 +112,7 @@ def main():
     ccx_c = float(full @ disp.reshape(-1))
     eig = re.findall(r"^\s+(\d+)\s+([-\d.E+]+)\s+([-\d.E+]+)\s+([-\d.E+]+)\s+([-\d.E+]+)\s*$",
                      dat.split("E I G E N V A L U E   O U T P U T")[1], flags=re.M) if "E I G E N V A L U E" in dat else []
-    ccx_f = [float(e[3]) for e in eig[:6]]   # columns: mode, eigenvalue, rad/time, cycles/time, imaginary
+    ccx_f = [float(e[3]) for e in eig[:a.modes]]   # columns: mode, eigenvalue, rad/time, cycles/time, imaginary
     print(json.dumps({"part": a.part, "dofs": int(model.free.size), "point_mm": pts[0].tolist(),
                       "compliance_ours_mm_per_N": ours_c, "compliance_ccx_mm_per_N": ccx_c,
                       "compliance_diff_pct": 100 * (ours_c / ccx_c - 1),

@@ -1,9 +1,14 @@
 """Benchmark of the 3-D solid (structure): time and memory of an N-point map + 20 modes, cached re-run,
 accuracy against the independent hex27 reference (stiffness/solid.py), frequencies against a refined mesh.
 
-Run:  .venv/bin/python benchmarks/structure_solid.py [--points 1000] [--max-size 4.75] [--quick]
-Each stage runs in a fresh subprocess (whole-process time, peak RSS from /usr/bin/time -v style
-resource accounting), with its own cache folder so "cold" is cold and "cached" reuses it.
+Run:  .venv/bin/python benchmarks/structure_solid.py [--points 1000] [--max-size 3.15] [--no-accuracy]
+      .venv/bin/python benchmarks/structure_solid.py --scaling 4.75,3.15,2.6 --no-accuracy
+Each stage runs in a fresh subprocess (whole-process wall time, CPU time and peak RSS from
+resource.getrusage), with its own cache folder so "cold" is cold and "cached" reuses it.
+--max-size 3.15 mm gives the thesis wall about 200 000 free DOFs (issue 16 section 5).
+--scaling runs the cold stage at several element sizes and fits peak RSS ~ a * DOFs^b to
+estimate the largest mesh that fits in 24 GB. The machine is shared: the load average is
+printed with every stage, and CPU seconds are less sensitive to it than wall seconds.
 """
 
 from __future__ import annotations
@@ -31,7 +36,8 @@ k, info = stiffness_at(part, pts)
 modes = modes_of(part, 20)
 out = {"total_s": time.perf_counter() - t0, "dofs": info["model"]["dofs"], "solver": info["model"]["solver"],
        "times_s": info["model"]["times_s"], "f1_6_Hz": modes.natural_frequency_Hz[:6].tolist(),
-       "k_median": float(np.median(k)), "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+       "k_median": float(np.median(k)), "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+       "cpu_s": resource.getrusage(resource.RUSAGE_SELF).ru_utime + resource.getrusage(resource.RUSAGE_SELF).ru_stime}
 print(json.dumps(out))
 '''
 
@@ -76,13 +82,36 @@ def run(code, *args, env=None):
     return out
 
 
+def scaling(a):
+    import numpy as np
+
+    rows = []
+    for size in map(float, a.scaling.split(",")):
+        with tempfile.TemporaryDirectory() as cache:
+            r = run(STAGE, a.points, size, env={**os.environ, "THINWALL_CACHE_DIR": cache})
+        rows.append({"max_size_mm": size, "dofs": r["dofs"], "peak_rss_MB": r["peak_rss_MB"],
+                     "process_s": r["process_s"], "cpu_s": r["cpu_s"], "times_s": r["times_s"],
+                     "load_average": os.getloadavg()})
+        print(json.dumps(rows[-1]), flush=True)
+    n = np.array([r["dofs"] for r in rows], float)
+    m = np.array([r["peak_rss_MB"] for r in rows], float)
+    b, loga = np.polyfit(np.log(n), np.log(m), 1)
+    largest = float(np.exp((np.log(24 * 1024) - loga) / b))
+    print(json.dumps({"peak_rss_MB_fit": f"{np.exp(loga):.4g} * dofs^{b:.3f}", "largest_dofs_in_24GB": largest,
+                      "rows": rows}, indent=1))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--points", type=int, default=1000)
-    ap.add_argument("--max-size", type=float, default=4.75, help="largest element [mm] (sets the DOF count)")
+    ap.add_argument("--max-size", type=float, default=3.15, help="largest element [mm] (sets the DOF count)")
+    ap.add_argument("--scaling", help="comma-separated element sizes [mm]: cold runs only, peak memory vs DOFs")
     ap.add_argument("--refined-size", type=float, default=None, help="mesh for the frequency check [mm]")
     ap.add_argument("--no-accuracy", action="store_true")
     a = ap.parse_args()
+    if a.scaling:
+        scaling(a)
+        return
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "THINWALL_CACHE_DIR": cache}
         cold = run(STAGE, a.points, a.max_size, env=env)

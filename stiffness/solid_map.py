@@ -97,11 +97,11 @@ class SolidStiffnessMap(StiffnessMap):
 
     def load_vector(self, x_mm: float, y_mm: float) -> np.ndarray:
         F, _, _ = self.model.load_cases(self.face_points(x_mm, y_mm), patch_mm=self.patch_mm, read=self.read_face)
-        return np.asarray(F[:, 0]).reshape(-1)
+        return _column(F, 0)
 
     def readout_vector(self, x_mm: float, y_mm: float) -> np.ndarray:
         _, R, _ = self.model.load_cases(self.face_points(x_mm, y_mm), patch_mm=self.patch_mm, read=self.read_face)
-        return np.asarray(R[:, 0].todense() if hasattr(R, "todense") else R[:, 0]).reshape(-1)
+        return _column(R, 0)
 
     def modal_basis(self, n_modes: int):
         from stiffness.modal import ModalBasis
@@ -113,6 +113,11 @@ class SolidStiffnessMap(StiffnessMap):
     def describe(self) -> dict:
         return {"model": self.name, "patch_mm": self.patch_mm, "read_face": self.read_face,
                 "clamps": [c.describe() for c in self.part.clamps]}
+
+
+def _column(A, j: int) -> np.ndarray:
+    """Column j of a sparse or dense matrix as a 1-D array."""
+    return (A[:, [j]].toarray() if hasattr(A, "toarray") else np.asarray(A)[:, [j]]).reshape(-1)
 
 
 def _build_solid(wall, *, solid=None, patch_mm=None, read_face=None, mesh_size_mm=None, machined_normal=None):

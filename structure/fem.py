@@ -152,13 +152,25 @@ def _mass(basis, pattern, rho):
     return pattern.matrix(rho * vol[:, None, None] * me[None])
 
 
+#: Right-hand sides per block of :meth:`Solver.solve_blocks` are chosen so one dense block holds
+#: about this many numbers (bounds the memory of a 1000-point map to ~2 x 200 MB). [-]
+_BLOCK_ENTRIES = 25_000_000
+
+
 class Solver:
-    """Solves ``A x = b`` for one SPD matrix, factorised once; ``name`` is the library that ran."""
+    """Solves ``A x = b`` for one SPD matrix, factorised once; ``name`` is the library that ran.
+
+    ``b`` may be a dense array or a sparse matrix of right-hand sides; :meth:`solve_blocks`
+    solves many sparse right-hand sides in dense blocks (one library call per block, BLAS-3 in
+    the factor), and :meth:`forward` gives ``y = L^-1 P b`` where the back end exposes it
+    (PARDISO), so that ``b^T A^-1 b = |y|^2`` costs half a solve.
+    """
 
     def __init__(self, A: scipy.sparse.spmatrix, prefer: str | None = None):
         A = scipy.sparse.csr_matrix(A)
         self.shape = A.shape
         self.A = A
+        self._forward = None
         order = [prefer] if prefer else list(available_solvers())
         if A.shape[0] > ITERATIVE_DOFS and prefer is None:
             order = ["pyamg"] + order
@@ -175,27 +187,53 @@ class Solver:
             raise InvalidParameterError(f"no sparse solver could factorise the matrix ({last})")
         self.factor_s = time.perf_counter() - t0
 
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        b = np.asarray(b, dtype=float)
+    def solve(self, b) -> np.ndarray:
+        b = b.toarray() if scipy.sparse.issparse(b) else np.asarray(b, dtype=float)
         return self._solve(b)
 
     __call__ = solve
 
+    @property
+    def has_forward(self) -> bool:
+        return self._forward is not None
+
+    def forward(self, b) -> np.ndarray:
+        """``L^-1 P b`` of the Cholesky factor ``A = P^T L L^T P`` (PARDISO only). [-]"""
+        if self._forward is None:
+            raise InvalidParameterError(f"the {self.name} back end has no forward substitution")
+        b = b.toarray() if scipy.sparse.issparse(b) else np.asarray(b, dtype=float)
+        return self._forward(b)
+
+    def block_size(self) -> int:
+        """Right-hand sides per dense block (:data:`_BLOCK_ENTRIES`). [-]"""
+        return int(max(8, min(512, _BLOCK_ENTRIES // max(self.shape[0], 1))))
+
+    def solve_blocks(self, F: scipy.sparse.spmatrix, R: scipy.sparse.spmatrix | None = None) -> np.ndarray:
+        """``diag(R^T A^-1 F)`` for many sparse load columns F and read-out columns R (R = F when None).
+
+        Solves F in dense blocks of :meth:`block_size` columns; with R = F and a back end that
+        has :meth:`forward`, only the forward substitution runs (``f^T A^-1 f = |L^-1 P f|^2``). [-]
+        """
+        F = scipy.sparse.csc_matrix(F)
+        R = F if R is None else scipy.sparse.csc_matrix(R)
+        out = np.empty(F.shape[1])
+        step = self.block_size()
+        for s in range(0, F.shape[1], step):
+            cols = slice(s, min(s + step, F.shape[1]))
+            Fb = F[:, cols].toarray()
+            if R is F and self.has_forward:
+                Y = self._forward(np.asfortranarray(Fb))
+                out[cols] = np.einsum("ij,ij->j", Y, Y)
+            else:
+                X = self._solve(np.asfortranarray(Fb))
+                out[cols] = np.asarray(R[:, cols].multiply(X).sum(axis=0)).ravel()
+        return out
+
     # --- back ends -----------------------------------------------------------------------------------
-    @staticmethod
-    def _setup_pardiso(A):
-        import pypardiso
-
-        solver = pypardiso.PyPardisoSolver(mtype=2)  # real symmetric positive definite: upper triangle
-        upper = scipy.sparse.triu(A, format="csr")
-        upper.sort_indices()
-        solver.factorize(upper)
-
-        def solve(b):
-            x = solver.solve(upper, np.asfortranarray(b))
-            return x.reshape(b.shape)
-        solve._keep = solver
-        return solve
+    def _setup_pardiso(self, A):
+        pardiso = _Pardiso(A)
+        self._forward = pardiso.forward
+        return pardiso.solve
 
     @staticmethod
     def _setup_cholmod(A):
@@ -226,6 +264,61 @@ class Solver:
                 out[:, j] = x
             return out.reshape(b.shape)
         return solve
+
+
+class _Pardiso:
+    """MKL PARDISO (through pypardiso's library handle) for one SPD matrix, factorised once.
+
+    pypardiso's ``solve`` hashes the whole matrix on every call to check that it is still the
+    factorised one (0.15 s per call at 200 000 DOFs, paid ~100 times by the Lanczos modes) and
+    rebuilds the 1-based index arrays; here the index arrays are built once and the solve
+    phases (33 = solve, 331 = forward substitution only) are called directly.
+    """
+
+    def __init__(self, A):
+        import ctypes
+
+        import pypardiso
+
+        self._lib = pypardiso.PyPardisoSolver(mtype=2)   # real SPD: upper triangle, CSR, 1-based
+        upper = scipy.sparse.triu(A, format="csr")
+        upper.sort_indices()
+        self.n = upper.shape[0]
+        self.data = np.ascontiguousarray(upper.data, dtype=float)
+        self.ia = (upper.indptr + 1).astype(np.int32)
+        self.ja = (upper.indices + 1).astype(np.int32)
+        self._ctypes = ctypes
+        self._call(12, np.zeros((self.n, 1), order="F"))      # analysis + numerical factorisation
+
+    def _call(self, phase: int, b: np.ndarray) -> np.ndarray:
+        ct = self._ctypes
+        lib = self._lib
+        b = np.asfortranarray(b, dtype=float)
+        x = np.zeros_like(b, order="F")
+        err = ct.c_int32(0)
+        i32 = ct.POINTER(ct.c_int32)
+        f64 = ct.POINTER(ct.c_double)
+        lib._mkl_pardiso(lib.pt.ctypes.data_as(ct.POINTER(lib._pt_type[0])), ct.byref(ct.c_int32(1)),
+                         ct.byref(ct.c_int32(1)), ct.byref(ct.c_int32(2)), ct.byref(ct.c_int32(phase)),
+                         ct.byref(ct.c_int32(self.n)), self.data.ctypes.data_as(f64), self.ia.ctypes.data_as(i32),
+                         self.ja.ctypes.data_as(i32), lib.perm.ctypes.data_as(i32),
+                         ct.byref(ct.c_int32(1 if b.ndim == 1 else b.shape[1])), lib.iparm.ctypes.data_as(i32),
+                         ct.byref(ct.c_int32(0)), b.ctypes.data_as(f64), x.ctypes.data_as(f64), ct.byref(err))
+        if err.value:
+            raise RuntimeError(f"PARDISO error {err.value} in phase {phase}")
+        return x
+
+    def solve(self, b):
+        return self._call(33, b).reshape(np.shape(b))
+
+    def forward(self, b):
+        return self._call(331, b).reshape(np.shape(b))
+
+    def __del__(self):
+        try:
+            self._call(-1, np.zeros((self.n, 1), order="F"))   # release PARDISO's memory
+        except Exception:   # interpreter shutdown: the library may be gone already
+            pass
 
 
 def available_solvers() -> tuple[str, ...]:

@@ -189,46 +189,49 @@ class SolidModel:
         return out
 
     def patch_loads(self, centres: np.ndarray, normals: np.ndarray, directions: np.ndarray,
-                    patch_mm: float) -> np.ndarray:
-        """(free DOFs x points): 1 N uniform traction along directions[p] on the patch at centres[p]. [N]"""
+                    patch_mm: float) -> scipy.sparse.csc_matrix:
+        """(free DOFs x points), sparse: 1 N uniform traction along directions[p] on the patch at centres[p]. [N]
+
+        All points at once: the (point, boundary triangle) pairs within reach come from one
+        KD-tree query, each pair's quadrature points are tested against its point's square,
+        and the nodal forces of every pair go into one sparse matrix (duplicates summed).
+        """
         import skfem
         from scipy.spatial import cKDTree
 
         surf = self.surface
-        cent = surf.triangles_center
+        n_pts = centres.shape[0]
         edge = float(np.max(surf.edges_unique_length)) if len(surf.edges_unique) else patch_mm
-        tree = cKDTree(cent)
         radius = patch_mm / math.sqrt(2) + edge
-        cos_max = math.cos(math.radians(_PATCH_ANGLE_DEG))
-        cand = []
-        for p, near in enumerate(tree.query_ball_point(centres, radius)):
-            near = np.asarray(near, dtype=int)
-            near = near[surf.face_normals[near] @ normals[p] > cos_max]
-            cand.append(near)
-        union, where = np.unique(np.concatenate(cand), return_inverse=True)
+        pairs = cKDTree(centres).sparse_distance_matrix(cKDTree(surf.triangles_center), radius,
+                                                        output_type="coo_matrix")
+        point, tri = pairs.row.astype(np.int64), pairs.col.astype(np.int64)
+        keep = np.einsum("ij,ij->i", surf.face_normals[tri], normals[point]) > math.cos(math.radians(_PATCH_ANGLE_DEG))
+        point, tri = point[keep], tri[keep]
+        union, where = np.unique(tri, return_inverse=True)
         fb = skfem.FacetBasis(self.basis.mesh, skfem.ElementTetP2(), facets=self.boundary_facets[union], intorder=6)
         x = fb.global_coordinates().value                                  # (3, nf, nq)
         phi = np.stack([fb.basis[a][0].value for a in range(10)])          # (10, nf, nq)
         dofs = fb.element_dofs                                             # (10, nf)
-        F = np.zeros((self.n_dofs, centres.shape[0]))
-        start = 0
-        for p in range(centres.shape[0]):
-            idx = where[start:start + cand[p].size]
-            start += cand[p].size
-            t1, t2 = _tangents(normals[p])
-            rel = x[:, idx] - centres[p][:, None, None]
-            inside = (np.abs(np.einsum("i,ifq->fq", t1, rel)) <= patch_mm / 2) & \
-                     (np.abs(np.einsum("i,ifq->fq", t2, rel)) <= patch_mm / 2)
-            w = fb.dx[idx] * inside
-            area = w.sum()
-            if area <= 0.25 * patch_mm**2:
-                raise OutOfDomainError(f"the {patch_mm:g} mm load patch at ({centres[p, 0]:g}, {centres[p, 1]:g}, "
-                                       f"{centres[p, 2]:g}) mm covers {area:.3g} mm^2 of flat face: the point is too "
-                                       f"close to an edge of the face; move it inwards or use a smaller --patch-mm")
-            nodal = np.einsum("afq,fq->af", phi[:, idx], w) / area          # (10, nf)
-            for i in range(3):
-                np.add.at(F[:, p], 3 * dofs[:, idx].reshape(-1) + i, directions[p, i] * nodal.reshape(-1))
-        return F[self.free]
+        t1, t2 = _tangents(normals)                                        # (points, 3) each
+        rel = x[:, where] - centres[point].T[:, :, None]                   # (3, pairs, nq)
+        half = patch_mm / 2
+        inside = (np.abs(np.einsum("pi,ipq->pq", t1[point], rel)) <= half) & \
+                 (np.abs(np.einsum("pi,ipq->pq", t2[point], rel)) <= half)
+        w = fb.dx[where] * inside                                          # (pairs, nq)
+        area = np.bincount(point, weights=w.sum(axis=1), minlength=n_pts)
+        small = np.flatnonzero(area <= 0.25 * patch_mm**2)
+        if small.size:
+            p = int(small[0])
+            raise OutOfDomainError(f"the {patch_mm:g} mm load patch at ({centres[p, 0]:g}, {centres[p, 1]:g}, "
+                                   f"{centres[p, 2]:g}) mm covers {area[p]:.3g} mm^2 of flat face: the point is too "
+                                   f"close to an edge of the face; move it inwards or use a smaller --patch-mm")
+        nodal = np.einsum("apq,pq->ap", phi[:, where], w) / area[point]   # (10, pairs)
+        rows = (3 * dofs[:, where][:, :, None] + np.arange(3)).reshape(-1)
+        cols = np.broadcast_to(point[None, :, None], (10, point.size, 3)).reshape(-1)
+        vals = (nodal[:, :, None] * directions[point][None, :, :]).reshape(-1)
+        F = scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(self.n_dofs, n_pts))
+        return scipy.sparse.csc_matrix(F[self.free])
 
     # --- results --------------------------------------------------------------------------------------
     def load_cases(self, points_mm, *, direction=None, patch_mm: float = DEFAULT_PATCH_MM, read: str = "front"):
@@ -261,14 +264,15 @@ class SolidModel:
         """Stiffness at the points: 1 N over the read displacement along the load. [N/mm]"""
         F, R, info = self.load_cases(points_mm, direction=direction, patch_mm=patch_mm, read=read)
         t0 = time.perf_counter()
-        U = self.solve(F)
+        u = self.solver.solve_blocks(F, None if R is F else R)
         self.times_s["solve_s"] = time.perf_counter() - t0
-        u = np.asarray(R.multiply(U).sum(axis=0)).ravel() if scipy.sparse.issparse(R) else np.einsum("ij,ij->j", R, U)
-        if np.any(u <= 0):
-            i = int(np.flatnonzero(u <= 0)[0])
+        # a read point on a clamped face reads only fixed DOFs: exactly zero, a rigid point (inf, as the plate)
+        if np.any(u < 0):
+            i = int(np.flatnonzero(u < 0)[0])
             raise InvalidParameterError(f"point {i + 1}: the read displacement is not along the load "
                                         f"({u[i]:.3g} mm/N); the read face or direction is wrong")
-        return 1.0 / u, info
+        with np.errstate(divide="ignore"):
+            return 1.0 / u, info
 
     def modes(self, n_modes: int = 20, *, shift: float = 0.0) -> Modes:
         """Lowest modes by shift-invert Lanczos on the factorisation of K - shift M. [Hz]"""
@@ -304,8 +308,9 @@ class SolidModel:
 
 
 def _tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit tangents of the plane with normal n (the first along the axis least aligned with n)."""
-    e = np.eye(3)[int(np.argmin(np.abs(n)))]
-    t1 = e - (e @ n) * n
-    t1 /= np.linalg.norm(t1)
+    """Two unit tangents of the plane(s) with normal(s) n (the first along the axis least aligned with n)."""
+    n = np.asarray(n, dtype=float)
+    e = np.eye(3)[np.argmin(np.abs(n), axis=-1)]
+    t1 = e - np.sum(e * n, axis=-1, keepdims=True) * n
+    t1 /= np.linalg.norm(t1, axis=-1, keepdims=True)
     return t1, np.cross(n, t1)

@@ -8,6 +8,7 @@ import scipy.sparse
 
 from structure import Box, Clamp, Geometry, Material, MeshOptions, SolidPart, mesh_geometry, solid_model, stiffness_at
 from structure.fem import assemble
+from thinwall_base.errors import InvalidParameterError
 
 MAT = Material(E_MPa=70_000.0, poisson=0.33, density_t_per_mm3=2.7e-9)
 
@@ -102,8 +103,32 @@ def test_load_linearity_and_reciprocity():
     model = solid_model(part)
     F, _, _ = model.load_cases([[-15.0, -5.0, 3.0], [-45.0, -10.0, 3.0]], read="patch")
     U = model.solve(F)
+    F = F.toarray()
     assert F[:, 0] @ U[:, 1] == pytest.approx(F[:, 1] @ U[:, 0], rel=1e-8)
     assert np.allclose(model.solve(2.5 * F[:, :1]), 2.5 * U[:, :1], rtol=1e-10, atol=1e-14)
+
+
+def test_blocked_solves_match_one_dense_solve():
+    """The batched map (sparse loads, dense blocks, forward-only for read=patch) gives exactly
+    diag(R^T K^-1 F) of one dense solve, for blocks smaller than the number of points."""
+    from structure.fem import Solver
+
+    part = SolidPart(geometry=Geometry(boxes=(Box((-60, -30, 0), (0, 0, 3)),)), material=MAT,
+                     clamps=(Clamp(plane="y", at_mm=-30.0),), mesh=MeshOptions(size_mm=3.0))
+    model = solid_model(part)
+    pts = [[-15.0, -5.0, 3.0], [-45.0, -10.0, 3.0], [-30.0, -20.0, 3.0]]
+    for read in ("patch", "front"):
+        F, R, _ = model.load_cases(pts, read=read)
+        U = model.solve(F)
+        ref = np.einsum("ij,ij->j", R.toarray(), U)
+        for prefer in ("pardiso", "splu"):
+            try:
+                solver = Solver(model.K, prefer)
+            except InvalidParameterError:
+                continue   # that library is not installed here
+            solver.block_size = lambda: 2          # two blocks for three points
+            got = solver.solve_blocks(F, None if read == "patch" else R)
+            np.testing.assert_allclose(got, ref, rtol=1e-9)
 
 
 @pytest.mark.slow

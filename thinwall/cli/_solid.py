@@ -74,13 +74,12 @@ def run_solid(args, part, inputs: dict) -> int:
 
     from structure import stiffness_at
 
-    if args.png or args.mesh_out:
-        raise InvalidParameterError("--png and --mesh-out are not available for --model solid yet; use --csv or --json")
+    path = None
     if args.grid is not None or args.path is not None:
         if args.points is not None:
             raise InvalidParameterError("give exactly one of --points, --grid, --path")
         from thinwall.cli.stiffness import _query_points
-        x, y, _ = _query_points(args, part.wall())
+        x, y, path = _query_points(args, part.wall())
         pts = np.column_stack([x, y, np.full(x.size, np.nan)])
     elif args.points is not None:
         pts = parse_points_3d(args.points)
@@ -130,6 +129,11 @@ def run_solid(args, part, inputs: dict) -> int:
         atomic_write_text(args.csv, "\n".join(lines) + "\n", force=args.force)
     mesh = {key: desc.get(key) for key in ("nodes", "elements", "dofs", "solver", "thinnest_mm", "max_size_mm",
                                           "elements_through")}
+    figures = [p for p in (args.png, getattr(args, "mesh_out", None), getattr(args, "glb", None),
+                           getattr(args, "ply", None)) if p]
+    if figures:
+        from thinwall.cli._solid_figure import write_solid_figures
+        warnings += write_solid_figures(args, part, coarse, pts, k, path, dofs=mesh["dofs"])
     if not args.json:
         for w in warnings:
             print(f"warning: {w}", file=sys.stderr)
@@ -155,7 +159,6 @@ def run_solid(args, part, inputs: dict) -> int:
         lines += [f"  ({p['x_mm']:g}, {p['y_mm']:g}) mm: measured {p['measured_N_per_mm']:.5g}, calibrated "
                   f"{q:.5g} N/mm ({100 * rr:+.2f} %)" for p, q, rr in zip(c["points"], c["predicted_N_per_mm"],
                                                                          c["relative_residuals"])]
-    if args.csv:
-        lines.append(f"wrote {args.csv}")
+    lines += [f"wrote {p}" for p in ([args.csv] if args.csv else []) + figures]
     emit(args, results, "\n".join(lines), warnings=warnings, inputs=inputs, mesh=mesh, **extra)
     return 0

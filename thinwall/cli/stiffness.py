@@ -65,8 +65,12 @@ def register(subparsers) -> None:
     add_solid_options(model)
     out = parser.add_argument_group("output")
     out.add_argument("--csv", metavar="FILE", help="write x_mm,y_mm,stiffness_N_per_mm")
-    out.add_argument("--png", metavar="FILE", help="contour plot of the map with the measured points")
+    out.add_argument("--png", metavar="FILE", help="contour plot of the map with the measured points (--model "
+                     "solid: the map coloured on the 3-D part, with clamps, probe points, tool path and support point)")
     out.add_argument("--mesh-out", metavar="FILE.ply|FILE.glb", help="wall face coloured by log stiffness")
+    out.add_argument("--glb", metavar="FILE.glb", help="the map as a coloured mesh in glTF binary (to rotate in a "
+                     "viewer; --model solid: the part's 3-D surface with its clamps)")
+    out.add_argument("--ply", metavar="FILE.ply", help="the same coloured mesh as PLY (vertex colours)")
     add_common_options(out)
     parser.set_defaults(func=run)
 
@@ -188,18 +192,19 @@ def run(args) -> int:
 
     part = resolve_part(args.part)
     wall = part.wall()
-    outputs = [p for p in (args.csv, args.png, args.mesh_out) if p]
+    outputs = [p for p in (args.csv, args.png, args.mesh_out, args.glb, args.ply) if p]
     if len({os.path.realpath(p) for p in outputs}) < len(outputs):
-        raise InvalidParameterError(f"--csv, --png and --mesh-out must name different files, got {', '.join(outputs)}")
+        raise InvalidParameterError(f"--csv, --png, --mesh-out, --glb and --ply must name different files, got "
+                                    f"{', '.join(outputs)}")
+    for option, value, suffixes in (("--png", args.png, (".png",)), ("--mesh-out", args.mesh_out, (".ply", ".glb")),
+                                    ("--glb", args.glb, (".glb",)), ("--ply", args.ply, (".ply",))):
+        if value and not value.lower().endswith(suffixes):
+            raise InvalidParameterError(f"{option}: {value}: file name must end in {' or '.join(suffixes)}")
     for path in outputs:
         check_writable(path, force=args.force)
     if args.model == "solid":
         from thinwall.cli._solid import run_solid
         return run_solid(args, part, part_inputs(part))
-    if args.png and not args.png.lower().endswith(".png"):
-        raise InvalidParameterError(f"--png: {args.png}: file name must end in .png")
-    if args.mesh_out and not args.mesh_out.lower().endswith((".ply", ".glb")):
-        raise InvalidParameterError(f"--mesh-out: {args.mesh_out}: file name must end in .ply or .glb")
     x, y, path = _query_points(args, wall)
     wall.check_points(x, y)
     smap = build_map_from_args(args, wall, part)
@@ -212,19 +217,21 @@ def run(args) -> int:
         # part's modulus would come out low (the synthetic rib's points were made by the plate itself)
         warnings += [f"calibration: probe {w}" for w in smap.warnings_for(calibration.x_mm, calibration.y_mm)]
     # compute every output before writing the first one
-    csv_text = png_data = mesh_data = None
+    csv_text = png_data = None
     if args.csv:
         lines = ["x_mm,y_mm,stiffness_N_per_mm"] + [f"{a:.6g},{b:.6g},{c:.8g}" for a, b, c in zip(x, y, k)]
         csv_text = "\n".join(lines) + "\n"
-    if args.mesh_out:
-        from stiffness.geometry import map_mesh_bytes
-        mesh_data = map_mesh_bytes(smap, args.mesh_out)
+    mesh_data = {}
+    for target in (args.mesh_out, args.glb, args.ply):
+        if target:
+            from stiffness.geometry import map_mesh_bytes
+            mesh_data[target] = map_mesh_bytes(smap, target)
     if args.png:
         png_data = _png(smap, part, calibration, path, (x, y))
     if csv_text is not None:
         atomic_write_text(args.csv, csv_text, force=args.force)
-    if mesh_data is not None:
-        atomic_write_bytes(args.mesh_out, mesh_data, force=args.force)
+    for target, data in mesh_data.items():
+        atomic_write_bytes(target, data, force=args.force)
     if png_data is not None:
         atomic_write_bytes(args.png, png_data, force=args.force)
     results = [{"x_mm": float(a), "y_mm": float(b), "stiffness_N_per_mm": float(c)} for a, b, c in zip(x, y, k)]
