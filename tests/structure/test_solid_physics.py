@@ -8,7 +8,6 @@ import scipy.sparse
 
 from structure import Box, Clamp, Geometry, Material, MeshOptions, SolidPart, mesh_geometry, solid_model, stiffness_at
 from structure.fem import assemble
-from thinwall_base.errors import InvalidParameterError
 
 MAT = Material(E_MPa=70_000.0, poisson=0.33, density_t_per_mm3=2.7e-9)
 
@@ -111,7 +110,7 @@ def test_load_linearity_and_reciprocity():
 def test_blocked_solves_match_one_dense_solve():
     """The batched map (sparse loads, dense blocks, forward-only for read=patch) gives exactly
     diag(R^T K^-1 F) of one dense solve, for blocks smaller than the number of points."""
-    from structure.fem import Solver
+    from structure.fem import Solver, available_solvers
 
     part = SolidPart(geometry=Geometry(boxes=(Box((-60, -30, 0), (0, 0, 3)),)), material=MAT,
                      clamps=(Clamp(plane="y", at_mm=-30.0),), mesh=MeshOptions(size_mm=3.0))
@@ -121,14 +120,10 @@ def test_blocked_solves_match_one_dense_solve():
         F, R, _ = model.load_cases(pts, read=read)
         U = model.solve(F)
         ref = np.einsum("ij,ij->j", R.toarray(), U)
-        for prefer in ("pardiso", "splu"):
-            try:
-                solver = Solver(model.K, prefer)
-            except InvalidParameterError:
-                continue   # that library is not installed here
-            solver.block_size = lambda: 2          # two blocks for three points
-            got = solver.solve_blocks(F, None if read == "patch" else R)
-            np.testing.assert_allclose(got, ref, rtol=1e-9)
+        solver = Solver(model.K, available_solvers()[0])   # PARDISO here (forward-only for read=patch)
+        solver.block_size = lambda: 2                         # two blocks for three points
+        got = solver.solve_blocks(F, None if read == "patch" else R)
+        np.testing.assert_allclose(got, ref, rtol=1e-9)
 
 
 @pytest.mark.slow

@@ -148,7 +148,9 @@ def run_solid(args, part, inputs: dict) -> int:
         for i, (p, v) in enumerate(zip(pts, k)):
             lines.append(f"{p[0]:10.3f} {p[1]:10.3f} {p[2]:8.3f} {v:20.6g}"
                          + (f"  {check['change_pct'][i]:18.2f}" if check else ""))
-    lines.append(f"min {k.min():.6g}  max {k.max():.6g} N/mm")
+    finite = np.isfinite(k)
+    lines.append((f"min {k[finite].min():.6g}  max {k[finite].max():.6g} N/mm" if finite.any() else "no finite point")
+                 + (f"  ({(~finite).sum()} on a clamp: rigid, inf)" if (~finite).any() else ""))
     extra = {}
     if calibration is not None:
         c = calibration

@@ -40,7 +40,9 @@ class SolidMapScene:
         self.faces = np.asarray(surface.faces)
         self.points = pts
         self.stiffness = k
-        self.log_k = self._colour(pts, np.log10(k))
+        finite = np.isfinite(k) & (k > 0)            # a point on a clamp is rigid (inf): the clamp colour shows it
+        self.log_k = self._colour(pts[finite], np.log10(k[finite])) if finite.any() else \
+            np.full(len(self.faces), np.nan)
         clamped = np.zeros(len(self.faces), dtype=bool)
         for clamp in part.clamps:
             clamped[select_facets(clamp, self.vertices, self.faces)] = True
@@ -113,7 +115,8 @@ def solid_map_png(scene: SolidMapScene, *, title: str, probes=None, path_mm=None
     ax.set_xlabel("$X_w$ [mm]")
     ax.set_ylabel("$Y_w$ [mm]")
     ax.set_zlabel("$Z_w$ [mm]")
-    ax.set_title(title, fontsize=10)
+    ax.set_zticks([lo_b[2], hi_b[2]])
+    ax.set_title(title, fontsize=9)
     handles = [Patch(color=CLAMP_RGBA, label="clamped faces"), Patch(color=UNMAPPED_RGBA, label="not mapped")]
     lift = 0.01 * float(np.max(hi_b - lo_b))
     if path_mm is not None and len(path_mm):
@@ -191,8 +194,9 @@ def write_solid_figures(args, part, smap, points_mm, stiffness_N_per_mm, path, *
         tool, support, note = _tool_path(part, smap, path)
         if note:
             warnings.append(note)
-        title = (f"{part.name}: solid stiffness map, {len(scene.points)} points, {dofs} DOFs, read {args.read}"
-                 + (" (SYNTHETIC data)" if part.synthetic else ""))
+        title = (f"{part.name}" + (" (SYNTHETIC data)" if part.synthetic else "")
+                 + f"\nsolid stiffness map: {len(scene.points)} points, {dofs} DOFs, "
+                   f"{args.patch_mm:g} mm patch, read {args.read}")
         data[args.png] = solid_map_png(scene, title=title, probes=probes, path_mm=tool, support_mm=support)
     for target in (getattr(args, "mesh_out", None), getattr(args, "glb", None), getattr(args, "ply", None)):
         if target:
