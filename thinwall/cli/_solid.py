@@ -7,7 +7,8 @@ import sys
 from thinwall.cli._common import emit, parse_float_list
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["add_solid_options", "run_solid", "solid_map_for", "parse_points_3d", "REFINE_MAX_POINTS"]
+__all__ = ["add_solid_options", "add_solid_model_options", "solid_options_from", "run_solid", "solid_map_for",
+           "parse_points_3d", "REFINE_MAX_POINTS"]
 
 #: Up to this many query points the mesh is refined at each (patch / 2); more use the thickness field alone. [-]
 REFINE_MAX_POINTS = 100
@@ -29,6 +30,31 @@ def add_solid_options(group) -> None:
                        "and report the calibrated stiffness (chi^2 with 5 %% point uncertainty)")
     group.add_argument("--check-mesh", action="store_true",
                        help="solid: solve again on a mesh refined by 2 and print the change at each point")
+
+
+def add_solid_model_options(group, *, mesh_size: bool = True) -> None:
+    """The mesh and sampling options of ``--model solid`` in sle, control, lobes and report --part."""
+    from thinwall.cli._common import positive_float, positive_int
+    from thinwall.pipelines.solid import GRID_MM
+
+    if mesh_size:
+        group.add_argument("--mesh-size", type=positive_float("--mesh-size"),
+                           help="solid: largest element (default 4 x the thinnest section) [mm]")
+    group.add_argument("--elements-through", type=positive_int("--elements-through"), default=2,
+                       help="solid: quadratic tetrahedra through every thin section")
+    group.add_argument("--patch-mm", type=positive_float("--patch-mm"), default=4.0,
+                       help="solid: side of the square 1 N load patch [mm]")
+    group.add_argument("--solid-grid", type=positive_float("--solid-grid"), default=GRID_MM,
+                       help="solid: spacing of the grid the solid is sampled on over the machined face (the "
+                       "compliance is interpolated between) [mm]")
+
+
+def solid_options_from(args, model: str | None):
+    """The ``SolidOptions`` of the command line for ``--model solid`` (None for the plate)."""
+    if model != "solid":
+        return None
+    from thinwall.pipelines.solid import SolidOptions
+    return SolidOptions.from_args(args)
 
 
 def parse_points_3d(text: str):

@@ -33,6 +33,27 @@ def _gain(option: str):
     return _finite_float(option, lambda value: True, "(either sign)")
 
 
+def _add_model(parser) -> None:
+    """``--model plate|solid`` with --part (thinwall.pipelines.control.part_stiffness_map) and its mesh options."""
+    from thinwall.cli._solid import add_solid_model_options
+    from thinwall.pipelines.solid import STIFFNESS_MODELS
+
+    group = parser.add_argument_group("stiffness model with --part")
+    group.add_argument("--model", choices=STIFFNESS_MODELS, default=None,
+                       help="with --part: plate (the calibrated plate, the fast default; refused for a part with "
+                       "[geometry]) or solid (the part's 3-D solid, valid up to the clamps)")
+    add_solid_model_options(group)
+
+
+def _part_model(args) -> dict:
+    from thinwall.cli._solid import solid_options_from
+    from thinwall_base.errors import InvalidParameterError
+
+    if getattr(args, "part", None) is None and getattr(args, "model", None) is not None:
+        raise InvalidParameterError("--model: needs --part (without it, --stiffness names the thesis's map)")
+    return {"model": args.model, "solid_options": solid_options_from(args, args.model)}
+
+
 def _add_numerics(parser) -> None:
     group = parser.add_argument_group("loop numerics")
     group.add_argument("--period", type=positive_float("--period"), default=0.01,
@@ -102,6 +123,7 @@ def register(subparsers) -> None:
     gains.add_argument("--ki", type=_gain("--ki"), help="integral gain, per second [mm/(N s) or 1/s]")
     gains.add_argument("--kd", type=_gain("--kd"), default=None, help="derivative gain [mm s/N or s]")
     _add_numerics(parser)
+    _add_model(parser)
     parser.add_argument("--csv", metavar="FILE", help="write the per-sample series of the run")
     add_common_options(parser)
     parser.set_defaults(func=run)
@@ -123,6 +145,7 @@ def register(subparsers) -> None:
     sweep.add_argument("--no-limit", action="store_true",
                        help="with --part: lift the part's support.force_limit_N (applied by default)")
     _add_numerics(sweep)
+    _add_model(sweep)
     sweep.add_argument("--csv", metavar="FILE", help="write the study's table")
     add_common_options(sweep)
     sweep.set_defaults(func=run_sweep)
@@ -140,6 +163,7 @@ def register(subparsers) -> None:
     tune.add_argument("--path", help="a named path or a CSV polyline; default the part's first")
     tune.add_argument("--position-error", metavar="CSV|CASE", help="as for thinwall control")
     _add_numerics(tune)
+    _add_model(tune)
     add_common_options(tune, force=False)
     tune.set_defaults(func=run_tune)
 
@@ -246,7 +270,7 @@ def run_part(args) -> int:
     for option, value in (("--case", args.case), ("--stiffness", args.stiffness)):
         if value is not None:
             raise InvalidParameterError(f"{option}: not with --part (use --position-error; the part's "
-                                        "calibrated map is used)")
+                                        "calibrated map is used, or its solid with --model solid)")
     if args.stiffness_multiple != 1.0 or args.radial_immersion != 100.0 or args.operation != "face":
         raise InvalidParameterError("--stiffness-multiple/--radial-immersion/--operation: not with --part "
                                     "(the part's map and cut are used)")
@@ -260,7 +284,7 @@ def run_part(args) -> int:
                                   safe=not args.no_limit, force_limit_N=args.force_limit,
                                   gains="tuned" if args.gains == "tuned" else _gains(args, args.controller),
                                   target_force_N=args.target_force, position_error_estimate=args.estimate,
-                                  settings=_settings(args))
+                                  settings=_settings(args), **_part_model(args))
     if args.csv:
         atomic_write_text(args.csv, run.result.frame().to_csv(index=False, float_format="%.9g"), force=args.force)
     payload = run.payload()
@@ -275,6 +299,7 @@ def run(args) -> int:
 
     if args.part is not None:
         return run_part(args)
+    _part_model(args)   # refuses --model without --part
     if args.gains != "thesis":
         from thinwall_base.errors import InvalidParameterError
 
@@ -335,7 +360,8 @@ def run_sweep_part(args) -> int:
     progress, close = progress_steps(f"control sweep --part {args.part}", unit="run")
     try:
         sweep = sweep_for_part(part, controllers, paths, position_error=_position_error(args.position_error),
-                               safe=not args.no_limit, settings=_settings(args), progress=progress)
+                               safe=not args.no_limit, settings=_settings(args), progress=progress,
+                               **_part_model(args))
     finally:
         close()
     payload = sweep.payload()
@@ -356,7 +382,8 @@ def run_tune(args) -> int:
 
     part = resolve_part(args.part)
     tuning = tune_for_part(part, args.controller, settling_s=args.settling, path=args.path,
-                           position_error=_position_error(args.position_error), settings=_settings(args))
+                           position_error=_position_error(args.position_error), settings=_settings(args),
+                           **_part_model(args))
     payload = tuning.payload()
     emit(args, payload["results"], tuning.to_text(), warnings=payload["warnings"],
          inputs={"part": args.part, **payload.get("inputs", {})})
@@ -370,6 +397,7 @@ def run_sweep(args) -> int:
 
     if args.part is not None:
         return run_sweep_part(args)
+    _part_model(args)
     if args.name is None:
         raise InvalidParameterError("control sweep: give a study NAME (" + _STUDY_HELP + ") or --part")
     if args.csv:

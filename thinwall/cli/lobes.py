@@ -64,8 +64,9 @@ def register(subparsers) -> None:
                      help="cutting point Xw (lobes map: positions, written --x=START:STOP:STEP) [mm]")
     dyn.add_argument("--y", type=float,
                      help="cutting point Yw (lobes map: default the part's process.probe_y_mm) [mm]")
-    dyn.add_argument("--model", choices=FE_MODELS,
-                     help="FE model of the thesis wall for --x/--y (default plate; with --part the part's plate)")
+    dyn.add_argument("--model", choices=FE_MODELS + ("solid",),
+                     help="FE model of the thesis wall for --x/--y (default plate); with --part: plate (the fast "
+                     "default, refused for a part with [geometry]) or solid (the part's 3-D solid and its modes)")
     dyn.add_argument("--frf", choices=FRF_SOURCES, default="auto",
                      help="with --part: the wall's FRF from its measured FRFs (fitted, interpolated between the "
                      "tapped points) or from the FE plate of the part's wall; auto = measured if the part has "
@@ -73,6 +74,9 @@ def register(subparsers) -> None:
     dyn.add_argument("--modes", type=positive_int("--modes"), default=6,
                      help="lowest FE modes kept for --x/--y (sdm cost grows with their number; a warning says "
                      "when the ones left out hold more than 5 %% of the static compliance)")
+    from thinwall.cli._solid import add_solid_model_options
+
+    add_solid_model_options(parser.add_argument_group("--model solid (with --part)"))
     sup = parser.add_argument_group("support robot")
     sup.add_argument("--support-stiffness", type=nonnegative_float("--support-stiffness"),
                      help="contact stiffness of the support head (default 0, or with --part its "
@@ -235,6 +239,8 @@ def _fe_dynamics(args, support_point):
     from stiffness.maps import Wall
     from thinwall.cli.stiffness import build_map_from_args
 
+    if args.model == "solid":
+        raise InvalidParameterError("--model solid: needs --part (the thesis wall is --part thesis)")
     wall = Wall()
     wall.check_points(args.x, args.y)
     if support_point is not None:
@@ -533,6 +539,7 @@ def _run_point(args, part_got, client, *, scenario=None, dynamics_at=None, frf=N
     finite = np.isfinite(main.depth_limit_mm)
     lines = [f"{args.method} lobes, {rpm.size} speeds {rpm[0]:g}-{rpm[-1]:g} rpm, {got.process.flutes} flutes, "
              f"b/D = {got.process.radial_immersion:.3g} {got.process.milling} milling"]
+    lines += _model_lines(got.inputs)
     if np.any(finite):
         i = int(np.nanargmin(np.where(finite, main.depth_limit_mm, np.nan)))
         lines.append(f"lowest limiting depth {main.depth_limit_mm[i]:.4g} mm at {rpm[i]:g} rpm ({main.kind[i]})"
@@ -745,11 +752,30 @@ class dask_client:  # noqa: N801 - a context manager used like a function
 # ----------------------------------------------------------------------------- --part
 
 def _check_part_options(args) -> None:
-    for option, value in (("--scenario", args.scenario), ("--mode", args.mode), ("--model", args.model),
+    if args.model not in (None, "plate", "solid"):
+        raise InvalidParameterError(f"--model {args.model}: with --part give plate (the default) or solid")
+    for option, value in (("--scenario", args.scenario), ("--mode", args.mode),
                           ("--support-point", args.support_point)):
         if value:
             raise InvalidParameterError(f"{option}: not with --part (the part gives the process and the wall; "
                                         "the support acts at the cutting point)")
+
+
+def _model_lines(inputs: dict) -> list[str]:
+    """Which model gave a part's wall dynamics, and why (text output; --json has the same keys)."""
+    if inputs.get("model") in ("plate", "solid"):
+        return [f"wall model: {inputs['model']}: {inputs.get('model_reason', '')}",
+                f"  {inputs.get('fe_model', '')}"]
+    if inputs.get("frf") == "measured":
+        return [f"wall model: the part's measured FRFs ({inputs.get('frf_fit', '')})"]
+    return []
+
+
+def _part_model(args) -> dict:
+    """``--model`` and the solid's options for :class:`thinwall.pipelines.stability.PartDynamics`."""
+    from thinwall.cli._solid import solid_options_from
+
+    return {"model": args.model, "solid_options": solid_options_from(args, args.model)}
 
 
 def _part_contact(args, part):
@@ -773,7 +799,7 @@ def part_inputs(args) -> LobesInputs:
     from thinwall.pipelines.stability import PartDynamics
 
     part = resolve_part(args.part)
-    wall = PartDynamics(part, args.frf, args.modes)
+    wall = PartDynamics(part, args.frf, args.modes, **_part_model(args))
     identified = None
     if part.measurements.frf_supported and args.support_stiffness is None and args.support_damping is None \
             and part.support.contact_stiffness_N_per_mm is None:
@@ -875,7 +901,7 @@ def run_map(args) -> int:
 
     contact = _part_contact(args, part)
     k_s, c_s, k_source = contact.stiffness_N_per_mm, contact.damping_Ns_per_mm, contact.source
-    wall = PartDynamics(part, args.frf, args.modes)
+    wall = PartDynamics(part, args.frf, args.modes, **_part_model(args))
     wall.check(xs, np.full(xs.size, y), option="--x")
     warnings, dynamics = [], []
     for x in xs:  # one interpolation or modal projection per position: cheap next to the sdm map
@@ -938,6 +964,7 @@ def run_map(args) -> int:
     lines = [f"{args.method} lobes map, {xs.size} positions x {xs[0]:g}..{xs[-1]:g} mm at y = {y:g} mm, "
              f"{rpm.size} speeds {rpm[0]:g}-{rpm[-1]:g} rpm, "
              + ("support " + f"{k_s:g} N/mm, {c_s:g} N*s/mm following the cut" if support else "unsupported")]
+    lines += _model_lines(inputs)
     if np.any(finite):
         i, j = np.unravel_index(int(np.nanargmin(np.where(finite, depth, np.nan))), depth.shape)
         lines.append(f"lowest limiting depth {depth[i, j]:.4g} mm at x = {xs[i]:g} mm, {rpm[j]:g} rpm ({kind[i, j]})")

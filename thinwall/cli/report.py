@@ -21,6 +21,15 @@ def register(subparsers) -> None:
                         help="the report on a part (`thinwall part list` or a part file): its map, tap tests, "
                              "SLE models against its measurements and its controllers, opening with a summary; "
                              "without it, the thesis report")
+    from thinwall.cli._solid import add_solid_model_options
+    from thinwall.pipelines.solid import STIFFNESS_MODELS
+
+    model = parser.add_argument_group("stiffness model with --part")
+    model.add_argument("--model", choices=STIFFNESS_MODELS, default=None,
+                       help="with --part: plate (the calibrated plate, the fast default; refused for a part with "
+                       "[geometry]) or solid (the part's 3-D solid in every section, its modes the FRFs where the "
+                       "part has no tap tests)")
+    add_solid_model_options(model)
     parser.add_argument("--sections", metavar="KEY,KEY,...",
                         help="build only these comma-separated sections (default: all; an unknown key "
                              "lists the known ones)")
@@ -88,6 +97,8 @@ def run(args) -> int:
 
     out = Path(args.out)
     keys = _sections(args.sections) if args.part is None else None
+    if args.part is None and args.model is not None:
+        raise InvalidParameterError("--model: needs --part (the thesis report compares every model itself)")
     if args.part is not None and args.sections is not None:
         raise InvalidParameterError("--sections: not with --part (the part report has its own sections)")
     # Refuse an existing folder before minutes of work, not after.
@@ -107,7 +118,8 @@ def run(args) -> int:
     results = [{"section": key, **entry} for key, entry in summary["sections"].items()]
     emit(args, results, "\n".join(lines), warnings=[f"section {s.key} not available: {s.unavailable}"
                                                    for s in report.sections if not s.available],
-         report=summary["report"], folder=str(path))
+         report=summary["report"], folder=str(path),
+         **({"inputs": {"part": args.part, "model": args.model or "plate"}} if args.part is not None else {}))
     return 0
 
 
@@ -123,7 +135,10 @@ def _part_report(args):
     def progress(line):
         if not args.no_progress:
             print(f"thinwall report: {line}", file=sys.stderr, flush=True)
-    return build_part_report(part, progress=progress)
+    from thinwall.cli._solid import solid_options_from
+
+    return build_part_report(part, progress=progress, model=args.model,
+                             solid_options=solid_options_from(args, args.model))
 
 
 __all__ = ["register", "run", "summary_lines"]

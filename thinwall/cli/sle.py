@@ -34,7 +34,9 @@ def _add_inputs(parser, *, positions: bool = True, height: bool = True) -> None:
                        help="tool, cut and coefficients (default: thesis Table 3.4)")
     group.add_argument("--stiffness", default="measured", metavar="MAP",
                        help="static-stiffness map by name (stiffness.available_maps(); default: the "
-                            "least-squares parabola through D.2 Table 1)")
+                            "least-squares parabola through D.2 Table 1); with --part: plate (the calibrated "
+                            "plate, the fast default) or solid (the part's 3-D solid, its modes also give the "
+                            "FRFs where the part has no tap tests)")
     group.add_argument("--frf-source", default="plate", choices=("plate", "beam"),
                        help="FE model of the FRFs for the frequency-domain and hybrid models")
     group.add_argument("--frf-scaling", default="measured", choices=("measured", "fe"),
@@ -54,10 +56,15 @@ def _add_inputs(parser, *, positions: bool = True, height: bool = True) -> None:
                            help="every STEP mm from X = -250 to 0 instead of --x [mm]")
 
 
-def _add_part(parser) -> None:
+def _add_part(parser, *, stiffness_model: bool = True) -> None:
     parser.add_argument("--part", metavar="NAME|FILE",
                         help="run on a part (`thinwall part list` or a part file): its calibrated map, FRFs, "
                              "process, probe line and measured SLE; without it, the thesis's inputs below")
+    if stiffness_model:
+        from thinwall.cli._solid import add_solid_model_options
+
+        group = parser.add_argument_group("stiffness model with --part (--stiffness plate|solid)")
+        add_solid_model_options(group)
 
 
 def register(subparsers) -> None:
@@ -126,7 +133,7 @@ def register(subparsers) -> None:
     repro = sub.add_parser("reproduce", help="the thesis's §4.2 simulation numbers beside ours",
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     repro.add_argument("--step", type=positive_float("--step"), default=5.0, help="position spacing [mm]")
-    _add_part(repro)
+    _add_part(repro, stiffness_model=False)
     add_common_options(repro, force=False)
     repro.set_defaults(func=run_reproduce)
 
@@ -237,8 +244,9 @@ def run_models(args) -> int:
 
 
 #: Options that choose the thesis's inputs; with --part the part decides them.
-_THESIS_INPUTS = {"scenario": "scenario_peripheral", "stiffness": "measured", "frf_source": "plate",
-                  "frf_scaling": "measured"}
+_THESIS_INPUTS = {"scenario": "scenario_peripheral", "frf_source": "plate", "frf_scaling": "measured"}
+#: --stiffness with --part: the stiffness models of a part (thinwall.pipelines.solid); "measured" = the default.
+_PART_STIFFNESS = ("measured", "plate", "solid")
 
 
 def _part_inputs(args):
@@ -249,7 +257,18 @@ def _part_inputs(args):
         if getattr(args, dest, default) != default:
             raise InvalidParameterError(f"--{dest.replace('_', '-')}: not with --part (the part's "
                                         f"{'process' if dest == 'scenario' else 'map and FRFs'} are used)")
+    if getattr(args, "stiffness", "measured") not in _PART_STIFFNESS:
+        raise InvalidParameterError(f"--stiffness {args.stiffness}: with --part give plate (the calibrated plate, "
+                                    "the default) or solid (the part's 3-D solid)")
     return resolve_part(args.part)
+
+
+def _part_model(args):
+    """``(model, solid_options)`` of --stiffness with --part (None: the plate, the fast default)."""
+    from thinwall.cli._solid import solid_options_from
+
+    model = None if getattr(args, "stiffness", "measured") == "measured" else args.stiffness
+    return {"model_stiffness": model, "solid_options": solid_options_from(args, model)}
 
 
 def _part_positions(args):
@@ -287,7 +306,7 @@ def run_predict_part(args) -> int:
         if coupling is not None:
             options["support"] = coupling
     pred, inputs = predict_for_part(part, spec.name, args.support_force, x_mm=_part_positions(args),
-                                    options=options or None)
+                                    options=options or None, **_part_model(args))
     payload = prediction_payload(pred, inputs)
     frame = pred.to_frame()
     if args.csv:
@@ -316,7 +335,7 @@ def run_sweep_part(args) -> int:
     if args.csv:
         check_writable(args.csv, force=args.force)
     frame, inputs = sweep_for_part(part, spec.name, forces, x_mm=_part_positions(args),
-                                   options=_model_options(args, spec.name) or None)
+                                   options=_model_options(args, spec.name) or None, **_part_model(args))
     payload = sweep_payload(frame, inputs, spec.name)
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(frame), force=args.force)
@@ -339,7 +358,7 @@ def run_benchmark_part(args) -> int:
     part = _part_inputs(args)
     if args.csv:
         check_writable(args.csv, force=args.force)
-    result, inputs = benchmark_part(part, models=_model_names(args.models))
+    result, inputs = benchmark_part(part, models=_model_names(args.models), **_part_model(args))
     payload = benchmark_payload(result, inputs)
     if args.csv:
         atomic_write_text(args.csv, _frame_csv(result.points), force=args.force)
@@ -353,8 +372,15 @@ def run_benchmark_part(args) -> int:
     return 0
 
 
+def _refuse_solid_as_sle_model(args) -> None:
+    if getattr(args, "model", None) in ("solid", "plate"):
+        raise InvalidParameterError(f"--model {args.model}: in thinwall sle --model names the SLE model (see 'thinwall "
+                                    f"sle models'); the stiffness model is --stiffness {args.model} (with --part)")
+
+
 def run_predict(args) -> int:
     from sle_models import sle_model_spec
+    _refuse_solid_as_sle_model(args)
     if args.part is not None:
         return run_predict_part(args)
     from thinwall.api import predict_sle
@@ -400,6 +426,7 @@ def run_sweep(args) -> int:
                                         support_sweep)
     from thinwall_base.outputs import atomic_write_text, check_writable
 
+    _refuse_solid_as_sle_model(args)
     if args.part is not None:
         return run_sweep_part(args)
     spec = sle_model_spec(args.model)

@@ -6,7 +6,9 @@
 stiffness range. Everything the closed loop needs comes from the part:
 
 * the map: the plate calibrated to the part's own probe points
-  (``stiffness.build_map("calibrated", points=...)``);
+  (``stiffness.build_map("calibrated", points=...)``), or with ``model="solid"`` the part's 3-D
+  solid (:mod:`thinwall.pipelines.solid`); :func:`part_stiffness_map` is the one step every
+  pipeline of a part takes its map from;
 * the process: the part's scenario with its coefficients; face or peripheral
   milling from the cut (:func:`part_operation`);
 * the position error: a CSV ``x_mm,error_mm`` interpolated at the path's x, or a
@@ -101,22 +103,43 @@ def _calibrated(file: str, mtime_ns: int, part):
     return _MAPS[key]
 
 
-def part_stiffness_map(part, path_name: str = "straight"):
-    """The map the loop runs on: the part's calibrated plate; the thesis's map for the thesis part.
+def part_stiffness_map(part, path_name: str = "straight", model: str | None = None, solid_options=None):
+    """The map every pipeline of the part runs on (``sle``, ``control``, ``lobes``, ``report --part``).
+
+    ``model`` None or ``"plate"``: the fast default, the part's calibrated plate (the thesis's map for
+    the thesis part); refused for a part with [geometry] (:func:`thinwall.pipelines.solid.choose_model`).
+    ``"solid"``: the part's 3-D solid (``solid_options``: a
+    :class:`thinwall.pipelines.solid.SolidOptions`), calibrated to its probe points where it has them.
 
     Returns
     -------
     (StiffnessMap, str)
-        The map and its description for the record. [-]
+        The map and its description for the record: which model answered and why. [-]
     """
+    from thinwall.pipelines.solid import choose_model
+
+    chosen, why = choose_model(part, model)
+    file = Path(part.file)
+    if chosen == "solid":
+        key = ("solid", str(file.resolve()), file.stat().st_mtime_ns, solid_options)
+        if key not in _MAPS:
+            from thinwall.pipelines.solid import solid_part_map
+
+            if len(_MAPS) >= 4:
+                _MAPS.pop(next(iter(_MAPS)))
+            smap, _, text = solid_part_map(part, solid_options)
+            _MAPS[key] = (smap, f"{text}; {why}")
+        return _MAPS[key]
     if _is_thesis(part):
         from controllers.runs import default_stiffness_model, stiffness_for
 
-        model = default_stiffness_model(path_name)
-        return stiffness_for(model), model
-    file = Path(part.file)
+        name = default_stiffness_model(path_name)
+        return stiffness_for(name), name
+    if "stiffness" not in part.measurements.tables:
+        raise InputFileError(f"{part.label}: measurements.stiffness: not given; the plate is calibrated to the "
+                             "part's probe points (or use --model solid, which runs without them)")
     smap = _calibrated(str(file.resolve()), file.stat().st_mtime_ns, part)
-    return smap, f"calibrated ({len(part.probe_points())} probe points of {file.name})"
+    return smap, f"calibrated ({len(part.probe_points())} probe points of {file.name}); {why}"
 
 
 # ----------------------------------------------------------------------------- path
@@ -333,11 +356,13 @@ class PartPass:
 
 
 def prepare_pass(part, *, path=None, position_error=None, safe: bool = True, force_limit_N: float | None = None,
-                 operation: str | None = None, settings=None) -> PartPass:
+                 operation: str | None = None, settings=None, model: str | None = None,
+                 solid_options=None) -> PartPass:
     """Build and check the inputs of a pass on ``part`` (module docstring); refuse what cannot run.
 
     ``safe`` (default, issue 20 §3) uses ``support.force_limit_N``; ``force_limit_N`` [N] overrides it
-    (and implies safe mode); ``safe=False`` lifts the limit (CLI ``--no-limit``).
+    (and implies safe mode); ``safe=False`` lifts the limit (CLI ``--no-limit``). ``model`` and
+    ``solid_options``: the stiffness model (:func:`part_stiffness_map`).
     """
     from controllers.config import SimulationSettings
 
@@ -345,7 +370,8 @@ def prepare_pass(part, *, path=None, position_error=None, safe: bool = True, for
     operation = part_operation(part, operation)
     tool_path = part_path(part, path)
     _check_on_wall(part, tool_path)
-    smap, model = part_stiffness_map(part, tool_path.name if isinstance(path, str) or path is None else "csv")
+    smap, model = part_stiffness_map(part, tool_path.name if isinstance(path, str) or path is None else "csv",
+                                     model, solid_options)
     k = np.asarray(smap.stiffness_N_per_mm(tool_path.x_mm, tool_path.y_mm), dtype=float)
     _check_on_wall(part, tool_path, k)
     error = part_position_error(part, position_error, tool_path)
@@ -362,7 +388,7 @@ def prepare_pass(part, *, path=None, position_error=None, safe: bool = True, for
             f"period; support.force_limit_N / --force-limit must be at least that)")
     inputs = {"part": part.label, "part_file": str(part.file), "operation": operation, "path": tool_path.name,
               "path_given": None if path is None else str(path), "path_length_mm": tool_path.length_mm,
-              "stiffness_model": model,
+              "model": "solid" if smap.name == "solid" else "plate", "stiffness_model": model,
               "position_error": "none" if error is None else error.label,
               "position_error_given": None if position_error is None else str(position_error),
               "force_limit_N": limit, "scenario": process.source}
@@ -533,7 +559,7 @@ def _run(prepared: PartPass, controller: str, settings, *, gains=None, target_fo
 def run_controller_for_part(part, controller: str = "none", *, path=None, position_error=None, safe: bool = True,
                             force_limit_N: float | None = None, gains=None, target_force_N: float | None = None,
                             operation: str | None = None, position_error_estimate: str = "mean",
-                            settings=None) -> PartControlRun:
+                            settings=None, model: str | None = None, solid_options=None) -> PartControlRun:
     """Run one controller on one path of ``part`` and the unsupported baseline on the same pass.
 
     Parameters
@@ -558,12 +584,14 @@ def run_controller_for_part(part, controller: str = "none", *, path=None, positi
         What the planner knows of the error. [-]
     settings : controllers.SimulationSettings or None
         Numerics. [-]
+    model, solid_options
+        The stiffness model (:func:`part_stiffness_map`; None = the plate, the fast default). [-]
     """
     from controllers.config import SimulationSettings
 
     settings = SimulationSettings() if settings is None else settings
     prepared = prepare_pass(part, path=path, position_error=position_error, safe=safe, force_limit_N=force_limit_N,
-                            operation=operation, settings=settings)
+                            operation=operation, settings=settings, model=model, solid_options=solid_options)
     return _run(prepared, controller, settings, gains=gains, target_force_N=target_force_N,
                 estimate=position_error_estimate)
 
@@ -597,7 +625,7 @@ class PartSweep:
 
 def sweep_for_part(part, controllers=DEFAULT_SWEEP_CONTROLLERS, paths=None, *, position_error=None,
                    safe: bool = True, force_limit_N: float | None = None, gains=None, operation: str | None = None,
-                   settings=None, progress=None) -> PartSweep:
+                   settings=None, progress=None, model: str | None = None, solid_options=None) -> PartSweep:
     """Every controller on every path of ``part`` (default: ``support.paths``), one baseline per path.
 
     ``progress`` (callable taking a label) is called after each run. Other parameters as
@@ -611,7 +639,8 @@ def sweep_for_part(part, controllers=DEFAULT_SWEEP_CONTROLLERS, paths=None, *, p
         controller_spec(name)
     paths = list(part.support.paths) if paths is None else list(paths)
     prepared = [prepare_pass(part, path=p, position_error=position_error, safe=safe, force_limit_N=force_limit_N,
-                             operation=operation, settings=settings) for p in paths]   # refuse before any run
+                             operation=operation, settings=settings, model=model, solid_options=solid_options)
+                for p in paths]   # refuse before any run
     runs = []
     for prep in prepared:
         baseline = None
@@ -744,7 +773,8 @@ def _tune(prepared: PartPass, controller: str, settling_s: float, settings) -> P
 
 
 def tune_for_part(part, controller: str, settling_s: float = 0.1, *, path=None, position_error=None,
-                  operation: str | None = None, settings=None) -> PartTuning:
+                  operation: str | None = None, settings=None, model: str | None = None,
+                  solid_options=None) -> PartTuning:
     """Tune a PI loop for a 2 % settling time over the part's stiffness range along a path.
 
     Reuses :func:`controllers.tuning.tune_pi` (Kp = Ki T / 2, the design rule of Eq 4.1/4.2):
@@ -767,5 +797,6 @@ def tune_for_part(part, controller: str, settling_s: float = 0.1, *, path=None, 
     settings = SimulationSettings() if settings is None else settings
     if not (isinstance(settling_s, (int, float)) and math.isfinite(settling_s) and settling_s > 0):
         raise InvalidParameterError(f"settling time must be > 0 s, got {settling_s!r}")
-    prepared = prepare_pass(part, path=path, position_error=position_error, operation=operation, settings=settings)
+    prepared = prepare_pass(part, path=path, position_error=position_error, operation=operation, settings=settings,
+                            model=model, solid_options=solid_options)
     return _tune(prepared, controller, float(settling_s), settings)

@@ -56,15 +56,21 @@ def _stiffness_section(part, state: dict):
     from thinwall.pipelines.control import part_stiffness_map
 
     title = "1. The part and its stiffness"
+    if state.get("model") == "solid":
+        return _solid_stiffness_section(part, state, title)
     if "stiffness" not in part.measurements.tables:
-        return _missing("stiffness", title, f"{part.label} lists no probe points: add [measurements] stiffness = "
-                        "\"probe.csv\" (x_mm,y_mm,stiffness_N_per_mm) to calibrate the plate")
+        from thinwall.pipelines.solid import plate_refusal
+
+        refusal = plate_refusal(part)
+        return _missing("stiffness", title, refusal or f"{part.label} lists no probe points: add [measurements] "
+                        "stiffness = \"probe.csv\" (x_mm,y_mm,stiffness_N_per_mm) to calibrate the plate, or "
+                        "report on its solid with --model solid")
     smap, described = part_stiffness_map(part)
     result = calibrate_plate(**part.calibration_inputs())
     probes = part.probe_points()
     labels = list(probes["point"]) if "point" in probes else [f"P{i + 1}" for i in range(len(probes))]
     pockets = [(p.x_mm, p.y_mm, p.floor_mm) for p in part.wall_spec.pockets]
-    figure = part_stiffness_map_figure(smap, title=f"{part.name}: {described}", pockets=pockets,
+    figure = part_stiffness_map_figure(smap, title=f"{part.name}: {described.split(';')[0]}", pockets=pockets,
                                        probes=(probes.x_mm.to_numpy(), probes.y_mm.to_numpy(), labels),
                                        residual_pct=100.0 * result.relative_residuals)
     table = pd.DataFrame({"point": labels, "x_mm": result.x_mm, "y_mm": result.y_mm,
@@ -76,7 +82,8 @@ def _stiffness_section(part, state: dict):
     worst = float(np.max(np.abs(table.residual_pct)))
     state["stiffness_range"] = (float(np.min(result.predicted_N_per_mm)), float(np.max(result.predicted_N_per_mm)))
     intro = (f"The plate calibrated to the part's {len(table)} probe points ({params}; χ²/dof = "
-             f"{result.chi_square:.3g}/{result.degrees_of_freedom}) reproduces them within {worst:.1f} %.")
+             f"{result.chi_square:.3g}/{result.degrees_of_freedom}) reproduces them within {worst:.1f} %. "
+             f"Model: plate, {described.split('; ', 1)[-1]}.")
     notes = [f"uncertainty assumed: {result.uncertainty}"] + list(result.warnings)
     notes += smap.warnings_for(result.x_mm, result.y_mm)
     return SectionResult(key="stiffness", title=title, intro=intro,
@@ -88,7 +95,61 @@ def _stiffness_section(part, state: dict):
                          tables=(ReportTable(name="part_probe_points", frame=table,
                                              caption="Probe points: measured against calibrated stiffness",
                                              source=_source(part)),),
-                         notes=tuple(notes), summary={"max_residual_pct": worst})
+                         notes=tuple(notes), summary={"max_residual_pct": worst, "model": "plate"})
+
+
+def _solid_stiffness_section(part, state: dict, title: str):
+    """The stiffness section on the part's 3-D solid (``report --part P --model solid``)."""
+    import pandas as pd
+
+    from reports.content import ReportFigure, ReportTable, SectionResult
+    from reports.figures_part import part_stiffness_map_figure
+    from thinwall.pipelines.control import part_stiffness_map
+
+    smap, described = part_stiffness_map(part, model="solid", solid_options=state.get("solid_options"))
+    cal = smap.solid_calibration
+    pockets = [(p.x_mm, p.y_mm, p.floor_mm) for p in part.wall_spec.pockets]
+    probes = table = residual = None
+    if cal is not None:
+        frame = part.probe_points()
+        labels = list(frame["point"]) if "point" in frame else [f"P{i + 1}" for i in range(len(frame))]
+        residual = 100.0 * np.asarray(cal["relative_residuals"])
+        probes = (frame.x_mm.to_numpy(), frame.y_mm.to_numpy(), labels)
+        table = pd.DataFrame({"point": labels, "x_mm": probes[0], "y_mm": probes[1],
+                              "measured_N_per_mm": frame.stiffness_N_per_mm.to_numpy(),
+                              "calibrated_N_per_mm": cal["predicted_N_per_mm"], "residual_pct": residual})
+    figure = part_stiffness_map_figure(smap, title=f"{part.name}: solid", pockets=pockets, probes=probes,
+                                       residual_pct=residual)
+    gx, gy = smap.grid()
+    k = smap.solid_stiffness(*(a.ravel() for a in np.meshgrid(gx, gy)))
+    state["stiffness_range"] = (float(np.min(k)), float(np.max(k)))
+    info = smap.solid.last_info.get("model", {}) if getattr(smap.solid, "last_info", None) else {}
+    mesh = f"{info.get('dofs')} DOFs, solver {info.get('solver') or 'cached'}" if info else "mesh from the cache"
+    if cal is not None:
+        worst = float(np.max(np.abs(residual)))
+        intro = (f"The part's 3-D solid ({mesh}) with its modulus scaled by {cal['modulus_scale']:.4g} ± "
+                 f"{cal['standard_deviation']:.2g} to the part's {len(table)} probe points (χ²/dof = "
+                 f"{cal['chi_square']:.3g}/{cal['degrees_of_freedom']}) reproduces them within {worst:.1f} %; "
+                 f"over the machined face the stiffness spans {k.min():.4g}–{k.max():.4g} N/mm.")
+    else:
+        worst = None
+        intro = (f"The part's 3-D solid ({mesh}, nominal modulus: the part has no probe points): over the "
+                 f"machined face the stiffness spans {k.min():.4g}–{k.max():.4g} N/mm.")
+    notes = [f"Model: {described}.",
+             "Clamp compliance is not fitted on the solid (its clamps are rigid); a probe point's residual near a "
+             "clamp is the first place a compliant clamp shows."]
+    tables = () if table is None else (ReportTable(name="part_probe_points", frame=table,
+                                                   caption="Probe points: measured against the calibrated solid",
+                                                   source=_source(part)),)
+    return SectionResult(key="stiffness", title=title, intro=intro,
+                         figures=(ReportFigure(name="part_stiffness_map", figure=figure,
+                                               caption="Stiffness of the part's 3-D solid over its machined face "
+                                                       "(1 N on a patch, sampled on a grid and interpolated): "
+                                                       "outline, clamped edges and any probe points with the "
+                                                       "calibrated-minus-measured residual",
+                                               source=_source(part)),),
+                         tables=tables, notes=tuple(notes),
+                         summary={"max_residual_pct": worst, "model": "solid"})
 
 
 def _frf_section(part, state: dict):
@@ -143,7 +204,8 @@ def _sle_section(part, state: dict):
     if "sle" not in part.measurements.tables:
         return _missing("sle", title, f"{part.label} lists no measured form errors: add [measurements] sle = "
                         "\"sle.csv\" (x_mm,support_force_N,sle_mm) from at least three support forces")
-    result, inputs = benchmark_part(part)
+    result, inputs = benchmark_part(part, model_stiffness=state.get("model"),
+                                    solid_options=state.get("solid_options"))
     coverage = result.coverage()
     validation = "leave-one-out" if "leave-one-out" in result.validations else "in-sample"
     best = result.best(validation)
@@ -196,7 +258,8 @@ def _controller_section(part, state: dict):
     if part.process.scenario is None:
         return _missing("controllers", title, f"{part.label} has no [process] scenario: the loop needs the tool "
                         "and the cut")
-    limited = sweep_for_part(part, ("none", "fcm", "fmm", "tcm"), safe=True)
+    limited = sweep_for_part(part, ("none", "fcm", "fmm", "tcm"), safe=True, model=state.get("model"),
+                             solid_options=state.get("solid_options"))
     records = limited.records()
     frame = pd.DataFrame(records)
     feasible = [r for r in records if r["controller"] != "none" and not r["contact_lost"]]
@@ -327,7 +390,7 @@ def _stability_section(part, state: dict):
                         "the cut and the coefficients")
     scenario = part.scenario()
     process = process_from_scenario(scenario)
-    wall = PartDynamics(part, "auto")
+    wall = PartDynamics(part, "auto", model=state.get("model"), solid_options=state.get("solid_options"))
     x, y, why = _weakest_point(wall, part)
     bare, warned = wall.at(x, y)
     force, force_from = _support_force_at(state, x, y)
@@ -450,14 +513,23 @@ def _summary_section(part, state: dict, built: dict):
     if part.synthetic:
         undecided.append("every measurement of this part is SYNTHETIC: the numbers show the method, not a real wall")
     intro = " ".join(lines) if lines else "The part carries too few measurements for a recommendation."
+    if state.get("model") == "solid":
+        intro += (" Every section runs on the part's 3-D solid (--model solid: valid up to the clamps; its modes "
+                  "give the FRFs where the part has no tap tests).")
+    else:
+        intro += " Every section runs on the plate (the fast default; --model solid for the 3-D solid)."
     notes = tuple(f"Not decided: {u}" for u in undecided)
     return SectionResult(key="summary", title=f"Summary: {part.name}", intro=intro, notes=notes,
                          summary={"recommended": None if best is None else best["controller"],
                                   "best_model": state.get("best_model")})
 
 
-def build_part_report(part, *, progress=None, dpi: int | None = None):
+def build_part_report(part, *, progress=None, dpi: int | None = None, model: str | None = None, solid_options=None):
     """The report of ``part`` (a :class:`thinwall.parts.Part`) as a ``reports.build.BuiltReport``.
+
+    ``model`` (None or ``"plate"``: the fast default; ``"solid"``: the part's 3-D solid, with
+    ``solid_options``) is the stiffness model of every section, through
+    ``thinwall.pipelines.control.part_stiffness_map``.
 
     ``progress`` (callable taking a line) is called as each section ends, with "[k/n] key ok (t s)". A section whose
     data are missing, or whose inputs the models refuse, says so instead of failing the report.
@@ -468,7 +540,7 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     import time
 
     start = time.perf_counter()
-    state: dict = {}
+    state: dict = {"model": model, "solid_options": solid_options}
     timings = {}
     builders = {"stiffness": _stiffness_section, "frf": _frf_section, "sle": _sle_section,
                 "controllers": _controller_section, "stability": _stability_section}
@@ -486,7 +558,7 @@ def build_part_report(part, *, progress=None, dpi: int | None = None):
     summary = _summary_section(part, state, built)
     timings["summary"] = 0.0
     report = report_from_sections([summary, *built.values()], dpi=PART_DPI if dpi is None else dpi)
-    report.meta.update(title=f"thinwall report: {part.name}", section_time_s=timings,
+    report.meta.update(title=f"thinwall report: {part.name}", section_time_s=timings, stiffness_model=model or "plate",
                        build_time_s=time.perf_counter() - start,
                        data=f"the part file {part.file.name} and the files it names"
                             + (" (SYNTHETIC measurements)" if part.synthetic else ""))

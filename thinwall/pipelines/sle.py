@@ -5,7 +5,10 @@ runs on, with the input uncertainty of its intervals and the options the
 identified models need:
 
 - static stiffness: the plate calibrated to the part's own probe points
-  (``stiffness.calibrated_map``); without probe points, the nominal plate;
+  (``stiffness.calibrated_map``); without probe points, the nominal plate; with
+  ``model="solid"`` the part's 3-D solid (``thinwall.pipelines.control.part_stiffness_map``),
+  modulus fitted to the probe points where it has them (the plate is refused for a part with
+  [geometry]);
 - FRFs: the part's measured tap tests, each fitted (``stiffness.fit_modal``,
   one mode count for all points), interpolated between the tapped points
   along the probe line (``stiffness.interpolate_modal``, nearest tapped point
@@ -70,6 +73,8 @@ class PartSLEInputs:
     options: Mapping[str, Mapping] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
+    stiffness_model: str = "plate"
+    solid_options: object = None
 
     def model_options(self, model: str, extra: Mapping | None = None) -> dict:
         """The part's options for ``model`` updated with ``extra`` (the user's)."""
@@ -105,7 +110,8 @@ def coefficient_halfwidths(part) -> tuple[dict, str]:
 
 
 def part_frfs(part, x_mm, y_mm: float, stiffness_map, wall) -> tuple[tuple, str, list[str]]:
-    """The part's FRF at every position (module doc): measured, inline modes, else FE.
+    """The part's FRF at every position (module doc): measured, inline modes, else FE (the solid's
+    own modes when ``stiffness_map`` is the solid, else the plate's).
 
     Returns
     -------
@@ -120,10 +126,11 @@ def part_frfs(part, x_mm, y_mm: float, stiffness_map, wall) -> tuple[tuple, str,
     meas = part.measurements
     warnings_: list[str] = []
     if meas.frf is None and not meas.modes:
-        fe = stiffness.build_map("plate", wall=wall, thickness=part.thickness_field())
+        solid = getattr(stiffness_map, "name", "") == "solid"
+        fe = stiffness_map if solid else stiffness.build_map("plate", wall=wall, thickness=part.thickness_field())
         frfs = fe_wall_frfs(x_mm, y_mm, fe_model=fe, scale_to=stiffness_map)
-        return frfs, (f"FE plate modes with modal damping {wall.damping_ratio:g} (material.damping_ratio), "
-                      "scaled to the static map (no measured FRFs)"), warnings_
+        return frfs, (f"FE {'solid' if solid else 'plate'} modes with modal damping {wall.damping_ratio:g} "
+                      "(material.damping_ratio), scaled to the static map (no measured FRFs)"), warnings_
     taps = part.frf_measurements()
     if meas.modes:
         modal = [t.frf for t in taps]
@@ -175,18 +182,25 @@ def _tap_line_y(modal, y_mm: float) -> float:
     return float(ys[0]) if np.ptp(ys) == 0 else float(y_mm)
 
 
-def _part_map(part, wall):
+def _part_map(part, wall, model=None, solid_options=None):
     import stiffness
 
+    from thinwall.pipelines.solid import choose_model
+
+    chosen, why = choose_model(part, model)   # refuses the plate for a part with [geometry]
+    if chosen == "solid":
+        from thinwall.pipelines.control import part_stiffness_map
+
+        return part_stiffness_map(part, model="solid", solid_options=solid_options)
     if part.measurements.stiffness is None:
         return stiffness.build_map("plate", wall=wall, thickness=part.thickness_field()), \
-            "nominal plate (no probe points in the part)"
+            f"nominal plate (no probe points in the part); {why}"
     inputs = part.calibration_inputs()
     smap = stiffness.calibrated_map(wall, thickness=inputs["thickness"],
                                     points=(inputs["x_mm"], inputs["y_mm"], inputs["stiffness_N_per_mm"]))
     cal = smap.calibration
     return smap, (f"plate calibrated to {cal.x_mm.size} probe points ({', '.join(cal.free)}; "
-                  f"chi2/dof = {cal.chi_square:.2f}/{cal.degrees_of_freedom})")
+                  f"chi2/dof = {cal.chi_square:.2f}/{cal.degrees_of_freedom}); {why}")
 
 
 def _measured(part):
@@ -205,7 +219,8 @@ def _measured(part):
     return MeasuredSLE.from_frame(frame, source=str(part.measurements.sle))
 
 
-def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: bool = True) -> PartSLEInputs:
+def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: bool = True,
+                        model: str | None = None, solid_options=None) -> PartSLEInputs:
     """The SLE inputs of a part (module doc).
 
     Parameters
@@ -217,6 +232,11 @@ def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: 
         ``DEFAULT_STEP_MM`` along the wall. [mm]
     need_frf : bool
         Build the FRFs (frequency, hybrid); False skips the modal fits. [-]
+    model : {None, "plate", "solid"}
+        The stiffness model (``thinwall.pipelines.control.part_stiffness_map``): None or plate the
+        calibrated plate (refused for a part with [geometry]), solid the part's 3-D solid, whose
+        modes also give the FRFs where the part has no tap tests. [-]
+    solid_options : thinwall.pipelines.solid.SolidOptions, optional
 
     Returns
     -------
@@ -236,13 +256,13 @@ def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: 
 
     part = resolve_part(part) if isinstance(part, str) else part
     y = part.process.probe_y_mm
-    if part.shipped == "thesis":
+    if part.shipped == "thesis" and model != "solid":
         return _thesis_inputs(part, x_mm, need_frf)
     if part.process.scenario is None:
         raise InputFileError(f"{part.label}: process.scenario: needed for the SLE models (tool and cut)")
     measured = _measured(part)
     wall = part.wall()  # its material.damping_ratio and fe_damping: one damping setting per part for every command
-    smap, map_text = _part_map(part, wall)
+    smap, map_text = _part_map(part, wall, model, solid_options)
     if x_mm is not None:
         x = np.asarray(x_mm, dtype=float).reshape(-1)
     elif measured is not None:
@@ -270,7 +290,8 @@ def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: 
     return PartSLEInputs(part=part, case=case,
                          uncertainty=InputUncertainty(coefficient_halfwidth=halfwidths, source=coef_text),
                          options={"npm": {"identification_force_N": f_id}, "npm-m": {"identification_force_N": f_id}},
-                         notes=tuple(notes), warnings=tuple(warnings_))
+                         notes=tuple(notes), warnings=tuple(warnings_), stiffness_model=smap.name
+                         if smap.name == "solid" else "plate", solid_options=solid_options)
 
 
 def _thesis_inputs(part, x_mm, need_frf) -> PartSLEInputs:
@@ -285,11 +306,13 @@ def _thesis_inputs(part, x_mm, need_frf) -> PartSLEInputs:
              "npm/npm-m: identification force 467 N (D.2 3.2, Table 6.5)",
              f"measured SLE: {case.measured_sle.source}")
     return PartSLEInputs(part=part, case=case, uncertainty=InputUncertainty(source="thesis: no coefficient intervals"),
-                         notes=notes, warnings=tuple(part.warnings))
+                         notes=notes, warnings=tuple(part.warnings), stiffness_model="measured")
 
 
-def _inputs(part, need_frf: bool, x_mm=None) -> PartSLEInputs:
-    return part if isinstance(part, PartSLEInputs) else sle_inputs_for_part(part, x_mm=x_mm, need_frf=need_frf)
+def _inputs(part, need_frf: bool, x_mm=None, model=None, solid_options=None) -> PartSLEInputs:
+    if isinstance(part, PartSLEInputs):
+        return part
+    return sle_inputs_for_part(part, x_mm=x_mm, need_frf=need_frf, model=model, solid_options=solid_options)
 
 
 def _needs_frf(models) -> bool:
@@ -299,7 +322,7 @@ def _needs_frf(models) -> bool:
 
 
 def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, options: Mapping | None = None,
-                     intervals: bool = True, label=None):
+                     intervals: bool = True, label=None, model_stiffness: str | None = None, solid_options=None):
     """One model's SLE along the part's probe line, with its interval (labelled by its coverage).
 
     Parameters
@@ -317,6 +340,8 @@ def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, option
         Compute the interval (``sle_low_mm``, ``sle_high_mm``). [-]
     label : tuple, optional
         :func:`interval_calibration_for_part` of this model, if already known. [-]
+    model_stiffness, solid_options
+        The stiffness model (:func:`sle_inputs_for_part` ``model``), when ``part`` is not inputs yet. [-]
 
     Returns
     -------
@@ -327,7 +352,7 @@ def predict_for_part(part, model: str, support_force_N=0.0, *, x_mm=None, option
     from sle_models import predict_sle
     from sle_models.intervals import predict_with_interval
 
-    inputs = _inputs(part, _needs_frf([model]), x_mm)
+    inputs = _inputs(part, _needs_frf([model]), x_mm, model_stiffness, solid_options)
     opts = inputs.model_options(model, options)
     if not intervals:
         return predict_sle(model, inputs.case, support_force_N, options=opts), inputs
@@ -364,7 +389,7 @@ def interval_calibration_for_part(inputs, model: str, options: Mapping | None = 
         return "coverage not measured (no measured SLE table)", None
     identified = "measured_sle" in sle_model_spec(model).requires
     if not np.all(np.isin(measured.x_mm, inputs.case.x_mm)):
-        inputs = _inputs(inputs.part, _needs_frf([model]), None)
+        inputs = _inputs(inputs.part, _needs_frf([model]), None, inputs.stiffness_model, inputs.solid_options)
     validations = ["in-sample"] + (["leave-one-out"] if measured.forces_N.size >= MIN_FORCES_LEAVE_ONE_OUT else [])
     if result is None or result.interval_points is None or "in-sample" not in result.validations:
         result, _ = benchmark_part(inputs, models=[model], options={model: dict(options or {})},
@@ -378,7 +403,7 @@ def interval_calibration_for_part(inputs, model: str, options: Mapping | None = 
 
 
 def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, options: Mapping | None = None,
-                   intervals: bool = True):
+                   intervals: bool = True, model_stiffness: str | None = None, solid_options=None):
     """Predictions at several constant support forces (one table, long format).
 
     Returns
@@ -393,7 +418,7 @@ def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, op
     forces = np.asarray(forces_N, dtype=float).reshape(-1)
     if forces.size == 0:
         raise InvalidParameterError("sweep_for_part: no support forces given")
-    inputs = _inputs(part, _needs_frf([model]), x_mm)
+    inputs = _inputs(part, _needs_frf([model]), x_mm, model_stiffness, solid_options)
     label = interval_calibration_for_part(inputs, model, options) if intervals else None
     frames = []
     for force in forces:  # one model call per force, each vectorised over positions
@@ -406,7 +431,8 @@ def sweep_for_part(part, model: str, forces_N: Sequence[float], *, x_mm=None, op
 
 
 def benchmark_part(part, *, models: Sequence[str] | None = None, options: Mapping[str, Mapping] | None = None,
-                   intervals: bool = True, validations: Sequence[str] | None = None):
+                   intervals: bool = True, validations: Sequence[str] | None = None,
+                   model_stiffness: str | None = None, solid_options=None):
     """Score every model against the part's measured SLE, in-sample and leave-one-support-force-out.
 
     With fewer than three measured support forces only in-sample scores are
@@ -427,7 +453,7 @@ def benchmark_part(part, *, models: Sequence[str] | None = None, options: Mappin
     from sle_models.benchmark import run_benchmark
 
     models = list(models) if models is not None else available_sle_models()
-    inputs = _inputs(part, _needs_frf(models))
+    inputs = _inputs(part, _needs_frf(models), None, model_stiffness, solid_options)
     if inputs.case.measured_sle is None:
         raise InputFileError(f"{inputs.part.label}: measurements.sle: not given; the benchmark scores the models "
                              "against it (x_mm,support_force_N,sle_mm)")
@@ -444,7 +470,7 @@ def inputs_record(inputs: PartSLEInputs) -> dict:
     """The ``"inputs"`` object of a ``--json`` document: the part (path as given) and what was used."""
     part = inputs.part
     return {"part": part.name, "part_file": str(part.file), "synthetic": bool(part.synthetic),
-            "y_mm": float(inputs.case.y_mm), "used": list(inputs.notes)}
+            "y_mm": float(inputs.case.y_mm), "stiffness_model": inputs.stiffness_model, "used": list(inputs.notes)}
 
 
 def prediction_payload(prediction, inputs: PartSLEInputs) -> dict:

@@ -2,7 +2,8 @@
 
 ``thinwall lobes --part``, ``thinwall lobes map --part`` and the part report's stability section all
 take the wall's dynamics from here: the part's measured FRFs (fitted with ``stiffness.fit_modal``,
-interpolated between the tapped points) when it has them, else the FE plate of its wall; and the
+interpolated between the tapped points) when it has them, else the FE plate of its wall (or, with
+``model="solid"``, the part's 3-D solid: ``thinwall.pipelines.control.part_stiffness_map``); and the
 support head's contact stiffness and damping from the command line, else the part's ``[support]``.
 """
 
@@ -114,12 +115,19 @@ class PartDynamics:
     """The wall of a part at any point: its FRF and its modes, with or without the support head.
 
     ``source`` is ``measured`` (the part's tap tests, fitted once and interpolated between the tapped
-    points) or ``fe`` (the plate of the part's wall and its lowest ``n_modes`` modes, computed once).
+    points) or ``fe`` (the FE model of the part and its lowest ``n_modes`` modes, computed once): the
+    plate of its wall, or with ``model="solid"`` its 3-D solid (``solid_options``:
+    ``thinwall.pipelines.solid.SolidOptions``). The plate is refused for a part with [geometry].
     """
 
-    def __init__(self, part, source: str = "auto", n_modes: int = 6):
+    def __init__(self, part, source: str = "auto", n_modes: int = 6, model: str | None = None, solid_options=None):
+        from thinwall.pipelines.solid import choose_model
+
         self.part = part
         self.wall = part.wall()
+        self.model, self.model_reason = choose_model(part, model)
+        if self.model == "solid" and source == "auto":
+            source = "fe"   # --model solid asks for the solid's modes, not the tap tests
         self.source = frf_source(part, source)
         if self.source == "measured":
             self._frfs, self._how = _fitted_frfs(part)
@@ -127,7 +135,12 @@ class PartDynamics:
             from stiffness.modal import modal_analysis
             from stiffness.registry import build_map
 
-            self.map = build_map("plate", wall=self.wall, thickness=part.thickness_field())
+            if self.model == "solid":
+                from thinwall.pipelines.control import part_stiffness_map
+
+                self.map, self._how = part_stiffness_map(part, model="solid", solid_options=solid_options)
+            else:
+                self.map = build_map("plate", wall=self.wall, thickness=part.thickness_field())
             self.basis = modal_analysis(self.map, n_modes)
             # one damping setting per part, as `thinwall frf` uses it: material.fe_damping
             self.damping = part.material.fe_damping
@@ -138,7 +151,11 @@ class PartDynamics:
         import numpy as np
 
         self.wall.check_points(x, y)
-        if self.source == "fe":
+        if self.source == "fe" and self.model == "solid":
+            # the solid at the point itself (one load case), not its whole sample grid
+            for xi, yi in zip(np.atleast_1d(x), np.atleast_1d(y)):
+                self.map.solid.face_points(float(xi), float(yi))   # refuses a point off the machined face
+        elif self.source == "fe":
             for xi, yi in zip(np.atleast_1d(x), np.atleast_1d(y)):
                 if math.isinf(float(self.map.stiffness_N_per_mm(float(xi), float(yi)))):
                     raise InvalidParameterError(f"{option} ({xi:g}, {yi:g}) mm lies on a clamped edge of "
@@ -168,8 +185,9 @@ class PartDynamics:
 
     def describe(self) -> dict:
         if self.source == "measured":
-            return {"frf": "measured", "frf_fit": self._how}
-        return {"frf": "fe", "fe_model": f"plate of the part's wall ({self.map.name})",
+            return {"frf": "measured", "frf_fit": self._how, "model": "measured"}
+        fe_model = self._how if self.model == "solid" else f"plate of the part's wall ({self.map.name})"
+        return {"frf": "fe", "model": self.model, "model_reason": self.model_reason, "fe_model": fe_model,
                 "fe_modes": int(self.basis.natural_frequency_Hz.size),
                 "damping": (f"modal {self.damping_ratio:g} (material.damping_ratio)" if self.damping == "modal"
                             else "Rayleigh alpha = 1 1/s, beta = 2e-5 s (material.fe_damping = rayleigh)")}

@@ -1,0 +1,222 @@
+"""Which stiffness model a part's pipelines run on, plate or solid, and the solid as a sampled map.
+
+Every pipeline of a part (``sle``, ``control``, ``lobes``, ``report --part``) takes its map from
+:func:`thinwall.pipelines.control.part_stiffness_map`, which calls :func:`choose_model` here:
+
+* ``plate`` (the fast default) where the part's wall is a flat plate: no ``[geometry]`` section;
+* a part with ``[geometry]`` (ribs, pockets, an L-profile) is refused for the plate with a
+  message naming ``--model solid``: a plate answer there would be the wrong part;
+* ``solid``: the part's 3-D model (:class:`stiffness.solid_map.SolidStiffnessMap`), valid up to
+  the clamps, sampled by :class:`SampledSolidMap`.
+
+The solid costs one load case (and a solve) per point, and the controllers query thousands of
+path samples, so :class:`SampledSolidMap` evaluates the solid once on a grid over the machined
+face (every ``grid_mm``, inset half a patch from the edges, where the patch would leave the face)
+and interpolates the *compliance* between (bicubic spline); the half-patch band at the edges takes the
+value at the grid's edge (a patch-averaged model resolves nothing finer). The grid's points go through
+``structure.stiffness_at``'s disk cache, so a second command on the part re-solves nothing.
+The FE interface (modes, load and read-out vectors) is the solid's own, so FRFs, SLE and lobes see
+the 3-D modes. A modulus scale fitted to the part's probe points (``calibrate_solid_modulus``) is
+applied exactly and without a new factorisation: K -> s K, k -> s k, f -> sqrt(s) f.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from stiffness.maps import StiffnessMap
+from thinwall_base.errors import InvalidParameterError
+
+__all__ = ["STIFFNESS_MODELS", "SolidOptions", "SampledSolidMap", "choose_model", "plate_refusal", "solid_part_map"]
+
+#: The stiffness models a part's pipelines run on (``--model``). [-]
+STIFFNESS_MODELS = ("plate", "solid")
+#: Default spacing of the solid's sample grid over the machined face. [mm]
+GRID_MM = 10.0
+#: Load cases per solve call (bounds the dense load matrix: n_dofs x this x 8 bytes). [-]
+CHUNK = 48
+
+
+@dataclass(frozen=True, slots=True)
+class SolidOptions:
+    """Mesh and sampling of ``--model solid`` in the part pipelines.
+
+    ``mesh_size_mm`` (None: 4 x the thinnest section), ``elements_through`` quadratic tetrahedra through
+    every thin section, ``patch_mm`` side of the 1 N load patch, ``grid_mm`` spacing of the sample grid.
+    """
+
+    mesh_size_mm: float | None = None
+    elements_through: int = 2
+    patch_mm: float = 4.0
+    grid_mm: float = GRID_MM
+
+    def __post_init__(self):
+        options = {"patch_mm": "--patch-mm", "grid_mm": "--solid-grid", "mesh_size_mm": "--mesh-size"}
+        for name, option in options.items():
+            v = getattr(self, name)
+            if v is None and name == "mesh_size_mm":
+                continue
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise InvalidParameterError(f"{option} must be > 0 mm, got {v!r}")
+        if not (isinstance(self.elements_through, int) and self.elements_through >= 1):
+            raise InvalidParameterError(f"--elements-through must be an integer >= 1, got {self.elements_through!r}")
+
+    @classmethod
+    def from_args(cls, args) -> "SolidOptions":
+        """From the CLI options of :func:`thinwall.cli._solid.add_solid_model_options` (defaults where absent)."""
+        return cls(mesh_size_mm=getattr(args, "mesh_size", None),
+                   elements_through=getattr(args, "elements_through", None) or 2,
+                   patch_mm=getattr(args, "patch_mm", None) or 4.0,
+                   grid_mm=getattr(args, "solid_grid", None) or GRID_MM)
+
+    def describe(self) -> str:
+        size = f"{self.mesh_size_mm:g} mm" if self.mesh_size_mm is not None else "4 x the thinnest section"
+        return (f"{self.elements_through} quadratic tetrahedra through each thin section, largest {size}; "
+                f"1 N on a {self.patch_mm:g} mm patch; sampled every {self.grid_mm:g} mm")
+
+
+def plate_refusal(part) -> str | None:
+    """Why the plate cannot answer for ``part`` (None if it can): a part described by its [geometry]."""
+    spec = getattr(part, "solid_spec", None)
+    if spec is None or spec.geometry is None:
+        return None
+    return (f"{part.label}: the part is described by its [geometry] (a 3-D solid: ribs, pockets or a profile), "
+            "which the plate models cannot represent; use --model solid")
+
+
+def choose_model(part, model: str | None) -> tuple[str, str]:
+    """``(model, why)`` for ``--model`` (None = the fast default); refuses the plate where it is not valid."""
+    if model is not None and model not in STIFFNESS_MODELS:
+        raise InvalidParameterError(f"--model must be one of {', '.join(STIFFNESS_MODELS)}, got {model!r}")
+    refusal = plate_refusal(part)
+    if model in (None, "plate"):
+        if refusal is not None:
+            raise InvalidParameterError(refusal)
+        return "plate", ("the fast default: the part's wall is a flat plate (no [geometry]); it overstates the "
+                         "stiffness within about 5 thicknesses of a clamp, --model solid covers that band")
+    return "solid", ("--model solid: the 3-D solid of the part, the model of record, valid up to the clamps"
+                     + ("" if refusal else " (the wall as a box with its pockets and clamped edges)"))
+
+
+class SampledSolidMap(StiffnessMap):
+    """The part's solid sampled on a grid over the machined face, compliance interpolated. [N/mm]
+
+    ``solid`` is a :class:`stiffness.solid_map.SolidStiffnessMap`; ``modulus_scale`` multiplies the
+    modulus (every stiffness by it, every natural frequency by its square root).
+    """
+
+    name = "solid"
+    near_clamp_band = False
+
+    def __init__(self, solid, *, grid_mm: float = GRID_MM, modulus_scale: float = 1.0):
+        super().__init__(solid.wall)
+        if not (math.isfinite(modulus_scale) and modulus_scale > 0):
+            raise InvalidParameterError(f"modulus scale must be > 0, got {modulus_scale!r}")
+        self.solid = solid
+        self.grid_mm = float(grid_mm)
+        self.modulus_scale = float(modulus_scale)
+        self._interp = None
+        #: the modulus fit to the probe points (solid_part_map), None if nominal
+        self.solid_calibration = None
+
+    # --- the sampled map -------------------------------------------------------------------------------
+    def grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """The sample lines in x and y: the wall inset by half a patch, at most ``grid_mm`` apart. [mm]"""
+        w, inset = self.wall, self.solid.patch_mm / 2
+
+        def line(lo, hi):
+            n = max(4, int(math.ceil((hi - lo) / self.grid_mm)) + 1)   # >= 4 for the cubic
+            return np.linspace(lo, hi, n)
+        return line(-w.length_mm + inset, -inset), line(-w.height_mm + inset, -inset)
+
+    def solid_stiffness(self, x_mm, y_mm) -> np.ndarray:
+        """The solid itself at points of the machined face, in chunks through the disk cache. [N/mm]"""
+        x, y = np.asarray(x_mm, float).reshape(-1), np.asarray(y_mm, float).reshape(-1)
+        k = np.concatenate([np.asarray(self.solid.stiffness_N_per_mm(x[i:i + CHUNK], y[i:i + CHUNK]), float)
+                            for i in range(0, x.size, CHUNK)]) if x.size else np.zeros(0)
+        return self.modulus_scale * k
+
+    def _interpolator(self):
+        if self._interp is None:
+            from scipy.interpolate import RectBivariateSpline
+
+            gx, gy = self.grid()
+            X, Y = np.meshgrid(gx, gy, indexing="ij")
+            c = 1.0 / self.solid_stiffness(X.ravel(), Y.ravel()).reshape(X.shape)
+            self._interp = (RectBivariateSpline(gx, gy, c, kx=3, ky=3, s=0), (gx[0], gx[-1]), (gy[0], gy[-1]))
+        return self._interp
+
+    def _evaluate(self, x_mm, y_mm):
+        spline, (x0, x1), (y0, y1) = self._interpolator()
+        x, y = np.broadcast_arrays(np.asarray(x_mm, float), np.asarray(y_mm, float))
+        # the half-patch band at the edges takes the edge's value: the solid averages over a patch, so it
+        # resolves nothing finer than that band anyway
+        c = spline.ev(np.clip(x.ravel(), x0, x1), np.clip(y.ravel(), y0, y1))
+        c = np.clip(c, 0.0, None)
+        with np.errstate(divide="ignore"):
+            return (1.0 / c).reshape(x.shape)
+
+    # --- FE interface (stiffness.modal.point_frf, stability.support.wall_dynamics_from_fe) -------------
+    def fe_matrices(self):
+        K, M = self.solid.fe_matrices()
+        return self.modulus_scale * K, M
+
+    def solve(self, rhs):
+        return self.solid.solve(rhs) / self.modulus_scale
+
+    def load_vector(self, x_mm: float, y_mm: float) -> np.ndarray:
+        return self.solid.load_vector(x_mm, y_mm)
+
+    def readout_vector(self, x_mm: float, y_mm: float) -> np.ndarray:
+        return self.solid.readout_vector(x_mm, y_mm)
+
+    def modal_basis(self, n_modes: int):
+        import dataclasses
+
+        basis = self.solid.modal_basis(n_modes)   # mass-normalised shapes do not change with E
+        return dataclasses.replace(basis, natural_frequency_Hz=np.sqrt(self.modulus_scale)
+                                   * np.asarray(basis.natural_frequency_Hz))
+
+    @property
+    def part(self):
+        return self.solid.part
+
+    def describe(self) -> dict:
+        gx, gy = self.grid()
+        return {**self.solid.describe(), "modulus_scale": self.modulus_scale,
+                "sample_grid": f"{gx.size} x {gy.size} points every <= {self.grid_mm:g} mm, compliance cubic"}
+
+
+def solid_part_map(part, options: SolidOptions | None = None, *, calibrate: bool = True):
+    """``(SampledSolidMap, calibration or None, text)``: the part's solid, with a modulus scale fitted
+    to its probe points (``measurements.stiffness``) where it has them and ``calibrate``."""
+    from stiffness.registry import build_map
+    from stiffness.solid_map import calibrate_solid_modulus
+    from thinwall.parts.solid_spec import machined_normal
+
+    o = options or SolidOptions()
+    mesh = {"elements_through": o.elements_through}
+    if o.mesh_size_mm is not None:
+        mesh["max_size_mm"] = o.mesh_size_mm
+    solid = build_map("solid", wall=part.wall(), solid=part.solid(**mesh), patch_mm=o.patch_mm,
+                      machined_normal=machined_normal(part))
+    calibration = None
+    if calibrate and "stiffness" in part.measurements.tables:
+        px, py, pk = part.probe_point_arrays()
+        calibration = calibrate_solid_modulus(solid, px, py, pk)
+        calibration["points"] = [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(c)}
+                                 for a, b, c in zip(px, py, pk)]
+    smap = SampledSolidMap(solid, grid_mm=o.grid_mm,
+                           modulus_scale=1.0 if calibration is None else calibration["modulus_scale"])
+    smap.solid_calibration = calibration
+    text = "solid (" + o.describe()
+    if calibration is not None:
+        c = calibration
+        text += (f"; modulus scale {c['modulus_scale']:.4g} +- {c['standard_deviation']:.2g} fitted to "
+                 f"{len(c['points'])} probe points, chi2/dof = {c['chi_square']:.3g}/{c['degrees_of_freedom']}")
+    else:
+        text += "; nominal modulus (no probe points)"
+    return smap, calibration, text + ")"
