@@ -1,4 +1,5 @@
-"""--model solid through the part pipelines on a small coarse wall (slow: one mesh, one factorisation)."""
+"""--model solid through the part pipelines on a small coarse wall (slow: one mesh, one factorisation; the
+calibration recovery and the SLE inputs heavy)."""
 
 import math
 
@@ -61,6 +62,7 @@ def test_the_sampled_solid_matches_the_solid_off_its_grid(solid_map):
     assert k[0] < k[1] < k[2]
 
 
+@pytest.mark.heavy   # 30-100 s here: eight factorisations / FE FRFs at every position
 def test_the_sle_inputs_take_the_solid_map_and_its_modes(part, solid_map):
     from thinwall.pipelines.sle import inputs_record, sle_inputs_for_part
 
@@ -96,3 +98,30 @@ def test_the_wall_dynamics_for_the_lobes_are_the_solids(part, solid_map):
     assert frf.static_compliance_mm_per_N == pytest.approx(1 / k, rel=0.05)
     dyn, _ = wall.at(-30.0, -6.0)
     assert math.isfinite(float(np.min(dyn.natural_frequency_Hz)))
+
+
+@pytest.mark.heavy   # 30-100 s here: eight factorisations / FE FRFs at every position
+def test_the_solid_calibration_recovers_a_modulus_and_a_clamp_compliance(part):
+    """Points made by the spring-clamped solid itself (s = 1.1, q = 2 q0, five heights): the fit finds them
+    (1 %: the PCHIP interpolation of c1 between the solved compliances is the only approximation)."""
+    from stiffness.solid_calibration import SpringClampedSolid, calibrate_solid
+    from thinwall.pipelines.solid import solid_part_map
+
+    smap, _, _ = solid_part_map(part, OPTIONS, calibrate=False)
+    solid = smap.solid
+    x, y = np.array([-30.0, -15.0, -45.0, -30.0, -30.0]), np.array([-4.0, -8.0, -12.0, -18.0, -24.0])
+    q0 = 3.0 / part.material.E_MPa
+    truth = 1.0 / SpringClampedSolid(solid, 2.0 * q0, 1.1).compliance_at(solid.face_points(x, y))
+    cal = calibrate_solid(solid, x, y, truth)
+    assert cal.free == ("modulus_scale", "clamp_compliance") and cal.at_bound == ()
+    assert cal.modulus_scale == pytest.approx(1.1, rel=0.01)
+    assert cal.clamp_compliance_mm3_per_N == pytest.approx(2.0 * q0, rel=0.03)
+    assert cal.chi_square < 1e-2 and not cal.warnings
+    # points of the rigidly clamped solid: the compliance stays at its bound 0 (rigid), the modulus is found
+    rigid = 0.95 * np.asarray(solid.stiffness_N_per_mm(x, y))
+    cal = calibrate_solid(solid, x, y, rigid)
+    assert cal.at_bound == ("clamp_compliance",) and cal.clamp_compliance_mm3_per_N == 0.0
+    assert cal.modulus_scale == pytest.approx(0.95, rel=1e-3)
+    # two points: the modulus alone
+    cal = calibrate_solid(solid, x[:2], y[:2], rigid[:2])
+    assert cal.free == ("modulus_scale",) and "not fitted" in cal.text()

@@ -121,17 +121,21 @@ def run_solid(args, part, inputs: dict) -> int:
         pts[flat] = coarse.face_points(pts[flat, 0], pts[flat, 1])
     calibration = None
     if getattr(args, "calibrate", False):
-        from stiffness.solid_map import calibrate_solid_modulus
+        from stiffness.solid_calibration import calibrate_solid
         if "stiffness" not in part.measurements.tables:
             raise InvalidParameterError(f"--calibrate: {part.label}: measurements.stiffness is not given")
-        px, py, pk = part.probe_point_arrays()
-        calibration = calibrate_solid_modulus(coarse, px, py, pk)
-        calibration["points"] = [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(c)}
-                                 for a, b, c in zip(px, py, pk)]
+        calibration = calibrate_solid(coarse, *part.probe_point_arrays())
     smap = solid_map_for(part, args, refine_points=pts)
     if calibration is not None:
-        smap.part = smap.part.with_modulus_scale(calibration["modulus_scale"])
+        smap.part = smap.part.with_modulus_scale(calibration.modulus_scale)
     k, info = stiffness_at(smap.part, pts, direction=direction, patch_mm=args.patch_mm, read=args.read)
+    if calibration is not None and calibration.clamp_compliance_mm3_per_N > 0:
+        if direction is not None:
+            raise InvalidParameterError("--calibrate with an identified clamp compliance reads along the normal; "
+                                        "leave out --direction")
+        from stiffness.solid_calibration import SpringClampedSolid
+        # s is already in smap.part's modulus: the springs alone on top
+        k = 1.0 / SpringClampedSolid(smap, calibration.clamp_compliance_mm3_per_N).compliance_at(pts)
     desc = info["model"]
     warnings = list(part.warnings)
     check = None
@@ -173,14 +177,9 @@ def run_solid(args, part, inputs: dict) -> int:
     lines.append(f"min {k.min():.6g}  max {k.max():.6g} N/mm")
     extra = {}
     if calibration is not None:
-        c = calibration
-        extra["calibration"] = c
-        lines.append(f"calibration: modulus scale {c['modulus_scale']:.4g} +- {c['standard_deviation']:.2g} "
-                     f"(E = {c['E_MPa']:.5g} MPa) from {len(c['points'])} probe points, chi^2/dof = "
-                     f"{c['chi_square']:.3g}/{c['degrees_of_freedom']}")
-        lines += [f"  ({p['x_mm']:g}, {p['y_mm']:g}) mm: measured {p['measured_N_per_mm']:.5g}, calibrated "
-                  f"{q:.5g} N/mm ({100 * rr:+.2f} %)" for p, q, rr in zip(c["points"], c["predicted_N_per_mm"],
-                                                                         c["relative_residuals"])]
+        extra["calibration"] = {**calibration.as_dict(), "E_MPa": smap.part.material.E_MPa}   # scaled already
+        lines.append(calibration.text())
+        warnings += [f"calibration: {w}" for w in calibration.warnings]
     if args.csv:
         lines.append(f"wrote {args.csv}")
     emit(args, results, "\n".join(lines), warnings=warnings, inputs=inputs, mesh=mesh, **extra)

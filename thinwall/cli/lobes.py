@@ -764,8 +764,9 @@ def _check_part_options(args) -> None:
 def _model_lines(inputs: dict) -> list[str]:
     """Which model gave a part's wall dynamics, and why (text output; --json has the same keys)."""
     if inputs.get("model") in ("plate", "solid"):
-        return [f"wall model: {inputs['model']}: {inputs.get('model_reason', '')}",
-                f"  {inputs.get('fe_model', '')}"]
+        if inputs["model"] == "solid":   # fe_model says which solid and why
+            return [f"wall model: {inputs.get('fe_model', '')}"]
+        return [f"wall model: {inputs.get('fe_model', '')}; {inputs.get('model_reason', '')}"]
     if inputs.get("frf") == "measured":
         return [f"wall model: the part's measured FRFs ({inputs.get('frf_fit', '')})"]
     return []

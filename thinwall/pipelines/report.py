@@ -113,11 +113,11 @@ def _solid_stiffness_section(part, state: dict, title: str):
     if cal is not None:
         frame = part.probe_points()
         labels = list(frame["point"]) if "point" in frame else [f"P{i + 1}" for i in range(len(frame))]
-        residual = 100.0 * np.asarray(cal["relative_residuals"])
+        residual = 100.0 * cal.relative_residuals
         probes = (frame.x_mm.to_numpy(), frame.y_mm.to_numpy(), labels)
         table = pd.DataFrame({"point": labels, "x_mm": probes[0], "y_mm": probes[1],
                               "measured_N_per_mm": frame.stiffness_N_per_mm.to_numpy(),
-                              "calibrated_N_per_mm": cal["predicted_N_per_mm"], "residual_pct": residual})
+                              "calibrated_N_per_mm": cal.predicted_N_per_mm, "residual_pct": residual})
     figure = part_stiffness_map_figure(smap, title=f"{part.name}: solid", pockets=pockets, probes=probes,
                                        residual_pct=residual)
     gx, gy = smap.grid()
@@ -127,17 +127,19 @@ def _solid_stiffness_section(part, state: dict, title: str):
     mesh = f"{info.get('dofs')} DOFs, solver {info.get('solver') or 'cached'}" if info else "mesh from the cache"
     if cal is not None:
         worst = float(np.max(np.abs(residual)))
-        intro = (f"The part's 3-D solid ({mesh}) with its modulus scaled by {cal['modulus_scale']:.4g} ± "
-                 f"{cal['standard_deviation']:.2g} to the part's {len(table)} probe points (χ²/dof = "
-                 f"{cal['chi_square']:.3g}/{cal['degrees_of_freedom']}) reproduces them within {worst:.1f} %; "
+        clamp = ("rigid clamps (the clamp compliance sits at its bound 0)" if "clamp_compliance" in cal.at_bound
+                 else f"clamp compliance {cal.clamp_compliance_mm3_per_N:.3g} mm³/N as boundary springs"
+                 if "clamp_compliance" in cal.free else "rigid clamps (too few points to fit the clamp)")
+        intro = (f"The part's 3-D solid ({mesh}) calibrated to the part's {len(table)} probe points (modulus "
+                 f"scale {cal.modulus_scale:.4g} ± {cal.standard_deviation['modulus_scale']:.2g}, {clamp}; χ²/dof = "
+                 f"{cal.chi_square:.3g}/{cal.degrees_of_freedom}) reproduces them within {worst:.1f} %; "
                  f"over the machined face the stiffness spans {k.min():.4g}–{k.max():.4g} N/mm.")
     else:
         worst = None
         intro = (f"The part's 3-D solid ({mesh}, nominal modulus: the part has no probe points): over the "
                  f"machined face the stiffness spans {k.min():.4g}–{k.max():.4g} N/mm.")
-    notes = [f"Model: {described}.",
-             "Clamp compliance is not fitted on the solid (its clamps are rigid); a probe point's residual near a "
-             "clamp is the first place a compliant clamp shows."]
+    notes = [f"Model: {described}."] + ([f"uncertainty assumed: {cal.uncertainty}"] + list(cal.warnings)
+                                         if cal is not None else [])
     tables = () if table is None else (ReportTable(name="part_probe_points", frame=table,
                                                    caption="Probe points: measured against the calibrated solid",
                                                    source=_source(part)),)

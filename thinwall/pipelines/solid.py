@@ -16,8 +16,9 @@ and interpolates the *compliance* between (bicubic spline); the half-patch band 
 value at the grid's edge (a patch-averaged model resolves nothing finer). The grid's points go through
 ``structure.stiffness_at``'s disk cache, so a second command on the part re-solves nothing.
 The FE interface (modes, load and read-out vectors) is the solid's own, so FRFs, SLE and lobes see
-the 3-D modes. A modulus scale fitted to the part's probe points (``calibrate_solid_modulus``) is
-applied exactly and without a new factorisation: K -> s K, k -> s k, f -> sqrt(s) f.
+the 3-D modes. Calibrated to the part's probe points (:func:`stiffness.solid_calibration.calibrate_solid`),
+a modulus scale alone is applied exactly without a new factorisation (K -> s K, k -> s k,
+f -> sqrt(s) f); an identified clamp compliance makes the sampled solid the spring-clamped one.
 """
 
 from __future__ import annotations
@@ -119,7 +120,7 @@ class SampledSolidMap(StiffnessMap):
         self.grid_mm = float(grid_mm)
         self.modulus_scale = float(modulus_scale)
         self._interp = None
-        #: the modulus fit to the probe points (solid_part_map), None if nominal
+        #: the stiffness.solid_calibration.SolidCalibration of solid_part_map, None if nominal
         self.solid_calibration = None
 
     # --- the sampled map -------------------------------------------------------------------------------
@@ -176,7 +177,11 @@ class SampledSolidMap(StiffnessMap):
     def modal_basis(self, n_modes: int):
         import dataclasses
 
-        basis = self.solid.modal_basis(n_modes)   # mass-normalised shapes do not change with E
+        if not hasattr(self.solid, "modal_basis"):   # the spring-clamped solid: shift-invert on its own K
+            from stiffness.modal import modal_analysis
+            basis = modal_analysis(self.solid, n_modes)
+        else:
+            basis = self.solid.modal_basis(n_modes)   # mass-normalised shapes do not change with E
         return dataclasses.replace(basis, natural_frequency_Hz=np.sqrt(self.modulus_scale)
                                    * np.asarray(basis.natural_frequency_Hz))
 
@@ -191,10 +196,11 @@ class SampledSolidMap(StiffnessMap):
 
 
 def solid_part_map(part, options: SolidOptions | None = None, *, calibrate: bool = True):
-    """``(SampledSolidMap, calibration or None, text)``: the part's solid, with a modulus scale fitted
-    to its probe points (``measurements.stiffness``) where it has them and ``calibrate``."""
+    """``(SampledSolidMap, calibration or None, text)``: the part's solid, calibrated to its probe points
+    (``measurements.stiffness``) where it has them and ``calibrate``: a modulus scale and, with three
+    points or more, the clamp compliance as boundary springs (:func:`stiffness.solid_calibration.calibrate_solid`)."""
     from stiffness.registry import build_map
-    from stiffness.solid_map import calibrate_solid_modulus
+    from stiffness.solid_calibration import SpringClampedSolid, calibrate_solid
     from thinwall.parts.solid_spec import machined_normal
 
     o = options or SolidOptions()
@@ -205,18 +211,24 @@ def solid_part_map(part, options: SolidOptions | None = None, *, calibrate: bool
                       machined_normal=machined_normal(part))
     calibration = None
     if calibrate and "stiffness" in part.measurements.tables:
-        px, py, pk = part.probe_point_arrays()
-        calibration = calibrate_solid_modulus(solid, px, py, pk)
-        calibration["points"] = [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(c)}
-                                 for a, b, c in zip(px, py, pk)]
-    smap = SampledSolidMap(solid, grid_mm=o.grid_mm,
-                           modulus_scale=1.0 if calibration is None else calibration["modulus_scale"])
+        calibration = calibrate_solid(solid, *part.probe_point_arrays())
+    if calibration is None:
+        smap = SampledSolidMap(solid, grid_mm=o.grid_mm)
+    elif calibration.clamp_compliance_mm3_per_N > 0:
+        smap = SampledSolidMap(SpringClampedSolid(solid, calibration.clamp_compliance_mm3_per_N,
+                                                  calibration.modulus_scale), grid_mm=o.grid_mm)
+    else:
+        smap = SampledSolidMap(solid, grid_mm=o.grid_mm, modulus_scale=calibration.modulus_scale)
     smap.solid_calibration = calibration
     text = "solid (" + o.describe()
     if calibration is not None:
         c = calibration
-        text += (f"; modulus scale {c['modulus_scale']:.4g} +- {c['standard_deviation']:.2g} fitted to "
-                 f"{len(c['points'])} probe points, chi2/dof = {c['chi_square']:.3g}/{c['degrees_of_freedom']}")
+        text += (f"; modulus scale {c.modulus_scale:.4g} +- {c.standard_deviation['modulus_scale']:.2g}"
+                 + (f", clamp compliance {c.clamp_compliance_mm3_per_N:.3g} mm^3/N" if "clamp_compliance" in c.free
+                    and "clamp_compliance" not in c.at_bound else ", rigid clamp"
+                    + (" (compliance at its bound 0)" if "clamp_compliance" in c.at_bound else ""))
+                 + f" fitted to {c.measured_N_per_mm.size} probe points, chi2/dof = {c.chi_square:.3g}/"
+                 f"{c.degrees_of_freedom}")
     else:
-        text += "; nominal modulus (no probe points)"
+        text += "; nominal modulus and rigid clamps (no probe points)"
     return smap, calibration, text + ")"
