@@ -13,8 +13,9 @@ points on a grid of q (one factorisation each, :data:`COMPLIANCE_GRID`) and inte
 section / E: 1 is the compliance of a layer of the part's own material as thick as its thinnest
 section. The fit, its at-bound decision (q at 0 = rigid unless the one-sided gradient says
 otherwise), chi^2 and the identifiability warnings are the plate calibration's own
-(:func:`stiffness.calibrated._fit_with_bound_decision`); with fewer than three probe points
-only the modulus is fitted (no degree of freedom would be left to judge the fit).
+(:func:`stiffness.calibrated._fit_with_bound_decision`). The clamp compliance is kept only where
+the points identify it (:func:`calibrate_solid`: three points or more, a significant drop of
+chi^2, a plausible modulus beside it); otherwise the modulus alone is fitted, with rigid clamps.
 
 Simplification: a load patch is applied to the free DOFs of the rigid model, so a patch that
 reaches onto a clamp face loses that part of its load in the spring model; probe points are
@@ -23,6 +24,7 @@ never on a clamp face.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -219,16 +221,54 @@ class SolidCalibration:
                     f"{self.q0_mm3_per_N:.3g} mm^3/N)") if name == "clamp_compliance" else ""
             lines.append(f"  {name} {v:.4g} {spread}{unit}")
         if "clamp_compliance" not in self.free:
-            lines.append(f"  clamp_compliance not fitted (fewer than {MIN_POINTS_FOR_CLAMP} points): rigid clamp")
+            lines.append("  clamp_compliance not fitted or not identified (see the warnings; fewer than "
+                         f"{MIN_POINTS_FOR_CLAMP} points are never enough): rigid clamp")
         lines += [f"  ({a:g}, {b:g}) mm: measured {m:.5g}, calibrated {p:.5g} N/mm ({100 * (p / m - 1):+.2f} %)"
                   for a, b, m, p in zip(self.x_mm, self.y_mm, self.measured_N_per_mm, self.predicted_N_per_mm)]
         lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)
 
 
+#: The clamp compliance is kept only if it lowers chi^2 by more than this (chi^2 with 1 dof, 95 %). [-]
+CLAMP_CHI_SQUARE_GAIN = 3.84
+
+
 def calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, *, fit_clamp: bool | None = None,
                     uncertainty: float = DEFAULT_RELATIVE_UNCERTAINTY) -> SolidCalibration:
-    """Fit the modulus scale and (with >= 3 points) the clamp compliance of ``solid_map``'s part (module doc).
+    """Fit the modulus scale and, where the points identify it, the clamp compliance (module doc).
+
+    With ``fit_clamp`` None the clamp compliance is fitted with three points or more and kept only
+    where the points identify it: off its bound, a chi^2 lower by more than
+    :data:`CLAMP_CHI_SQUARE_GAIN` than the modulus alone (a likelihood-ratio test at 95 %), and a
+    plausible modulus beside it; otherwise the modulus-alone fit is returned with a warning saying why.
+    ``fit_clamp`` True or False forces either fit. Other parameters as :func:`_calibrate_solid`.
+    """
+    if fit_clamp is not None:
+        return _calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, fit_clamp=fit_clamp,
+                                uncertainty=uncertainty)
+    alone = _calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, fit_clamp=False, uncertainty=uncertainty)
+    if alone.measured_N_per_mm.size < MIN_POINTS_FOR_CLAMP:
+        return alone
+    both = _calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, fit_clamp=True, uncertainty=uncertainty)
+    if "clamp_compliance" in both.at_bound:
+        return both                                   # the points say: rigid
+    gain = alone.chi_square - both.chi_square
+    s = both.modulus_scale
+    why = ("its modulus scale {:.3g} beside it is implausible".format(s)
+           if not PLAUSIBLE_MODULUS_SCALE[0] <= s <= PLAUSIBLE_MODULUS_SCALE[1] else
+           f"it lowers chi^2 by only {gain:.3g} (< {CLAMP_CHI_SQUARE_GAIN})" if gain <= CLAMP_CHI_SQUARE_GAIN else None)
+    if why is None:
+        return both
+    note = (f"clamp compliance not identified by these points: fitted beside the modulus it is "
+            f"{both.parameters['clamp_compliance']:.3g} q0 (chi^2 {both.chi_square:.3g}/{both.degrees_of_freedom} "
+            f"against {alone.chi_square:.3g}/{alone.degrees_of_freedom} with the modulus alone), but {why}; the "
+            "modulus alone is given, with rigid clamps")
+    return dataclasses.replace(alone, warnings=alone.warnings + (note,))
+
+
+def _calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, *, fit_clamp: bool,
+                     uncertainty: float = DEFAULT_RELATIVE_UNCERTAINTY) -> SolidCalibration:
+    """One fit: the modulus scale and, with ``fit_clamp``, the clamp compliance of ``solid_map``'s part.
 
     Parameters
     ----------
@@ -236,8 +276,8 @@ def calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, *, fit_clamp: bool
         The rigidly clamped solid (its patch and read face are used). [-]
     x_mm, y_mm, measured_N_per_mm : array_like
         Probe points on the machined face and their stiffness. [mm], [N/mm]
-    fit_clamp : bool or None
-        Fit the clamp compliance; None = when there are at least three points. [-]
+    fit_clamp : bool
+        Fit the clamp compliance beside the modulus. [-]
     uncertainty : float
         Relative standard uncertainty of every point. [-]
     """
@@ -247,7 +287,6 @@ def calibrate_solid(solid_map, x_mm, y_mm, measured_N_per_mm, *, fit_clamp: bool
     m = np.asarray(measured_N_per_mm, float).reshape(-1)
     if m.size == 0 or m.size != x.size or np.any(~np.isfinite(m)) or np.any(m <= 0):
         raise InvalidParameterError("solid calibration: measured stiffness must be finite and > 0 N/mm, one per point")
-    fit_clamp = m.size >= MIN_POINTS_FOR_CLAMP if fit_clamp is None else bool(fit_clamp)
     model = solid_map.model
     thinnest = float(model.describe().get("thinnest_mm") or solid_map.wall.thickness_mm)
     q0 = thinnest / model.part.material.E_MPa

@@ -68,7 +68,7 @@ def test_reproduce_needs_the_thesis_part(capsys):
     assert code == 2 and "only the thesis part" in err
 
 
-@pytest.mark.parametrize("option", [("--stiffness", "plate"), ("--scenario", "scenario_face")])
+@pytest.mark.parametrize("option", [("--stiffness", "beam"), ("--scenario", "scenario_face")])
 def test_options_that_contradict_the_part_are_refused(capsys, option):
     code, _, err = run(capsys, "sle", "predict", "--part", "pocketed_rib", "--model", "static", *option)
     assert code == 2 and "not with --part" in err

@@ -849,6 +849,8 @@ def part_inputs(args) -> LobesInputs:
     got.tool_frf = part.measurements.tool_frf
     got.spindle_power_kW, got.spindle_torque_Nm = part.process.spindle_power_kW, part.process.spindle_torque_Nm
     got.warnings += [f"{part.label}: {w}" for w in part.warnings]
+    cal = getattr(getattr(wall, "map", None), "solid_calibration", None)   # the solid's fit to the probe points
+    got.warnings += [f"solid calibration: {w}" for w in (cal.warnings if cal is not None else ())]
     if part.synthetic:
         got.warnings.append(f"{args.part}: the part's measurements are SYNTHETIC (made from the models plus noise)")
     return got

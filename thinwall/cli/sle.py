@@ -258,8 +258,8 @@ def _part_inputs(args):
             raise InvalidParameterError(f"--{dest.replace('_', '-')}: not with --part (the part's "
                                         f"{'process' if dest == 'scenario' else 'map and FRFs'} are used)")
     if getattr(args, "stiffness", "measured") not in _PART_STIFFNESS:
-        raise InvalidParameterError(f"--stiffness {args.stiffness}: with --part give plate (the calibrated plate, "
-                                    "the default) or solid (the part's 3-D solid)")
+        raise InvalidParameterError(f"--stiffness {args.stiffness}: not with --part (give plate, the calibrated "
+                                    "plate and the default, or solid, the part's 3-D solid)")
     return resolve_part(args.part)
 
 

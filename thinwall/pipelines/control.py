@@ -472,6 +472,9 @@ class PartControlRun:
 def _warnings(runs) -> list[str]:
     out = []
     for run in runs:
+        cal = getattr(run.prepared.stiffness_map, "solid_calibration", None)   # the solid's fit to the probes
+        out += [f"solid calibration: {w}" for w in (cal.warnings if cal is not None else ())
+                if f"solid calibration: {w}" not in out]
         # what ends the contact this controller relies on (the contact report's rule: the peripheral
         # force is 0 between teeth for every controller, but only FMM depends on it), and the tool
         # leaving the cut

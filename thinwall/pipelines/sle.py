@@ -270,6 +270,8 @@ def sle_inputs_for_part(part, *, x_mm: Sequence[float] | None = None, need_frf: 
     else:
         x = np.arange(-wall.length_mm + DEFAULT_STEP_MM, 0.0, DEFAULT_STEP_MM)
     warnings_ = list(part.warnings)
+    cal = getattr(smap, "solid_calibration", None)   # the solid's fit to the probe points
+    warnings_ += [f"solid calibration: {w}" for w in (cal.warnings if cal is not None else ())]
     notes = [f"part: {part.label}", f"stiffness: {map_text}", f"probe line: y = {y:g} mm"]
     frf = None
     if need_frf:

@@ -223,11 +223,14 @@ def solid_part_map(part, options: SolidOptions | None = None, *, calibrate: bool
     text = "solid (" + o.describe()
     if calibration is not None:
         c = calibration
-        text += (f"; modulus scale {c.modulus_scale:.4g} +- {c.standard_deviation['modulus_scale']:.2g}"
-                 + (f", clamp compliance {c.clamp_compliance_mm3_per_N:.3g} mm^3/N" if "clamp_compliance" in c.free
-                    and "clamp_compliance" not in c.at_bound else ", rigid clamp"
-                    + (" (compliance at its bound 0)" if "clamp_compliance" in c.at_bound else ""))
-                 + f" fitted to {c.measured_N_per_mm.size} probe points, chi2/dof = {c.chi_square:.3g}/"
+        if "clamp_compliance" in c.free and "clamp_compliance" not in c.at_bound:
+            clamp = f"clamp compliance {c.clamp_compliance_mm3_per_N:.3g} mm^3/N (boundary springs)"
+        elif "clamp_compliance" in c.at_bound:
+            clamp = "rigid clamps (clamp compliance at its bound 0)"
+        else:
+            clamp = "rigid clamps (clamp compliance not identified by the points)"
+        text += (f"; fitted to {c.measured_N_per_mm.size} probe points: modulus scale {c.modulus_scale:.4g} +- "
+                 f"{c.standard_deviation['modulus_scale']:.2g}, {clamp}, chi2/dof = {c.chi_square:.3g}/"
                  f"{c.degrees_of_freedom}")
     else:
         text += "; nominal modulus and rigid clamps (no probe points)"
