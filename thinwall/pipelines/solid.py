@@ -195,6 +195,25 @@ class SampledSolidMap(StiffnessMap):
                 "sample_grid": f"{gx.size} x {gy.size} points every <= {self.grid_mm:g} mm, compliance cubic"}
 
 
+def _check_wall_on_face(part, solid) -> None:
+    """Refuse, before any mesh, a part whose [wall] rectangle is not over its machined face (wall frame)."""
+    from thinwall_base.errors import OutOfDomainError
+
+    w, inset = part.wall(), solid.patch_mm / 2
+    xs, ys = [-w.length_mm + inset, -inset, -inset, -w.length_mm + inset], [-inset, -inset, -w.height_mm + inset,
+                                                                              -w.height_mm + inset]
+    try:
+        solid.face_points(xs, ys)
+    except (OutOfDomainError, IndexError) as exc:   # IndexError: face_points when no ray at all hits the part
+        exc = exc if isinstance(exc, OutOfDomainError) else "no corner of the rectangle is over it"
+        lo, hi = solid.surface.bounds
+        raise InvalidParameterError(
+            f"{part.label}: the [wall] rectangle (x {-w.length_mm:g}..0, y {-w.height_mm:g}..0 mm, the frame of the "
+            f"sle, control, lobes and report pipelines) is not over the part's machined face ({exc}); the geometry "
+            f"spans x {lo[0]:g}..{hi[0]:g}, y {lo[1]:g}..{hi[1]:g} mm: give the [wall] as the machined face in the "
+            "geometry's frame (or move the geometry with geometry.offset_mm)") from None
+
+
 def solid_part_map(part, options: SolidOptions | None = None, *, calibrate: bool = True):
     """``(SampledSolidMap, calibration or None, text)``: the part's solid, calibrated to its probe points
     (``measurements.stiffness``) where it has them and ``calibrate``: a modulus scale and, with three
@@ -209,6 +228,7 @@ def solid_part_map(part, options: SolidOptions | None = None, *, calibrate: bool
         mesh["max_size_mm"] = o.mesh_size_mm
     solid = build_map("solid", wall=part.wall(), solid=part.solid(**mesh), patch_mm=o.patch_mm,
                       machined_normal=machined_normal(part))
+    _check_wall_on_face(part, solid)
     calibration = None
     if calibrate and "stiffness" in part.measurements.tables:
         calibration = calibrate_solid(solid, *part.probe_point_arrays())
