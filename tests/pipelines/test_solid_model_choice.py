@@ -146,3 +146,14 @@ def test_model_solid_needs_a_part_where_the_thesis_path_has_its_own_map(capsys):
     assert "needs --part" in _error(capsys, ["control", "--controller", "fcm", "--model", "solid"])
     assert "needs --part" in _error(capsys, ["lobes", "--x", "-125", "--y", "-6", "--rpm", "5000:6000:500",
                                              "--model", "solid"])
+
+
+@pytest.mark.heavy   # 30 s on the loaded machine (the report's figures and sections)
+def test_the_part_report_on_a_geometry_part_names_the_solid_instead_of_a_plate_answer():
+    from thinwall.pipelines.report import build_part_report
+
+    report = build_part_report(resolve_part("ribbed_wall"))
+    missing = {s.key: s.unavailable for s in report.sections if not s.available}
+    for key in ("stiffness", "controllers", "stability"):
+        assert "use --model solid" in missing[key]
+    assert report.meta["stiffness_model"] == "plate"
