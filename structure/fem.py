@@ -13,6 +13,7 @@ gradient solve (no factor to store). ``Solver.name`` says which one ran.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass
 
@@ -281,6 +282,9 @@ class _Pardiso:
         import pypardiso
 
         self._lib = pypardiso.PyPardisoSolver(mtype=2)   # real SPD: upper triangle, CSR, 1-based
+        # pypardiso searches sys.prefix recursively for mkl_rt at every construction (~3 s each on a
+        # venv, paid once per factorisation); tell it where the library is for the next ones
+        os.environ.setdefault("PYPARDISO_MKL_RT", str(self._lib.libmkl._name))
         upper = scipy.sparse.triu(A, format="csr")
         upper.sort_indices()
         self.n = upper.shape[0]

@@ -7,7 +7,8 @@ import sys
 from thinwall.cli._common import emit, parse_float_list
 from thinwall_base.errors import InvalidParameterError
 
-__all__ = ["add_solid_options", "run_solid", "solid_map_for", "parse_points_3d", "REFINE_MAX_POINTS"]
+__all__ = ["add_solid_options", "add_solid_model_options", "solid_options_from", "run_solid", "solid_map_for",
+           "parse_points_3d", "REFINE_MAX_POINTS"]
 
 #: Up to this many query points the mesh is refined at each (patch / 2); more use the thickness field alone. [-]
 REFINE_MAX_POINTS = 100
@@ -29,6 +30,31 @@ def add_solid_options(group) -> None:
                        "and report the calibrated stiffness (chi^2 with 5 %% point uncertainty)")
     group.add_argument("--check-mesh", action="store_true",
                        help="solid: solve again on a mesh refined by 2 and print the change at each point")
+
+
+def add_solid_model_options(group, *, mesh_size: bool = True) -> None:
+    """The mesh and sampling options of ``--model solid`` in sle, control, lobes and report --part."""
+    from thinwall.cli._common import positive_float, positive_int
+    from thinwall.pipelines.solid import GRID_MM
+
+    if mesh_size:
+        group.add_argument("--mesh-size", type=positive_float("--mesh-size"),
+                           help="solid: largest element (default 4 x the thinnest section) [mm]")
+    group.add_argument("--elements-through", type=positive_int("--elements-through"), default=2,
+                       help="solid: quadratic tetrahedra through every thin section")
+    group.add_argument("--patch-mm", type=positive_float("--patch-mm"), default=4.0,
+                       help="solid: side of the square 1 N load patch [mm]")
+    group.add_argument("--solid-grid", type=positive_float("--solid-grid"), default=GRID_MM,
+                       help="solid: spacing of the grid the solid is sampled on over the machined face (the "
+                       "compliance is interpolated between) [mm]")
+
+
+def solid_options_from(args, model: str | None):
+    """The ``SolidOptions`` of the command line for ``--model solid`` (None for the plate)."""
+    if model != "solid":
+        return None
+    from thinwall.pipelines.solid import SolidOptions
+    return SolidOptions.from_args(args)
 
 
 def parse_points_3d(text: str):
@@ -94,17 +120,21 @@ def run_solid(args, part, inputs: dict) -> int:
         pts[flat] = coarse.face_points(pts[flat, 0], pts[flat, 1])
     calibration = None
     if getattr(args, "calibrate", False):
-        from stiffness.solid_map import calibrate_solid_modulus
+        from stiffness.solid_calibration import calibrate_solid
         if "stiffness" not in part.measurements.tables:
             raise InvalidParameterError(f"--calibrate: {part.label}: measurements.stiffness is not given")
-        px, py, pk = part.probe_point_arrays()
-        calibration = calibrate_solid_modulus(coarse, px, py, pk)
-        calibration["points"] = [{"x_mm": float(a), "y_mm": float(b), "measured_N_per_mm": float(c)}
-                                 for a, b, c in zip(px, py, pk)]
+        calibration = calibrate_solid(coarse, *part.probe_point_arrays())
     smap = solid_map_for(part, args, refine_points=pts)
     if calibration is not None:
-        smap.part = smap.part.with_modulus_scale(calibration["modulus_scale"])
+        smap.part = smap.part.with_modulus_scale(calibration.modulus_scale)
     k, info = stiffness_at(smap.part, pts, direction=direction, patch_mm=args.patch_mm, read=args.read)
+    if calibration is not None and calibration.clamp_compliance_mm3_per_N > 0:
+        if direction is not None:
+            raise InvalidParameterError("--calibrate with an identified clamp compliance reads along the normal; "
+                                        "leave out --direction")
+        from stiffness.solid_calibration import SpringClampedSolid
+        # s is already in smap.part's modulus: the springs alone on top
+        k = 1.0 / SpringClampedSolid(smap, calibration.clamp_compliance_mm3_per_N).compliance_at(pts)
     desc = info["model"]
     warnings = list(part.warnings)
     check = None
@@ -153,14 +183,9 @@ def run_solid(args, part, inputs: dict) -> int:
                  + (f"  ({(~finite).sum()} on a clamp: rigid, inf)" if (~finite).any() else ""))
     extra = {}
     if calibration is not None:
-        c = calibration
-        extra["calibration"] = c
-        lines.append(f"calibration: modulus scale {c['modulus_scale']:.4g} +- {c['standard_deviation']:.2g} "
-                     f"(E = {c['E_MPa']:.5g} MPa) from {len(c['points'])} probe points, chi^2/dof = "
-                     f"{c['chi_square']:.3g}/{c['degrees_of_freedom']}")
-        lines += [f"  ({p['x_mm']:g}, {p['y_mm']:g}) mm: measured {p['measured_N_per_mm']:.5g}, calibrated "
-                  f"{q:.5g} N/mm ({100 * rr:+.2f} %)" for p, q, rr in zip(c["points"], c["predicted_N_per_mm"],
-                                                                         c["relative_residuals"])]
+        extra["calibration"] = {**calibration.as_dict(), "E_MPa": smap.part.material.E_MPa}   # scaled already
+        lines.append(calibration.text())
+        warnings += [f"calibration: {w}" for w in calibration.warnings]
     lines += [f"wrote {p}" for p in ([args.csv] if args.csv else []) + figures]
     emit(args, results, "\n".join(lines), warnings=warnings, inputs=inputs, mesh=mesh, **extra)
     return 0
