@@ -13,6 +13,7 @@ within ``refine_radius_mm``. gmsh reads the grid through a size callback.
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass, field
 
@@ -132,7 +133,15 @@ def measure_thickness(surface, n_samples: int | None = None) -> tuple[np.ndarray
     if n_samples is None:
         # about one sample per (extent / 150)^2, at most _MAX_SAMPLES
         n_samples = int(min(_MAX_SAMPLES, max(2000, 150**2 * area / max(np.max(surface.extents), 1e-9) ** 2)))
-    pts, face = trimesh.sample.sample_surface_even(surface, n_samples, seed=0)
+    # fewer samples than asked is expected (even spacing rejects some); trimesh logs it as a warning,
+    # which Python's last-resort handler would print to the user's terminal
+    log = logging.getLogger("trimesh")
+    level = log.level
+    log.setLevel(logging.ERROR)
+    try:
+        pts, face = trimesh.sample.sample_surface_even(surface, n_samples, seed=0)
+    finally:
+        log.setLevel(level)
     inward = -surface.face_normals[face]
     eps = 1e-6 * float(np.max(surface.extents))
     locs, ray, _ = surface.ray.intersects_location(pts + eps * inward, inward, multiple_hits=False)
