@@ -158,7 +158,7 @@ class BenchmarkResult:
         table = table[table.validation == validation]
         if table.empty:
             raise InvalidParameterError(f"no results for validation {validation!r}")
-        return str(table.sort_values(metric).iloc[0].model)
+        return str(table.assign(_key=table[metric].round(12)).sort_values("_key", kind="stable").iloc[0].model)
 
     def to_json_payload(self, *, coverage: bool = False) -> dict:
         """The ``thinwall sle benchmark --json`` document (issue 4).
@@ -387,7 +387,9 @@ def thesis_claims(result: BenchmarkResult) -> pd.DataFrame:
                              "thesis": thesis, "validation": validation,
                              "ours": f"{_improvement_pct(result, model, 'epm', validation):.0f}"})
         bar = sc[sc.support_force_N.isin(THESIS_BAR_FORCES_N)].groupby("model", sort=False).max_abs_mm.mean()
-        ranking = ", ".join(f"{m} {v:.3f}" for m, v in bar.sort_values().items())
+        # ties (frequency and hybrid agree to rounding on this table) keep the registry's order, on every
+        # machine: a stable sort of the values rounded well below the printed digits
+        ranking = ", ".join(f"{m} {bar[m]:.3f}" for m in bar.round(9).sort_values(kind="stable").index)
         rows.append({"claim": "ranking by mean of 0/120/280 N max |error| [mm]", "thesis": "NPM best, NPM-m second",
                      "validation": validation, "ours": ranking})
     return pd.DataFrame(rows, columns=["claim", "thesis", "validation", "ours"])

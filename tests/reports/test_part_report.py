@@ -29,10 +29,11 @@ def test_the_part_report_opens_with_its_answer(rib_report):
 
 def test_the_part_report_has_every_section_with_its_figures(rib_report):
     doc = json.loads((rib_report / "summary.json").read_text())
-    assert list(doc["sections"]) == ["summary", "stiffness", "frf", "sle", "controllers", "stability"]
+    # pocketed_rib has no [pocket]: no pocket section
+    assert list(doc["sections"]) == ["summary", "stiffness", "frf", "sle", "controllers", "stability", "simulation"]
     figures = sorted(p.name for p in (rib_report / "figures").iterdir())
     assert figures == ["part_controllers.png", "part_frf_fits.png", "part_sle_measured_vs_model.png",
-                       "part_stability_lobes.png", "part_stiffness_map.png"]
+                       "part_stability_lobes.png", "part_stiffness_map.png", "simulation_virtual_machining.png"]
 
 
 def test_the_stability_section_answers_for_the_process_speed(rib_report):
