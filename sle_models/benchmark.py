@@ -39,6 +39,13 @@ from thinwall_base.errors import FitError, InvalidParameterError
 __all__ = ["VALIDATIONS", "MIN_FORCES_LEAVE_ONE_OUT", "leave_one_out_impossible", "BenchmarkResult", "run_benchmark", "training_case", "score_errors", "compare_with_d2",
            "thesis_claims", "THESIS_BAR_FORCES_N"]
 
+#: A measured point this close to an interval's edge counts inside it. A split-conformal band's
+#: half-width is one of the calibration residuals, so in-sample that point lies on the edge and
+#: whether it is counted would otherwise follow the last bit of two summation orders (57 or 58 of
+#: 60 for the frequency model on Table 6.3 between two runs on one machine). 1 pm: far below any
+#: measurement. [mm]
+EDGE_MM = 1e-9
+
 VALIDATIONS = ("in-sample", "leave-one-out")
 #: Support forces of the thesis's and D.2's bar charts (Fig 5.9, 5.14, 5.16; D.2 Table 2). [N]
 THESIS_BAR_FORCES_N = (0.0, 120.0, 280.0)
@@ -293,7 +300,8 @@ def run_benchmark(case: SLECase, *, models: Sequence[str] | None = None,
                     interval_frames.append(pd.DataFrame({
                         "model": spec.name, "validation": validation, "support_force_N": float(force),
                         "x_mm": xm, "measured_mm": sle, "predicted_mm": predicted, "sle_low_mm": low,
-                        "sle_high_mm": high, "inside": (sle >= low) & (sle <= high), "interval": pred.interval}))
+                        "sle_high_mm": high, "inside": (sle >= low - EDGE_MM) & (sle <= high + EDGE_MM),
+                        "interval": pred.interval}))
     warnings += [f"{model} not scored ({', '.join(where)}): {why}" for (model, why), where in refused.items()]
     if not point_frames:
         raise InvalidParameterError("run_benchmark: no model could be scored: " + "; ".join(warnings))
