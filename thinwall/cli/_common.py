@@ -217,16 +217,21 @@ def wrap(text: str, *, indent: str = "", subsequent: str | None = None, width: i
                          break_long_words=False, break_on_hyphens=False)
 
 
-def progress_steps(description: str, total: int | None = None, unit: str = "step"):
+def progress_steps(description: str, total: int | None = None, unit: str = "step", log_every: int = 1):
     """Progress of long work on stderr: a tqdm bar on a terminal, one line per step in a log (not a TTY).
 
     Returns ``(step, close)``: call ``step(label)`` after each step and ``close()`` at the end.
+    ``log_every``: in a log, only every n-th step is printed (a percentage counter would print 100 lines).
     """
     from tqdm import tqdm
 
     if not sys.stderr.isatty():
+        count = [0]
+
         def line(label):
-            print(f"{description}: {label}", file=sys.stderr, flush=True)
+            count[0] += 1
+            if count[0] % max(1, int(log_every)) == 0:
+                print(f"{description}: {label}", file=sys.stderr, flush=True)
         return line, lambda: None
     bar = tqdm(desc=description, total=total, unit=unit, file=sys.stderr)
 

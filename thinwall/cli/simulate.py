@@ -208,7 +208,7 @@ def run(args) -> int:
     if not args.no_progress and not args.json:
         from thinwall.cli._common import progress_steps
 
-        step, close = progress_steps("simulate", total=100, unit="%")
+        step, close = progress_steps("simulate", total=100, unit="%", log_every=10)
     done = [0]
 
     def progress(fraction):
