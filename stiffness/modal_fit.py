@@ -274,6 +274,24 @@ def _best_start(freq_Hz, h, candidates, residuals):
     return min((_fit_poles(freq_Hz, h, c, residuals) for c in candidates), key=lambda fit: fit[3])
 
 
+#: Fits already made in this process, by the FRF's data and the options (the multi-start fit is
+#: deterministic and the commands of a part refit the same taps: lobes, sle, report sections). [-]
+_FIT_MEMO: dict = {}
+_FIT_MEMO_SIZE = 64
+
+
+def _memo_key(frf: MeasuredFRF, options: tuple):
+    import hashlib
+
+    digest = hashlib.sha1()
+    for array in (frf.freq_Hz, frf.receptance_mm_per_N):
+        a = np.ascontiguousarray(array)
+        digest.update(str((a.dtype.str, a.shape)).encode())
+        digest.update(a.tobytes())
+    digest.update(repr((frf.source, frf.x_mm, frf.y_mm)).encode())   # the fit's texts name them
+    return digest.hexdigest(), options
+
+
 def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 6,
               residuals: str = "upper", fmin_Hz: float | None = None, fmax_Hz: float | None = None,
               tolerance: float = 0.1, prominence: float = 1.5) -> ModalFit:
@@ -306,6 +324,24 @@ def fit_modal(frf: MeasuredFRF, *, n_modes: int | None = None, max_modes: int = 
     FitError
         Too few points, or no peak to start from (automatic mode count).
     """
+    options = (n_modes, max_modes, residuals, fmin_Hz, fmax_Hz, tolerance, prominence)
+    try:
+        key = _memo_key(frf, options)
+    except (TypeError, AttributeError):       # not hashable data: fit, do not remember
+        key = None
+    if key is not None and key in _FIT_MEMO:
+        return _FIT_MEMO[key]
+    fit = _fit_modal(frf, n_modes=n_modes, max_modes=max_modes, residuals=residuals, fmin_Hz=fmin_Hz,
+                     fmax_Hz=fmax_Hz, tolerance=tolerance, prominence=prominence)
+    if key is not None:
+        if len(_FIT_MEMO) >= _FIT_MEMO_SIZE:
+            _FIT_MEMO.pop(next(iter(_FIT_MEMO)))
+        _FIT_MEMO[key] = fit
+    return fit
+
+
+def _fit_modal(frf: MeasuredFRF, *, n_modes, max_modes, residuals, fmin_Hz, fmax_Hz, tolerance,
+               prominence) -> ModalFit:
     if residuals not in _RESIDUALS:
         raise InvalidParameterError(f"residuals: expected one of {', '.join(_RESIDUALS)}, got {residuals!r}")
     if n_modes is not None and (int(n_modes) != n_modes or n_modes < 1):

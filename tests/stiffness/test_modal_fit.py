@@ -370,3 +370,24 @@ def test_extrapolating_outside_the_taps_gives_the_distance_and_the_cli_option():
         interpolate_modal(taps, -270.0, -6.0)
     with pytest.warns(UserWarning, match=r"\(-150, -6\) mm, 120.0 mm away"):
         interpolate_modal(taps, -270.0, -6.0, extrapolate=True)
+
+
+def test_a_fit_is_remembered_by_its_data_and_options_only():
+    """The in-process memo (the commands of a part refit the same taps) returns the fit of the same
+    data and options, and fits anew when either changes."""
+    import stiffness.modal_fit as mf
+
+    frf = noisy(TWO, 0.01, seed=11)
+    first = fit_modal(frf)
+    assert fit_modal(frf) is first
+    same_data = MeasuredFRF(freq_Hz=frf.freq_Hz.copy(), receptance_mm_per_N=frf.receptance_mm_per_N.copy(),
+                            source=frf.source)
+    assert fit_modal(same_data) is first
+    assert fit_modal(frf, n_modes=1) is not first and fit_modal(frf, n_modes=1).n_modes == 1
+    other = noisy(TWO, 0.01, seed=12)
+    refit = fit_modal(other)
+    assert refit is not first
+    mf._FIT_MEMO.clear()
+    fresh = fit_modal(frf)
+    assert fresh is not first
+    np.testing.assert_array_equal(fresh.modes.natural_frequency_Hz, first.modes.natural_frequency_Hz)
