@@ -65,3 +65,12 @@ def test_bad_measured_files_are_refused_naming_the_column(tmp_path, text, needle
     path.write_text(text)
     with pytest.raises(InputFileError, match=needle):
         read_measured_sle(path, 8)
+
+
+def test_a_one_point_command_refuses_several_points_naming_the_option(capsys):
+    """pocket frf / pad-fit take one point: two are refused in one line (was a bare unpacking error)."""
+    from thinwall.cli import main
+
+    assert main(["pocket", "frf", "--pocket", "1", "--uv", "10,10;20,20"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["thinwall pocket: error: --uv: one point expected here, got 2"]

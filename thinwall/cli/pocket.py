@@ -156,6 +156,35 @@ def _pairs(text: str, option: str) -> list[tuple[float, float]]:
     return out
 
 
+def _patches(args, solver, pocket, *, single: bool):
+    """The load patches asked for by ``--uv`` (floor) or ``--wall`` + ``--sh`` (side wall), with their
+    coordinates. ``single``: exactly one point, the floor centre (probe point 5) by default;
+    otherwise the 9 probe points by default. [mm]"""
+    wall, sh = getattr(args, "wall", None), getattr(args, "sh", None)
+    if wall is not None or sh is not None:
+        if wall is None or sh is None:
+            raise InvalidParameterError("--wall and --sh go together (side-wall points)")
+        points = _pairs(sh, "--sh")
+        coords = [{"wall": wall, "s_mm": s, "h_mm": h} for s, h in points]
+        patches = [solver.wall_patch(args.pocket, wall, s, h) for s, h in points]
+    else:
+        default = [(pocket.length_mm / 2, pocket.width_mm / 2)] if single else pocket.probe_points_uv()
+        points = default if args.uv is None else _pairs(args.uv, "--uv")
+        coords = [{"u_mm": float(u), "v_mm": float(v)} for u, v in points]
+        patches = [solver.floor_patch(args.pocket, u, v) for u, v in points]
+    if single and len(patches) != 1:
+        option = "--sh" if wall is not None else "--uv"
+        raise InvalidParameterError(f"{option}: one point expected here, got {len(patches)}")
+    return patches, coords
+
+
+def _where(c: dict) -> str:
+    """A point of :func:`_patches` in words."""
+    if "wall" in c:
+        return f"wall {c['wall']} s={c['s_mm']:g} h={c['h_mm']:g} mm"
+    return f"floor u={c['u_mm']:g} v={c['v_mm']:g} mm"
+
+
 def run_show(args) -> None:
     part, profile, pad, _ = _setup(args, solver=False)
     records = []
@@ -175,16 +204,7 @@ def run_show(args) -> None:
 def run_stiffness(args) -> None:
     _, profile, pad, solver = _setup(args)
     pocket = profile.pocket(args.pocket)
-    if args.wall is not None or args.sh is not None:
-        if args.wall is None or args.sh is None:
-            raise InvalidParameterError("--wall and --sh go together (side-wall points)")
-        points = [(args.wall, s, h) for s, h in _pairs(args.sh, "--sh")]
-        patches = [solver.wall_patch(args.pocket, w, s, h) for w, s, h in points]
-        coords = [{"wall": w, "s_mm": s, "h_mm": h} for w, s, h in points]
-    else:
-        uv = pocket.probe_points_uv() if args.uv is None else _pairs(args.uv, "--uv")
-        patches = [solver.floor_patch(args.pocket, u, v) for u, v in uv]
-        coords = [{"u_mm": float(u), "v_mm": float(v)} for u, v in uv]
+    patches, coords = _patches(args, solver, pocket, single=False)
     k0 = solver.stiffness(patches)
     k1 = solver.stiffness(patches, pad_pocket=args.pocket, pad=pad)
     records = [{"pocket": args.pocket, **c, "stiffness_N_per_mm": float(a), "stiffness_pad_N_per_mm": float(b),
@@ -355,14 +375,8 @@ def run_frf(args) -> None:
 
     part, profile, pad, solver = _setup(args)
     q = profile.pocket(args.pocket)
-    if args.wall is not None or args.sh is not None:
-        if args.wall is None or args.sh is None:
-            raise InvalidParameterError("--wall and --sh go together (a side-wall point)")
-        (s, h), = _pairs(args.sh, "--sh")
-        patch, where = solver.wall_patch(args.pocket, args.wall, s, h), f"wall {args.wall} s={s:g} h={h:g} mm"
-    else:
-        (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
-        patch, where = solver.floor_patch(args.pocket, u, v), f"floor u={u:g} v={v:g} mm"
+    (patch,), (point,) = _patches(args, solver, q, single=True)
+    where = _where(point)
     freq = _freq(args.freq)
     density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
     records, summary = [], []
@@ -467,8 +481,8 @@ def run_pad_fit(args) -> None:
 
     part, profile, pad, solver = _setup(args)
     q = profile.pocket(args.pocket)
-    (u, v), = _pairs(args.uv, "--uv") if args.uv else [(q.length_mm / 2, q.width_mm / 2)]
-    patch = solver.floor_patch(args.pocket, u, v)
+    (patch,), (point,) = _patches(args, solver, q, single=True)
+    u, v = point["u_mm"], point["v_mm"]
     density, zeta = part.material.density_t_per_mm3, part.material.damping_ratio
     if args.synthetic_pad is not None:
         truth = replace(pad, stiffness_N_per_mm3=args.synthetic_pad,
